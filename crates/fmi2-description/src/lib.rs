@@ -1,0 +1,43 @@
+//! FMI 2.0 `modelDescription.xml` handling for build scripts and tools:
+//! parse the subset we use, validate it against the standard's rules, derive
+//! the interface GUID, and generate the Rust constants a binding crate includes.
+
+mod build;
+mod codegen;
+mod guid;
+pub mod model;
+pub mod rules;
+mod validate;
+
+pub use build::{build_script, check_and_generate};
+pub use codegen::{const_name, generate_rust};
+pub use guid::{canonical_interface, interface_guid, set_guid_in_xml};
+pub use model::*;
+pub use validate::validate;
+
+/// The log categories every FMU built on crate `fmi2` declares and uses.
+pub const REQUIRED_LOG_CATEGORIES: &[&str] = &[
+    "logEvents",
+    "logStatusWarning",
+    "logStatusDiscard",
+    "logStatusError",
+    "logStatusFatal",
+    "logAll",
+];
+
+/// Parse failure, with quick-xml's explanation.
+#[derive(Debug)]
+pub struct Error(pub String);
+
+impl std::fmt::Display for Error {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "invalid modelDescription.xml: {}", self.0)
+    }
+}
+
+impl std::error::Error for Error {}
+
+/// Parse a model description (no validation: see [`validate`]).
+pub fn parse(xml: &str) -> Result<ModelDescription, Error> {
+    quick_xml::de::from_str(xml).map_err(|e| Error(e.to_string()))
+}

@@ -1,0 +1,442 @@
+//! One FMU instance: the model, the layer's clock and state, the logger, and the
+//! safe-Rust implementation of every call (the `abi` module only converts pointers).
+
+use std::ffi::CStr;
+use std::path::PathBuf;
+
+use crate::fmu_state::{self, LayerState, Snapshot};
+use crate::logger::{Category, Logger};
+use crate::model::{FmuModel, ModelError};
+use crate::state_machine::{self as sm, Call, Phase};
+use crate::types::{FmuStatePtr, Status};
+use crate::variables::{self, causality_name, variability_name, VarType};
+
+const INSTANCE_TAG: u64 = 0x464d_4932_494e_5354; // "FMI2INST"
+
+/// Behind every `fmi2Component`. `repr(C)` with tag and GUID first, so a pointer
+/// from another FMU built on this layer (loaded in the same process) is refused.
+#[repr(C)]
+pub struct Instance<M: FmuModel> {
+    tag: u64,
+    guid: &'static str,
+    pub(crate) logger: Logger,
+    resources: Option<PathBuf>,
+    pub(crate) layer: LayerState,
+    model: M,
+}
+
+impl<M: FmuModel> Instance<M> {
+    pub fn new(logger: Logger, resources: Option<PathBuf>) -> Self {
+        let model = M::instantiate(resources.as_deref());
+        Instance {
+            tag: INSTANCE_TAG,
+            guid: M::GUID,
+            logger,
+            resources,
+            layer: LayerState::new(),
+            model,
+        }
+    }
+
+    /// # Safety
+    /// `c` is NULL or what fmi2Instantiate returned and not yet freed.
+    pub(crate) unsafe fn from_component<'a>(c: *mut std::ffi::c_void) -> Option<&'a mut Self> {
+        if c.is_null() {
+            return None;
+        }
+        let p = c.cast::<Self>();
+        // SAFETY: tag and guid are the first repr(C) fields of every Instance<_>;
+        // the rest is only touched after both match.
+        unsafe {
+            if (*p).tag != INSTANCE_TAG || (*p).guid != M::GUID {
+                return None;
+            }
+            Some(&mut *p)
+        }
+    }
+
+    /// Mark as freed (a second fmi2FreeInstance of a stale pointer is then refused
+    /// while the memory is still mapped).
+    pub(crate) fn retire(&mut self) {
+        self.tag = 0;
+    }
+
+    pub fn model(&self) -> &M {
+        &self.model
+    }
+
+    pub fn phase(&self) -> Phase {
+        self.layer.phase
+    }
+
+    pub fn resources(&self) -> Option<&std::path::Path> {
+        self.resources.as_deref()
+    }
+
+    pub(crate) fn illegal(&self, call: Call) -> Status {
+        self.logger.error(format_args!(
+            "illegal call sequence: {} in state {}",
+            call.name,
+            self.layer.phase.name()
+        ));
+        Status::Error
+    }
+
+    fn fail(&self, call: Call, e: &ModelError) -> Status {
+        self.logger.error(format_args!("{}: {}", call.name, e));
+        Status::Error
+    }
+
+    fn fail_msg(&self, call: Call, msg: &str) -> Status {
+        self.logger.error(format_args!("{}: {}", call.name, msg));
+        Status::Error
+    }
+
+    fn event(&self, args: std::fmt::Arguments<'_>) {
+        self.logger.log(Status::Ok, Category::Events, args);
+    }
+
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&CStr]) -> Status {
+        match self.logger.set_debug_logging(on, categories) {
+            Ok(()) => Status::Ok,
+            Err(e) => self.fail_msg(sm::SET_DEBUG_LOGGING, &e),
+        }
+    }
+
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Status {
+        let call = sm::SETUP_EXPERIMENT;
+        if !start.is_finite() {
+            return self.fail_msg(call, &format!("startTime = {start}: must be finite"));
+        }
+        if let Some(stop) = stop {
+            if !(stop.is_finite() && stop >= start) {
+                return self.fail_msg(
+                    call,
+                    &format!("stopTime = {stop}: must be finite and >= startTime = {start}"),
+                );
+            }
+        }
+        self.layer.start_time = start;
+        self.layer.stop_time = stop;
+        self.layer.time = start;
+        self.event(format_args!(
+            "setup experiment: start {start}, stop {stop:?}"
+        ));
+        Status::Ok
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Status {
+        match self.model.enter_initialization(self.layer.start_time) {
+            Ok(()) => {
+                self.layer.phase = Phase::InitializationMode;
+                self.event(format_args!("entered initialization mode"));
+                Status::Ok
+            }
+            Err(e) => {
+                self.layer.phase = Phase::Error;
+                self.fail(sm::ENTER_INITIALIZATION_MODE, &e)
+            }
+        }
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Status {
+        match self.model.exit_initialization() {
+            Ok(()) => {
+                self.layer.phase = Phase::StepComplete;
+                self.layer.time = self.layer.start_time;
+                self.event(format_args!("exited initialization mode"));
+                Status::Ok
+            }
+            Err(e) => {
+                self.layer.phase = Phase::Error;
+                self.fail(sm::EXIT_INITIALIZATION_MODE, &e)
+            }
+        }
+    }
+
+    pub fn terminate(&mut self) -> Status {
+        self.layer.phase = Phase::Terminated;
+        self.event(format_args!("terminated at t = {}", self.layer.time));
+        Status::Ok
+    }
+
+    /// Back to Instantiated with a fresh model from the same resources.
+    pub fn reset(&mut self) -> Status {
+        self.model = M::instantiate(self.resources.as_deref());
+        self.layer = LayerState::new();
+        self.event(format_args!("reset"));
+        Status::Ok
+    }
+
+    /// Shared by the typed getters: VR check, then the model. No allocation unless
+    /// something fails.
+    fn get_values<T>(
+        &self,
+        call: Call,
+        ty: VarType,
+        vrs: &[u32],
+        out: &mut [T],
+        get: impl Fn(&M, u32) -> Result<T, ModelError>,
+    ) -> Status {
+        for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
+            if variables::lookup(M::variables(), ty, *vr).is_none() {
+                return self.fail_msg(call, &format!("unknown value reference {vr}"));
+            }
+            match get(&self.model, *vr) {
+                Ok(v) => *slot = v,
+                Err(e) => return self.fail(call, &e),
+            }
+        }
+        Status::Ok
+    }
+
+    /// Shared by the typed setters: VR check, causality/variability/state check,
+    /// then the model (which also judges NaN and infinity).
+    fn set_values<T: Copy>(
+        &mut self,
+        call: Call,
+        ty: VarType,
+        vrs: &[u32],
+        values: &[T],
+        set: impl Fn(&mut M, u32, T) -> Result<(), ModelError>,
+    ) -> Status {
+        let phase = self.layer.phase;
+        for (vr, v) in vrs.iter().zip(values) {
+            let Some(info) = variables::lookup(M::variables(), ty, *vr) else {
+                return self.fail_msg(call, &format!("unknown value reference {vr}"));
+            };
+            if !variables::settable(info, phase) {
+                return self.fail_msg(
+                    call,
+                    &format!(
+                        "variable '{}' ({} {}) cannot be set in state {}",
+                        info.name,
+                        variability_name(info.variability),
+                        causality_name(info.causality),
+                        phase.name()
+                    ),
+                );
+            }
+            if let Err(e) = set(&mut self.model, *vr, *v) {
+                return self.fail(call, &e);
+            }
+        }
+        Status::Ok
+    }
+
+    pub fn get_real(&self, vrs: &[u32], out: &mut [f64]) -> Status {
+        self.get_values(sm::GET_REAL, VarType::Real, vrs, out, M::get_real)
+    }
+
+    pub fn get_integer(&self, vrs: &[u32], out: &mut [i32]) -> Status {
+        self.get_values(sm::GET_INTEGER, VarType::Integer, vrs, out, M::get_integer)
+    }
+
+    pub fn get_boolean(&self, vrs: &[u32], out: &mut [i32]) -> Status {
+        self.get_values(sm::GET_BOOLEAN, VarType::Boolean, vrs, out, |m, vr| {
+            m.get_boolean(vr).map(i32::from)
+        })
+    }
+
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
+        self.set_values(sm::SET_REAL, VarType::Real, vrs, values, M::set_real)
+    }
+
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
+        self.set_values(
+            sm::SET_INTEGER,
+            VarType::Integer,
+            vrs,
+            values,
+            M::set_integer,
+        )
+    }
+
+    /// Any non-zero fmi2Boolean is true.
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Status {
+        self.set_values(
+            sm::SET_BOOLEAN,
+            VarType::Boolean,
+            vrs,
+            values,
+            |m, vr, v| m.set_boolean(vr, v != 0),
+        )
+    }
+
+    /// String variables are not supported by the trait: say which one was asked for.
+    pub fn string_access(&self, call: Call, vrs: &[u32]) -> Status {
+        match vrs.first() {
+            None => Status::Ok,
+            Some(vr) => match variables::lookup(M::variables(), VarType::String, *vr) {
+                None => self.fail_msg(call, &format!("unknown value reference {vr}")),
+                Some(v) => self.fail_msg(
+                    call,
+                    &format!("string variable '{}' is not supported", v.name),
+                ),
+            },
+        }
+    }
+
+    pub fn do_step(&mut self, t: f64, h: f64) -> Status {
+        let call = sm::DO_STEP;
+        if !(h.is_finite() && h > 0.0) {
+            return self.fail_msg(
+                call,
+                &format!("communicationStepSize = {h}: must be finite and > 0"),
+            );
+        }
+        let expected = self.layer.time;
+        // Allow the round-off of an importer that accumulates its own time.
+        let tolerance = 1e-9 * expected.abs().max(1.0) + 1e-12;
+        if !t.is_finite() || (t - expected).abs() > tolerance {
+            return self.fail_msg(
+                call,
+                &format!("currentCommunicationPoint = {t:?} does not continue the last step, which ended at {expected:?}"),
+            );
+        }
+        match self.model.do_step(t, h) {
+            Ok(()) => {
+                self.layer.time = t + h;
+                Status::Ok
+            }
+            Err(e) => {
+                self.layer.phase = Phase::Error;
+                self.fail(call, &e)
+            }
+        }
+    }
+
+    /// fmi2GetFMUstate: a new snapshot, or overwrite the one `*slot` points to.
+    pub fn get_fmu_state(&mut self, slot: &mut FmuStatePtr) -> Status {
+        let snap = Snapshot::new(self.layer, self.model.clone());
+        if slot.is_null() {
+            *slot = Box::new(snap).into_ptr();
+            return Status::Ok;
+        }
+        // SAFETY: a non-NULL *slot is a state the importer got from us earlier.
+        match unsafe { Snapshot::<M>::from_ptr(*slot) } {
+            Some(existing) => {
+                *existing = snap;
+                Status::Ok
+            }
+            None => self.fail_msg(
+                sm::GET_FMU_STATE,
+                "*FMUstate is not NULL and not an FMU state of this FMU",
+            ),
+        }
+    }
+
+    pub fn set_fmu_state(&mut self, state: FmuStatePtr) -> Status {
+        // SAFETY: the importer passes a state it got from us (checked by tag).
+        match unsafe { Snapshot::<M>::from_ptr(state) } {
+            Some(s) => {
+                self.model = s.model.clone();
+                self.layer = s.layer;
+                Status::Ok
+            }
+            None => self.fail_msg(
+                sm::SET_FMU_STATE,
+                "FMUstate is NULL or not an FMU state of this FMU",
+            ),
+        }
+    }
+
+    pub fn free_fmu_state(&mut self, slot: &mut FmuStatePtr) -> Status {
+        if slot.is_null() {
+            return Status::Ok;
+        }
+        // SAFETY: as in set_fmu_state.
+        if unsafe { Snapshot::<M>::from_ptr(*slot) }.is_none() {
+            return self.fail_msg(
+                sm::FREE_FMU_STATE,
+                "FMUstate is not an FMU state of this FMU",
+            );
+        }
+        // SAFETY: checked above that it is ours; the importer's pointer is cleared.
+        unsafe { Snapshot::<M>::free(*slot) };
+        *slot = std::ptr::null_mut();
+        Status::Ok
+    }
+
+    fn encoded(&self, call: Call, state: FmuStatePtr) -> Result<Vec<u8>, Status> {
+        // SAFETY: as in set_fmu_state.
+        let Some(s) = (unsafe { Snapshot::<M>::from_ptr(state) }) else {
+            return Err(self.fail_msg(call, "FMUstate is NULL or not an FMU state of this FMU"));
+        };
+        fmu_state::encode(&s.layer, &s.model).map_err(|e| self.fail_msg(call, &e))
+    }
+
+    pub fn serialized_size(&self, state: FmuStatePtr, size: &mut usize) -> Status {
+        match self.encoded(sm::SERIALIZED_FMU_STATE_SIZE, state) {
+            Ok(bytes) => {
+                *size = bytes.len();
+                Status::Ok
+            }
+            Err(s) => s,
+        }
+    }
+
+    pub fn serialize(&self, state: FmuStatePtr, out: &mut [u8]) -> Status {
+        let call = sm::SERIALIZE_FMU_STATE;
+        match self.encoded(call, state) {
+            Ok(bytes) if bytes.len() == out.len() => {
+                out.copy_from_slice(&bytes);
+                Status::Ok
+            }
+            Ok(bytes) => self.fail_msg(
+                call,
+                &format!(
+                    "buffer size {} differs from fmi2SerializedFMUstateSize = {}",
+                    out.len(),
+                    bytes.len()
+                ),
+            ),
+            Err(s) => s,
+        }
+    }
+
+    pub fn deserialize(&mut self, bytes: &[u8], slot: &mut FmuStatePtr) -> Status {
+        let call = sm::DESERIALIZE_FMU_STATE;
+        let (layer, model) = match fmu_state::decode::<M>(bytes) {
+            Ok(s) => s,
+            Err(e) => return self.fail_msg(call, &e),
+        };
+        if layer.phase == Phase::Fatal {
+            return self.fail_msg(call, "serialized FMU state was taken in state Fatal");
+        }
+        let snap = Snapshot::new(layer, model);
+        if slot.is_null() {
+            *slot = Box::new(snap).into_ptr();
+            return Status::Ok;
+        }
+        // SAFETY: as in get_fmu_state.
+        match unsafe { Snapshot::<M>::from_ptr(*slot) } {
+            Some(existing) => {
+                *existing = snap;
+                Status::Ok
+            }
+            None => self.fail_msg(
+                call,
+                "*FMUstate is not NULL and not an FMU state of this FMU",
+            ),
+        }
+    }
+
+    /// Calls this layer does not implement.
+    pub fn unsupported(&self, call: Call, why: &str) -> Status {
+        self.fail_msg(call, why)
+    }
+
+    /// Asynchronous status queries: fmi2DoStep never returns fmi2Pending.
+    pub fn status_query(&self, call: Call) -> Status {
+        self.logger.log(
+            Status::Discard,
+            Category::StatusDiscard,
+            format_args!(
+                "{}: not supported: fmi2DoStep is synchronous and never returns fmi2Pending",
+                call.name
+            ),
+        );
+        Status::Discard
+    }
+}

@@ -1,0 +1,179 @@
+//! The static variable table a model declares (generated from its XML by
+//! `fmi2-description`), and the lookups and setting rules the layer applies.
+
+use crate::state_machine::Phase;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum VarType {
+    Real,
+    Integer,
+    Boolean,
+    String,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+    Local,
+    Independent,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Variability {
+    Constant,
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Start {
+    None,
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+    String(&'static str),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VariableInfo {
+    pub name: &'static str,
+    pub vr: u32,
+    pub ty: VarType,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub start: Start,
+}
+
+/// Binary search; the table must be sorted by (type, vr) (checked at instantiation).
+pub fn lookup(
+    table: &'static [VariableInfo],
+    ty: VarType,
+    vr: u32,
+) -> Option<&'static VariableInfo> {
+    table
+        .binary_search_by(|v| (v.ty, v.vr).cmp(&(ty, vr)))
+        .ok()
+        .map(|i| &table[i])
+}
+
+/// `Err` names the first out-of-order pair.
+pub fn check_sorted(table: &[VariableInfo]) -> Result<(), String> {
+    match table.windows(2).find(|w| (w[0].ty, w[0].vr) >= (w[1].ty, w[1].vr)) {
+        None => Ok(()),
+        Some(w) => Err(format!(
+            "variable table not sorted by (type, value reference) without duplicates at '{}' / '{}'",
+            w[0].name, w[1].name
+        )),
+    }
+}
+
+/// May `v` be set in `phase`? (FMI 2.0 co-simulation state machine, restricted to
+/// what this layer exposes: inputs and parameters.)
+pub fn settable(v: &VariableInfo, phase: Phase) -> bool {
+    let before_init = matches!(phase, Phase::Instantiated | Phase::InitializationMode);
+    match (v.causality, v.variability) {
+        (_, Variability::Constant) => false,
+        (Causality::Input, _) => before_init || phase == Phase::StepComplete,
+        (Causality::Parameter, Variability::Tunable) => before_init || phase == Phase::StepComplete,
+        (Causality::Parameter, _) => before_init,
+        _ => false,
+    }
+}
+
+pub fn causality_name(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+        Causality::Independent => "independent",
+    }
+}
+
+pub fn variability_name(v: Variability) -> &'static str {
+    match v {
+        Variability::Constant => "constant",
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn var(causality: Causality, variability: Variability) -> VariableInfo {
+        VariableInfo {
+            name: "x",
+            vr: 0,
+            ty: VarType::Real,
+            causality,
+            variability,
+            start: Start::None,
+        }
+    }
+
+    #[test]
+    fn setting_rules() {
+        use Phase::*;
+        let fixed = var(Causality::Parameter, Variability::Fixed);
+        let tunable = var(Causality::Parameter, Variability::Tunable);
+        let input = var(Causality::Input, Variability::Continuous);
+        let output = var(Causality::Output, Variability::Continuous);
+        for p in [Instantiated, InitializationMode] {
+            assert!(settable(&fixed, p) && settable(&tunable, p) && settable(&input, p));
+        }
+        assert!(!settable(&fixed, StepComplete));
+        assert!(settable(&tunable, StepComplete) && settable(&input, StepComplete));
+        for p in [Instantiated, InitializationMode, StepComplete, Terminated] {
+            assert!(!settable(&output, p));
+        }
+        assert!(!settable(&input, Terminated) && !settable(&input, Error));
+    }
+
+    #[test]
+    fn lookup_and_sorting() {
+        static T: &[VariableInfo] = &[
+            VariableInfo {
+                name: "a",
+                vr: 1,
+                ty: VarType::Real,
+                causality: Causality::Input,
+                variability: Variability::Continuous,
+                start: Start::Real(0.0),
+            },
+            VariableInfo {
+                name: "b",
+                vr: 5,
+                ty: VarType::Real,
+                causality: Causality::Output,
+                variability: Variability::Continuous,
+                start: Start::None,
+            },
+            VariableInfo {
+                name: "c",
+                vr: 1,
+                ty: VarType::Integer,
+                causality: Causality::Output,
+                variability: Variability::Discrete,
+                start: Start::None,
+            },
+        ];
+        assert!(check_sorted(T).is_ok());
+        assert_eq!(lookup(T, VarType::Real, 5).unwrap().name, "b");
+        assert_eq!(lookup(T, VarType::Integer, 1).unwrap().name, "c");
+        assert!(lookup(T, VarType::Integer, 5).is_none());
+        assert!(lookup(T, VarType::Boolean, 1).is_none());
+        let mut bad = T.to_vec();
+        bad.swap(0, 1);
+        assert!(check_sorted(&bad).unwrap_err().contains("'b' / 'a'"));
+    }
+}

@@ -1,0 +1,131 @@
+//! The toy model: x' = gain * sin(u) - rate * x, y = x, count = steps taken.
+
+use std::path::{Path, PathBuf};
+
+use fmi2::{FmuModel, ModelError, VariableInfo};
+use serde::{Deserialize, Serialize};
+
+pub mod iface {
+    include!("../toy/interface.rs");
+}
+pub use iface::*;
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Toy {
+    pub gain: f64,
+    pub rate: f64,
+    pub u: f64,
+    pub x: f64,
+    pub twice_gain: f64,
+    pub count: i32,
+    pub panic_at: i32,
+    pub enabled: bool,
+    pub resources: Option<PathBuf>,
+}
+
+fn finite(name: &str, v: f64) -> Result<f64, ModelError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(ModelError::new(format!("{name} = {v}: must be finite")))
+    }
+}
+
+impl FmuModel for Toy {
+    const GUID: &'static str = GUID;
+    const MODEL_IDENTIFIER: &'static str = MODEL_IDENTIFIER;
+
+    fn variables() -> &'static [VariableInfo] {
+        VARIABLES
+    }
+
+    fn instantiate(resources: Option<&Path>) -> Self {
+        Toy {
+            gain: 2.0,
+            rate: 0.5,
+            u: 0.25,
+            x: 0.0,
+            twice_gain: 4.0,
+            count: 0,
+            panic_at: -1,
+            enabled: true,
+            resources: resources.map(Path::to_path_buf),
+        }
+    }
+
+    fn get_real(&self, vr: u32) -> Result<f64, ModelError> {
+        match vr {
+            VR_GAIN => Ok(self.gain),
+            VR_RATE => Ok(self.rate),
+            VR_U => Ok(self.u),
+            VR_Y => Ok(self.x),
+            VR_TWICE_GAIN => Ok(self.twice_gain),
+            _ => Err(ModelError::unknown_vr(vr)),
+        }
+    }
+
+    fn set_real(&mut self, vr: u32, v: f64) -> Result<(), ModelError> {
+        match vr {
+            VR_GAIN => self.gain = finite("gain", v)?,
+            VR_RATE => self.rate = finite("rate", v)?,
+            VR_U => self.u = finite("u", v)?,
+            _ => return Err(ModelError::unknown_vr(vr)),
+        }
+        Ok(())
+    }
+
+    fn get_integer(&self, vr: u32) -> Result<i32, ModelError> {
+        match vr {
+            VR_COUNT => Ok(self.count),
+            VR_PANIC_AT => Ok(self.panic_at),
+            _ => Err(ModelError::unknown_vr(vr)),
+        }
+    }
+
+    fn set_integer(&mut self, vr: u32, v: i32) -> Result<(), ModelError> {
+        match vr {
+            VR_PANIC_AT => self.panic_at = v,
+            _ => return Err(ModelError::unknown_vr(vr)),
+        }
+        Ok(())
+    }
+
+    fn get_boolean(&self, vr: u32) -> Result<bool, ModelError> {
+        match vr {
+            VR_ENABLED => Ok(self.enabled),
+            _ => Err(ModelError::unknown_vr(vr)),
+        }
+    }
+
+    fn set_boolean(&mut self, vr: u32, v: bool) -> Result<(), ModelError> {
+        match vr {
+            VR_ENABLED => self.enabled = v,
+            _ => return Err(ModelError::unknown_vr(vr)),
+        }
+        Ok(())
+    }
+
+    fn exit_initialization(&mut self) -> Result<(), ModelError> {
+        if self.gain <= 0.0 {
+            return Err(ModelError::new(format!(
+                "gain = {}: must be > 0",
+                self.gain
+            )));
+        }
+        self.twice_gain = 2.0 * self.gain;
+        Ok(())
+    }
+
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError> {
+        if self.count == self.panic_at {
+            panic!("toy model panics at count {}", self.count);
+        }
+        if self.enabled {
+            // Nonlinear and time-dependent so that any change of state shows in the bits.
+            self.x +=
+                h * (self.gain * self.u.sin() - self.rate * self.x) + 1e-3 * (t * self.x).cos();
+        }
+        self.count += 1;
+        Ok(())
+    }
+}

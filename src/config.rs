@@ -1,0 +1,495 @@
+//! The controller configuration: every tunable of the paper in one serde struct, with the
+//! paper's values as defaults, and its validation into a ready-to-run [`Design`].
+
+use crate::control::axis_model::{design_axis_gain, sampled_spectral_radius, Gain};
+use crate::control::estimator::EstimatorParams;
+use crate::control::mixing::{CandidateSet, MAX_CANDIDATES};
+use crate::params::VehicleParams;
+use crate::reference::SquareTrajectory;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// Table I of the paper, reordered into the state order [∫e, e, ė, v] (NOTES.md: the printed
+/// columns are [e, ė, v, ∫e]).
+pub const TABLE_I: [Gain; 7] = [
+    [0.0183, 0.0644, 0.0221, 0.7547],
+    [0.0183, 0.0636, 0.0194, 0.8188],
+    [0.0183, 0.0626, 0.0162, 0.9235],
+    [0.0183, 0.0620, 0.0141, 1.0200],
+    [0.0183, 0.0616, 0.0127, 1.1000],
+    [0.0183, 0.0613, 0.0117, 1.1700],
+    [0.0183, 0.0611, 0.0110, 1.2400],
+];
+
+/// Table I exactly as printed, columns [k1, k2, k3, k4]; kept to document the ordering trap.
+pub const TABLE_I_AS_PRINTED: [Gain; 7] = [
+    [0.0644, 0.0221, 0.7547, 0.0183],
+    [0.0636, 0.0194, 0.8188, 0.0183],
+    [0.0626, 0.0162, 0.9235, 0.0183],
+    [0.0620, 0.0141, 1.0200, 0.0183],
+    [0.0616, 0.0127, 1.1000, 0.0183],
+    [0.0613, 0.0117, 1.1700, 0.0183],
+    [0.0611, 0.0110, 1.2400, 0.0183],
+];
+
+/// Subsets Ω_j of α = 1/J (section IV).
+pub const PAPER_SUBSETS: [[f64; 2]; 7] = [
+    [0.0, 10.0],
+    [7.0, 17.0],
+    [14.0, 24.0],
+    [21.0, 31.0],
+    [28.0, 38.0],
+    [35.0, 45.0],
+    [42.0, 50.0],
+];
+
+/// Where the pitch/roll candidate gains come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CandidateDesign {
+    /// Use `candidate_gains` as given (default: Table I in state order).
+    Table,
+    /// Synthesise each candidate by LQR at the centre a_j of its subset with
+    /// `candidate_q`, `candidate_r`.
+    Lqr,
+}
+
+/// Diagonal LQR weights for one fixed loop.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LoopWeights {
+    pub q: [f64; 4],
+    pub r: f64,
+}
+
+/// Least-squares estimator settings (eqs. 22–23).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EstimatorConfig {
+    /// Pole λ of the stable filter 1/(s+λ).
+    pub lambda: f64,
+    /// Initial covariance p(0); must be large because μ is of order 1e-4.
+    pub p0: f64,
+    /// Initial estimate α̂(0).
+    pub alpha_hat0: f64,
+    /// Forgetting factor β of eq. 23.
+    pub forgetting: f64,
+    /// Projection set Ω = [alpha_min, alpha_max].
+    pub alpha_min: f64,
+    pub alpha_max: f64,
+}
+
+impl Default for EstimatorConfig {
+    fn default() -> Self {
+        EstimatorConfig {
+            lambda: 15.0,
+            p0: 1e9,
+            alpha_hat0: 25.0,
+            forgetting: 0.0,
+            alpha_min: 0.0,
+            alpha_max: 50.0,
+        }
+    }
+}
+
+/// Outer position loop (NOTES.md defaults).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct OuterLoopConfig {
+    pub kp: f64,
+    pub kd: f64,
+    /// Limit on |θd| and |φd| in rad.
+    pub angle_limit: f64,
+}
+
+impl Default for OuterLoopConfig {
+    fn default() -> Self {
+        OuterLoopConfig {
+            kp: 1.44,
+            kd: 2.04,
+            angle_limit: 0.2,
+        }
+    }
+}
+
+/// Where the controller takes its position/yaw references from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ReferenceSource {
+    /// The reference inputs given with each step.
+    Inputs,
+    /// The built-in square of the paper's experiment, from the controller's own clock.
+    PaperSquare,
+}
+
+/// Everything the controller needs; defaults are the paper's values.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ControllerConfig {
+    /// Control sample period Ts in s (0.5 ms: the yaw loop needs ≥ ~2 kHz, see NOTES.md).
+    pub sample_period: f64,
+    /// Nominal vehicle parameters the controller is designed with.
+    pub vehicle: VehicleParams,
+    /// Subsets Ω_j = [min, max] of α = 1/J, one per candidate, ordered and overlapping.
+    pub subsets: Vec<[f64; 2]>,
+    pub candidate_design: CandidateDesign,
+    /// Candidate gains in state order [∫e, e, ė, v] (used when `candidate_design = table`).
+    pub candidate_gains: Vec<Gain>,
+    /// Weights for `candidate_design = lqr`.
+    pub candidate_q: [f64; 4],
+    pub candidate_r: f64,
+    pub estimator: EstimatorConfig,
+    pub altitude: LoopWeights,
+    pub yaw: LoopWeights,
+    pub outer: OuterLoopConfig,
+    pub pwm_min: f64,
+    pub pwm_max: f64,
+    /// false: fixed mode, candidate `fixed_candidate` only, no adaptation.
+    pub adaptive: bool,
+    /// 1-based index of the candidate used in fixed mode.
+    pub fixed_candidate: usize,
+    pub reference: ReferenceSource,
+    pub square: SquareTrajectory,
+}
+
+impl Default for ControllerConfig {
+    fn default() -> Self {
+        ControllerConfig {
+            sample_period: 5e-4,
+            vehicle: VehicleParams::default(),
+            subsets: PAPER_SUBSETS.to_vec(),
+            candidate_design: CandidateDesign::Table,
+            candidate_gains: TABLE_I.to_vec(),
+            candidate_q: [1.0, 10.0, 0.0, 2200.0],
+            candidate_r: 3000.0,
+            estimator: EstimatorConfig::default(),
+            altitude: LoopWeights {
+                q: [180.0, 0.0, 25000.0, 40.0],
+                r: 12000.0,
+            },
+            yaw: LoopWeights {
+                q: [400.0, 0.0, 15000.0, 40.0],
+                r: 2000.0,
+            },
+            outer: OuterLoopConfig::default(),
+            pwm_min: 0.0,
+            pwm_max: 1.0,
+            adaptive: true,
+            fixed_candidate: 5,
+            reference: ReferenceSource::Inputs,
+            square: SquareTrajectory::default(),
+        }
+    }
+}
+
+/// A configuration value that cannot be used, naming the field (dotted path).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConfigError {
+    pub field: String,
+    pub message: String,
+}
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.field, self.message)
+    }
+}
+
+impl std::error::Error for ConfigError {}
+
+fn err<T>(field: impl Into<String>, message: impl Into<String>) -> Result<T, ConfigError> {
+    Err(ConfigError {
+        field: field.into(),
+        message: message.into(),
+    })
+}
+
+fn positive(field: &str, v: f64) -> Result<(), ConfigError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        err(field, format!("{v} must be a finite number > 0"))
+    }
+}
+
+fn non_negative(field: &str, v: f64) -> Result<(), ConfigError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        err(field, format!("{v} must be a finite number ≥ 0"))
+    }
+}
+
+fn finite(field: &str, v: f64) -> Result<(), ConfigError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        err(field, format!("{v} must be finite"))
+    }
+}
+
+/// The validated, designed controller: everything derived from a configuration once.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Design {
+    pub config: ControllerConfig,
+    pub candidates: CandidateSet,
+    pub altitude_gain: Gain,
+    pub yaw_gain: Gain,
+    pub pitch_estimator: EstimatorParams,
+    pub roll_estimator: EstimatorParams,
+}
+
+impl ControllerConfig {
+    /// Checks every field and designs the loops; the first problem found is returned.
+    pub fn validated(&self) -> Result<Design, ConfigError> {
+        positive("sample_period", self.sample_period)?;
+        self.vehicle.validate("vehicle")?;
+        self.check_estimator()?;
+        self.check_subsets()?;
+        let gains = self.candidate_gains_checked()?;
+        let candidates = CandidateSet::new(&self.subsets, &gains);
+        let v = &self.vehicle;
+        let altitude_gain = fixed_loop_gain("altitude", v.sigma_altitude(), v.w, &self.altitude)?;
+        let yaw_gain = fixed_loop_gain("yaw", v.sigma_yaw(), v.w, &self.yaw)?;
+        self.check_outer_and_pwm()?;
+        if self.fixed_candidate == 0 || self.fixed_candidate > candidates.len() {
+            return err(
+                "fixed_candidate",
+                format!(
+                    "{} is not in 1..={}",
+                    self.fixed_candidate,
+                    candidates.len()
+                ),
+            );
+        }
+        self.square.validate("square")?;
+        self.check_sampled_stability(&candidates, &altitude_gain, &yaw_gain)?;
+        let e = &self.estimator;
+        let estimator = |input_gain| EstimatorParams {
+            lambda: e.lambda,
+            input_gain,
+            alpha_min: e.alpha_min,
+            alpha_max: e.alpha_max,
+            forgetting: e.forgetting,
+            p0: e.p0,
+            alpha_hat0: e.alpha_hat0,
+        };
+        Ok(Design {
+            config: self.clone(),
+            candidates,
+            altitude_gain,
+            yaw_gain,
+            pitch_estimator: estimator(v.sigma_per_alpha()),
+            roll_estimator: estimator(v.sigma_per_alpha()),
+        })
+    }
+
+    fn check_estimator(&self) -> Result<(), ConfigError> {
+        let e = &self.estimator;
+        positive("estimator.lambda", e.lambda)?;
+        positive("estimator.p0", e.p0)?;
+        non_negative("estimator.forgetting", e.forgetting)?;
+        non_negative("estimator.alpha_min", e.alpha_min)?;
+        finite("estimator.alpha_max", e.alpha_max)?;
+        if e.alpha_max <= e.alpha_min {
+            return err(
+                "estimator.alpha_max",
+                format!("{} must exceed alpha_min = {}", e.alpha_max, e.alpha_min),
+            );
+        }
+        finite("estimator.alpha_hat0", e.alpha_hat0)?;
+        if !(e.alpha_min..=e.alpha_max).contains(&e.alpha_hat0) {
+            return err(
+                "estimator.alpha_hat0",
+                format!(
+                    "{} is outside Ω = [{}, {}]",
+                    e.alpha_hat0, e.alpha_min, e.alpha_max
+                ),
+            );
+        }
+        Ok(())
+    }
+
+    fn check_subsets(&self) -> Result<(), ConfigError> {
+        let s = &self.subsets;
+        if s.is_empty() {
+            return err("subsets", "at least one subset is needed");
+        }
+        if s.len() > MAX_CANDIDATES {
+            return err(
+                "subsets",
+                format!("{} subsets; at most {MAX_CANDIDATES}", s.len()),
+            );
+        }
+        for (j, [lo, hi]) in s.iter().enumerate() {
+            let field = format!("subsets[{j}]");
+            finite(&field, *lo)?;
+            finite(&field, *hi)?;
+            if hi <= lo {
+                return err(field, format!("[{lo}, {hi}] is empty"));
+            }
+            if j > 0 {
+                let [plo, phi] = s[j - 1];
+                if *lo <= plo {
+                    return err(field, "subsets must be ordered by their lower bound");
+                }
+                if *lo >= phi {
+                    return err(
+                        field,
+                        format!("[{lo}, {hi}] does not overlap the previous subset [{plo}, {phi}]"),
+                    );
+                }
+            }
+        }
+        let e = &self.estimator;
+        let (first, last) = (s[0][0], s[s.len() - 1][1]);
+        if first > e.alpha_min || last < e.alpha_max {
+            return err(
+                "subsets",
+                format!(
+                    "their union [{first}, {last}] does not cover Ω = [{}, {}]",
+                    e.alpha_min, e.alpha_max
+                ),
+            );
+        }
+        Ok(())
+    }
+
+    fn candidate_gains_checked(&self) -> Result<Vec<Gain>, ConfigError> {
+        match self.candidate_design {
+            CandidateDesign::Table => {
+                if self.candidate_gains.len() != self.subsets.len() {
+                    return err(
+                        "candidate_gains",
+                        format!(
+                            "{} gains for {} subsets",
+                            self.candidate_gains.len(),
+                            self.subsets.len()
+                        ),
+                    );
+                }
+                for (j, k) in self.candidate_gains.iter().enumerate() {
+                    for (i, v) in k.iter().enumerate() {
+                        finite(&format!("candidate_gains[{j}][{i}]"), *v)?;
+                    }
+                }
+                Ok(self.candidate_gains.clone())
+            }
+            CandidateDesign::Lqr => {
+                let weights = LoopWeights {
+                    q: self.candidate_q,
+                    r: self.candidate_r,
+                };
+                self.subsets
+                    .iter()
+                    .enumerate()
+                    .map(|(j, [lo, hi])| {
+                        let centre = 0.5 * (lo + hi);
+                        let sigma = self.vehicle.sigma_per_alpha() * centre;
+                        design_weights(
+                            &format!("candidate {}", j + 1),
+                            sigma,
+                            self.vehicle.w,
+                            &weights,
+                            "candidate_q",
+                            "candidate_r",
+                        )
+                    })
+                    .collect()
+            }
+        }
+    }
+
+    fn check_outer_and_pwm(&self) -> Result<(), ConfigError> {
+        non_negative("outer.kp", self.outer.kp)?;
+        non_negative("outer.kd", self.outer.kd)?;
+        positive("outer.angle_limit", self.outer.angle_limit)?;
+        if self.outer.angle_limit >= std::f64::consts::FRAC_PI_2 {
+            return err("outer.angle_limit", "must be below π/2");
+        }
+        finite("pwm_min", self.pwm_min)?;
+        finite("pwm_max", self.pwm_max)?;
+        if self.pwm_max <= self.pwm_min {
+            return err(
+                "pwm_max",
+                format!("{} must exceed pwm_min = {}", self.pwm_max, self.pwm_min),
+            );
+        }
+        let hover = self.vehicle.hover_pwm();
+        if !(self.pwm_min..=self.pwm_max).contains(&hover) {
+            return err(
+                "pwm_max",
+                format!(
+                    "hover needs PWM {hover:.4}, outside [{}, {}]",
+                    self.pwm_min, self.pwm_max
+                ),
+            );
+        }
+        Ok(())
+    }
+
+    /// Refuses a sample period at which any loop of the sampled-data controller is unstable.
+    fn check_sampled_stability(
+        &self,
+        candidates: &CandidateSet,
+        altitude: &Gain,
+        yaw: &Gain,
+    ) -> Result<(), ConfigError> {
+        let v = &self.vehicle;
+        let ts = self.sample_period;
+        let check = |name: String, sigma: f64, k: &Gain| {
+            let rho = sampled_spectral_radius(sigma, v.w, k, ts);
+            if rho < 1.0 {
+                Ok(())
+            } else {
+                err(
+                    "sample_period",
+                    format!("{name} loop is unstable when sampled at Ts = {ts} s (spectral radius {rho:.4} ≥ 1)"),
+                )
+            }
+        };
+        check("altitude".into(), v.sigma_altitude(), altitude)?;
+        check("yaw".into(), v.sigma_yaw(), yaw)?;
+        for j in 0..candidates.len() {
+            let sigma = v.sigma_per_alpha() * candidates.centre(j);
+            check(
+                format!("pitch/roll candidate {}", j + 1),
+                sigma,
+                candidates.gain(j),
+            )?;
+        }
+        Ok(())
+    }
+}
+
+fn fixed_loop_gain(
+    name: &str,
+    sigma: f64,
+    w: f64,
+    weights: &LoopWeights,
+) -> Result<Gain, ConfigError> {
+    design_weights(
+        name,
+        sigma,
+        w,
+        weights,
+        &format!("{name}.q"),
+        &format!("{name}.r"),
+    )
+}
+
+fn design_weights(
+    name: &str,
+    sigma: f64,
+    w: f64,
+    weights: &LoopWeights,
+    q_field: &str,
+    r_field: &str,
+) -> Result<Gain, ConfigError> {
+    for (i, q) in weights.q.iter().enumerate() {
+        non_negative(&format!("{q_field}[{i}]"), *q)?;
+    }
+    positive(r_field, weights.r)?;
+    design_axis_gain(sigma, w, &weights.q, weights.r)
+        .or_else(|e| err(q_field, format!("{name} loop: {e}")))
+}

@@ -1,0 +1,243 @@
+//! The mixing adaptive controller: one call of [`Controller::step`] is one sample period.
+//!
+//! Per sample: references (inputs or built-in square) → outer loop → θd, φd; pitch and roll by
+//! blended candidate gains driven by their own α̂; altitude and yaw by fixed LQR gains; eq. 5
+//! mixing with saturation; then the internal actuator model, estimators and integrators advance.
+//! Everything lives in fixed-size fields: the step never allocates.
+
+use super::axis_model::Gain;
+use super::estimator::LeastSquaresEstimator;
+use super::mixing::MAX_CANDIDATES;
+use super::outer_loop::attitude_references;
+use super::pwm::{mix, unmix};
+use crate::config::{ConfigError, ControllerConfig, Design, ReferenceSource};
+use crate::reference::References;
+use crate::signals::{ControllerOutput, Measurements};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+#[inline]
+fn dot(k: &Gain, x: [f64; 4]) -> f64 {
+    k[0] * x[0] + k[1] * x[1] + k[2] * x[2] + k[3] * x[3]
+}
+
+/// Angle difference wrapped to (−π, π], so a yaw error never takes the long way round.
+#[inline]
+fn wrap_angle(a: f64) -> f64 {
+    let w = (a + PI).rem_euclid(2.0 * PI) - PI;
+    if w == -PI {
+        PI
+    } else {
+        w
+    }
+}
+
+/// Axis order used for integrators: pitch, roll, altitude, yaw.
+const PITCH: usize = 0;
+const ROLL: usize = 1;
+const ALT: usize = 2;
+const YAW: usize = 3;
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Controller {
+    design: Design,
+    /// Seconds since start (drives the built-in reference).
+    time: f64,
+    /// ∫(η − ηd) per axis.
+    integral: [f64; 4],
+    /// Internal model of the rotor actuator states vᵢ = Tᵢ/K (not measured on the vehicle).
+    v_hat: [f64; 4],
+    /// e^{−w Ts}, precomputed for the actuator model.
+    actuator_decay: f64,
+    pitch_estimator: LeastSquaresEstimator,
+    roll_estimator: LeastSquaresEstimator,
+    output: ControllerOutput,
+}
+
+impl Controller {
+    /// Validates the configuration (including discrete-time stability of every loop at its
+    /// sample period) and starts in hover: rotor model at hover thrust, altitude integrator
+    /// preset so the first command is the hover command (bumpless take-over).
+    pub fn new(config: &ControllerConfig) -> Result<Self, ConfigError> {
+        let design = config.validated()?;
+        let ts = config.sample_period;
+        let mut c = Controller {
+            pitch_estimator: LeastSquaresEstimator::new(design.pitch_estimator, ts),
+            roll_estimator: LeastSquaresEstimator::new(design.roll_estimator, ts),
+            actuator_decay: (-config.vehicle.w * ts).exp(),
+            design,
+            time: 0.0,
+            integral: [0.0; 4],
+            v_hat: [0.0; 4],
+            output: ControllerOutput::default(),
+        };
+        c.reset();
+        Ok(c)
+    }
+
+    /// Back to the hover start state with the same design.
+    pub fn reset(&mut self) {
+        let d = &self.design;
+        let ts = d.config.sample_period;
+        let hover = d.config.vehicle.hover_pwm();
+        self.time = 0.0;
+        self.v_hat = [hover; 4];
+        let k = &d.altitude_gain;
+        self.integral = [0.0, 0.0, -(1.0 + k[3]) * hover / k[0], 0.0];
+        self.pitch_estimator = LeastSquaresEstimator::new(d.pitch_estimator, ts);
+        self.roll_estimator = LeastSquaresEstimator::new(d.roll_estimator, ts);
+        self.output = ControllerOutput {
+            pwm: [hover; 4],
+            u_z: hover,
+            alpha_hat_pitch: self.pitch_estimator.alpha_hat(),
+            alpha_hat_roll: self.roll_estimator.alpha_hat(),
+            ..ControllerOutput::default()
+        };
+        let fixed = self.fixed_weights();
+        self.output.beta_pitch = fixed;
+        self.output.beta_roll = fixed;
+        if d.config.adaptive {
+            let set = &d.candidates;
+            set.weights(self.output.alpha_hat_pitch, &mut self.output.beta_pitch);
+            set.weights(self.output.alpha_hat_roll, &mut self.output.beta_roll);
+        }
+    }
+
+    fn fixed_weights(&self) -> [f64; MAX_CANDIDATES] {
+        let mut beta = [0.0; MAX_CANDIDATES];
+        beta[self.design.config.fixed_candidate - 1] = 1.0;
+        beta
+    }
+
+    pub fn config(&self) -> &ControllerConfig {
+        &self.design.config
+    }
+
+    pub fn design(&self) -> &Design {
+        &self.design
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Sets the controller clock (used by hosts whose simulation does not start at 0).
+    pub fn set_time(&mut self, t: f64) {
+        self.time = t;
+    }
+
+    pub fn output(&self) -> &ControllerOutput {
+        &self.output
+    }
+
+    /// The reference in force at the controller's current time.
+    #[inline]
+    pub fn reference(&self, given: &References) -> References {
+        match self.design.config.reference {
+            ReferenceSource::Inputs => *given,
+            ReferenceSource::PaperSquare => self.design.config.square.sample(self.time),
+        }
+    }
+
+    /// One sample period: measurements and references in, saturated PWM out.
+    /// The caller guarantees finite measurements (hosts check them and report which is bad).
+    pub fn step(&mut self, m: &Measurements, given: &References) -> &ControllerOutput {
+        let d = &self.design;
+        let cfg = &d.config;
+        let ts = cfg.sample_period;
+        let r = self.reference(given);
+        let (theta_ref, phi_ref) = attitude_references(&cfg.outer, cfg.vehicle.g, m, &r);
+
+        // Axis actuator states from the rotor model (same transform as eq. 5's inverse).
+        let (v_theta, v_phi, v_z, v_psi) = unmix(&self.v_hat);
+        let out = &mut self.output;
+        if cfg.adaptive {
+            out.alpha_hat_pitch = self.pitch_estimator.update(m.theta_dot, v_theta);
+            out.alpha_hat_roll = self.roll_estimator.update(m.phi_dot, v_phi);
+            d.candidates
+                .weights(out.alpha_hat_pitch, &mut out.beta_pitch);
+            d.candidates.weights(out.alpha_hat_roll, &mut out.beta_roll);
+        }
+        let k_pitch = d.candidates.blend(&out.beta_pitch);
+        let k_roll = d.candidates.blend(&out.beta_roll);
+
+        let e = [
+            m.theta - theta_ref,
+            m.phi - phi_ref,
+            m.z - r.z,
+            wrap_angle(m.psi - r.psi),
+        ];
+        let i = &self.integral;
+        out.u_theta = -dot(&k_pitch, [i[PITCH], e[PITCH], m.theta_dot, v_theta]);
+        out.u_phi = -dot(&k_roll, [i[ROLL], e[ROLL], m.phi_dot, v_phi]);
+        out.u_z = -dot(&d.altitude_gain, [i[ALT], e[ALT], m.vz, v_z]);
+        out.u_psi = -dot(&d.yaw_gain, [i[YAW], e[YAW], m.psi_dot, v_psi]);
+        out.theta_ref = theta_ref;
+        out.phi_ref = phi_ref;
+
+        let raw = mix(out.u_theta, out.u_phi, out.u_z, out.u_psi);
+        out.saturated = false;
+        for (p, u) in out.pwm.iter_mut().zip(raw) {
+            *p = u.clamp(cfg.pwm_min, cfg.pwm_max);
+            out.saturated |= *p != u;
+        }
+
+        // The rotor model follows the applied (saturated) commands, exactly discretised.
+        let a = self.actuator_decay;
+        for (v, u) in self.v_hat.iter_mut().zip(out.pwm) {
+            *v = a * *v + (1.0 - a) * u;
+        }
+        // Conditional integration: while a rotor is saturated the integrators hold (anti-windup).
+        if !out.saturated {
+            for (acc, err) in self.integral.iter_mut().zip(e) {
+                *acc += ts * err;
+            }
+        }
+        self.time += ts;
+        &self.output
+    }
+
+    pub fn integrals(&self) -> &[f64; 4] {
+        &self.integral
+    }
+
+    pub fn actuator_model(&self) -> &[f64; 4] {
+        &self.v_hat
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wrap_angle_takes_the_short_way() {
+        assert!((wrap_angle(2.0 * PI - 0.1) + 0.1).abs() < 1e-12);
+        assert!((wrap_angle(-2.0 * PI + 0.1) - 0.1).abs() < 1e-12);
+        assert_eq!(wrap_angle(PI), PI);
+        assert_eq!(wrap_angle(-PI), PI);
+    }
+
+    #[test]
+    fn hover_start_is_bumpless() {
+        let cfg = ControllerConfig::default();
+        let mut c = Controller::new(&cfg).unwrap();
+        let m = Measurements {
+            x: -0.5,
+            y: -0.5,
+            z: 0.45,
+            ..Default::default()
+        };
+        let r = References {
+            x: -0.5,
+            y: -0.5,
+            z: 0.45,
+            ..Default::default()
+        };
+        let hover = cfg.vehicle.hover_pwm();
+        let out = *c.step(&m, &r);
+        for p in out.pwm {
+            assert!((p - hover).abs() < 1e-12, "{p} vs {hover}");
+        }
+    }
+}

@@ -1,0 +1,179 @@
+//! Least-squares estimation of α = 1/J with projection (eqs. 21–23, 25), one per axis.
+//!
+//! Parametric model z = α μ with z = s/(s+λ)·η̇ and μ = 2Kl·w/((s+λ)(s+w))·u. Since w/(s+w)·u is
+//! the actuator state v, μ = 2Kl/(s+λ)·v, driven by the controller's internal actuator model.
+//! Both filters are discretised exactly for inputs held over a sample. The update of p is the
+//! semi-implicit step p ← p(1+βTs)/(1 + Ts p μ²/m²), which keeps p > 0 for every input, and α̂
+//! uses the updated p so its step gain stays below one (no overshoot for p(0) ~ 1e9).
+
+/// Estimator settings (see [`crate::config::EstimatorConfig`] for the defaults).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct EstimatorParams {
+    pub lambda: f64,
+    /// 2·K·l, the known factor of σ = 2Kl·α.
+    pub input_gain: f64,
+    pub alpha_min: f64,
+    pub alpha_max: f64,
+    pub forgetting: f64,
+    pub p0: f64,
+    pub alpha_hat0: f64,
+}
+
+/// State of one estimator; plain data so it can be copied into an FMU state.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct LeastSquaresEstimator {
+    params: EstimatorParams,
+    ts: f64,
+    /// e^{−λTs} and (1 − e^{−λTs})/λ, precomputed.
+    decay: f64,
+    input_weight: f64,
+    /// η̇/(s+λ), so that z = η̇ − λ·zeta.
+    zeta: f64,
+    mu: f64,
+    alpha_hat: f64,
+    p: f64,
+}
+
+impl LeastSquaresEstimator {
+    pub fn new(params: EstimatorParams, ts: f64) -> Self {
+        let decay = (-params.lambda * ts).exp();
+        LeastSquaresEstimator {
+            params,
+            ts,
+            decay,
+            input_weight: (1.0 - decay) / params.lambda,
+            zeta: 0.0,
+            mu: 0.0,
+            alpha_hat: params.alpha_hat0,
+            p: params.p0,
+        }
+    }
+
+    /// Restarts the filters with η̇ at rest-consistent values (z = 0 for a steady rate).
+    pub fn preset_rate(&mut self, eta_dot: f64) {
+        self.zeta = eta_dot / self.params.lambda;
+    }
+
+    /// One sample: `eta_dot` is the measured rate, `v` the modelled actuator state of the axis
+    /// at this sample. Returns the new α̂.
+    #[inline]
+    pub fn update(&mut self, eta_dot: f64, v: f64) -> f64 {
+        let pr = &self.params;
+        let z = eta_dot - pr.lambda * self.zeta;
+        let mu = self.mu;
+        let m2 = 1.0 + mu * mu;
+        let inside = self.alpha_hat > pr.alpha_min && self.alpha_hat < pr.alpha_max;
+        if inside {
+            self.p =
+                self.p * (1.0 + pr.forgetting * self.ts) / (1.0 + self.ts * self.p * mu * mu / m2);
+        }
+        let epsilon = (z - self.alpha_hat * mu) / m2;
+        let step = self.ts * self.p * epsilon * mu;
+        // Projection onto Ω: a step that would leave [α_min, α_max] stops on the boundary; from
+        // the boundary only steps back inside are taken.
+        self.alpha_hat = (self.alpha_hat + step).clamp(pr.alpha_min, pr.alpha_max);
+        self.zeta = self.decay * self.zeta + self.input_weight * eta_dot;
+        self.mu = self.decay * self.mu + self.input_weight * pr.input_gain * v;
+        self.alpha_hat
+    }
+
+    pub fn alpha_hat(&self) -> f64 {
+        self.alpha_hat
+    }
+
+    pub fn covariance(&self) -> f64 {
+        self.p
+    }
+
+    pub fn regressor(&self) -> f64 {
+        self.mu
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn params() -> EstimatorParams {
+        EstimatorParams {
+            lambda: 15.0,
+            input_gain: 48.0,
+            alpha_min: 0.0,
+            alpha_max: 50.0,
+            forgetting: 0.0,
+            p0: 1e9,
+            alpha_hat0: 25.0,
+        }
+    }
+
+    /// Simulates η̈ = 2Kl·α·v with v a rich (two-sine) signal, integrated finely, sampled at Ts.
+    fn run_channel(alpha: f64, est: &mut LeastSquaresEstimator, seconds: f64, amplitude: f64) {
+        let ts = 5e-4;
+        let sub = 20;
+        let h = ts / sub as f64;
+        let mut eta_dot = 0.0;
+        let mut t: f64 = 0.0;
+        for _ in 0..(seconds / ts) as usize {
+            let v_at = |t: f64| amplitude * ((3.0 * t).sin() + 0.5 * (7.3 * t).sin());
+            est.update(eta_dot, v_at(t));
+            for _ in 0..sub {
+                // Midpoint rule on η̇' = 48 α v(t).
+                eta_dot += h * 48.0 * alpha * v_at(t + 0.5 * h);
+                t += h;
+            }
+        }
+    }
+
+    #[test]
+    fn converges_to_a_known_alpha_within_one_percent() {
+        let mut est = LeastSquaresEstimator::new(params(), 5e-4);
+        run_channel(20.0, &mut est, 20.0, 1e-3);
+        let a = est.alpha_hat();
+        assert!((a - 20.0).abs() < 0.2, "α̂ = {a}");
+        assert!(est.covariance() > 0.0);
+    }
+
+    #[test]
+    fn projection_keeps_alpha_in_omega_and_p_positive_under_adversarial_input() {
+        let mut est = LeastSquaresEstimator::new(params(), 5e-4);
+        let mut seen_max: f64 = f64::MIN;
+        let mut seen_min: f64 = f64::MAX;
+        // Inconsistent data: huge rates with tiny/huge/alternating regressor inputs.
+        for k in 0..200_000u32 {
+            let s = if k % 3 == 0 { 1.0 } else { -1.0 };
+            let eta_dot = s * 1e4 * ((k % 17) as f64 - 8.0);
+            let v = match k % 5 {
+                0 => 0.0,
+                1 => 1e-9,
+                2 => -1e6,
+                3 => 1e6,
+                _ => s * 0.3,
+            };
+            let a = est.update(eta_dot, v);
+            seen_max = seen_max.max(a);
+            seen_min = seen_min.min(a);
+            assert!(
+                est.covariance() > 0.0 && est.covariance().is_finite(),
+                "p = {}",
+                est.covariance()
+            );
+        }
+        assert!(
+            seen_min >= 0.0 && seen_max <= 50.0,
+            "[{seen_min}, {seen_max}]"
+        );
+        // The adversarial data did push α̂ to both edges, so the projection was exercised.
+        assert_eq!(seen_min, 0.0);
+        assert_eq!(seen_max, 50.0);
+    }
+
+    #[test]
+    fn without_excitation_the_estimate_stays_put() {
+        let mut est = LeastSquaresEstimator::new(params(), 5e-4);
+        for _ in 0..10_000 {
+            est.update(0.0, 0.0);
+        }
+        assert_eq!(est.alpha_hat(), 25.0);
+        assert_eq!(est.covariance(), 1e9);
+    }
+}

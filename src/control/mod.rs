@@ -1,0 +1,9 @@
+//! The control core: LQR design, candidate mixing, estimation, and the controller step.
+
+pub mod axis_model;
+pub mod controller;
+pub mod estimator;
+pub mod lqr;
+pub mod mixing;
+pub mod outer_loop;
+pub mod pwm;

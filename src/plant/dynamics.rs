@@ -1,0 +1,162 @@
+//! Equations of motion: state [x, y, z, vx, vy, vz, θ, φ, ψ, θ̇, φ̇, ψ̇, T1, T2, T3, T4].
+
+use super::PlantConfig;
+use crate::signals::Measurements;
+
+pub const STATE_LEN: usize = 16;
+pub type State = [f64; STATE_LEN];
+
+pub(super) fn initial_state(cfg: &PlantConfig) -> State {
+    let i = &cfg.initial;
+    let v = &cfg.vehicle;
+    let hover = v.m * v.g / 4.0;
+    let thrust = i.thrust.unwrap_or([hover; 4]);
+    let mut s = [0.0; STATE_LEN];
+    s[0..3].copy_from_slice(&i.position);
+    s[3..6].copy_from_slice(&i.velocity);
+    s[6..9].copy_from_slice(&i.attitude);
+    s[9..12].copy_from_slice(&i.rates);
+    s[12..16].copy_from_slice(&thrust);
+    s
+}
+
+/// ṡ for PWM inputs `u` (eq. 1/2 and eq. 3).
+#[inline]
+pub fn derivative(cfg: &PlantConfig, s: &State, u: &[f64; 4]) -> State {
+    let p = &cfg.vehicle;
+    let o = &cfg.options;
+    let (theta, phi, psi) = (s[6], s[7], s[8]);
+    let (dtheta, dphi, dpsi) = (s[9], s[10], s[11]);
+    let (t1, t2, t3, t4) = (s[12], s[13], s[14], s[15]);
+    let (sth, cth) = theta.sin_cos();
+    let (sph, cph) = phi.sin_cos();
+    let (sps, cps) = psi.sin_cos();
+    let thrust_per_mass = (t1 + t2 + t3 + t4) / p.m;
+    let d = &o.drag;
+    let coupling = if o.inertial_coupling { 1.0 } else { 0.0 };
+
+    let mut ds = [0.0; STATE_LEN];
+    ds[0] = s[3];
+    ds[1] = s[4];
+    ds[2] = s[5];
+    ds[3] = thrust_per_mass * (sps * sph + cph * sth * cps) - d[3] * s[3];
+    ds[4] = thrust_per_mass * (-sph * cps + cph * sth * sps) - d[4] * s[4];
+    ds[5] = thrust_per_mass * cph * cth - p.g - d[5] * s[5];
+    ds[6] = dtheta;
+    ds[7] = dphi;
+    ds[8] = dpsi;
+    ds[9] = p.l * (t1 - t2) / p.jx + coupling * (p.jy - p.jz) * dpsi * dphi / p.jx - d[0] * dtheta;
+    ds[10] = p.l * (t3 - t4) / p.jy + coupling * (p.jz - p.jx) * dpsi * dtheta / p.jy - d[1] * dphi;
+    ds[11] = p.k_yaw * (t1 + t2 - t3 - t4) / p.jz + coupling * (p.jx - p.jy) * dtheta * dphi / p.jz
+        - d[2] * dpsi;
+    for i in 0..4 {
+        ds[12 + i] = p.w * (p.k_thrust * u[i] - s[12 + i]);
+    }
+    ds
+}
+
+#[inline]
+fn axpy(s: &State, h: f64, k: &State) -> State {
+    let mut out = *s;
+    for (o, ki) in out.iter_mut().zip(k) {
+        *o += h * ki;
+    }
+    out
+}
+
+/// One classical fourth-order Runge–Kutta step of length `h` with `u` held.
+#[inline]
+pub fn rk4(cfg: &PlantConfig, s: &State, u: &[f64; 4], h: f64) -> State {
+    let k1 = derivative(cfg, s, u);
+    let k2 = derivative(cfg, &axpy(s, 0.5 * h, &k1), u);
+    let k3 = derivative(cfg, &axpy(s, 0.5 * h, &k2), u);
+    let k4 = derivative(cfg, &axpy(s, h, &k3), u);
+    let mut out = *s;
+    for i in 0..STATE_LEN {
+        out[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    }
+    out
+}
+
+pub(super) fn true_measurements(s: &State) -> Measurements {
+    let mut a = [0.0; 12];
+    a.copy_from_slice(&s[..12]);
+    Measurements::from_array(&a)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plant::{Plant, PlantConfig};
+
+    #[test]
+    fn hover_is_an_equilibrium() {
+        let cfg = PlantConfig::default();
+        let mut p = Plant::new(&cfg).unwrap();
+        let u = [cfg.vehicle.hover_pwm(); 4];
+        for _ in 0..2000 {
+            p.step(&u, 5e-4);
+        }
+        let m = p.measurements();
+        assert!((m.z - 0.45).abs() < 1e-12 && m.vz.abs() < 1e-12, "{m:?}");
+    }
+
+    #[test]
+    fn actuator_and_pitch_response_match_the_closed_form() {
+        // From rest with hover thrust, a differential PWM step δ on rotors 1/2:
+        // T1 − T2 = 2Kδ(1 − e^{−wt}), θ̈ = l(T1 − T2)/Jx.
+        let cfg = PlantConfig::default();
+        let v = cfg.vehicle;
+        let mut p = Plant::new(&cfg).unwrap();
+        let (h, delta) = (v.hover_pwm(), 1e-3);
+        let t_end = 0.4;
+        let n = 800;
+        for _ in 0..n {
+            p.step(&[h + delta, h - delta, h, h], t_end / n as f64);
+        }
+        let w = v.w;
+        let c = 2.0 * v.k_thrust * delta * v.l / v.jx;
+        // θ(t) = c [t²/2 − t/w + (1 − e^{−wt})/w²]
+        let theta = c * (t_end * t_end / 2.0 - t_end / w + (1.0 - (-w * t_end).exp()) / (w * w));
+        let got = p.true_measurements().theta;
+        assert!(
+            (got - theta).abs() < 1e-9 * theta.abs().max(1.0),
+            "{got} vs {theta}"
+        );
+    }
+
+    #[test]
+    fn rk4_is_fourth_order() {
+        // Halving the step must shrink the error ~16×; reference from a very fine run.
+        let cfg = PlantConfig {
+            initial: crate::plant::InitialState {
+                attitude: [0.1, -0.05, 0.2],
+                rates: [0.3, 0.2, -0.4],
+                ..Default::default()
+            },
+            options: crate::plant::ModelOptions {
+                inertial_coupling: true,
+                drag: [0.1; 6],
+            },
+            ..Default::default()
+        };
+        let u = [0.03, 0.028, 0.029, 0.027];
+        let run = |h: f64| {
+            let mut s = initial_state(&cfg);
+            for _ in 0..(1.0 / h).round() as usize {
+                s = rk4(&cfg, &s, &u, h);
+            }
+            s
+        };
+        let truth = run(1e-4);
+        let err = |h| {
+            let s = run(h);
+            s.iter()
+                .zip(&truth)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max)
+        };
+        let ratio = err(0.02) / err(0.01);
+        assert!(ratio > 12.0 && ratio < 20.0, "error ratio {ratio}");
+    }
+}

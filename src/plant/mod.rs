@@ -1,0 +1,183 @@
+//! The simulated vehicle: nonlinear quadrotor dynamics (eq. 2, optionally eq. 1's extra terms),
+//! first-order actuators (eq. 3), fixed-step RK4, seeded measurement noise.
+
+mod dynamics;
+mod noise;
+
+pub use dynamics::{derivative, State, STATE_LEN};
+pub use noise::{MeasurementNoise, NoiseConfig};
+
+use crate::config::ConfigError;
+use crate::params::VehicleParams;
+use crate::signals::Measurements;
+use serde::{Deserialize, Serialize};
+
+/// Options beyond the simplified model of eq. 2 (all off by default, as in the paper's design).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ModelOptions {
+    /// Rigid-body gyroscopic/inertial coupling of eq. 1, e.g. (Jy − Jz)ψ̇φ̇/Jx in θ̈.
+    pub inertial_coupling: bool,
+    /// Drag coefficients of eq. 1 [dθ, dφ, dψ, dx, dy, dz] in 1/s (0 = off).
+    pub drag: [f64; 6],
+}
+
+/// Initial condition; thrusts default to hover (m g / 4 each).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct InitialState {
+    pub position: [f64; 3],
+    pub velocity: [f64; 3],
+    /// [θ, φ, ψ] in rad.
+    pub attitude: [f64; 3],
+    pub rates: [f64; 3],
+    /// Rotor thrusts in N; `None` means hover thrust.
+    pub thrust: Option<[f64; 4]>,
+}
+
+impl Default for InitialState {
+    fn default() -> Self {
+        InitialState {
+            position: [-0.5, -0.5, 0.45],
+            velocity: [0.0; 3],
+            attitude: [0.0; 3],
+            rates: [0.0; 3],
+            thrust: None,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PlantConfig {
+    /// The true vehicle (inertias here are the truth the controller does not know).
+    pub vehicle: VehicleParams,
+    pub options: ModelOptions,
+    pub initial: InitialState,
+    /// Longest RK4 sub-step, s; each `step` is split into equal sub-steps no longer than this.
+    pub max_substep: f64,
+    pub noise: NoiseConfig,
+}
+
+impl Default for PlantConfig {
+    fn default() -> Self {
+        PlantConfig {
+            vehicle: VehicleParams::default(),
+            options: ModelOptions::default(),
+            initial: InitialState::default(),
+            max_substep: 5e-4,
+            noise: NoiseConfig::default(),
+        }
+    }
+}
+
+impl PlantConfig {
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        self.vehicle.validate("vehicle")?;
+        for (i, d) in self.options.drag.iter().enumerate() {
+            if !(d.is_finite() && *d >= 0.0) {
+                return Err(ConfigError {
+                    field: format!("options.drag[{i}]"),
+                    message: format!("{d} must be a finite number ≥ 0"),
+                });
+            }
+        }
+        let i = &self.initial;
+        let all = i
+            .position
+            .iter()
+            .chain(&i.velocity)
+            .chain(&i.attitude)
+            .chain(&i.rates);
+        if let Some(v) = all.clone().find(|v| !v.is_finite()) {
+            return Err(ConfigError {
+                field: "initial".into(),
+                message: format!("{v} must be finite"),
+            });
+        }
+        if let Some(t) = i.thrust {
+            if t.iter().any(|v| !v.is_finite()) {
+                return Err(ConfigError {
+                    field: "initial.thrust".into(),
+                    message: "thrusts must be finite".into(),
+                });
+            }
+        }
+        if !(self.max_substep.is_finite() && self.max_substep > 0.0) {
+            return Err(ConfigError {
+                field: "max_substep".into(),
+                message: format!("{} must be > 0", self.max_substep),
+            });
+        }
+        self.noise.validate()
+    }
+}
+
+/// The plant: state, parameters, held inputs, and the noisy measurement of the last step.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Plant {
+    config: PlantConfig,
+    state: State,
+    time: f64,
+    noise: MeasurementNoise,
+    measured: Measurements,
+}
+
+impl Plant {
+    pub fn new(config: &PlantConfig) -> Result<Self, ConfigError> {
+        config.validate()?;
+        let mut p = Plant {
+            state: dynamics::initial_state(config),
+            config: config.clone(),
+            time: 0.0,
+            noise: MeasurementNoise::new(&config.noise),
+            measured: Measurements::default(),
+        };
+        p.measured = p.noise.apply(&dynamics::true_measurements(&p.state));
+        Ok(p)
+    }
+
+    pub fn config(&self) -> &PlantConfig {
+        &self.config
+    }
+
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Advances by `dt` with PWM `u` held, in ⌈dt / max_substep⌉ equal RK4 sub-steps, then
+    /// samples the (noisy) measurement.
+    pub fn step(&mut self, u: &[f64; 4], dt: f64) {
+        let n = (dt / self.config.max_substep).ceil().max(1.0);
+        let h = dt / n;
+        for _ in 0..n as usize {
+            self.state = dynamics::rk4(&self.config, &self.state, u, h);
+        }
+        self.time += dt;
+        self.measured = self.noise.apply(&dynamics::true_measurements(&self.state));
+    }
+
+    /// Measurement taken at the end of the last step (with noise if configured).
+    pub fn measurements(&self) -> &Measurements {
+        &self.measured
+    }
+
+    /// Noise-free measurement of the current state.
+    pub fn true_measurements(&self) -> Measurements {
+        dynamics::true_measurements(&self.state)
+    }
+
+    /// Rotor thrusts T1..T4 in N.
+    pub fn thrusts(&self) -> [f64; 4] {
+        [
+            self.state[12],
+            self.state[13],
+            self.state[14],
+            self.state[15],
+        ]
+    }
+}

@@ -1,0 +1,58 @@
+//! The controller step and the plant step never touch the heap (counting global allocator).
+
+use mixing_adaptive::{Controller, ControllerConfig, Measurements, Plant, PlantConfig, References};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn controller_and_plant_steps_do_not_allocate() {
+    let cfg = ControllerConfig {
+        reference: mixing_adaptive::config::ReferenceSource::PaperSquare,
+        ..Default::default()
+    };
+    let mut controller = Controller::new(&cfg).unwrap();
+    let mut plant_cfg = PlantConfig::default();
+    plant_cfg.noise.seed = 3;
+    plant_cfg.noise.position_std = 1e-3;
+    let mut plant = Plant::new(&plant_cfg).unwrap();
+    let refs = References::default();
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let mut steps = 0u32;
+    for _ in 0..20_000 {
+        let m: Measurements = *plant.measurements();
+        let u = controller.step(&m, &refs).pwm;
+        plant.step(&u, 5e-4);
+        steps += 1;
+    }
+    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    assert_eq!(steps, 20_000);
+    assert_eq!(
+        after - before,
+        0,
+        "{} allocations in the step path",
+        after - before
+    );
+    // The counter works: an allocation outside the step path is seen.
+    let v = vec![1u8; 16];
+    assert!(ALLOCATIONS.load(Ordering::SeqCst) > after, "{v:?}");
+}
