@@ -13,6 +13,9 @@ const COLUMNS: &str = "time,x,y,z,vx,vy,vz,theta,phi,psi,theta_dot,phi_dot,psi_d
 x_ref,y_ref,z_ref,psi_ref,theta_ref,phi_ref,alpha_hat_pitch,alpha_hat_roll,u1,u2,u3,u4,\
 u_theta,u_phi,u_z,u_psi";
 
+/// A command-line override, applied after the configuration file is read.
+type Edit = Box<dyn FnOnce(&mut ClosedLoopConfig)>;
+
 struct Options {
     config: ClosedLoopConfig,
     out: String,
@@ -28,7 +31,7 @@ fn parse_args() -> Result<Options, String> {
     let mut args = std::env::args().skip(1);
     let mut config = ClosedLoopConfig::default();
     let mut out = "out/closed_loop.csv".to_string();
-    let mut edits: Vec<Box<dyn FnOnce(&mut ClosedLoopConfig)>> = Vec::new();
+    let mut edits: Vec<Edit> = Vec::new();
     while let Some(flag) = args.next() {
         match flag.as_str() {
             "--config" => {

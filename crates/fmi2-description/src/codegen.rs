@@ -88,6 +88,8 @@ pub fn generate_rust(md: &ModelDescription) -> String {
     for v in &md.model_variables.variables {
         let Some(ty) = v.var_type() else { continue };
         let _ = writeln!(s, "/// `{}` ({})", v.name, ty.as_str());
+        // A binding need not use every constant.
+        let _ = writeln!(s, "#[allow(dead_code)]");
         let _ = writeln!(
             s,
             "pub const VR_{}: u32 = {};",

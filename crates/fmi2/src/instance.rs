@@ -307,7 +307,9 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// fmi2GetFMUstate: a new snapshot, or overwrite the one `*slot` points to.
-    pub fn get_fmu_state(&mut self, slot: &mut FmuStatePtr) -> Status {
+    /// # Safety
+    /// State pointers are NULL or what this FMU handed out (the FMI contract).
+    pub(crate) unsafe fn get_fmu_state(&mut self, slot: &mut FmuStatePtr) -> Status {
         let snap = Snapshot::new(self.layer, self.model.clone());
         if slot.is_null() {
             *slot = Box::new(snap).into_ptr();
@@ -326,7 +328,9 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
-    pub fn set_fmu_state(&mut self, state: FmuStatePtr) -> Status {
+    /// # Safety
+    /// State pointers are NULL or what this FMU handed out (the FMI contract).
+    pub(crate) unsafe fn set_fmu_state(&mut self, state: FmuStatePtr) -> Status {
         // SAFETY: the importer passes a state it got from us (checked by tag).
         match unsafe { Snapshot::<M>::from_ptr(state) } {
             Some(s) => {
@@ -341,7 +345,9 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
-    pub fn free_fmu_state(&mut self, slot: &mut FmuStatePtr) -> Status {
+    /// # Safety
+    /// State pointers are NULL or what this FMU handed out (the FMI contract).
+    pub(crate) unsafe fn free_fmu_state(&mut self, slot: &mut FmuStatePtr) -> Status {
         if slot.is_null() {
             return Status::Ok;
         }
@@ -358,7 +364,9 @@ impl<M: FmuModel> Instance<M> {
         Status::Ok
     }
 
-    fn encoded(&self, call: Call, state: FmuStatePtr) -> Result<Vec<u8>, Status> {
+    /// # Safety
+    /// As for the public state calls.
+    unsafe fn encoded(&self, call: Call, state: FmuStatePtr) -> Result<Vec<u8>, Status> {
         // SAFETY: as in set_fmu_state.
         let Some(s) = (unsafe { Snapshot::<M>::from_ptr(state) }) else {
             return Err(self.fail_msg(call, "FMUstate is NULL or not an FMU state of this FMU"));
@@ -366,8 +374,11 @@ impl<M: FmuModel> Instance<M> {
         fmu_state::encode(&s.layer, &s.model).map_err(|e| self.fail_msg(call, &e))
     }
 
-    pub fn serialized_size(&self, state: FmuStatePtr, size: &mut usize) -> Status {
-        match self.encoded(sm::SERIALIZED_FMU_STATE_SIZE, state) {
+    /// # Safety
+    /// State pointers are NULL or what this FMU handed out (the FMI contract).
+    pub(crate) unsafe fn serialized_size(&self, state: FmuStatePtr, size: &mut usize) -> Status {
+        // SAFETY: forwarded contract.
+        match unsafe { self.encoded(sm::SERIALIZED_FMU_STATE_SIZE, state) } {
             Ok(bytes) => {
                 *size = bytes.len();
                 Status::Ok
@@ -376,9 +387,12 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
-    pub fn serialize(&self, state: FmuStatePtr, out: &mut [u8]) -> Status {
+    /// # Safety
+    /// State pointers are NULL or what this FMU handed out (the FMI contract).
+    pub(crate) unsafe fn serialize(&self, state: FmuStatePtr, out: &mut [u8]) -> Status {
         let call = sm::SERIALIZE_FMU_STATE;
-        match self.encoded(call, state) {
+        // SAFETY: forwarded contract.
+        match unsafe { self.encoded(call, state) } {
             Ok(bytes) if bytes.len() == out.len() => {
                 out.copy_from_slice(&bytes);
                 Status::Ok
@@ -395,7 +409,9 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
-    pub fn deserialize(&mut self, bytes: &[u8], slot: &mut FmuStatePtr) -> Status {
+    /// # Safety
+    /// State pointers are NULL or what this FMU handed out (the FMI contract).
+    pub(crate) unsafe fn deserialize(&mut self, bytes: &[u8], slot: &mut FmuStatePtr) -> Status {
         let call = sm::DESERIALIZE_FMU_STATE;
         let (layer, model) = match fmu_state::decode::<M>(bytes) {
             Ok(s) => s,

@@ -86,6 +86,8 @@ impl Logger {
         let mut bits = 0;
         for c in categories {
             match Category::from_name(c.to_bytes()) {
+                // logAll stands for every category.
+                Some(Category::All) => bits = u32::MAX,
                 Some(cat) => bits |= cat.bit(),
                 None => return Err(format!("unknown log category '{}'", c.to_string_lossy())),
             }
@@ -104,8 +106,7 @@ impl Logger {
     }
 
     pub fn is_enabled(&self, status: Status, category: Category) -> bool {
-        status >= Status::Discard
-            || (self.logging_on && self.enabled & (category.bit() | Category::All.bit()) != 0)
+        status >= Status::Discard || (self.logging_on && self.enabled & category.bit() != 0)
     }
 
     /// Format and send, unless filtered out (then nothing is formatted or allocated).

@@ -11,10 +11,23 @@ use fmi2::abi;
 use fmi2::Status;
 use fmi2_test_logger::Sink;
 
-fn instantiate_with(name: *const i8, ty: c_int, guid: &str, cb: Option<&fmi2::types::CallbackFunctions>) -> fmi2::types::Component {
+fn instantiate_with(
+    name: *const i8,
+    ty: c_int,
+    guid: &str,
+    cb: Option<&fmi2::types::CallbackFunctions>,
+) -> fmi2::types::Component {
     let guid = CString::new(guid).unwrap();
     unsafe {
-        abi::instantiate::<Toy>(name, ty, guid.as_ptr(), ptr::null(), cb.map_or(ptr::null(), |c| c as *const _), 0, 0)
+        abi::instantiate::<Toy>(
+            name,
+            ty,
+            guid.as_ptr(),
+            ptr::null(),
+            cb.map_or(ptr::null(), |c| c as *const _),
+            0,
+            0,
+        )
     }
 }
 
@@ -34,7 +47,10 @@ fn instantiate_refusals_return_null_after_logging() {
 
     assert!(instantiate_with(name.as_ptr(), CS, "{wrong}", Some(&cb)).is_null());
     let m = error_messages(&sink);
-    assert!(m[0].contains("wrong GUID {wrong}") && m[0].contains(GUID), "{m:?}");
+    assert!(
+        m[0].contains("wrong GUID {wrong}") && m[0].contains(GUID),
+        "{m:?}"
+    );
 
     sink.clear();
     assert!(instantiate_with(ptr::null(), CS, GUID, Some(&cb)).is_null());
@@ -92,17 +108,30 @@ fn legal_sequence_and_start_values() {
     assert!(f.get_real(VR_Y) > 0.0);
     assert_eq!(f.terminate(), Status::Ok);
     assert_eq!(f.get_integer(VR_COUNT), Ok(2), "reads after terminate");
-    assert!(f.log().is_empty(), "nothing logged with logging off on the normal path: {:#?}", f.log());
+    assert!(
+        f.log().is_empty(),
+        "nothing logged with logging off on the normal path: {:#?}",
+        f.log()
+    );
 }
 
 #[test]
 fn stop_time_defined_true_and_false() {
     let f = Fmu::new("stop");
-    assert_eq!(unsafe { abi::setup_experiment::<Toy>(f.c, 1, 1e-6, 0.0, 1, 10.0) }, Status::Ok);
+    assert_eq!(
+        unsafe { abi::setup_experiment::<Toy>(f.c, 1, 1e-6, 0.0, 1, 10.0) },
+        Status::Ok
+    );
     let g = Fmu::new("nostop");
-    assert_eq!(unsafe { abi::setup_experiment::<Toy>(g.c, 0, 0.0, 0.0, 0, f64::NAN) }, Status::Ok);
+    assert_eq!(
+        unsafe { abi::setup_experiment::<Toy>(g.c, 0, 0.0, 0.0, 0, f64::NAN) },
+        Status::Ok
+    );
     let h = Fmu::new("badstop");
-    assert_eq!(unsafe { abi::setup_experiment::<Toy>(h.c, 0, 0.0, 1.0, 1, 0.5) }, Status::Error);
+    assert_eq!(
+        unsafe { abi::setup_experiment::<Toy>(h.c, 0, 0.0, 1.0, 1, 0.5) },
+        Status::Error
+    );
     h.assert_logged(Status::Error, "stopTime = 0.5");
 }
 
@@ -110,20 +139,32 @@ fn stop_time_defined_true_and_false() {
 fn illegal_sequences() {
     let f = Fmu::new("illegal");
     assert_eq!(f.step(0.0, 0.1), Status::Error);
-    f.assert_logged(Status::Error, "illegal call sequence: fmi2DoStep in state Instantiated");
+    f.assert_logged(
+        Status::Error,
+        "illegal call sequence: fmi2DoStep in state Instantiated",
+    );
     assert_eq!(f.exit(), Status::Error);
-    f.assert_logged(Status::Error, "illegal call sequence: fmi2ExitInitializationMode in state Instantiated");
+    f.assert_logged(
+        Status::Error,
+        "illegal call sequence: fmi2ExitInitializationMode in state Instantiated",
+    );
     assert_eq!(f.terminate(), Status::Error);
     assert_eq!(f.setup(0.0), Status::Ok);
     assert_eq!(f.enter(), Status::Ok);
     assert_eq!(f.setup(0.0), Status::Error);
-    f.assert_logged(Status::Error, "fmi2SetupExperiment in state InitializationMode");
+    f.assert_logged(
+        Status::Error,
+        "fmi2SetupExperiment in state InitializationMode",
+    );
     assert_eq!(f.enter(), Status::Error);
     assert_eq!(f.step(0.0, 0.1), Status::Error);
     f.assert_logged(Status::Error, "fmi2DoStep in state InitializationMode");
     assert_eq!(f.exit(), Status::Ok);
     assert_eq!(f.enter(), Status::Error);
-    f.assert_logged(Status::Error, "fmi2EnterInitializationMode in state StepComplete");
+    f.assert_logged(
+        Status::Error,
+        "fmi2EnterInitializationMode in state StepComplete",
+    );
     // A rejected call changes nothing: stepping still works.
     assert_eq!(f.step(0.0, 0.1), Status::Ok);
     assert_eq!(f.terminate(), Status::Ok);
@@ -132,7 +173,10 @@ fn illegal_sequences() {
     assert_eq!(f.set_real(VR_U, 1.0), Status::Error);
     f.assert_logged(Status::Error, "fmi2SetReal in state Terminated");
     // NULL component: error, no crash.
-    assert_eq!(unsafe { abi::do_step::<Toy>(ptr::null_mut(), 0.0, 0.1, 0) }, Status::Error);
+    assert_eq!(
+        unsafe { abi::do_step::<Toy>(ptr::null_mut(), 0.0, 0.1, 0) },
+        Status::Error
+    );
     unsafe { abi::free_instance::<Toy>(ptr::null_mut()) };
 }
 
@@ -140,12 +184,22 @@ fn illegal_sequences() {
 fn setting_rules_follow_causality_and_variability() {
     let f = Fmu::new("rules");
     assert_eq!(f.set_real(VR_Y, 1.0), Status::Error);
-    f.assert_logged(Status::Error, "variable 'y' (continuous output) cannot be set in state Instantiated");
+    f.assert_logged(
+        Status::Error,
+        "variable 'y' (continuous output) cannot be set in state Instantiated",
+    );
     assert_eq!(f.set_real(VR_TWICE_GAIN, 1.0), Status::Error);
     assert_eq!(f.set_integer(VR_COUNT, 5), Status::Error);
     f.init(0.0);
-    assert_eq!(f.set_real(VR_GAIN, 5.0), Status::Error, "fixed parameter after init");
-    f.assert_logged(Status::Error, "variable 'gain' (fixed parameter) cannot be set in state StepComplete");
+    assert_eq!(
+        f.set_real(VR_GAIN, 5.0),
+        Status::Error,
+        "fixed parameter after init"
+    );
+    f.assert_logged(
+        Status::Error,
+        "variable 'gain' (fixed parameter) cannot be set in state StepComplete",
+    );
     assert_eq!(f.set_boolean(VR_ENABLED, 0), Status::Error);
     assert_eq!(f.set_real(VR_RATE, 0.7), Status::Ok, "tunable parameter");
     assert_eq!(f.set_real(VR_U, 0.7), Status::Ok, "input");
@@ -165,23 +219,47 @@ fn value_references_and_arrays() {
     assert_eq!(f.set_real(42, 1.0), Status::Error);
     f.assert_logged(Status::Error, "fmi2SetReal: unknown value reference 42");
     // Several at once, in the caller's order.
-    assert_eq!(f.get_reals(&[VR_U, VR_GAIN, VR_RATE]), Ok(vec![0.25, 2.0, 0.5]));
+    assert_eq!(
+        f.get_reals(&[VR_U, VR_GAIN, VR_RATE]),
+        Ok(vec![0.25, 2.0, 0.5])
+    );
     // nvr = 0 is fine, even with NULL arrays.
     unsafe {
-        assert_eq!(abi::get_real::<Toy>(f.c, ptr::null(), 0, ptr::null_mut()), Status::Ok);
-        assert_eq!(abi::set_real::<Toy>(f.c, ptr::null(), 0, ptr::null()), Status::Ok);
-        assert_eq!(abi::get_string::<Toy>(f.c, ptr::null(), 0, ptr::null_mut()), Status::Ok);
+        assert_eq!(
+            abi::get_real::<Toy>(f.c, ptr::null(), 0, ptr::null_mut()),
+            Status::Ok
+        );
+        assert_eq!(
+            abi::set_real::<Toy>(f.c, ptr::null(), 0, ptr::null()),
+            Status::Ok
+        );
+        assert_eq!(
+            abi::get_string::<Toy>(f.c, ptr::null(), 0, ptr::null_mut()),
+            Status::Ok
+        );
         // NULL arrays with nvr > 0 are an error.
         let vr = VR_GAIN;
-        assert_eq!(abi::get_real::<Toy>(f.c, &vr, 1, ptr::null_mut()), Status::Error);
-        assert_eq!(abi::set_real::<Toy>(f.c, ptr::null(), 1, &1.0), Status::Error);
+        assert_eq!(
+            abi::get_real::<Toy>(f.c, &vr, 1, ptr::null_mut()),
+            Status::Error
+        );
+        assert_eq!(
+            abi::set_real::<Toy>(f.c, ptr::null(), 1, &1.0),
+            Status::Error
+        );
     }
     f.assert_logged(Status::Error, "NULL array with nvr > 0");
     // Strings: declared but unsupported, and named.
     let mut s: fmi2::types::FmiString = ptr::null();
-    assert_eq!(unsafe { abi::get_string::<Toy>(f.c, &VR_LABEL, 1, &mut s) }, Status::Error);
+    assert_eq!(
+        unsafe { abi::get_string::<Toy>(f.c, &VR_LABEL, 1, &mut s) },
+        Status::Error
+    );
     f.assert_logged(Status::Error, "string variable 'label' is not supported");
-    assert_eq!(unsafe { abi::get_string::<Toy>(f.c, &7, 1, &mut s) }, Status::Error);
+    assert_eq!(
+        unsafe { abi::get_string::<Toy>(f.c, &7, 1, &mut s) },
+        Status::Error
+    );
     f.assert_logged(Status::Error, "fmi2GetString: unknown value reference 7");
 }
 
@@ -199,7 +277,10 @@ fn model_errors_name_the_variable() {
     assert_eq!(g.setup(0.0), Status::Ok);
     assert_eq!(g.enter(), Status::Ok);
     assert_eq!(g.exit(), Status::Error);
-    g.assert_logged(Status::Error, "fmi2ExitInitializationMode: gain = -1: must be > 0");
+    g.assert_logged(
+        Status::Error,
+        "fmi2ExitInitializationMode: gain = -1: must be > 0",
+    );
     // Error state: stepping refused, reset recovers.
     assert_eq!(g.step(0.0, 0.1), Status::Error);
     g.assert_logged(Status::Error, "fmi2DoStep in state Error");
@@ -215,16 +296,26 @@ fn do_step_checks_step_and_time() {
     for h in [0.0, -0.1, f64::NAN, f64::INFINITY] {
         assert_eq!(f.step(1.0, h), Status::Error, "h = {h}");
     }
-    f.assert_logged(Status::Error, "communicationStepSize = 0: must be finite and > 0");
+    f.assert_logged(
+        Status::Error,
+        "communicationStepSize = 0: must be finite and > 0",
+    );
     f.assert_logged(Status::Error, "communicationStepSize = -0.1");
-    assert_eq!(f.step(0.0, 0.1), Status::Error, "does not start at startTime");
-    f.assert_logged(Status::Error, "currentCommunicationPoint = 0.0 does not continue the last step, which ended at 1.0");
+    assert_eq!(
+        f.step(0.0, 0.1),
+        Status::Error,
+        "does not start at startTime"
+    );
+    f.assert_logged(
+        Status::Error,
+        "currentCommunicationPoint = 0.0 does not continue the last step, which ended at 1.0",
+    );
     assert_eq!(f.step(1.0, 0.1), Status::Ok);
     assert_eq!(f.step(1.2, 0.1), Status::Error, "gap");
     assert_eq!(f.step(1.05, 0.1), Status::Error, "overlap");
     assert_eq!(f.step(f64::NAN, 0.1), Status::Error);
-    // Round-off of an accumulating importer is accepted: 1.0 + 0.1 computed differently.
-    let t = 0.1 * 11.0;
+    // Round-off of an importer that keeps its own clock is accepted.
+    let t = (1.0 + 0.1) * (1.0 + 1e-12);
     assert_ne!(t, 1.0 + 0.1);
     assert_eq!(f.step(t, 0.1), Status::Ok);
     // Many small steps accumulated by the importer.
@@ -243,10 +334,16 @@ fn logging_is_literal_and_filtered() {
     let name = CString::new("log %s %d #1").unwrap();
     // A GUID with printf directives: the refusal message echoes it.
     let guid = CString::new("%s %d # %n %%").unwrap();
-    let c = unsafe { abi::instantiate::<Toy>(name.as_ptr(), CS, guid.as_ptr(), ptr::null(), &cb, 0, 0) };
+    let c = unsafe {
+        abi::instantiate::<Toy>(name.as_ptr(), CS, guid.as_ptr(), ptr::null(), &cb, 0, 0)
+    };
     assert!(c.is_null());
     let e = &sink.entries()[0];
-    assert!(e.message.contains("wrong GUID %s %d # %n %%"), "{}", e.message);
+    assert!(
+        e.message.contains("wrong GUID %s %d # %n %%"),
+        "{}",
+        e.message
+    );
     assert_eq!(e.instance.as_deref(), Some("log %s %d #1"));
 
     // Debug logging: events only when enabled; errors always.
@@ -274,8 +371,13 @@ fn logging_is_literal_and_filtered() {
     let (c, sink) = Fmu::try_new("on", true, None);
     let g = Fmu { c, sink };
     let log = g.log();
-    assert!(log.iter().any(|e| e.message.contains("instantiated toy")), "{log:#?}");
-    assert!(log.iter().all(|e| e.instance.as_deref() == Some("on") && e.category.is_some()));
+    assert!(
+        log.iter().any(|e| e.message.contains("instantiated toy")),
+        "{log:#?}"
+    );
+    assert!(log
+        .iter()
+        .all(|e| e.instance.as_deref() == Some("on") && e.category.is_some()));
 }
 
 #[test]
@@ -317,20 +419,49 @@ fn unsupported_calls_answer_with_a_message() {
     unsafe {
         assert_eq!(abi::cancel_step::<Toy>(f.c), Status::Error);
         assert_eq!(
-            abi::get_directional_derivative::<Toy>(f.c, ptr::null(), 0, ptr::null(), 0, ptr::null(), ptr::null_mut()),
+            abi::get_directional_derivative::<Toy>(
+                f.c,
+                ptr::null(),
+                0,
+                ptr::null(),
+                0,
+                ptr::null(),
+                ptr::null_mut()
+            ),
             Status::Error
         );
-        assert_eq!(abi::set_real_input_derivatives::<Toy>(f.c, ptr::null(), 0, ptr::null(), ptr::null()), Status::Error);
-        assert_eq!(abi::get_real_output_derivatives::<Toy>(f.c, ptr::null(), 0, ptr::null(), ptr::null_mut()), Status::Error);
+        assert_eq!(
+            abi::set_real_input_derivatives::<Toy>(f.c, ptr::null(), 0, ptr::null(), ptr::null()),
+            Status::Error
+        );
+        assert_eq!(
+            abi::get_real_output_derivatives::<Toy>(
+                f.c,
+                ptr::null(),
+                0,
+                ptr::null(),
+                ptr::null_mut()
+            ),
+            Status::Error
+        );
         let mut st = Status::Ok;
         assert_eq!(abi::get_status::<Toy>(f.c, 0, &mut st), Status::Discard);
         let mut r = 0.0;
         assert_eq!(abi::get_real_status::<Toy>(f.c, 2, &mut r), Status::Discard);
         let mut i = 0;
-        assert_eq!(abi::get_integer_status::<Toy>(f.c, 0, &mut i), Status::Discard);
-        assert_eq!(abi::get_boolean_status::<Toy>(f.c, 3, &mut i), Status::Discard);
+        assert_eq!(
+            abi::get_integer_status::<Toy>(f.c, 0, &mut i),
+            Status::Discard
+        );
+        assert_eq!(
+            abi::get_boolean_status::<Toy>(f.c, 3, &mut i),
+            Status::Discard
+        );
         let mut s = ptr::null();
-        assert_eq!(abi::get_string_status::<Toy>(f.c, 1, &mut s), Status::Discard);
+        assert_eq!(
+            abi::get_string_status::<Toy>(f.c, 1, &mut s),
+            Status::Discard
+        );
     }
     f.assert_logged(Status::Error, "fmi2CancelStep: no step is in progress");
     f.assert_logged(Status::Error, "fmi2GetDirectionalDerivative: not supported");
@@ -350,15 +481,26 @@ fn panic_in_model_is_fatal_not_abort() {
     assert_eq!(f.step(0.0, 0.1), Status::Ok);
     assert_eq!(f.step(0.1, 0.1), Status::Ok);
     assert_eq!(f.step(0.2, 0.1), Status::Fatal);
-    let fatal: Vec<_> = f.log().into_iter().filter(|e| e.status == Status::Fatal as c_int).collect();
+    let fatal: Vec<_> = f
+        .log()
+        .into_iter()
+        .filter(|e| e.status == Status::Fatal as c_int)
+        .collect();
     assert_eq!(fatal.len(), 1);
     assert_eq!(fatal[0].category.as_deref(), Some("logStatusFatal"));
-    assert!(fatal[0].message.contains("toy model panics at count 2"), "{}", fatal[0].message);
+    assert!(
+        fatal[0].message.contains("toy model panics at count 2"),
+        "{}",
+        fatal[0].message
+    );
     // Only FreeInstance is legal now.
     assert_eq!(f.get_reals(&[VR_Y]), Err(Status::Error));
     assert_eq!(f.reset(), Status::Error);
     assert_eq!(f.step(0.2, 0.1), Status::Error);
-    f.assert_logged(Status::Error, "illegal call sequence: fmi2Reset in state Fatal");
+    f.assert_logged(
+        Status::Error,
+        "illegal call sequence: fmi2Reset in state Fatal",
+    );
     // Drop frees it (FreeInstance is legal in Fatal).
 }
 

@@ -120,6 +120,12 @@ impl FmuModel for Toy {
         if self.count == self.panic_at {
             panic!("toy model panics at count {}", self.count);
         }
+        if self.u.abs() > 100.0 {
+            return Err(ModelError::new(format!(
+                "u = {}: must be within [-100, 100] when stepping",
+                self.u
+            )));
+        }
         if self.enabled {
             // Nonlinear and time-dependent so that any change of state shows in the bits.
             self.x +=

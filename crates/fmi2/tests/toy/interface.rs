@@ -3,22 +3,31 @@
 pub const GUID: &str = "{b075ea88-2adb-51c3-aaae-05634bdf5d97}";
 pub const MODEL_IDENTIFIER: &str = "toy";
 /// `gain` (Real)
+#[allow(dead_code)]
 pub const VR_GAIN: u32 = 0;
 /// `rate` (Real)
+#[allow(dead_code)]
 pub const VR_RATE: u32 = 1;
 /// `u` (Real)
+#[allow(dead_code)]
 pub const VR_U: u32 = 2;
 /// `y` (Real)
+#[allow(dead_code)]
 pub const VR_Y: u32 = 3;
 /// `twice_gain` (Real)
+#[allow(dead_code)]
 pub const VR_TWICE_GAIN: u32 = 4;
 /// `count` (Integer)
+#[allow(dead_code)]
 pub const VR_COUNT: u32 = 0;
 /// `panic_at` (Integer)
+#[allow(dead_code)]
 pub const VR_PANIC_AT: u32 = 1;
 /// `enabled` (Boolean)
+#[allow(dead_code)]
 pub const VR_ENABLED: u32 = 0;
 /// `label` (String)
+#[allow(dead_code)]
 pub const VR_LABEL: u32 = 0;
 /// All variables, sorted by (type, value reference).
 pub static VARIABLES: &[::fmi2::VariableInfo] = &[
