@@ -9,6 +9,7 @@
 //! `panic = "unwind"` for that containment to work.
 
 pub mod abi;
+pub mod binding;
 pub mod fmu_state;
 pub mod instance;
 pub mod logger;

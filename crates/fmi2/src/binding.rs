@@ -1,0 +1,84 @@
+//! Small helpers for binding crates: value checks that name the variable, and a table macro that
+//! maps value references to fields once for both reading and writing.
+
+use crate::model::ModelError;
+
+/// An input or parameter must be a finite number.
+pub fn finite(name: &str, v: f64) -> Result<f64, ModelError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(ModelError::new(format!(
+            "{name} = {v}: must be a finite number"
+        )))
+    }
+}
+
+/// A parameter that must be finite and > 0 (inertias, masses, periods...).
+pub fn positive(name: &str, v: f64) -> Result<f64, ModelError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(ModelError::new(format!(
+            "{name} = {v}: must be a finite number > 0"
+        )))
+    }
+}
+
+/// A parameter that must be finite and ≥ 0 (weights, drag, noise levels...).
+pub fn non_negative(name: &str, v: f64) -> Result<f64, ModelError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(ModelError::new(format!(
+            "{name} = {v}: must be a finite number ≥ 0"
+        )))
+    }
+}
+
+/// An integer parameter restricted to `lo..=hi`.
+pub fn in_range(name: &str, v: i32, lo: i32, hi: i32) -> Result<i32, ModelError> {
+    if (lo..=hi).contains(&v) {
+        Ok(v)
+    } else {
+        Err(ModelError::new(format!(
+            "{name} = {v}: must be in {lo}..={hi}"
+        )))
+    }
+}
+
+/// Name of a variable from the generated table (for messages).
+pub fn name_of(table: &'static [crate::VariableInfo], vr: u32) -> &'static str {
+    table
+        .iter()
+        .find(|v| v.vr == vr)
+        .map(|v| v.name)
+        .unwrap_or("?")
+}
+
+/// `field_table!(fn get / fn get_mut for Type: f64 { s => VR_A => s.a, VR_B => s.b[0] })` defines
+/// `get(&self, vr) -> Option<&f64>` and `get_mut(&mut self, vr) -> Option<&mut f64>` from one list,
+/// so reading and writing can never disagree about which field a value reference means.
+#[macro_export]
+macro_rules! field_table {
+    (fn $get:ident / fn $get_mut:ident for $ty:ty : $val:ty { $s:ident => $($vr:path => $place:expr),* $(,)? }) => {
+        impl $ty {
+            #[allow(dead_code)]
+            fn $get(&self, vr: u32) -> Option<&$val> {
+                let $s = self;
+                match vr {
+                    $($vr => Some(&$place),)*
+                    _ => None,
+                }
+            }
+            #[allow(dead_code)]
+            fn $get_mut(&mut self, vr: u32) -> Option<&mut $val> {
+                let $s = self;
+                match vr {
+                    $($vr => Some(&mut $place),)*
+                    _ => None,
+                }
+            }
+        }
+    };
+}
