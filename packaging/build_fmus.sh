@@ -1,0 +1,6 @@
+#!/usr/bin/env bash
+# Builds both FMUs (release) and packages them, with the SSP of the paper's experiment, into dist/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo build --release -p fmu-controller -p fmu-plant -p packager
+target/release/package-fmus --target-dir target/release --out dist
