@@ -3,4 +3,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release -p fmu-controller -p fmu-plant -p packager
+# The in-process baseline, which the co-simulation tests compare against.
+cargo build --release -p mixing-adaptive --bin closed-loop
 target/release/package-fmus --target-dir target/release --out dist

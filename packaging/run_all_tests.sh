@@ -1,14 +1,19 @@
 #!/usr/bin/env bash
 # Runs every test of the project on a fresh machine: installs what is missing (Debian packages,
-# a Python venv), checks formatting and lints, runs the Rust tests, then the Python tests.
+# the Python venv), checks formatting and lints, builds the FMUs, runs the Rust tests (unit,
+# integration, and those against the packaged FMUs), then the Python tests (fmpy, libcosim).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source packaging/lib/setup.sh
 
 ensure_debian_packages
+ensure_venv
 echo "== cargo fmt --check"
 cargo fmt --all -- --check
 echo "== cargo clippy"
 cargo clippy --workspace --all-targets -- -D warnings
+build_fmus
 echo "== cargo test"
 cargo test --workspace
+echo "== pytest"
+PYTHONPATH=packaging .venv/bin/python -m pytest -q tests/python

@@ -11,3 +11,24 @@ ensure_debian_packages() {
         DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}" >/dev/null
     fi
 }
+
+# The project's Python venv (.venv) with packaging/requirements.txt; reinstalled when the
+# requirements change.
+ensure_venv() {
+    local stamp=.venv/.requirements
+    if [ ! -x .venv/bin/python ]; then
+        echo "== creating the Python venv .venv"
+        python3 -m venv .venv
+    fi
+    if ! cmp -s packaging/requirements.txt "$stamp"; then
+        echo "== installing Python packages into .venv"
+        .venv/bin/pip install --quiet --disable-pip-version-check -r packaging/requirements.txt
+        cp packaging/requirements.txt "$stamp"
+    fi
+}
+
+# Both FMUs and the SSP, freshly built into dist/.
+build_fmus() {
+    echo "== building the FMUs"
+    bash packaging/build_fmus.sh
+}

@@ -1,0 +1,74 @@
+"""Runs the SSP as it is under libcosim (PyPI libcosimpy), recording the same columns as the fmpy
+master. libcosim's fixed-step algorithm is Jacobi-type: all FMUs step in parallel and outputs are
+transferred after the step, so the plant sees the controller's output one communication step
+later than in the Gauss-Seidel masters; compare it with `fmpy_master.run(..., algorithm="jacobi")`."""
+
+import os
+import time
+
+import numpy as np
+
+from . import UserError
+from .fmpy_master import Result
+
+
+def run(ssp_path, step=None, stop_time=93.0):
+    """`step` in seconds (None: the SSP's own FixedStepAlgorithm annotation)."""
+    from libcosimpy.CosimEnums import CosimVariableType
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+
+    log_output_level(CosimLogLevel.WARNING)  # libcosim's trace output would drown the summary
+
+    if not os.path.isfile(ssp_path):
+        raise UserError(f"system description not found: {ssp_path}")
+    if step is not None and not step > 0:
+        raise UserError(f"communication step must be positive, got {step}")
+    try:
+        if step is None:
+            execution = CosimExecution.from_ssp_file(ssp_path=os.path.abspath(ssp_path))
+        else:
+            execution = CosimExecution.from_ssp_file(ssp_path=os.path.abspath(ssp_path), step_size=int(round(step * 1e9)))
+    except AssertionError as e:
+        raise UserError(f"libcosim could not load {ssp_path}: {e}")
+    slaves = {s.name.decode(): s.index for s in execution.slave_infos()}
+    variables = {
+        name: {v.name.decode(): v for v in execution.slave_variables(index)} for name, index in slaves.items()
+    }
+    h = step if step is not None else _ssp_step(ssp_path)
+    n_steps = int(round(stop_time / h))
+    observer = CosimObserver.create_time_series(buffer_size=n_steps + 2)
+    execution.add_observer(observer)
+    recorded = []
+    for comp in ("plant", "controller"):
+        for name, v in variables[comp].items():
+            # causality 2 = output, type 0 = real in libcosim's C API enums
+            if v.causality == 2 and v.type == 0:
+                observer.start_time_series(slaves[comp], v.reference, CosimVariableType.REAL)
+                recorded.append((comp, name, v.reference))
+    started = time.perf_counter()
+    if not execution.step(n_steps):
+        raise UserError("libcosim failed while stepping (see its log)")
+    wall = time.perf_counter() - started
+    columns = ["time"]
+    # The observer keeps the outputs after each step j = 1..n, at t_j = j*h: rows t_1 .. t_n.
+    data = None
+    for i, (comp, name, ref) in enumerate(recorded, start=1):
+        times, steps, values = observer.time_series_real_samples(slaves[comp], ref, from_step=1, sample_count=n_steps)
+        if data is None:
+            data = np.empty((len(values), 1 + len(recorded)))
+            data[:, 0] = np.asarray(times) * 1e-9
+        data[:, i] = values
+        columns.append(name)
+    case = {"step": h, "stop_time": stop_time, "overrides": {}, "algorithm": "libcosim (jacobi)"}
+    return Result(columns, data, wall, None, case)
+
+
+def _ssp_step(ssp_path):
+    from . import ssp
+
+    s = ssp.load(ssp_path)
+    if s.step_size is None:
+        raise UserError(f"{ssp_path} declares no FixedStepAlgorithm step; pass step=")
+    return s.step_size

@@ -1,0 +1,95 @@
+"""The report figures: the paper's Figs. 5-9 from one run, and an adaptive/fixed overlay."""
+
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")  # files only, no display needed
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def _save(fig, path):
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def experiment_figures(result, true_jx, true_jy, out_dir, prefix="paper"):
+    """Writes the PNGs for one run; returns their paths."""
+    c = result.column
+    t = c("time")
+    paths = []
+
+    fig = plt.figure(figsize=(7, 5.5))
+    ax = fig.add_subplot(projection="3d")
+    ax.plot(c("x"), c("y"), c("z"), label="actual")
+    ax.plot(c("x_ref_active"), c("y_ref_active"), c("z_ref_active"), "--", label="desired")
+    ax.set(xlabel="x (m)", ylabel="y (m)", zlabel="z (m)", title="3-D trajectory (cf. Fig. 6)")
+    ax.set_zlim(0, 0.6)
+    ax.legend()
+    paths.append(_save(fig, os.path.join(out_dir, f"{prefix}_trajectory_3d.png")))
+
+    fig, ax = plt.subplots(figsize=(6, 6))
+    ax.plot(c("x_ref_active"), c("y_ref_active"), "--", color="k", label="desired square")
+    ax.plot(c("x"), c("y"), label="actual")
+    ax.set(xlabel="x (m)", ylabel="y (m)", title="x-y tracking (cf. Fig. 7)", aspect="equal")
+    ax.grid(True)
+    ax.legend()
+    paths.append(_save(fig, os.path.join(out_dir, f"{prefix}_xy_path.png")))
+
+    fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
+    for ax, name, label in zip(axes, "xyz", ["x (m)", "y (m)", "z (m)"]):
+        ax.plot(t, c(name), label="actual")
+        ax.plot(t, c(f"{name}_ref_active"), "--", label="desired")
+        ax.set_ylabel(label)
+        ax.grid(True)
+    axes[0].legend(loc="upper right")
+    axes[0].set_title("Position against time (cf. Fig. 8)")
+    axes[-1].set_xlabel("time (s)")
+    paths.append(_save(fig, os.path.join(out_dir, f"{prefix}_xyz_time.png")))
+
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    ax.plot(t, c("alpha_hat_pitch"), label="estimate of 1/Jx")
+    ax.plot(t, c("alpha_hat_roll"), label="estimate of 1/Jy")
+    same = abs(true_jx - true_jy) < 1e-12
+    ax.axhline(1 / true_jx, color="k", linestyle="--", label=f"true 1/Jx{' = 1/Jy' if same else ''} = {1 / true_jx:.1f}")
+    if not same:
+        ax.axhline(1 / true_jy, color="grey", linestyle=":", label=f"true 1/Jy = {1 / true_jy:.1f}")
+    ax.set(xlabel="time (s)", ylabel="1/J (1/kg m²)", title="Inertia estimates (cf. Fig. 5)", ylim=(-2, 52))
+    ax.grid(True)
+    ax.legend()
+    paths.append(_save(fig, os.path.join(out_dir, f"{prefix}_inverse_inertia.png")))
+
+    fig, axes = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
+    for ax, name, label in zip(axes, ["theta", "phi"], ["pitch θ (rad)", "roll φ (rad)"]):
+        ax.plot(t, c(name), label="measured")
+        ax.plot(t, c(f"{name}_ref"), "--", label="reference")
+        ax.set_ylabel(label)
+        ax.grid(True)
+    axes[0].legend(loc="upper right")
+    axes[0].set_title("Attitude against its references (cf. Fig. 9)")
+    axes[-1].set_xlabel("time (s)")
+    paths.append(_save(fig, os.path.join(out_dir, f"{prefix}_attitude.png")))
+    return paths
+
+
+def comparison_figure(results, out_dir, name="comparison_adaptive_fixed.png"):
+    """Overlays several runs ({label: result}): x-y path, tracking error and 1/Jx estimate."""
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.8))
+    first = next(iter(results.values()))
+    axes[0].plot(first.column("x_ref_active"), first.column("y_ref_active"), "--", color="k", label="desired")
+    for label, r in results.items():
+        t = r.column("time")
+        err = np.hypot(r.column("x") - r.column("x_ref_active"), r.column("y") - r.column("y_ref_active"))
+        axes[0].plot(r.column("x"), r.column("y"), label=label)
+        axes[1].plot(t, 100 * err, label=label)
+        axes[2].plot(t, r.column("alpha_hat_pitch"), label=label)
+    axes[0].set(xlabel="x (m)", ylabel="y (m)", title="x-y path", aspect="equal")
+    axes[1].set(xlabel="time (s)", ylabel="x-y error (cm)", title="tracking error")
+    axes[2].set(xlabel="time (s)", ylabel="1/Jx used", title="estimate of 1/Jx (fixed: none)")
+    for ax in axes:
+        ax.grid(True)
+        ax.legend()
+    return _save(fig, os.path.join(out_dir, name))

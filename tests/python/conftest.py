@@ -1,0 +1,54 @@
+"""Shared fixtures: paths to the packaged FMUs and cached closed-loop runs (each 93 s run is
+done once per session and shared by the tests that check it)."""
+
+import functools
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "packaging"))
+
+DIST = os.path.join(ROOT, "dist")
+SSP = os.path.join(DIST, "PaperExperiment.ssp")
+CONTROLLER_FMU = os.path.join(DIST, "MixingAdaptiveController.fmu")
+PLANT_FMU = os.path.join(DIST, "QuadrotorPlant.fmu")
+CLOSED_LOOP_BIN = os.path.join(ROOT, "target", "release", "closed-loop")
+
+
+@pytest.fixture(scope="session", autouse=True)
+def packaged():
+    for p in (SSP, CONTROLLER_FMU, PLANT_FMU, CLOSED_LOOP_BIN):
+        if not os.path.exists(p):
+            pytest.exit(f"{p} is missing: run packaging/build_fmus.sh first", returncode=3)
+
+
+@functools.lru_cache(maxsize=None)
+def fmpy_run(inverse_inertia=None, algorithm="gauss-seidel", stop_time=None, adaptive=True):
+    from cosim import fmpy_master, ssp
+
+    overrides = []
+    if inverse_inertia is not None:
+        j = 1.0 / inverse_inertia
+        overrides += [f"plant.Jx={j!r}", f"plant.Jy={j!r}"]
+    if not adaptive:
+        overrides.append("controller.adaptive=false")
+    return fmpy_master.run(ssp.load(SSP), 0.001, stop_time, overrides, algorithm=algorithm)
+
+
+_WORK = tempfile.mkdtemp(prefix="cosim-tests-")
+
+
+@functools.lru_cache(maxsize=None)
+def in_process_run(inverse_inertia=None):
+    """The core's in-process closed loop at h = 1 ms with the built-in square, as a structured array."""
+    out = os.path.join(_WORK, f"in_process_{inverse_inertia}.csv")
+    args = [CLOSED_LOOP_BIN, "--step", "0.001", "--builtin-reference", "--out", out]
+    if inverse_inertia is not None:
+        args += ["--jx", repr(1.0 / inverse_inertia), "--jy", repr(1.0 / inverse_inertia)]
+    subprocess.run(args, check=True, capture_output=True)
+    return np.genfromtxt(out, delimiter=",", names=True)

@@ -1,0 +1,67 @@
+"""The command-line tool: outputs a report needs, and clear one-line errors for bad input."""
+
+import os
+import subprocess
+
+import numpy as np
+import pytest
+from matplotlib import image
+
+from conftest import CONTROLLER_FMU, ROOT
+from cosim import csv_out
+
+PYTHON = os.path.join(ROOT, ".venv", "bin", "python")
+
+
+def cosim(*args, cwd=ROOT):
+    env = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "packaging"))
+    return subprocess.run([PYTHON, "-m", "cosim", "run", *args], cwd=cwd, env=env, capture_output=True, text=True)
+
+
+def test_both_modes_write_csv_with_the_columns_and_non_trivial_figures(tmp_path):
+    p = cosim("--mode", "both", "--stop-time", "30", "--inverse-inertia", "15", "--out", str(tmp_path))
+    assert p.returncode == 0, p.stderr
+    assert "x-y tracking RMS" in p.stdout and "real time" in p.stdout
+    header = (tmp_path / "paper_experiment.csv").read_text().split("\n", 1)[0].split(",")
+    assert header[: len(csv_out.REQUIRED)] == csv_out.REQUIRED
+    rows = np.loadtxt(tmp_path / "paper_experiment.csv", delimiter=",", skiprows=1)
+    assert rows.shape[0] == 30000
+    pngs = sorted(f for f in os.listdir(tmp_path) if f.endswith(".png"))
+    assert "paper_experiment_comparison.png" in pngs
+    for kind in ("trajectory_3d", "xy_path", "xyz_time", "inverse_inertia", "attitude"):
+        assert f"paper_experiment_{kind}.png" in pngs and f"paper_experiment_fixed_{kind}.png" in pngs
+    for f in pngs:
+        path = tmp_path / f
+        assert 15_000 < path.stat().st_size < 2_000_000, f
+        pixels = image.imread(path)[..., :3]
+        # Not blank: many distinct colours, a real spread of intensity.
+        assert pixels.std() > 0.05, f
+        assert len(np.unique(pixels.reshape(-1, 3), axis=0)) > 50, f
+
+
+@pytest.mark.parametrize(
+    "args, expected",
+    [
+        (["--controller-fmu", "/nonexistent/Controller.fmu"], "FMU not found"),
+        (["--set", "plant.Jxx=0.05"], "unknown parameter 'plant.Jxx'"),
+        (["--set", "plant.Jx=abc"], "'abc' is not a valid Real value"),
+        (["--set", "plant.Jx=-1"], "refused by QuadrotorPlant: fmi2SetReal: Jx = -1"),
+        (["--step", "0"], "--step must be a positive number"),
+        (["--step", "-0.001"], "--step must be a positive number"),
+        (["--step", "abc"], "invalid float value"),
+        (["--ssp", "/nonexistent.ssp"], "system description not found"),
+        (["--set", "Jx=0.05"], "must start with 'controller.' or 'plant.'"),
+    ],
+)
+def test_bad_input_gives_a_one_line_error_and_exit_status_2(args, expected, tmp_path):
+    p = cosim(*args, "--stop-time", "1", "--no-plots", "--out", str(tmp_path))
+    assert p.returncode == 2, (p.returncode, p.stdout, p.stderr)
+    assert expected in p.stderr, p.stderr
+    assert "Traceback" not in p.stderr
+    # One error line (argparse also prints its usage above it).
+    assert len([line for line in p.stderr.splitlines() if "error:" in line]) == 1, p.stderr
+
+
+def test_controller_fmu_override_is_used(tmp_path):
+    p = cosim("--controller-fmu", CONTROLLER_FMU, "--stop-time", "2", "--no-plots", "--out", str(tmp_path))
+    assert p.returncode == 0, p.stderr
