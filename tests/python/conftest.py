@@ -18,11 +18,12 @@ SSP = os.path.join(DIST, "PaperExperiment.ssp")
 CONTROLLER_FMU = os.path.join(DIST, "MixingAdaptiveController.fmu")
 PLANT_FMU = os.path.join(DIST, "QuadrotorPlant.fmu")
 CLOSED_LOOP_BIN = os.path.join(ROOT, "target", "release", "closed-loop")
+NATIVE_BIN = os.path.join(ROOT, "target", "release", "cosim-native")
 
 
 @pytest.fixture(scope="session", autouse=True)
 def packaged():
-    for p in (SSP, CONTROLLER_FMU, PLANT_FMU, CLOSED_LOOP_BIN):
+    for p in (SSP, CONTROLLER_FMU, PLANT_FMU, CLOSED_LOOP_BIN, NATIVE_BIN):
         if not os.path.exists(p):
             pytest.exit(f"{p} is missing: run packaging/build_fmus.sh first", returncode=3)
 

@@ -50,3 +50,20 @@ def test_jacobi_and_gauss_seidel_differ_only_by_the_one_step_actuation_delay():
     assert relative_difference(j.column("x"), gs.column("x")) > 1e-9
     # ...but the same flight to well under a millimetre.
     assert np.max(np.abs(j.column("x") - gs.column("x"))) < 1e-3
+
+
+def test_native_rust_master_matches_fmpy_to_1e_9(tmp_path):
+    import subprocess
+
+    from conftest import NATIVE_BIN
+
+    out = tmp_path / "native.csv"
+    p = subprocess.run([NATIVE_BIN, "--ssp", SSP, "--out", str(out)], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    native = np.genfromtxt(out, delimiter=",", names=True)
+    r = fmpy_run(None)
+    assert len(native) == r.data.shape[0]
+    assert np.array_equal(native["time"], r.column("time"))
+    for name in COMPARED:
+        d = relative_difference(native[name], r.column(name))
+        assert d <= 1e-9, (name, d)

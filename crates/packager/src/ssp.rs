@@ -178,3 +178,194 @@ pub fn write_ssp(path: &Path, ssd: String, fmus: &[&Path]) -> Result<(), String>
     }
     crate::archive::write_zip(path, entries)
 }
+
+/// What a master needs from an SSD: components (with FMU source and bound parameters), the
+/// connections, and the default experiment.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SystemDescription {
+    pub name: String,
+    pub components: Vec<ComponentDescription>,
+    pub connections: Vec<Connection>,
+    pub stop_time: f64,
+    pub step_size: Option<f64>,
+}
+
+/// One component of the SSD: instance name, FMU source inside the SSP, bound parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ComponentDescription {
+    pub name: String,
+    pub source: String,
+    pub parameters: Vec<BoundParameter>,
+}
+
+/// A parameter value bound in the SSD: name, SSV type element (Real, Integer, ...), value text.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BoundParameter {
+    pub name: String,
+    pub ty: String,
+    pub value: String,
+}
+
+/// Parses the SystemStructure.ssd text (the subset this project writes and SSP 1.0 defines).
+pub fn read_system_structure(text: &str) -> Result<SystemDescription, String> {
+    use quick_xml::events::Event;
+    let mut reader = quick_xml::Reader::from_str(text);
+    let mut sys = SystemDescription {
+        name: String::new(),
+        components: Vec::new(),
+        connections: Vec::new(),
+        stop_time: 0.0,
+        step_size: None,
+    };
+    let mut parameter: Option<String> = None;
+    loop {
+        let event = reader
+            .read_event()
+            .map_err(|e| format!("SystemStructure.ssd: {e}"))?;
+        let (Event::Start(e) | Event::Empty(e)) = &event else {
+            if matches!(event, Event::Eof) {
+                break;
+            }
+            continue;
+        };
+        let attr = |key: &str| -> Option<String> {
+            e.attributes()
+                .flatten()
+                .find(|a| a.key.as_ref() == key.as_bytes())
+                .and_then(|a| a.unescape_value().ok().map(|v| v.into_owned()))
+        };
+        let need = |key: &str| {
+            attr(key).ok_or_else(|| format!("SystemStructure.ssd: element without {key}"))
+        };
+        let local = e.local_name();
+        match local.as_ref() {
+            b"SystemStructureDescription" => sys.name = attr("name").unwrap_or_default(),
+            b"Component" => sys.components.push(ComponentDescription {
+                name: need("name")?,
+                source: need("source")?,
+                parameters: Vec::new(),
+            }),
+            b"Parameter" => parameter = attr("name"),
+            b"Real" | b"Integer" | b"Boolean" | b"String" if parameter.is_some() => {
+                let ty = String::from_utf8_lossy(local.as_ref()).into_owned();
+                let value = need("value")?;
+                if let (Some(p), Some(c)) = (parameter.take(), sys.components.last_mut()) {
+                    c.parameters.push(BoundParameter { name: p, ty, value });
+                }
+            }
+            b"Connection" => sys.connections.push(Connection {
+                from_element: need("startElement")?,
+                from_connector: need("startConnector")?,
+                to_element: need("endElement")?,
+                to_connector: need("endConnector")?,
+            }),
+            b"DefaultExperiment" => {
+                sys.stop_time = attr("stopTime").and_then(|v| v.parse().ok()).unwrap_or(0.0)
+            }
+            b"FixedStepAlgorithm" => {
+                sys.step_size = attr("baseStepSize").and_then(|v| v.parse().ok())
+            }
+            _ => {}
+        }
+    }
+    Ok(sys)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn md(path: &str) -> ModelDescription {
+        let text = std::fs::read_to_string(format!(
+            "{}/../../modelDescription/{path}",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap();
+        fmi2_description::parse(&text).unwrap()
+    }
+
+    #[test]
+    fn connects_every_measurement_and_every_pwm_name_to_name() {
+        let (c, p) = (md("MixingAdaptiveController.xml"), md("QuadrotorPlant.xml"));
+        let elements = [
+            Element {
+                name: "controller",
+                md: &c,
+                parameters: &[],
+            },
+            Element {
+                name: "plant",
+                md: &p,
+                parameters: &[],
+            },
+        ];
+        let conns = connections(&elements);
+        let to_controller: Vec<_> = conns
+            .iter()
+            .filter(|c| c.to_element == "controller")
+            .map(|c| c.to_connector.as_str())
+            .collect();
+        assert_eq!(to_controller, mixing_names());
+        let to_plant: Vec<_> = conns
+            .iter()
+            .filter(|c| c.to_element == "plant")
+            .map(|c| c.to_connector.as_str())
+            .collect();
+        assert_eq!(to_plant, ["u1", "u2", "u3", "u4"]);
+        assert!(conns
+            .iter()
+            .all(|c| c.from_connector == c.to_connector && c.from_element != c.to_element));
+    }
+
+    fn mixing_names() -> Vec<&'static str> {
+        vec![
+            "x",
+            "y",
+            "z",
+            "vx",
+            "vy",
+            "vz",
+            "theta",
+            "phi",
+            "psi",
+            "theta_dot",
+            "phi_dot",
+            "psi_dot",
+        ]
+    }
+
+    #[test]
+    fn what_is_written_is_read_back() {
+        let (c, p) = (md("MixingAdaptiveController.xml"), md("QuadrotorPlant.xml"));
+        let elements = [
+            Element {
+                name: "controller",
+                md: &c,
+                parameters: &[("trajectory", "Integer", "1")],
+            },
+            Element {
+                name: "plant",
+                md: &p,
+                parameters: &[],
+            },
+        ];
+        let text = system_structure("PaperExperiment", &elements, 93.0, 0.001);
+        let sys = read_system_structure(&text).unwrap();
+        assert_eq!(sys.name, "PaperExperiment");
+        assert_eq!(sys.connections, connections(&elements));
+        assert_eq!(sys.stop_time, 93.0);
+        assert_eq!(sys.step_size, Some(0.001));
+        assert_eq!(sys.components[0].name, "controller");
+        assert_eq!(
+            sys.components[0].source,
+            "resources/MixingAdaptiveController.fmu"
+        );
+        let bound = BoundParameter {
+            name: "trajectory".into(),
+            ty: "Integer".into(),
+            value: "1".into(),
+        };
+        assert_eq!(sys.components[0].parameters, vec![bound]);
+        assert_eq!(sys.components[1].source, "resources/QuadrotorPlant.fmu");
+    }
+}

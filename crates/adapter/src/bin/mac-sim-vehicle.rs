@@ -1,0 +1,72 @@
+//! mac-sim-vehicle CONFIG.toml [--bind ADDR]
+//! Serves the simulated quadrotor over MAVLink/UDP. Prints `listening on ADDR` first, then runs
+//! until SIGINT/SIGTERM, the run limit, or the adapter going silent; prints its status at the end.
+
+use mac_adapter::config::{read_file, SimServerConfig};
+use mac_adapter::sim_server::SimServer;
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+
+const USAGE: &str = "usage: mac-sim-vehicle CONFIG.toml [--bind ADDR]";
+
+fn main() -> ExitCode {
+    let mut args = std::env::args().skip(1);
+    let mut config = None;
+    let mut bind = None;
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--bind" => bind = args.next(),
+            "-h" | "--help" => {
+                println!("{USAGE}");
+                return ExitCode::SUCCESS;
+            }
+            _ if config.is_none() => config = Some(PathBuf::from(a)),
+            _ => {
+                eprintln!("{USAGE}");
+                return ExitCode::from(2);
+            }
+        }
+    }
+    let Some(path) = config else {
+        eprintln!("{USAGE}");
+        return ExitCode::from(2);
+    };
+    let mut cfg: SimServerConfig = match read_file(&path) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("mac-sim-vehicle: {}: {e}", path.display());
+            return ExitCode::from(2);
+        }
+    };
+    if let Some(b) = bind {
+        match b.parse() {
+            Ok(a) => cfg.bind = a,
+            Err(e) => {
+                eprintln!("mac-sim-vehicle: --bind {b}: {e}");
+                return ExitCode::from(2);
+            }
+        }
+    }
+    let server = match SimServer::new(&cfg) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("mac-sim-vehicle: {}: {e}", path.display());
+            return ExitCode::from(2);
+        }
+    };
+    let stop = Arc::new(AtomicBool::new(false));
+    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        if signal_hook::flag::register(sig, stop.clone()).is_err() {
+            return ExitCode::FAILURE;
+        }
+    }
+    println!("listening on {}", server.local_addr());
+    let _ = std::io::stdout().flush();
+    let (why, st) = server.run(&stop);
+    println!("stopped: {why:?}");
+    println!("{st:?}");
+    ExitCode::SUCCESS
+}

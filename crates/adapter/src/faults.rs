@@ -1,0 +1,102 @@
+//! Fault injection for the simulated vehicle's link: loss (both directions), added delay,
+//! single-byte corruption, and stalls (nothing sent for a while). Seeded ChaCha8, so a fault
+//! pattern is the same on every run with the same file.
+
+use crate::config::FaultConfig;
+use crate::link::MavSocket;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::collections::VecDeque;
+
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct FaultCounters {
+    pub lost_out: u64,
+    pub lost_in: u64,
+    pub corrupted: u64,
+    pub delayed: u64,
+    /// Datagrams not sent because a stall was on.
+    pub withheld: u64,
+    pub stalls: u64,
+}
+
+pub struct Faults {
+    cfg: FaultConfig,
+    rng: ChaCha8Rng,
+    queue: VecDeque<(i64, [u8; 280], usize)>,
+    stall_until_ns: Option<i64>,
+    next_stall_t: Option<f64>,
+    pub counters: FaultCounters,
+}
+
+impl Faults {
+    pub fn new(cfg: &FaultConfig) -> Self {
+        Faults {
+            cfg: cfg.clone(),
+            rng: ChaCha8Rng::seed_from_u64(cfg.seed),
+            queue: VecDeque::with_capacity(1024),
+            stall_until_ns: None,
+            next_stall_t: cfg.stall_start_s,
+            counters: FaultCounters::default(),
+        }
+    }
+
+    /// Starts or ends a stall; `sim_t` is the vehicle clock, `now` the monotonic clock (ns).
+    pub fn update_stall(&mut self, sim_t: f64, now: i64) {
+        if let Some(until) = self.stall_until_ns {
+            if now >= until {
+                self.stall_until_ns = None;
+            }
+        }
+        if let Some(start) = self.next_stall_t {
+            if self.stall_until_ns.is_none() && sim_t >= start {
+                self.stall_until_ns = Some(now + (self.cfg.stall_duration_s * 1e9) as i64);
+                self.counters.stalls += 1;
+                self.next_stall_t = self.cfg.stall_repeat_s.map(|r| start + r);
+            }
+        }
+    }
+
+    pub fn stalled(&self) -> bool {
+        self.stall_until_ns.is_some()
+    }
+
+    /// Whether an incoming datagram is lost.
+    pub fn lose_incoming(&mut self) -> bool {
+        let lost = self.cfg.loss_rate > 0.0 && self.rng.gen::<f64>() < self.cfg.loss_rate;
+        self.counters.lost_in += lost as u64;
+        lost
+    }
+
+    /// Sends a frame through the faults.
+    pub fn send(&mut self, sock: &mut MavSocket, mut frame: [u8; 280], len: usize, now: i64) {
+        if self.stalled() {
+            self.counters.withheld += 1;
+            return;
+        }
+        if self.cfg.loss_rate > 0.0 && self.rng.gen::<f64>() < self.cfg.loss_rate {
+            self.counters.lost_out += 1;
+            return;
+        }
+        if self.cfg.corrupt_rate > 0.0 && self.rng.gen::<f64>() < self.cfg.corrupt_rate {
+            let i = self.rng.gen_range(0..len);
+            frame[i] ^= self.rng.gen_range(1..=255u8);
+            self.counters.corrupted += 1;
+        }
+        if self.cfg.delay_s > 0.0 {
+            self.counters.delayed += 1;
+            self.queue
+                .push_back((now + (self.cfg.delay_s * 1e9) as i64, frame, len));
+        } else {
+            sock.send_raw(&frame[..len]);
+        }
+    }
+
+    /// Sends the delayed frames that are due.
+    pub fn pump(&mut self, sock: &mut MavSocket, now: i64) {
+        while self.queue.front().is_some_and(|(due, _, _)| *due <= now) {
+            if let Some((_, frame, len)) = self.queue.pop_front() {
+                sock.send_raw(&frame[..len]);
+            }
+        }
+    }
+}

@@ -1,0 +1,27 @@
+//! The hardware adapter: the mixing adaptive controller of the root crate bound to a vehicle,
+//! in real time or lockstep, with arming, watchdog, failsafe and a flight log.
+//!
+//! - [`vehicle`]: the ros2_control-shaped interface and its lifecycle/output guard
+//! - [`mavlink_vehicle`], [`sim_vehicle`]: the two vehicles; [`link`]: MAVLink over UDP
+//! - [`frames`]: the one place where z-up (paper) meets NED/FRD (wire)
+//! - [`rt_loop`]: the loop; [`clock`]: deadlines and real-time requests; [`stats`]: histograms
+//! - [`safety`]: arming/watchdog/failsafe; [`flight_log`]: SPSC queue → CSV writer thread
+//! - [`config`]: the TOML files; [`sim_server`], [`faults`], [`plant_backend`]: mac-sim-vehicle
+
+pub mod clock;
+pub mod config;
+pub mod faults;
+pub mod flight_log;
+pub mod frames;
+pub mod link;
+pub mod mavlink_vehicle;
+pub mod plant_backend;
+pub mod rt_loop;
+pub mod safety;
+pub mod sim_server;
+pub mod sim_vehicle;
+pub mod stats;
+pub mod vehicle;
+
+pub use config::{AdapterConfig, SimServerConfig};
+pub use rt_loop::{run, RunReport};

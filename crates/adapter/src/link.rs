@@ -1,0 +1,211 @@
+//! MAVLink 2 over one UDP socket, one message per datagram, shared by the adapter's vehicle and
+//! the simulated vehicle. Encoding and decoding work on stack buffers: nothing allocates per
+//! message. A datagram that is not a whole, CRC-valid MAVLink 2 frame is counted and dropped.
+
+use mavlink::dialects::common::MavMessage;
+use mavlink::{MAVLinkV2MessageRaw, MavHeader, MavlinkVersion, Message};
+use std::io;
+use std::net::{SocketAddr, UdpSocket};
+use std::time::Duration;
+
+const STX_V2: u8 = 0xFD;
+/// STX + 9 header bytes.
+const HEADER_LEN: usize = 10;
+const CRC_LEN: usize = 2;
+
+/// Counters of one link end.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct LinkCounters {
+    pub sent: u64,
+    pub received: u64,
+    /// Datagrams that were not a valid frame (bad CRC, truncated, unknown id, signed).
+    pub corrupt: u64,
+    /// Valid datagrams from an address other than the peer.
+    pub foreign: u64,
+    pub send_errors: u64,
+}
+
+/// Why a datagram was rejected.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DecodeError {
+    NotMavlink2,
+    Truncated,
+    Unsupported,
+    BadCrc,
+    Unparsable,
+}
+
+/// Parses exactly one MAVLink 2 frame from `data`.
+pub fn decode(data: &[u8]) -> Result<(MavHeader, MavMessage), DecodeError> {
+    if data.len() < HEADER_LEN + CRC_LEN || data[0] != STX_V2 {
+        return Err(DecodeError::NotMavlink2);
+    }
+    // Incompatibility flags (signing, 32-bit system ids) are not used on this link.
+    if data[2] != 0 {
+        return Err(DecodeError::Unsupported);
+    }
+    let len = HEADER_LEN + data[1] as usize + CRC_LEN;
+    if data.len() != len {
+        return Err(DecodeError::Truncated);
+    }
+    let mut raw = MAVLinkV2MessageRaw::new();
+    raw.as_mut_slice()[..len].copy_from_slice(data);
+    if !raw.has_valid_crc::<MavMessage>() {
+        return Err(DecodeError::BadCrc);
+    }
+    let header = MavHeader {
+        system_id: raw.system_id(),
+        component_id: raw.component_id(),
+        sequence: raw.sequence(),
+    };
+    MavMessage::parse(MavlinkVersion::V2, raw.message_id(), raw.payload())
+        .map(|m| (header, m))
+        .map_err(|_| DecodeError::Unparsable)
+}
+
+/// Serialises `msg` into `buf`, returning the frame length.
+pub fn encode(buf: &mut [u8; 280], header: MavHeader, msg: &MavMessage) -> usize {
+    let mut w: &mut [u8] = &mut buf[..];
+    // 280 bytes hold the largest MAVLink 2 frame, so the write cannot fail.
+    mavlink::write_v2_msg(&mut w, header, msg).unwrap_or(0)
+}
+
+/// One end of the link.
+pub struct MavSocket {
+    socket: UdpSocket,
+    peer: Option<SocketAddr>,
+    system_id: u8,
+    component_id: u8,
+    sequence: u8,
+    pub counters: LinkCounters,
+    rx: [u8; 512],
+    tx: [u8; 280],
+}
+
+impl MavSocket {
+    /// Binds `local`; `peer` None means "learn it from the first valid datagram".
+    pub fn bind(
+        local: SocketAddr,
+        peer: Option<SocketAddr>,
+        system_id: u8,
+        component_id: u8,
+    ) -> io::Result<Self> {
+        let socket = UdpSocket::bind(local)?;
+        Ok(MavSocket {
+            socket,
+            peer,
+            system_id,
+            component_id,
+            sequence: 0,
+            counters: LinkCounters::default(),
+            rx: [0; 512],
+            tx: [0; 280],
+        })
+    }
+
+    pub fn local_addr(&self) -> io::Result<SocketAddr> {
+        self.socket.local_addr()
+    }
+
+    pub fn peer(&self) -> Option<SocketAddr> {
+        self.peer
+    }
+
+    /// `None`: non-blocking; `Some(d)`: each receive blocks at most `d`.
+    pub fn set_wait(&self, wait: Option<Duration>) -> io::Result<()> {
+        match wait {
+            None => self.socket.set_nonblocking(true),
+            Some(d) => {
+                self.socket.set_nonblocking(false)?;
+                self.socket.set_read_timeout(Some(d))
+            }
+        }
+    }
+
+    /// Encodes `msg` with this end's header (no send): for fault injection on the raw bytes.
+    pub fn frame(&mut self, msg: &MavMessage) -> ([u8; 280], usize) {
+        let header = MavHeader {
+            system_id: self.system_id as u32,
+            component_id: self.component_id,
+            sequence: self.sequence,
+        };
+        self.sequence = self.sequence.wrapping_add(1);
+        let n = encode(&mut self.tx, header, msg);
+        (self.tx, n)
+    }
+
+    /// Sends raw bytes to the peer (silently nothing while the peer is unknown).
+    pub fn send_raw(&mut self, bytes: &[u8]) {
+        if let Some(peer) = self.peer {
+            match self.socket.send_to(bytes, peer) {
+                Ok(_) => self.counters.sent += 1,
+                Err(_) => self.counters.send_errors += 1,
+            }
+        }
+    }
+
+    pub fn send(&mut self, msg: &MavMessage) {
+        let (buf, n) = self.frame(msg);
+        self.send_raw(&buf[..n]);
+    }
+
+    /// Receives one datagram. `Ok(None)`: nothing (would block / timed out), or a datagram that
+    /// was counted and dropped (corrupt or foreign).
+    pub fn recv(&mut self) -> io::Result<Option<(MavHeader, MavMessage)>> {
+        let (n, from) = match self.socket.recv_from(&mut self.rx) {
+            Ok(r) => r,
+            Err(e)
+                if e.kind() == io::ErrorKind::WouldBlock || e.kind() == io::ErrorKind::TimedOut =>
+            {
+                return Ok(None)
+            }
+            // Linux reports an earlier ICMP "port unreachable" here; the peer may come back.
+            Err(e) if e.kind() == io::ErrorKind::ConnectionRefused => return Ok(None),
+            Err(e) => return Err(e),
+        };
+        match decode(&self.rx[..n]) {
+            Err(_) => {
+                self.counters.corrupt += 1;
+                Ok(None)
+            }
+            Ok(m) => match self.peer {
+                Some(p) if p != from => {
+                    self.counters.foreign += 1;
+                    Ok(None)
+                }
+                _ => {
+                    self.peer = Some(from);
+                    self.counters.received += 1;
+                    Ok(Some(m))
+                }
+            },
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mavlink::dialects::common::HEARTBEAT_DATA;
+
+    #[test]
+    fn every_single_byte_corruption_is_rejected() {
+        let mut buf = [0u8; 280];
+        let header = MavHeader {
+            system_id: 1,
+            component_id: 1,
+            sequence: 3,
+        };
+        let msg = MavMessage::HEARTBEAT(HEARTBEAT_DATA::default());
+        let n = encode(&mut buf, header, &msg);
+        assert!(decode(&buf[..n]).is_ok());
+        for i in 0..n {
+            for flip in [0x01u8, 0x80, 0xFF] {
+                let mut bad = buf;
+                bad[i] ^= flip;
+                assert!(decode(&bad[..n]).is_err(), "byte {i} ^ {flip:#x} accepted");
+            }
+        }
+        assert_eq!(decode(&buf[..n - 1]), Err(DecodeError::Truncated));
+    }
+}

@@ -1,0 +1,221 @@
+//! The vehicle interface, shaped like a ros2_control hardware interface:
+//! configure → activate → periodic read(t, dt) / write(t, dt) → deactivate.
+//!
+//! Implementations ([`crate::mavlink_vehicle`], [`crate::sim_vehicle`]) only move data; the
+//! lifecycle and the "no thrust unless active and armed" rule live once, in [`Hardware`].
+
+use crate::link::LinkCounters;
+use mixing_adaptive::Measurements;
+use std::fmt;
+
+/// One measurement from the vehicle, stamped with the vehicle's own time.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Sample {
+    pub time_usec: u64,
+    pub measurements: Measurements,
+}
+
+/// What `read` should do when no new sample is there yet.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ReadMode {
+    /// Take what has arrived, never block (real-time clocking).
+    Poll,
+    /// Block until a new sample arrives or `timeout_s` of wall time passes (lockstep).
+    Wait { timeout_s: f64 },
+}
+
+/// Result of one `read`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ReadOutcome {
+    /// A sample newer than any before.
+    New(Sample),
+    /// Nothing new (real time: not yet; lockstep: the wait timed out).
+    Nothing,
+}
+
+/// Link health as seen by the adapter.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct LinkStats {
+    pub link: LinkCounters,
+    /// Measurements that arrived but were not newer than the last one (duplicates, reordering).
+    pub stale_samples: u64,
+    /// Messages of a kind or frame the adapter does not use.
+    pub ignored: u64,
+    pub heartbeats_received: u64,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum VehicleError {
+    Io(String),
+    /// A call that the lifecycle state does not allow, e.g. write before activate.
+    Lifecycle {
+        call: &'static str,
+        state: Lifecycle,
+    },
+    /// A thrust command while not armed.
+    NotArmed,
+}
+
+impl fmt::Display for VehicleError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            VehicleError::Io(e) => write!(f, "vehicle I/O: {e}"),
+            VehicleError::Lifecycle { call, state } => {
+                write!(f, "{call} is not allowed while {state:?}")
+            }
+            VehicleError::NotArmed => write!(f, "thrust command refused: vehicle not armed"),
+        }
+    }
+}
+
+impl std::error::Error for VehicleError {}
+
+impl From<std::io::Error> for VehicleError {
+    fn from(e: std::io::Error) -> Self {
+        VehicleError::Io(e.to_string())
+    }
+}
+
+/// The raw operations a vehicle implements; call them through [`Hardware`].
+pub trait Vehicle: Send {
+    /// Open resources (sockets, files); no traffic yet.
+    fn on_configure(&mut self, lockstep: bool) -> Result<(), VehicleError>;
+    /// Start talking to the vehicle (heartbeats).
+    fn on_activate(&mut self) -> Result<(), VehicleError>;
+    /// Stop talking; resources stay open.
+    fn on_deactivate(&mut self) -> Result<(), VehicleError>;
+    fn read(&mut self, t: f64, dt: f64, mode: ReadMode) -> Result<ReadOutcome, VehicleError>;
+    /// Send PWM u1..u4 (already clamped); `armed` false means a motors-off command.
+    fn send_pwm(
+        &mut self,
+        t: f64,
+        dt: f64,
+        pwm: &[f64; 4],
+        armed: bool,
+    ) -> Result<(), VehicleError>;
+    /// Ask the vehicle to arm or disarm; the answer shows up in [`Vehicle::is_armed`].
+    fn request_arm(&mut self, arm: bool) -> Result<(), VehicleError>;
+    /// The vehicle's own word on being armed (ACK / heartbeat).
+    fn is_armed(&self) -> bool;
+    fn stats(&self) -> LinkStats;
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Lifecycle {
+    Unconfigured,
+    Inactive,
+    Active,
+}
+
+/// A motor command as the control loop asks for it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Command {
+    MotorsOff,
+    Pwm([f64; 4]),
+}
+
+/// Wraps a [`Vehicle`] with its lifecycle state and the output guard: PWM is clamped to
+/// [pwm_min, pwm_max], a non-finite PWM becomes motors-off, and thrust is refused unless the
+/// interface is active and the vehicle armed. Motors-off is always allowed while active.
+pub struct Hardware<V> {
+    vehicle: V,
+    state: Lifecycle,
+    pwm_min: f64,
+    pwm_max: f64,
+    /// Commands turned into motors-off because they held NaN/∞.
+    pub non_finite_commands: u64,
+    /// Last PWM actually sent (zeros for motors-off).
+    pub last_sent: [f64; 4],
+}
+
+impl<V: Vehicle> Hardware<V> {
+    pub fn new(vehicle: V, pwm_min: f64, pwm_max: f64) -> Self {
+        Hardware {
+            vehicle,
+            state: Lifecycle::Unconfigured,
+            pwm_min,
+            pwm_max,
+            non_finite_commands: 0,
+            last_sent: [0.0; 4],
+        }
+    }
+
+    pub fn state(&self) -> Lifecycle {
+        self.state
+    }
+
+    pub fn vehicle(&self) -> &V {
+        &self.vehicle
+    }
+
+    fn require(&self, call: &'static str, want: Lifecycle) -> Result<(), VehicleError> {
+        if self.state == want {
+            Ok(())
+        } else {
+            Err(VehicleError::Lifecycle {
+                call,
+                state: self.state,
+            })
+        }
+    }
+
+    pub fn configure(&mut self, lockstep: bool) -> Result<(), VehicleError> {
+        self.require("configure", Lifecycle::Unconfigured)?;
+        self.vehicle.on_configure(lockstep)?;
+        self.state = Lifecycle::Inactive;
+        Ok(())
+    }
+
+    pub fn activate(&mut self) -> Result<(), VehicleError> {
+        self.require("activate", Lifecycle::Inactive)?;
+        self.vehicle.on_activate()?;
+        self.state = Lifecycle::Active;
+        Ok(())
+    }
+
+    pub fn deactivate(&mut self) -> Result<(), VehicleError> {
+        self.require("deactivate", Lifecycle::Active)?;
+        self.vehicle.on_deactivate()?;
+        self.state = Lifecycle::Inactive;
+        Ok(())
+    }
+
+    pub fn read(&mut self, t: f64, dt: f64, mode: ReadMode) -> Result<ReadOutcome, VehicleError> {
+        self.require("read", Lifecycle::Active)?;
+        self.vehicle.read(t, dt, mode)
+    }
+
+    pub fn write(&mut self, t: f64, dt: f64, cmd: &Command) -> Result<(), VehicleError> {
+        self.require("write", Lifecycle::Active)?;
+        let pwm = match cmd {
+            Command::Pwm(p) if p.iter().all(|u| u.is_finite()) => {
+                if !self.vehicle.is_armed() {
+                    return Err(VehicleError::NotArmed);
+                }
+                Some(p.map(|u| u.clamp(self.pwm_min, self.pwm_max)))
+            }
+            Command::Pwm(_) => {
+                self.non_finite_commands += 1;
+                None
+            }
+            Command::MotorsOff => None,
+        };
+        let armed = pwm.is_some();
+        let pwm = pwm.unwrap_or([0.0; 4]);
+        self.last_sent = pwm;
+        self.vehicle.send_pwm(t, dt, &pwm, armed)
+    }
+
+    pub fn request_arm(&mut self, arm: bool) -> Result<(), VehicleError> {
+        self.require("request_arm", Lifecycle::Active)?;
+        self.vehicle.request_arm(arm)
+    }
+
+    pub fn is_armed(&self) -> bool {
+        self.vehicle.is_armed()
+    }
+
+    pub fn stats(&self) -> LinkStats {
+        self.vehicle.stats()
+    }
+}

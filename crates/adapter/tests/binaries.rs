@@ -1,0 +1,71 @@
+//! The mac-sim-vehicle binary serves a lockstep flight to the adapter and stops by itself when
+//! the adapter goes silent.
+
+mod common;
+
+use common::*;
+use mac_adapter::config::Clocking;
+use mac_adapter::mavlink_vehicle::MavlinkVehicle;
+use std::io::{BufRead, BufReader, Read};
+use std::process::{Command, Stdio};
+use std::sync::atomic::AtomicBool;
+use std::time::{Duration, Instant};
+
+#[test]
+fn sim_vehicle_binary_flies_lockstep_and_exits_when_idle() {
+    let dir = temp_dir("bin");
+    let sim_cfg = dir.join("sim.toml");
+    std::fs::write(
+        &sim_cfg,
+        "bind = \"127.0.0.1:0\"\nmode = \"lockstep\"\nidle_timeout_s = 0.5\nmax_run_s = 60.0\n",
+    )
+    .unwrap();
+    let mut sim = Command::new(env!("CARGO_BIN_EXE_mac-sim-vehicle"))
+        .arg(&sim_cfg)
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut out = BufReader::new(sim.stdout.take().unwrap());
+    let mut first = String::new();
+    out.read_line(&mut first).unwrap();
+    let addr = first
+        .trim()
+        .strip_prefix("listening on ")
+        .unwrap()
+        .parse()
+        .unwrap();
+
+    let mut cfg = adapter_config(Clocking::Lockstep, &dir.join("log.csv"));
+    cfg.vehicle.mavlink.remote = addr;
+    cfg.clock.flight_s = Some(2.0);
+    let r = mac_adapter::run(
+        &cfg,
+        MavlinkVehicle::new(&cfg.vehicle.mavlink),
+        &AtomicBool::new(false),
+        |_| {},
+    )
+    .unwrap();
+    assert_eq!(r.flight_periods, 4000);
+    assert_eq!(r.failsafes, 0);
+
+    let t0 = Instant::now();
+    let status = loop {
+        if let Some(s) = sim.try_wait().unwrap() {
+            break s;
+        }
+        assert!(
+            t0.elapsed() < Duration::from_secs(10),
+            "sim vehicle did not stop"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    assert!(status.success());
+    let mut rest = String::new();
+    out.read_to_string(&mut rest).unwrap();
+    assert!(rest.contains("stopped: Idle"), "{rest}");
+    assert!(
+        rest.contains("last_command: [0.0, 0.0, 0.0, 0.0]"),
+        "{rest}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

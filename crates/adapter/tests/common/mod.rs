@@ -1,0 +1,164 @@
+//! Shared set-up for the integration tests: loopback only, ephemeral ports, bounded runs.
+#![allow(dead_code)]
+
+use mac_adapter::config::{AdapterConfig, Clocking, SimServerConfig, VehicleKind};
+use mac_adapter::flight_log::read_csv;
+use mac_adapter::mavlink_vehicle::MavlinkVehicle;
+use mac_adapter::sim_server::{SimServer, SimStatus, SimStop};
+use mac_adapter::RunReport;
+use mixing_adaptive::closed_loop::Record;
+use mixing_adaptive::config::ReferenceSource;
+use mixing_adaptive::{ControllerOutput, Measurements, References};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard};
+
+/// Real-time tests share 2 cores: run them one at a time.
+pub fn serial() -> MutexGuard<'static, ()> {
+    static LOCK: Mutex<()> = Mutex::new(());
+    LOCK.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+pub fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("mac-adapter-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+pub fn sim_config(mode: Clocking) -> SimServerConfig {
+    SimServerConfig {
+        bind: "127.0.0.1:0".parse().unwrap(),
+        mode,
+        max_run_s: Some(300.0),
+        idle_timeout_s: 1.0,
+        ..SimServerConfig::default()
+    }
+}
+
+pub fn adapter_config(mode: Clocking, log: &Path) -> AdapterConfig {
+    let mut c = AdapterConfig::default();
+    c.clock.mode = mode;
+    c.clock.max_run_s = Some(200.0);
+    c.vehicle.kind = VehicleKind::Mavlink;
+    c.vehicle.mavlink.local = "127.0.0.1:0".parse().unwrap();
+    c.log.path = Some(log.to_path_buf());
+    c.controller.reference = ReferenceSource::PaperSquare;
+    // Shared CI cores: do not ask for SCHED_FIFO or locked memory in tests.
+    c.realtime.fifo_priority = 0;
+    c.realtime.lock_memory = false;
+    c.safety.arm_after_healthy_s = 0.05;
+    c
+}
+
+/// Starts the simulated vehicle on its own thread.
+pub struct RunningSim {
+    pub addr: std::net::SocketAddr,
+    pub status: Arc<Mutex<SimStatus>>,
+    stop: Arc<AtomicBool>,
+    handle: std::thread::JoinHandle<(SimStop, SimStatus)>,
+}
+
+impl RunningSim {
+    pub fn start(cfg: &SimServerConfig) -> Self {
+        let server = SimServer::new(cfg).unwrap();
+        let addr = server.local_addr();
+        let status = server.status();
+        let stop = Arc::new(AtomicBool::new(false));
+        let s2 = stop.clone();
+        let handle = std::thread::spawn(move || server.run(&s2));
+        RunningSim {
+            addr,
+            status,
+            stop,
+            handle,
+        }
+    }
+
+    pub fn now(&self) -> SimStatus {
+        *self.status.lock().unwrap()
+    }
+
+    pub fn finish(self) -> (SimStop, SimStatus) {
+        self.stop.store(true, Ordering::Relaxed);
+        self.handle.join().unwrap()
+    }
+}
+
+/// Flies the adapter (this thread) against a simulated vehicle (another thread).
+pub fn fly(sim: &SimServerConfig, adapter: &mut AdapterConfig) -> (RunReport, SimStatus) {
+    let running = RunningSim::start(sim);
+    adapter.vehicle.mavlink.remote = running.addr;
+    let stop = AtomicBool::new(false);
+    let report = mac_adapter::run(
+        adapter,
+        MavlinkVehicle::new(&adapter.vehicle.mavlink),
+        &stop,
+        |_| {},
+    )
+    .unwrap();
+    let (_, status) = running.finish();
+    (report, status)
+}
+
+/// A flight log read back.
+pub struct Log {
+    pub header: Vec<String>,
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl Log {
+    pub fn read(path: &Path) -> Log {
+        let (header, rows) = read_csv(path).unwrap();
+        Log { header, rows }
+    }
+
+    pub fn col(&self, name: &str) -> usize {
+        self.header
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("no column {name}"))
+    }
+
+    pub fn values(&self, name: &str) -> Vec<f64> {
+        let c = self.col(name);
+        self.rows.iter().map(|r| r[c]).collect()
+    }
+
+    /// Flying rows (mode 2) as the core's records, for `closed_loop::summarise`.
+    pub fn flight_records(&self) -> Vec<Record> {
+        let c = |n: &str| self.col(n);
+        let (t, mode) = (c("t_ctrl"), c("mode"));
+        let m: Vec<usize> = Measurements::NAMES
+            .iter()
+            .map(|n| c(&format!("m_{n}")))
+            .collect();
+        let (rx, ry, rz) = (c("ref_x"), c("ref_y"), c("ref_z"));
+        let (ap, ar, sat) = (c("alpha_hat_pitch"), c("alpha_hat_roll"), c("saturated"));
+        self.rows
+            .iter()
+            .filter(|r| r[mode] == 2.0)
+            .map(|r| {
+                let mut a = [0.0; 12];
+                for (i, ci) in m.iter().enumerate() {
+                    a[i] = r[*ci];
+                }
+                Record {
+                    time: r[t],
+                    measured: Measurements::from_array(&a),
+                    reference: References {
+                        x: r[rx],
+                        y: r[ry],
+                        z: r[rz],
+                        ..References::default()
+                    },
+                    output: ControllerOutput {
+                        alpha_hat_pitch: r[ap],
+                        alpha_hat_roll: r[ar],
+                        saturated: r[sat] != 0.0,
+                        ..ControllerOutput::default()
+                    },
+                }
+            })
+            .collect()
+    }
+}

@@ -1,0 +1,177 @@
+//! The adapter against the plant in this process (no sockets): determinism, NaN handling, and
+//! the output guard of the vehicle interface.
+
+mod common;
+
+use common::*;
+use mac_adapter::config::{AdapterConfig, Clocking, VehicleKind};
+use mac_adapter::sim_vehicle::SimVehicle;
+use mac_adapter::vehicle::{
+    Command, Hardware, LinkStats, ReadMode, ReadOutcome, Vehicle, VehicleError,
+};
+use mixing_adaptive::config::ReferenceSource;
+use std::sync::atomic::AtomicBool;
+
+fn config(name: &str, flight_s: f64) -> (AdapterConfig, std::path::PathBuf) {
+    let dir = temp_dir(name);
+    let mut c = adapter_config(Clocking::Lockstep, &dir.join("log.csv"));
+    c.vehicle.kind = VehicleKind::Simulation;
+    c.clock.flight_s = Some(flight_s);
+    (c, dir)
+}
+
+fn run_sim<V: Vehicle>(c: &AdapterConfig, v: V) -> mac_adapter::RunReport {
+    mac_adapter::run(c, v, &AtomicBool::new(false), |_| {}).unwrap()
+}
+
+#[test]
+fn in_process_lockstep_is_deterministic() {
+    let (c, dir) = config("determinism", 8.0);
+    let dt = c.sample_period();
+    let a = run_sim(&c, SimVehicle::new(&c.vehicle.simulation, dt));
+    let first = std::fs::read(c.log.path.as_ref().unwrap()).unwrap();
+    let b = run_sim(&c, SimVehicle::new(&c.vehicle.simulation, dt));
+    let second = std::fs::read(c.log.path.as_ref().unwrap()).unwrap();
+    assert_eq!(a.flight_periods, 16_000);
+    // Everything but the timing columns is identical.
+    let strip = |bytes: &[u8]| -> Vec<String> {
+        String::from_utf8_lossy(bytes)
+            .lines()
+            .map(|l| {
+                let f: Vec<&str> = l.split(',').collect();
+                [&f[..7], &f[9..]].concat().join(",")
+            })
+            .collect()
+    };
+    assert_eq!(strip(&first), strip(&second));
+    assert_eq!(b.final_alpha_hat, a.final_alpha_hat);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Wraps a vehicle and puts NaN into θ of some samples.
+struct NanInjector<V> {
+    inner: V,
+    n: u64,
+    every: u64,
+    from: u64,
+}
+
+impl<V: Vehicle> Vehicle for NanInjector<V> {
+    fn on_configure(&mut self, lockstep: bool) -> Result<(), VehicleError> {
+        self.inner.on_configure(lockstep)
+    }
+    fn on_activate(&mut self) -> Result<(), VehicleError> {
+        self.inner.on_activate()
+    }
+    fn on_deactivate(&mut self) -> Result<(), VehicleError> {
+        self.inner.on_deactivate()
+    }
+    fn read(&mut self, t: f64, dt: f64, mode: ReadMode) -> Result<ReadOutcome, VehicleError> {
+        let mut r = self.inner.read(t, dt, mode)?;
+        if let ReadOutcome::New(s) = &mut r {
+            self.n += 1;
+            if self.n >= self.from || self.n.is_multiple_of(self.every) {
+                s.measurements.theta = f64::NAN;
+            }
+        }
+        Ok(r)
+    }
+    fn send_pwm(
+        &mut self,
+        t: f64,
+        dt: f64,
+        pwm: &[f64; 4],
+        armed: bool,
+    ) -> Result<(), VehicleError> {
+        assert!(
+            pwm.iter().all(|u| u.is_finite()),
+            "non-finite PWM reached the vehicle"
+        );
+        self.inner.send_pwm(t, dt, pwm, armed)
+    }
+    fn request_arm(&mut self, arm: bool) -> Result<(), VehicleError> {
+        self.inner.request_arm(arm)
+    }
+    fn is_armed(&self) -> bool {
+        self.inner.is_armed()
+    }
+    fn stats(&self) -> LinkStats {
+        self.inner.stats()
+    }
+}
+
+#[test]
+fn nan_in_a_measurement_never_reaches_a_motor() {
+    let (mut c, dir) = config("nan", 3.0);
+    c.controller.reference = ReferenceSource::Inputs;
+    c.clock.max_run_s = Some(5.0);
+    c.safety.failsafe = mac_adapter::config::FailsafeAction::Cut;
+    let dt = c.sample_period();
+    // Every 50th sample bad: dropped, held, no failsafe.
+    let v = NanInjector {
+        inner: SimVehicle::new(&c.vehicle.simulation, dt),
+        n: 0,
+        every: 50,
+        from: u64::MAX,
+    };
+    let r = run_sim(&c, v);
+    assert!(r.bad_samples > 100, "{}", r.bad_samples);
+    assert_eq!(r.failsafes, 0);
+    let l = Log::read(c.log.path.as_ref().unwrap());
+    assert!(l.values("m_theta").iter().all(|v| v.is_finite()));
+    let z = l.values("m_z");
+    assert!(z.iter().all(|z| (z - 0.45).abs() < 0.005));
+
+    // A stream that turns to NaN for good: stale → failsafe, motors cut.
+    let v = NanInjector {
+        inner: SimVehicle::new(&c.vehicle.simulation, dt),
+        n: 0,
+        every: u64::MAX,
+        from: 2000,
+    };
+    let r = run_sim(&c, v);
+    assert_eq!(r.failsafes, 1);
+    let l = Log::read(c.log.path.as_ref().unwrap());
+    let mode = l.values("mode");
+    let pwm = l.values("pwm_sent_1");
+    let f = mode.iter().position(|m| *m == 3.0).unwrap();
+    assert!(pwm[f..].iter().all(|p| *p == 0.0));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn hardware_guard_enforces_lifecycle_arming_and_limits() {
+    let c = AdapterConfig::default();
+    let sim = SimVehicle::new(&c.vehicle.simulation, c.sample_period());
+    let mut hw = Hardware::new(sim, 0.0, 1.0);
+    let hover = Command::Pwm([0.03; 4]);
+    assert!(matches!(
+        hw.write(0.0, 5e-4, &Command::MotorsOff),
+        Err(VehicleError::Lifecycle { call: "write", .. })
+    ));
+    assert!(matches!(hw.activate(), Err(VehicleError::Lifecycle { .. })));
+    hw.configure(true).unwrap();
+    assert!(matches!(
+        hw.read(0.0, 5e-4, ReadMode::Poll),
+        Err(VehicleError::Lifecycle { .. })
+    ));
+    hw.activate().unwrap();
+    // Not armed: thrust refused, motors-off fine.
+    assert_eq!(hw.write(0.0, 5e-4, &hover), Err(VehicleError::NotArmed));
+    hw.write(0.0, 5e-4, &Command::MotorsOff).unwrap();
+    hw.request_arm(true).unwrap();
+    // Clamped to the limits; NaN becomes motors off.
+    hw.write(0.0, 5e-4, &Command::Pwm([2.0, -1.0, 0.5, 0.03]))
+        .unwrap();
+    assert_eq!(hw.last_sent, [1.0, 0.0, 0.5, 0.03]);
+    hw.write(0.0, 5e-4, &Command::Pwm([f64::NAN, 0.03, 0.03, 0.03]))
+        .unwrap();
+    assert_eq!(hw.last_sent, [0.0; 4]);
+    assert_eq!(hw.non_finite_commands, 1);
+    assert_eq!(hw.vehicle().core().unwrap().last_pwm, [0.0; 4]);
+    hw.deactivate().unwrap();
+    assert!(matches!(
+        hw.write(0.0, 5e-4, &hover),
+        Err(VehicleError::Lifecycle { .. })
+    ));
+}

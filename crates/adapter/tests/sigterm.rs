@@ -1,0 +1,103 @@
+//! SIGTERM during flight: the mac-adapter binary (a child process) must send a zero command
+//! first, disarm, and leave a complete flight log.
+
+mod common;
+
+use common::*;
+use mac_adapter::config::Clocking;
+use std::io::Read;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+#[test]
+fn sigterm_cuts_motors_first_and_leaves_a_complete_log() {
+    let _g = serial();
+    let dir = temp_dir("sigterm");
+    let log = dir.join("flight.csv");
+    let sim = RunningSim::start(&sim_config(Clocking::Realtime));
+    let config = dir.join("adapter.toml");
+    std::fs::write(
+        &config,
+        format!(
+            "[controller]\nreference = \"paper_square\"\n\
+             [vehicle.mavlink]\nlocal = \"127.0.0.1:0\"\nremote = \"{}\"\n\
+             [loop]\nmode = \"realtime\"\nmax_run_s = 20.0\n\
+             [realtime]\nfifo_priority = 0\nlock_memory = false\n\
+             [safety]\narm_after_healthy_s = 0.05\nstale_after_periods = 100\n\
+             [log]\npath = \"{}\"\n",
+            sim.addr,
+            log.display()
+        ),
+    )
+    .unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_mac-adapter"))
+        .arg(&config)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+
+    // Wait until the vehicle has flown for a second under the adapter's commands.
+    let t0 = Instant::now();
+    while !(sim.now().physics_running && sim.now().time > 1.0 && sim.now().last_command_armed) {
+        assert!(
+            t0.elapsed() < Duration::from_secs(15),
+            "never flew: {:?}",
+            sim.now()
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let flying = sim.now();
+    assert!(flying.last_command.iter().all(|u| *u > 0.01));
+    // SAFETY: plain kill(2) on our own child.
+    assert_eq!(unsafe { libc::kill(child.id() as i32, libc::SIGTERM) }, 0);
+
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        assert!(
+            t0.elapsed() < Duration::from_secs(30),
+            "adapter did not exit"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    };
+    let mut out = String::new();
+    child
+        .stdout
+        .take()
+        .unwrap()
+        .read_to_string(&mut out)
+        .unwrap();
+    println!("{out}");
+    assert!(status.success(), "exit {status:?}");
+    assert!(out.contains("stopped by Signal"), "{out}");
+    std::thread::sleep(Duration::from_millis(50));
+    let (_, st) = sim.finish();
+
+    // The last command the vehicle got is motors off, and it was told to disarm.
+    assert_eq!(st.last_command, [0.0; 4]);
+    assert!(!st.last_command_armed);
+    assert!(st.disarm_requests >= 1 && !st.armed);
+
+    // The log is complete: every period the report counted, each line whole.
+    let written: u64 = out
+        .lines()
+        .find_map(|l| l.strip_prefix("log: written "))
+        .and_then(|r| r.split_whitespace().next())
+        .and_then(|n| n.parse().ok())
+        .expect("no log line in the report");
+    let periods: u64 = out
+        .split_whitespace()
+        .skip_while(|w| *w != "Flying:" && *w != "Failsafe:")
+        .nth(1)
+        .and_then(|n| n.parse().ok())
+        .expect("no period count");
+    assert!(out.contains("dropped 0"), "{out}");
+    let l = Log::read(&log);
+    assert_eq!(l.rows.len() as u64, written);
+    assert_eq!(written, periods);
+    let text = std::fs::read_to_string(&log).unwrap();
+    assert!(text.ends_with('\n'));
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,0 +1,301 @@
+//! The native master: the same loop as the fmpy master (see packaging/cosim/fmpy_master.py) on
+//! the same packaged FMUs, loaded through the `fmi` crate, wired from the SSP.
+//!
+//! Gauss–Seidel, controller first: at t_k = k·h the plant's outputs go to the controller, the
+//! controller steps, its outputs go to the plant, the plant steps. One row per t_k.
+
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi2_description::model::{Causality, ModelDescription, VarType};
+use packager::ssp::{read_system_structure, SystemDescription};
+use std::io::Read;
+use std::path::Path;
+
+/// A loaded FMU instance with its model description (for names → value references).
+pub struct Unit {
+    pub name: String,
+    pub md: ModelDescription,
+    instance: InstanceCS,
+    // The import owns the extracted files; it must outlive the instance.
+    _import: Fmi2Import,
+}
+
+impl Unit {
+    fn variable(&self, name: &str) -> Result<&fmi2_description::model::ScalarVariable, String> {
+        self.md
+            .model_variables
+            .variables
+            .iter()
+            .find(|v| v.name == name)
+            .ok_or_else(|| format!("{} has no variable '{name}'", self.name))
+    }
+
+    pub fn vr(&self, name: &str) -> Result<u32, String> {
+        Ok(self.variable(name)?.value_reference)
+    }
+
+    /// Sets a parameter or input from text, by its declared type.
+    pub fn set_by_name(&mut self, name: &str, text: &str) -> Result<(), String> {
+        let v = self.variable(name)?.clone();
+        if !matches!(v.causality, Causality::Parameter | Causality::Input) {
+            return Err(format!(
+                "'{}.{name}' is not a parameter or input",
+                self.name
+            ));
+        }
+        let bad = |ty: &str| format!("'{}.{name}': '{text}' is not a valid {ty} value", self.name);
+        let vr = [v.value_reference];
+        let status = match v.var_type() {
+            Some(VarType::Real) => {
+                let x: f64 = text.parse().map_err(|_| bad("Real"))?;
+                self.instance.set_real(&vr, &[x])
+            }
+            Some(VarType::Integer) => {
+                let x: i32 = text.parse().map_err(|_| bad("Integer"))?;
+                self.instance.set_integer(&vr, &[x])
+            }
+            Some(VarType::Boolean) => {
+                let x = match text {
+                    "true" | "1" => 1,
+                    "false" | "0" => 0,
+                    _ => return Err(bad("Boolean")),
+                };
+                self.instance.set_boolean(&vr, &[x])
+            }
+            _ => {
+                return Err(format!(
+                    "'{}.{name}' has a type the master does not set",
+                    self.name
+                ))
+            }
+        };
+        status
+            .map(|_| ())
+            .map_err(|e| format!("'{}.{name}' = {text} refused: {e:?}", self.name))
+    }
+}
+
+/// An SSP opened for running: its description and the FMUs extracted next to it.
+pub struct System {
+    pub description: SystemDescription,
+    _dir: tempfile::TempDir,
+    fmu_paths: Vec<(String, std::path::PathBuf)>,
+}
+
+pub fn open_ssp(path: &Path) -> Result<System, String> {
+    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let file = std::fs::File::open(path).map_err(|e| err(&e))?;
+    let mut zip = zip::ZipArchive::new(file).map_err(|e| err(&e))?;
+    let mut text = String::new();
+    zip.by_name("SystemStructure.ssd")
+        .map_err(|e| err(&e))?
+        .read_to_string(&mut text)
+        .map_err(|e| err(&e))?;
+    let description = read_system_structure(&text)?;
+    let dir = tempfile::tempdir().map_err(|e| err(&e))?;
+    let mut fmu_paths = Vec::new();
+    for c in &description.components {
+        let (name, source) = (&c.name, &c.source);
+        let target = dir
+            .path()
+            .join(Path::new(source).file_name().unwrap_or_default());
+        let mut data = Vec::new();
+        zip.by_name(source)
+            .map_err(|e| err(&e))?
+            .read_to_end(&mut data)
+            .map_err(|e| err(&e))?;
+        std::fs::write(&target, data).map_err(|e| err(&e))?;
+        fmu_paths.push((name.clone(), target));
+    }
+    Ok(System {
+        description,
+        _dir: dir,
+        fmu_paths,
+    })
+}
+
+fn load(name: &str, path: &Path) -> Result<Unit, String> {
+    let err = |e: &dyn std::fmt::Debug| format!("{}: {e:?}", path.display());
+    let import: Fmi2Import = fmi::import::from_path(path).map_err(|e| err(&e))?;
+    let file = std::fs::File::open(path).map_err(|e| err(&e))?;
+    let mut zip = zip::ZipArchive::new(file).map_err(|e| err(&e))?;
+    let mut text = String::new();
+    zip.by_name("modelDescription.xml")
+        .map_err(|e| err(&e))?
+        .read_to_string(&mut text)
+        .map_err(|e| err(&e))?;
+    let md = fmi2_description::parse(&text).map_err(|e| err(&e))?;
+    let instance = import
+        .instantiate_cs(name, false, false)
+        .map_err(|e| err(&e))?;
+    Ok(Unit {
+        name: name.to_string(),
+        md,
+        instance,
+        _import: import,
+    })
+}
+
+/// What to run: step, stop time, parameter overrides ("plant.Jx", "0.05").
+pub struct Case {
+    pub step: f64,
+    pub stop_time: Option<f64>,
+    pub overrides: Vec<(String, String)>,
+}
+
+/// The recorded run: columns ("time", then every Real output of plant and controller) and rows.
+pub struct Run {
+    pub columns: Vec<String>,
+    /// Row-major, `columns.len()` values per row (one flat allocation for the whole run).
+    pub data: Vec<f64>,
+    pub wall_time: f64,
+}
+
+impl Run {
+    pub fn rows(&self) -> impl Iterator<Item = &[f64]> {
+        self.data.chunks(self.columns.len())
+    }
+
+    pub fn len(&self) -> usize {
+        self.data.len() / self.columns.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.data.is_empty()
+    }
+}
+
+fn real_outputs(u: &Unit) -> Vec<(String, u32)> {
+    u.md.model_variables
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.var_type() == Some(VarType::Real))
+        .map(|v| (v.name.clone(), v.value_reference))
+        .collect()
+}
+
+fn index(units: &[Unit], name: &str) -> Result<usize, String> {
+    units
+        .iter()
+        .position(|u| u.name == name)
+        .ok_or_else(|| format!("no component '{name}'"))
+}
+
+pub fn run(system: &System, case: &Case) -> Result<Run, String> {
+    if !(case.step.is_finite() && case.step > 0.0) {
+        return Err(format!(
+            "communication step must be positive, got {}",
+            case.step
+        ));
+    }
+    let h = case.step;
+    let stop = case.stop_time.unwrap_or(system.description.stop_time);
+    let mut units = Vec::new();
+    for (name, path) in &system.fmu_paths {
+        units.push(load(name, path)?);
+    }
+    let (ci, pi) = (index(&units, "controller")?, index(&units, "plant")?);
+    for (comp, described) in units.iter_mut().zip(&system.description.components) {
+        comp.instance
+            .setup_experiment(None, 0.0, None)
+            .map_err(|e| format!("{}: setupExperiment: {e:?}", comp.name))?;
+        for p in &described.parameters {
+            comp.set_by_name(&p.name, &p.value)?;
+        }
+    }
+    for (key, value) in &case.overrides {
+        let (comp, name) = key
+            .split_once('.')
+            .ok_or_else(|| format!("override '{key}' must be component.name"))?;
+        let i = index(&units, comp)?;
+        units[i].set_by_name(name, value)?;
+    }
+    for u in units.iter_mut() {
+        u.instance
+            .enter_initialization_mode()
+            .map_err(|e| format!("{}: {e:?}", u.name))?;
+        u.instance
+            .exit_initialization_mode()
+            .map_err(|e| format!("{} refused its parameters: {e:?}", u.name))?;
+    }
+    // Wiring from the SSP.
+    let wires = |to: &str| -> Result<(Vec<u32>, Vec<u32>), String> {
+        let (from_unit, to_unit) = if to == "controller" {
+            (&units[pi], &units[ci])
+        } else {
+            (&units[ci], &units[pi])
+        };
+        let conns = system
+            .description
+            .connections
+            .iter()
+            .filter(|c| c.to_element == to);
+        let mut from = Vec::new();
+        let mut into = Vec::new();
+        for c in conns {
+            from.push(from_unit.vr(&c.from_connector)?);
+            into.push(to_unit.vr(&c.to_connector)?);
+        }
+        Ok((from, into))
+    };
+    let (meas_from, meas_to) = wires("controller")?;
+    let (u_from, u_to) = wires("plant")?;
+    let rec_p = real_outputs(&units[pi]);
+    let rec_c = real_outputs(&units[ci]);
+    let rp_vr: Vec<u32> = rec_p.iter().map(|v| v.1).collect();
+    let rc_vr: Vec<u32> = rec_c.iter().map(|v| v.1).collect();
+    let mut meas = vec![0.0; meas_from.len()];
+    let mut u = vec![0.0; u_from.len()];
+    let steps = (stop / h).round() as usize;
+    let width = 1 + rp_vr.len() + rc_vr.len();
+    let mut data = vec![0.0; steps * width];
+    let started = std::time::Instant::now();
+    let fail = |what: &str, e: &dyn std::fmt::Debug| format!("{what}: {e:?}");
+    for (k, row) in data.chunks_mut(width).enumerate() {
+        let t = k as f64 * h;
+        row[0] = t;
+        let (c, p) = if ci < pi {
+            let (a, b) = units.split_at_mut(pi);
+            (&mut a[ci], &mut b[0])
+        } else {
+            let (a, b) = units.split_at_mut(ci);
+            (&mut b[0], &mut a[pi])
+        };
+        p.instance
+            .get_real(&meas_from, &mut meas)
+            .map_err(|e| fail("plant get", &e))?;
+        p.instance
+            .get_real(&rp_vr, &mut row[1..1 + rp_vr.len()])
+            .map_err(|e| fail("plant get", &e))?;
+        c.instance
+            .set_real(&meas_to, &meas)
+            .map_err(|e| fail("controller set", &e))?;
+        c.instance
+            .do_step(t, h, true)
+            .map_err(|e| fail("controller doStep", &e))?;
+        c.instance
+            .get_real(&u_from, &mut u)
+            .map_err(|e| fail("controller get", &e))?;
+        c.instance
+            .get_real(&rc_vr, &mut row[1 + rp_vr.len()..])
+            .map_err(|e| fail("controller get", &e))?;
+        p.instance
+            .set_real(&u_to, &u)
+            .map_err(|e| fail("plant set", &e))?;
+        p.instance
+            .do_step(t, h, true)
+            .map_err(|e| fail("plant doStep", &e))?;
+    }
+    let wall_time = started.elapsed().as_secs_f64();
+    for u in units.iter_mut() {
+        let _ = u.instance.terminate();
+    }
+    let mut columns = vec!["time".to_string()];
+    columns.extend(rec_p.into_iter().map(|v| v.0));
+    columns.extend(rec_c.into_iter().map(|v| v.0));
+    Ok(Run {
+        columns,
+        data,
+        wall_time,
+    })
+}
