@@ -270,6 +270,8 @@ pub enum PlantBackendKind {
     /// `mixing_adaptive::Plant` in process.
     #[default]
     Core,
+    /// The packaged plant FMU at `plant_fmu`, through the `fmi` crate importer.
+    Fmu,
 }
 
 /// The simulated vehicle's physics (shared by the in-process vehicle and mac-sim-vehicle).
@@ -277,6 +279,8 @@ pub enum PlantBackendKind {
 #[serde(default, deny_unknown_fields)]
 pub struct SimPhysics {
     pub plant_backend: PlantBackendKind,
+    /// Path of QuadrotorPlant.fmu, for `plant_backend = "fmu"`.
+    pub plant_fmu: Option<std::path::PathBuf>,
     /// Physics is held (vehicle on its stand at the initial state) until the first armed
     /// command; from then on it always runs.
     pub hold_until_armed: HoldUntilArmed,

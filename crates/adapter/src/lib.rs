@@ -12,6 +12,7 @@ pub mod clock;
 pub mod config;
 pub mod faults;
 pub mod flight_log;
+pub mod fmu_plant;
 pub mod frames;
 pub mod link;
 pub mod mavlink_vehicle;

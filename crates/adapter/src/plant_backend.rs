@@ -1,10 +1,9 @@
-//! The plant behind the simulated vehicles. Today: `mixing_adaptive::Plant` in process.
-//! An FMU-backed plant (dist/QuadrotorPlant.fmu through an FMI 2.0 importer: inputs u1..u4,
-//! outputs x … psi_dot, T1..T4) implements this same trait and is selected in
-//! [`crate::config::SimPhysics::plant_backend`]; nothing else changes.
+//! The plant behind the simulated vehicles: `mixing_adaptive::Plant` in process, or the packaged
+//! plant FMU through an FMI 2.0 importer ([`crate::fmu_plant`]), selected by
+//! [`crate::config::SimPhysics::plant_backend`].
 
-use crate::config::PlantBackendKind;
-use mixing_adaptive::{ConfigError, Measurements, Plant, PlantConfig};
+use crate::config::{PlantBackendKind, SimPhysics};
+use mixing_adaptive::{ConfigError, Measurements, Plant};
 
 pub trait PlantBackend: Send {
     /// Advance by `dt` with PWM held.
@@ -34,17 +33,22 @@ impl PlantBackend for CorePlant {
 }
 
 /// Builds the configured backend.
-pub fn build(
-    kind: PlantBackendKind,
-    plant: &PlantConfig,
-) -> Result<Box<dyn PlantBackend>, ConfigError> {
-    match kind {
+pub fn build(physics: &SimPhysics) -> Result<Box<dyn PlantBackend>, ConfigError> {
+    let plant = &physics.plant;
+    match physics.plant_backend {
         PlantBackendKind::Core => Ok(Box::new(CorePlant(Plant::new(plant).map_err(|e| {
             ConfigError {
                 field: format!("plant.{}", e.field),
                 message: e.message,
             }
         })?))),
-        // Plug-in point for the FMU importer: construct it here from `plant`'s parameters.
+        PlantBackendKind::Fmu => {
+            let path = physics.plant_fmu.as_ref().ok_or_else(|| ConfigError {
+                field: "plant_fmu".into(),
+                message: "plant_backend = \"fmu\" needs plant_fmu = path of QuadrotorPlant.fmu"
+                    .into(),
+            })?;
+            Ok(Box::new(crate::fmu_plant::FmuPlant::new(path, plant)?))
+        }
     }
 }

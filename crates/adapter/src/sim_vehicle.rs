@@ -21,7 +21,7 @@ pub struct SimCore {
 impl SimCore {
     pub fn new(physics: &SimPhysics, dt: f64) -> Result<Self, ConfigError> {
         Ok(SimCore {
-            plant: plant_backend::build(physics.plant_backend, &physics.plant)?,
+            plant: plant_backend::build(physics)?,
             dt,
             k: 0,
             armed: false,

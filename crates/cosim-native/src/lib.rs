@@ -30,6 +30,40 @@ impl Unit {
             .ok_or_else(|| format!("{} has no variable '{name}'", self.name))
     }
 
+    /// setupExperiment(start) → enter → exit initialisation (parameters set before).
+    pub fn initialise(&mut self, start_time: f64) -> Result<(), String> {
+        let name = self.name.clone();
+        let i = &mut self.instance;
+        i.setup_experiment(None, start_time, None)
+            .map_err(|e| format!("{name}: setupExperiment: {e:?}"))?;
+        i.enter_initialization_mode()
+            .map_err(|e| format!("{name}: enterInitializationMode: {e:?}"))?;
+        i.exit_initialization_mode()
+            .map_err(|e| format!("{name} refused its parameters: {e:?}"))?;
+        Ok(())
+    }
+
+    pub fn get_reals(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), String> {
+        self.instance
+            .get_real(vrs, values)
+            .map(|_| ())
+            .map_err(|e| format!("{}: fmi2GetReal: {e:?}", self.name))
+    }
+
+    pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
+        self.instance
+            .set_real(vrs, values)
+            .map(|_| ())
+            .map_err(|e| format!("{}: fmi2SetReal: {e:?}", self.name))
+    }
+
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
+        self.instance
+            .do_step(t, h, true)
+            .map(|_| ())
+            .map_err(|e| format!("{}: fmi2DoStep: {e:?}", self.name))
+    }
+
     pub fn vr(&self, name: &str) -> Result<u32, String> {
         Ok(self.variable(name)?.value_reference)
     }
@@ -114,7 +148,8 @@ pub fn open_ssp(path: &Path) -> Result<System, String> {
     })
 }
 
-fn load(name: &str, path: &Path) -> Result<Unit, String> {
+/// Loads an FMU through the `fmi` crate and instantiates it for co-simulation as `name`.
+pub fn load(name: &str, path: &Path) -> Result<Unit, String> {
     let err = |e: &dyn std::fmt::Debug| format!("{}: {e:?}", path.display());
     let import: Fmi2Import = fmi::import::from_path(path).map_err(|e| err(&e))?;
     let file = std::fs::File::open(path).map_err(|e| err(&e))?;
@@ -195,10 +230,9 @@ pub fn run(system: &System, case: &Case) -> Result<Run, String> {
         units.push(load(name, path)?);
     }
     let (ci, pi) = (index(&units, "controller")?, index(&units, "plant")?);
+    // Parameters right after instantiation (the SSP's bindings, then the overrides), as
+    // importers commonly do, then initialisation.
     for (comp, described) in units.iter_mut().zip(&system.description.components) {
-        comp.instance
-            .setup_experiment(None, 0.0, None)
-            .map_err(|e| format!("{}: setupExperiment: {e:?}", comp.name))?;
         for p in &described.parameters {
             comp.set_by_name(&p.name, &p.value)?;
         }
@@ -211,12 +245,7 @@ pub fn run(system: &System, case: &Case) -> Result<Run, String> {
         units[i].set_by_name(name, value)?;
     }
     for u in units.iter_mut() {
-        u.instance
-            .enter_initialization_mode()
-            .map_err(|e| format!("{}: {e:?}", u.name))?;
-        u.instance
-            .exit_initialization_mode()
-            .map_err(|e| format!("{} refused its parameters: {e:?}", u.name))?;
+        u.initialise(0.0)?;
     }
     // Wiring from the SSP.
     let wires = |to: &str| -> Result<(Vec<u32>, Vec<u32>), String> {
@@ -250,7 +279,6 @@ pub fn run(system: &System, case: &Case) -> Result<Run, String> {
     let width = 1 + rp_vr.len() + rc_vr.len();
     let mut data = vec![0.0; steps * width];
     let started = std::time::Instant::now();
-    let fail = |what: &str, e: &dyn std::fmt::Debug| format!("{what}: {e:?}");
     for (k, row) in data.chunks_mut(width).enumerate() {
         let t = k as f64 * h;
         row[0] = t;
@@ -261,30 +289,15 @@ pub fn run(system: &System, case: &Case) -> Result<Run, String> {
             let (a, b) = units.split_at_mut(ci);
             (&mut b[0], &mut a[pi])
         };
-        p.instance
-            .get_real(&meas_from, &mut meas)
-            .map_err(|e| fail("plant get", &e))?;
-        p.instance
-            .get_real(&rp_vr, &mut row[1..1 + rp_vr.len()])
-            .map_err(|e| fail("plant get", &e))?;
-        c.instance
-            .set_real(&meas_to, &meas)
-            .map_err(|e| fail("controller set", &e))?;
-        c.instance
-            .do_step(t, h, true)
-            .map_err(|e| fail("controller doStep", &e))?;
-        c.instance
-            .get_real(&u_from, &mut u)
-            .map_err(|e| fail("controller get", &e))?;
-        c.instance
-            .get_real(&rc_vr, &mut row[1 + rp_vr.len()..])
-            .map_err(|e| fail("controller get", &e))?;
-        p.instance
-            .set_real(&u_to, &u)
-            .map_err(|e| fail("plant set", &e))?;
-        p.instance
-            .do_step(t, h, true)
-            .map_err(|e| fail("plant doStep", &e))?;
+        let n_p = rp_vr.len();
+        p.get_reals(&meas_from, &mut meas)?;
+        p.get_reals(&rp_vr, &mut row[1..1 + n_p])?;
+        c.set_reals(&meas_to, &meas)?;
+        c.do_step(t, h)?;
+        c.get_reals(&u_from, &mut u)?;
+        c.get_reals(&rc_vr, &mut row[1 + n_p..])?;
+        p.set_reals(&u_to, &u)?;
+        p.do_step(t, h)?;
     }
     let wall_time = started.elapsed().as_secs_f64();
     for u in units.iter_mut() {

@@ -1,0 +1,79 @@
+//! The simulated vehicle flying the PACKAGED plant FMU (dist/QuadrotorPlant.fmu, loaded through
+//! the fmi crate) gives the same flight, sample for sample, as the in-process core plant: the
+//! binary validated in co-simulation is the one the adapter is tested against.
+
+mod common;
+
+use common::*;
+use mac_adapter::config::{Clocking, PlantBackendKind};
+use std::path::PathBuf;
+
+fn plant_fmu() -> PathBuf {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../dist/QuadrotorPlant.fmu");
+    assert!(
+        p.exists(),
+        "{} is missing: run packaging/build_fmus.sh",
+        p.display()
+    );
+    p
+}
+
+fn flight_log(backend: PlantBackendKind, name: &str) -> (Log, u64) {
+    let dir = temp_dir(name);
+    let log = dir.join("flight.csv");
+    let mut cfg = adapter_config(Clocking::Lockstep, &log);
+    cfg.clock.flight_s = Some(12.0); // hover, then the whole first leg of the square
+    let mut sim = sim_config(Clocking::Lockstep);
+    sim.physics.plant_backend = backend;
+    sim.physics.plant_fmu = Some(plant_fmu());
+    let (report, status) = fly(&sim, &mut cfg);
+    assert_eq!(report.failsafes, 0);
+    assert_eq!(status.last_command, [0.0; 4]);
+    (Log::read(&log), report.flight_periods)
+}
+
+#[test]
+fn fmu_backed_vehicle_flies_exactly_like_the_core_plant() {
+    let (fmu, periods) = flight_log(PlantBackendKind::Fmu, "fmu-plant");
+    let (core, core_periods) = flight_log(PlantBackendKind::Core, "core-plant");
+    assert_eq!(periods, 24_000);
+    assert_eq!(periods, core_periods);
+    assert_eq!(fmu.rows.len(), core.rows.len());
+    for name in [
+        "m_x",
+        "m_y",
+        "m_z",
+        "m_theta",
+        "m_phi",
+        "m_theta_dot",
+        "alpha_hat_pitch",
+        "pwm_sent_1",
+        "pwm_sent_4",
+    ] {
+        let (a, b) = (fmu.values(name), core.values(name));
+        assert_eq!(a, b, "{name} differs between the FMU and the core plant");
+    }
+    // And the vehicle really flew the first leg.
+    let x = fmu.values("m_x");
+    assert!(
+        (x[x.len() - 1] - 0.5).abs() < 0.02,
+        "x at the end {}",
+        x[x.len() - 1]
+    );
+}
+
+#[test]
+fn fmu_backend_without_a_path_is_a_named_error() {
+    let mut sim = sim_config(Clocking::Lockstep);
+    sim.physics.plant_backend = PlantBackendKind::Fmu;
+    sim.physics.plant_fmu = None;
+    let e = mac_adapter::sim_server::SimServer::new(&sim)
+        .err()
+        .expect("must be refused");
+    assert_eq!(e.field, "physics.plant_fmu", "{e}");
+    sim.physics.plant_fmu = Some(PathBuf::from("/nonexistent/QuadrotorPlant.fmu"));
+    let e = mac_adapter::sim_server::SimServer::new(&sim)
+        .err()
+        .expect("must be refused");
+    assert_eq!(e.field, "physics.plant_fmu", "{e}");
+}
