@@ -20,20 +20,55 @@ pub(super) fn initial_state(cfg: &PlantConfig) -> State {
     s
 }
 
+/// The constants of the equations of motion, divided out once (the step path has no division).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Coefficients {
+    inv_m: f64,
+    g: f64,
+    /// l/Jx, l/Jy, Kψ/Jz.
+    torque: [f64; 3],
+    /// (Jy−Jz)/Jx, (Jz−Jx)/Jy, (Jx−Jy)/Jz, or zeros without inertial coupling.
+    coupling: [f64; 3],
+    drag: [f64; 6],
+    w: f64,
+    k_thrust: f64,
+}
+
+impl Coefficients {
+    pub fn new(cfg: &PlantConfig) -> Self {
+        let p = &cfg.vehicle;
+        let c = if cfg.options.inertial_coupling {
+            1.0
+        } else {
+            0.0
+        };
+        Coefficients {
+            inv_m: 1.0 / p.m,
+            g: p.g,
+            torque: [p.l / p.jx, p.l / p.jy, p.k_yaw / p.jz],
+            coupling: [
+                c * (p.jy - p.jz) / p.jx,
+                c * (p.jz - p.jx) / p.jy,
+                c * (p.jx - p.jy) / p.jz,
+            ],
+            drag: cfg.options.drag,
+            w: p.w,
+            k_thrust: p.k_thrust,
+        }
+    }
+}
+
 /// ṡ for PWM inputs `u` (eq. 1/2 and eq. 3).
 #[inline]
-pub fn derivative(cfg: &PlantConfig, s: &State, u: &[f64; 4]) -> State {
-    let p = &cfg.vehicle;
-    let o = &cfg.options;
+pub fn derivative(k: &Coefficients, s: &State, u: &[f64; 4]) -> State {
     let (theta, phi, psi) = (s[6], s[7], s[8]);
     let (dtheta, dphi, dpsi) = (s[9], s[10], s[11]);
     let (t1, t2, t3, t4) = (s[12], s[13], s[14], s[15]);
     let (sth, cth) = theta.sin_cos();
     let (sph, cph) = phi.sin_cos();
     let (sps, cps) = psi.sin_cos();
-    let thrust_per_mass = (t1 + t2 + t3 + t4) / p.m;
-    let d = &o.drag;
-    let coupling = if o.inertial_coupling { 1.0 } else { 0.0 };
+    let thrust_per_mass = (t1 + t2 + t3 + t4) * k.inv_m;
+    let d = &k.drag;
 
     let mut ds = [0.0; STATE_LEN];
     ds[0] = s[3];
@@ -41,16 +76,15 @@ pub fn derivative(cfg: &PlantConfig, s: &State, u: &[f64; 4]) -> State {
     ds[2] = s[5];
     ds[3] = thrust_per_mass * (sps * sph + cph * sth * cps) - d[3] * s[3];
     ds[4] = thrust_per_mass * (-sph * cps + cph * sth * sps) - d[4] * s[4];
-    ds[5] = thrust_per_mass * cph * cth - p.g - d[5] * s[5];
+    ds[5] = thrust_per_mass * cph * cth - k.g - d[5] * s[5];
     ds[6] = dtheta;
     ds[7] = dphi;
     ds[8] = dpsi;
-    ds[9] = p.l * (t1 - t2) / p.jx + coupling * (p.jy - p.jz) * dpsi * dphi / p.jx - d[0] * dtheta;
-    ds[10] = p.l * (t3 - t4) / p.jy + coupling * (p.jz - p.jx) * dpsi * dtheta / p.jy - d[1] * dphi;
-    ds[11] = p.k_yaw * (t1 + t2 - t3 - t4) / p.jz + coupling * (p.jx - p.jy) * dtheta * dphi / p.jz
-        - d[2] * dpsi;
+    ds[9] = k.torque[0] * (t1 - t2) + k.coupling[0] * dpsi * dphi - d[0] * dtheta;
+    ds[10] = k.torque[1] * (t3 - t4) + k.coupling[1] * dpsi * dtheta - d[1] * dphi;
+    ds[11] = k.torque[2] * (t1 + t2 - t3 - t4) + k.coupling[2] * dtheta * dphi - d[2] * dpsi;
     for i in 0..4 {
-        ds[12 + i] = p.w * (p.k_thrust * u[i] - s[12 + i]);
+        ds[12 + i] = k.w * (k.k_thrust * u[i] - s[12 + i]);
     }
     ds
 }
@@ -66,11 +100,11 @@ fn axpy(s: &State, h: f64, k: &State) -> State {
 
 /// One classical fourth-order Runge–Kutta step of length `h` with `u` held.
 #[inline]
-pub fn rk4(cfg: &PlantConfig, s: &State, u: &[f64; 4], h: f64) -> State {
-    let k1 = derivative(cfg, s, u);
-    let k2 = derivative(cfg, &axpy(s, 0.5 * h, &k1), u);
-    let k3 = derivative(cfg, &axpy(s, 0.5 * h, &k2), u);
-    let k4 = derivative(cfg, &axpy(s, h, &k3), u);
+pub fn rk4(c: &Coefficients, s: &State, u: &[f64; 4], h: f64) -> State {
+    let k1 = derivative(c, s, u);
+    let k2 = derivative(c, &axpy(s, 0.5 * h, &k1), u);
+    let k3 = derivative(c, &axpy(s, 0.5 * h, &k2), u);
+    let k4 = derivative(c, &axpy(s, h, &k3), u);
     let mut out = *s;
     for i in 0..STATE_LEN {
         out[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
@@ -141,10 +175,11 @@ mod tests {
             ..Default::default()
         };
         let u = [0.03, 0.028, 0.029, 0.027];
+        let coefficients = Coefficients::new(&cfg);
         let run = |h: f64| {
             let mut s = initial_state(&cfg);
             for _ in 0..(1.0 / h).round() as usize {
-                s = rk4(&cfg, &s, &u, h);
+                s = rk4(&coefficients, &s, &u, h);
             }
             s
         };

@@ -4,7 +4,7 @@
 mod dynamics;
 mod noise;
 
-pub use dynamics::{derivative, State, STATE_LEN};
+pub use dynamics::{derivative, Coefficients, State, STATE_LEN};
 pub use noise::{MeasurementNoise, NoiseConfig};
 
 use crate::config::ConfigError;
@@ -117,6 +117,7 @@ impl PlantConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Plant {
     config: PlantConfig,
+    coefficients: Coefficients,
     state: State,
     time: f64,
     noise: MeasurementNoise,
@@ -128,6 +129,7 @@ impl Plant {
         config.validate()?;
         let mut p = Plant {
             state: dynamics::initial_state(config),
+            coefficients: Coefficients::new(config),
             config: config.clone(),
             time: 0.0,
             noise: MeasurementNoise::new(&config.noise),
@@ -155,7 +157,7 @@ impl Plant {
         let n = (dt / self.config.max_substep).ceil().max(1.0);
         let h = dt / n;
         for _ in 0..n as usize {
-            self.state = dynamics::rk4(&self.config, &self.state, u, h);
+            self.state = dynamics::rk4(&self.coefficients, &self.state, u, h);
         }
         self.time += dt;
         self.measured = self.noise.apply(&dynamics::true_measurements(&self.state));
