@@ -133,3 +133,14 @@ fn configuration_round_trips_through_toml_and_rejects_unknown_fields() {
     let e = toml::from_str::<ClosedLoopConfig>("[controller]\nsample_perod = 1e-3\n").unwrap_err();
     assert!(e.to_string().contains("sample_perod"), "{e}");
 }
+
+#[test]
+fn overflowing_values_are_refused_not_iterated_forever() {
+    // Each passes its own check (finite, > 0) but overflows the design.
+    assert_eq!(
+        controller_error(|c| c.sample_period = 1e100).0,
+        "sample_period"
+    );
+    assert!(!controller_error(|c| c.vehicle.l = 1e308).0.is_empty());
+    assert!(!controller_error(|c| c.subsets[0][1] = 1e308).0.is_empty());
+}

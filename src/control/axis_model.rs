@@ -56,6 +56,11 @@ pub fn sampled_spectral_radius(sigma: f64, w: f64, k: &Gain, ts: f64) -> f64 {
             closed[(i + 1, j)] -= gamma * k[j];
         }
     }
+    // An overflowed design (e.g. Ts = 1e100) is unstable by definition; nalgebra's Schur
+    // iteration would not terminate on inf/NaN entries.
+    if closed.iter().any(|v| !v.is_finite()) {
+        return f64::INFINITY;
+    }
     let eig = DMatrix::from_iterator(4, 4, closed.iter().copied()).complex_eigenvalues();
     eig.iter().map(|l| l.norm()).fold(0.0, f64::max)
 }

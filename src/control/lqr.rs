@@ -49,6 +49,11 @@ pub fn lqr<const N: usize>(
 ) -> Result<LqrSolution<N>, LqrError> {
     check_weights(q, r)?;
     let s = b * b.transpose() / r; // B R⁻¹ Bᵀ
+                                   // Overflowed inputs (σ = 2Kl/J with l = 1e308, say) have no meaningful solution, and the
+                                   // eigenvalue iterations below need finite matrices to terminate.
+    if a.iter().chain(s.iter()).any(|v| !v.is_finite()) {
+        return Err(no_solution("A or B R⁻¹ Bᵀ is not finite"));
+    }
     let x0 = sign_iteration(a, &s, q)?;
     let x = newton_kleinman(a, b, &s, q, r, x0)?;
     let gain = x * b / r;
@@ -221,6 +226,9 @@ fn relative_residual<const N: usize>(
 
 /// All eigenvalues strictly in the open left half-plane.
 pub fn is_hurwitz<const N: usize>(m: &SMatrix<f64, N, N>) -> bool {
+    if m.iter().any(|v| !v.is_finite()) {
+        return false;
+    }
     let eig = DMatrix::from_iterator(N, N, m.iter().copied()).complex_eigenvalues();
     eig.iter().all(|l| l.re < 0.0)
 }
@@ -255,6 +263,16 @@ mod tests {
         let b = Vector2::new(0.0, 1.0);
         let err = lqr(&a, &b, &Matrix2::identity(), 1.0).unwrap_err();
         assert!(matches!(err, LqrError::NoStabilisingSolution(_)), "{err}");
+    }
+
+    #[test]
+    fn overflowed_inputs_are_refused_instead_of_iterating_forever() {
+        let a = Matrix2::new(0.0, 1.0, 0.0, f64::INFINITY);
+        let b = Vector2::new(0.0, 1.0);
+        assert!(matches!(
+            lqr(&a, &b, &Matrix2::identity(), 1.0),
+            Err(LqrError::NoStabilisingSolution(_))
+        ));
     }
 
     #[test]

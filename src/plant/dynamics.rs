@@ -160,6 +160,24 @@ mod tests {
     }
 
     #[test]
+    fn try_step_refuses_unbounded_work_and_reports_divergence() {
+        let cfg = PlantConfig {
+            max_substep: 1e-300,
+            ..Default::default()
+        };
+        let mut p = Plant::new(&cfg).unwrap();
+        let e = p.try_step(&[0.03; 4], 1e-3).unwrap_err();
+        assert!(e.contains("sub-steps"), "{e}");
+        let mut stiff = PlantConfig::default();
+        stiff.vehicle.w = 1e30;
+        let mut p = Plant::new(&stiff).unwrap();
+        let e = (0..20).find_map(|_| p.try_step(&[0.03; 4], 1e-3).err());
+        assert!(e.is_some_and(|e| e.contains("non-finite")));
+        let mut ok = Plant::new(&PlantConfig::default()).unwrap();
+        assert!(ok.try_step(&[0.0286125; 4], 1e-3).is_ok());
+    }
+
+    #[test]
     fn rk4_is_fourth_order() {
         // Halving the step must shrink the error ~16×; reference from a very fine run.
         let cfg = PlantConfig {

@@ -113,6 +113,9 @@ impl PlantConfig {
     }
 }
 
+/// Most RK4 sub-steps one [`Plant::try_step`] may take.
+pub const MAX_SUBSTEPS: usize = 1_000_000;
+
 /// The plant: state, parameters, held inputs, and the noisy measurement of the last step.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Plant {
@@ -161,6 +164,29 @@ impl Plant {
         }
         self.time += dt;
         self.measured = self.noise.apply(&dynamics::true_measurements(&self.state));
+    }
+
+    /// [`Plant::step`] for hosts that take arbitrary steps and parameters (FMU, simulators):
+    /// refuses a step that needs more than [`MAX_SUBSTEPS`] RK4 sub-steps, and reports a state
+    /// that became non-finite (explicit RK4 diverges on absurdly stiff parameters).
+    pub fn try_step(&mut self, u: &[f64; 4], dt: f64) -> Result<(), String> {
+        let n = (dt / self.config.max_substep).ceil();
+        let feasible = dt.is_finite() && dt > 0.0 && n <= MAX_SUBSTEPS as f64;
+        if !feasible {
+            return Err(format!(
+                "a step of {dt} s with max_substep = {} s needs {n:e} RK4 sub-steps (at most {MAX_SUBSTEPS})",
+                self.config.max_substep
+            ));
+        }
+        self.step(u, dt);
+        if let Some(i) = self.state.iter().position(|v| !v.is_finite()) {
+            return Err(format!(
+                "the plant state became non-finite at t = {} s (state index {i}): the integration \
+                 diverged; reduce max_substep or check stiff parameters (w, drag)",
+                self.time
+            ));
+        }
+        Ok(())
     }
 
     /// Measurement taken at the end of the last step (with noise if configured).

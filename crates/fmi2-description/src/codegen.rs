@@ -111,10 +111,30 @@ pub fn generate_rust(md: &ModelDescription) -> String {
     table.sort_by_key(|(t, vr, _)| (*t, *vr));
     let _ = writeln!(s, "/// All variables, sorted by (type, value reference).");
     let _ = writeln!(s, "pub static VARIABLES: &[::fmi2::VariableInfo] = &[");
-    for (_, _, row) in table {
+    for (_, _, row) in &table {
         let _ = writeln!(s, "{row}");
     }
     let _ = writeln!(s, "];");
+    // O(1) lookup for the layer's hot path (a binary search mispredicts on every probe).
+    let _ = writeln!(
+        s,
+        "/// Index into `VARIABLES` of (type, value reference); the match compiles to jump tables."
+    );
+    let _ = writeln!(
+        s,
+        "pub fn variable_index(ty: ::fmi2::VarType, vr: u32) -> Option<usize> {{"
+    );
+    let _ = writeln!(s, "    match (ty, vr) {{");
+    for (i, (ty, vr, _)) in table.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "        (::fmi2::VarType::{}, {vr}) => Some({i}),",
+            ty.as_str()
+        );
+    }
+    let _ = writeln!(s, "        _ => None,");
+    let _ = writeln!(s, "    }}");
+    let _ = writeln!(s, "}}");
     s
 }
 

@@ -5,11 +5,11 @@
 //! pointers are NULL or valid for the sizes given, a component is what
 //! fmi2Instantiate returned, a state what fmi2GetFMUstate/DeSerialize returned.
 //! Each converts pointers to references/slices (checking NULLs), then calls the
-//! safe `Instance` method inside `catch_unwind`.
+//! safe `Instance` method inside `panic_guard::contain` (a silent `catch_unwind`).
 #![allow(clippy::missing_safety_doc)] // the contract is the module doc above
 
+use crate::panic_guard::contain;
 use std::ffi::{c_char, c_int, CStr};
-use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 
 use crate::instance::Instance;
@@ -44,7 +44,7 @@ unsafe fn with_instance<M: FmuModel>(
     }
     let ptr: *mut Instance<M> = inst;
     // SAFETY: `ptr` is the live instance; the closure's borrow ends with the closure.
-    match catch_unwind(AssertUnwindSafe(|| f(unsafe { &mut *ptr }))) {
+    match contain(|| f(unsafe { &mut *ptr })) {
         Ok(status) => status,
         Err(payload) => {
             // SAFETY: the panicking borrow is gone; only phase and logger are used,
@@ -52,7 +52,7 @@ unsafe fn with_instance<M: FmuModel>(
             let inst = unsafe { &mut *ptr };
             inst.layer.phase = Phase::Fatal;
             let msg = panic_text(payload.as_ref());
-            let _ = catch_unwind(AssertUnwindSafe(|| {
+            let _ = contain(|| {
                 inst.logger.log(
                     Status::Fatal,
                     Category::StatusFatal,
@@ -61,7 +61,7 @@ unsafe fn with_instance<M: FmuModel>(
                         call.name
                     ),
                 )
-            }));
+            });
             Status::Fatal
         }
     }
@@ -143,7 +143,7 @@ pub unsafe fn instantiate<M: FmuModel>(
     logging_on: Boolean,
 ) -> Component {
     // SAFETY: caller contract; `functions` is copied, no caller pointer is kept.
-    let result = catch_unwind(AssertUnwindSafe(|| unsafe {
+    let result = contain(|| unsafe {
         instantiate_inner::<M>(
             instance_name,
             fmu_type,
@@ -152,7 +152,7 @@ pub unsafe fn instantiate<M: FmuModel>(
             functions,
             logging_on,
         )
-    }));
+    });
     result.unwrap_or(std::ptr::null_mut())
 }
 
@@ -235,9 +235,7 @@ unsafe fn instantiate_inner<M: FmuModel>(
         },
     };
     // Panics in the model's constructor surface here: log and return NULL.
-    let inst = match catch_unwind(AssertUnwindSafe(|| {
-        Instance::<M>::new(logger.clone(), resources)
-    })) {
+    let inst = match contain(|| Instance::<M>::new(logger.clone(), resources)) {
         Ok(i) => i,
         Err(payload) => {
             logger.log(
@@ -273,7 +271,7 @@ pub unsafe fn free_instance<M: FmuModel>(c: Component) {
     let ptr: *mut Instance<M> = inst;
     // SAFETY: came from Box::into_raw in instantiate; the importer gives it up now.
     // A panic in a model's Drop is contained (the memory may then leak).
-    let _ = catch_unwind(AssertUnwindSafe(|| drop(unsafe { Box::from_raw(ptr) })));
+    let _ = contain(|| drop(unsafe { Box::from_raw(ptr) }));
 }
 
 pub unsafe fn setup_experiment<M: FmuModel>(

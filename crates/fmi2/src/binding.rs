@@ -3,52 +3,52 @@
 
 use crate::model::ModelError;
 
+/// The variables of a model, for naming one in a message (looked up only when there is an error,
+/// so the checks below cost nothing on the normal path).
+pub type Table = &'static [crate::VariableInfo];
+
+fn refuse(table: Table, vr: u32, shown: impl std::fmt::Display, rule: &str) -> ModelError {
+    ModelError::new(format!("{} = {shown}: {rule}", name_of(table, vr)))
+}
+
 /// An input or parameter must be a finite number.
-pub fn finite(name: &str, v: f64) -> Result<f64, ModelError> {
+pub fn finite(table: Table, vr: u32, v: f64) -> Result<f64, ModelError> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(ModelError::new(format!(
-            "{name} = {v}: must be a finite number"
-        )))
+        Err(refuse(table, vr, v, "must be a finite number"))
     }
 }
 
 /// A parameter that must be finite and > 0 (inertias, masses, periods...).
-pub fn positive(name: &str, v: f64) -> Result<f64, ModelError> {
+pub fn positive(table: Table, vr: u32, v: f64) -> Result<f64, ModelError> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
-        Err(ModelError::new(format!(
-            "{name} = {v}: must be a finite number > 0"
-        )))
+        Err(refuse(table, vr, v, "must be a finite number > 0"))
     }
 }
 
 /// A parameter that must be finite and ≥ 0 (weights, drag, noise levels...).
-pub fn non_negative(name: &str, v: f64) -> Result<f64, ModelError> {
+pub fn non_negative(table: Table, vr: u32, v: f64) -> Result<f64, ModelError> {
     if v.is_finite() && v >= 0.0 {
         Ok(v)
     } else {
-        Err(ModelError::new(format!(
-            "{name} = {v}: must be a finite number ≥ 0"
-        )))
+        Err(refuse(table, vr, v, "must be a finite number ≥ 0"))
     }
 }
 
 /// An integer parameter restricted to `lo..=hi`.
-pub fn in_range(name: &str, v: i32, lo: i32, hi: i32) -> Result<i32, ModelError> {
+pub fn in_range(table: Table, vr: u32, v: i32, lo: i32, hi: i32) -> Result<i32, ModelError> {
     if (lo..=hi).contains(&v) {
         Ok(v)
     } else {
-        Err(ModelError::new(format!(
-            "{name} = {v}: must be in {lo}..={hi}"
-        )))
+        Err(refuse(table, vr, v, &format!("must be in {lo}..={hi}")))
     }
 }
 
 /// Name of a variable from the generated table (for messages).
-pub fn name_of(table: &'static [crate::VariableInfo], vr: u32) -> &'static str {
+pub fn name_of(table: Table, vr: u32) -> &'static str {
     table
         .iter()
         .find(|v| v.vr == vr)

@@ -179,7 +179,7 @@ impl<M: FmuModel> Instance<M> {
         get: impl Fn(&M, u32) -> Result<T, ModelError>,
     ) -> Status {
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            if variables::lookup(M::variables(), ty, *vr).is_none() {
+            if variables::lookup::<M>(ty, *vr).is_none() {
                 return self.fail_msg(call, &format!("unknown value reference {vr}"));
             }
             match get(&self.model, *vr) {
@@ -202,7 +202,7 @@ impl<M: FmuModel> Instance<M> {
     ) -> Status {
         let phase = self.layer.phase;
         for (vr, v) in vrs.iter().zip(values) {
-            let Some(info) = variables::lookup(M::variables(), ty, *vr) else {
+            let Some(info) = variables::lookup::<M>(ty, *vr) else {
                 return self.fail_msg(call, &format!("unknown value reference {vr}"));
             };
             if !variables::settable(info, phase) {
@@ -267,7 +267,7 @@ impl<M: FmuModel> Instance<M> {
     pub fn string_access(&self, call: Call, vrs: &[u32]) -> Status {
         match vrs.first() {
             None => Status::Ok,
-            Some(vr) => match variables::lookup(M::variables(), VarType::String, *vr) {
+            Some(vr) => match variables::lookup::<M>(VarType::String, *vr) {
                 None => self.fail_msg(call, &format!("unknown value reference {vr}")),
                 Some(v) => self.fail_msg(
                     call,
@@ -293,6 +293,18 @@ impl<M: FmuModel> Instance<M> {
                 call,
                 &format!("currentCommunicationPoint = {t:?} does not continue the last step, which ended at {expected:?}"),
             );
+        }
+        if let Some(stop) = self.layer.stop_time {
+            // FMI 2.0 (fmi2SetupExperiment): computing past a defined stop time is an error.
+            if t + h > stop + 1e-9 * stop.abs().max(1.0) {
+                return self.fail_msg(
+                    call,
+                    &format!(
+                        "step to {:?} goes past the stopTime {stop:?} set by fmi2SetupExperiment",
+                        t + h
+                    ),
+                );
+            }
         }
         match self.model.do_step(t, h) {
             Ok(()) => {

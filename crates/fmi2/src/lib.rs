@@ -14,6 +14,7 @@ pub mod fmu_state;
 pub mod instance;
 pub mod logger;
 pub mod model;
+pub mod panic_guard;
 pub mod state_machine;
 pub mod types;
 pub mod uri;

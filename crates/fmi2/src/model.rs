@@ -42,6 +42,12 @@ pub trait FmuModel:
     /// All variables, sorted by (type, vr) (generated `VARIABLES`).
     fn variables() -> &'static [VariableInfo];
 
+    /// Position of (type, vr) in [`FmuModel::variables`]. The default is a binary search;
+    /// bindings return the generated `variable_index`, a jump table.
+    fn variable_index(ty: crate::VarType, vr: u32) -> Option<usize> {
+        crate::variables::position(Self::variables(), ty, vr)
+    }
+
     /// Fresh instance with start values (resource dir decoded from the URI, if any).
     fn instantiate(resources: Option<&Path>) -> Self;
 

@@ -50,15 +50,13 @@ pub struct VariableInfo {
 }
 
 /// Binary search; the table must be sorted by (type, vr) (checked at instantiation).
-pub fn lookup(
-    table: &'static [VariableInfo],
-    ty: VarType,
-    vr: u32,
-) -> Option<&'static VariableInfo> {
-    table
-        .binary_search_by(|v| (v.ty, v.vr).cmp(&(ty, vr)))
-        .ok()
-        .map(|i| &table[i])
+pub fn position(table: &[VariableInfo], ty: VarType, vr: u32) -> Option<usize> {
+    table.binary_search_by(|v| (v.ty, v.vr).cmp(&(ty, vr))).ok()
+}
+
+/// The variable (type, vr) of model `M`, through its (possibly generated) index.
+pub fn lookup<M: crate::FmuModel>(ty: VarType, vr: u32) -> Option<&'static VariableInfo> {
+    M::variable_index(ty, vr).and_then(|i| M::variables().get(i))
 }
 
 /// `Err` names the first out-of-order pair.
@@ -168,10 +166,10 @@ mod tests {
             },
         ];
         assert!(check_sorted(T).is_ok());
-        assert_eq!(lookup(T, VarType::Real, 5).unwrap().name, "b");
-        assert_eq!(lookup(T, VarType::Integer, 1).unwrap().name, "c");
-        assert!(lookup(T, VarType::Integer, 5).is_none());
-        assert!(lookup(T, VarType::Boolean, 1).is_none());
+        assert_eq!(T[position(T, VarType::Real, 5).unwrap()].name, "b");
+        assert_eq!(T[position(T, VarType::Integer, 1).unwrap()].name, "c");
+        assert!(position(T, VarType::Integer, 5).is_none());
+        assert!(position(T, VarType::Boolean, 1).is_none());
         let mut bad = T.to_vec();
         bad.swap(0, 1);
         assert!(check_sorted(&bad).unwrap_err().contains("'b' / 'a'"));

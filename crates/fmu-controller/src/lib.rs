@@ -11,7 +11,7 @@ mod interface {
     include!(concat!(env!("OUT_DIR"), "/interface.rs"));
 }
 
-use fmi2::binding::{finite, in_range, name_of, non_negative, positive};
+use fmi2::binding::{finite, in_range, non_negative, positive};
 use fmi2::{FmuModel, ModelError, VariableInfo};
 use fmu_common::variable_for_field;
 use interface::*;
@@ -141,11 +141,10 @@ impl ControllerFmu {
     /// The check a parameter must pass on its own, at the fmi2SetReal that sets it; checks that
     /// need several parameters (subsets covering Ω, loop stability) run at exitInitializationMode.
     fn check_param(vr: u32, v: f64) -> Result<f64, ModelError> {
-        let name = name_of(VARIABLES, vr);
         match vr {
             VR_SAMPLE_PERIOD | VR_JX | VR_JY | VR_JZ | VR_K | VR_K_PSI | VR_W | VR_L | VR_M
             | VR_G | VR_CANDIDATE_R | VR_LAMBDA | VR_P0 | VR_ALTITUDE_R | VR_YAW_R
-            | VR_ANGLE_LIMIT | VR_LEG_DURATION => positive(name, v),
+            | VR_ANGLE_LIMIT | VR_LEG_DURATION => positive(VARIABLES, vr, v),
             VR_FORGETTING
             | VR_ALPHA_MIN
             | VR_KP
@@ -153,8 +152,8 @@ impl ControllerFmu {
             | VR_CANDIDATE_Q_1..=VR_CANDIDATE_Q_4
             | VR_ALTITUDE_Q_1..=VR_ALTITUDE_Q_4
             | VR_YAW_Q_1..=VR_YAW_Q_4
-            | VR_LEG_START_1..=VR_LEG_START_4 => non_negative(name, v),
-            _ => finite(name, v),
+            | VR_LEG_START_1..=VR_LEG_START_4 => non_negative(VARIABLES, vr, v),
+            _ => finite(VARIABLES, vr, v),
         }
     }
 
@@ -193,6 +192,10 @@ impl FmuModel for ControllerFmu {
         VARIABLES
     }
 
+    fn variable_index(ty: fmi2::VarType, vr: u32) -> Option<usize> {
+        variable_index(ty, vr)
+    }
+
     fn instantiate(_resources: Option<&std::path::Path>) -> Self {
         let config = ControllerConfig::default();
         // The paper's defaults always validate (tests/config_errors.rs and the unit test below).
@@ -229,7 +232,7 @@ impl FmuModel for ControllerFmu {
     fn set_real(&mut self, vr: u32, v: f64) -> Result<(), ModelError> {
         if let Some(slot) = self.input_mut(vr) {
             // A non-finite measurement or reference is refused and the last good value kept.
-            *slot = finite(name_of(VARIABLES, vr), v)?;
+            *slot = finite(VARIABLES, vr, v)?;
             return Ok(());
         }
         let v = Self::check_param(vr, v)?;
@@ -250,20 +253,19 @@ impl FmuModel for ControllerFmu {
     }
 
     fn set_integer(&mut self, vr: u32, v: i32) -> Result<(), ModelError> {
-        let name = name_of(VARIABLES, vr);
         let c = &mut self.config;
         match vr {
             VR_CANDIDATE_DESIGN => {
-                c.candidate_design = match in_range(name, v, 0, 1)? {
+                c.candidate_design = match in_range(VARIABLES, vr, v, 0, 1)? {
                     0 => CandidateDesign::Table,
                     _ => CandidateDesign::Lqr,
                 }
             }
             VR_FIXED_CANDIDATE => {
-                c.fixed_candidate = in_range(name, v, 1, c.subsets.len() as i32)? as usize
+                c.fixed_candidate = in_range(VARIABLES, vr, v, 1, c.subsets.len() as i32)? as usize
             }
             VR_TRAJECTORY => {
-                c.reference = match in_range(name, v, 0, 1)? {
+                c.reference = match in_range(VARIABLES, vr, v, 0, 1)? {
                     0 => ReferenceSource::Inputs,
                     _ => ReferenceSource::PaperSquare,
                 }

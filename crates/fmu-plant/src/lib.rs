@@ -6,7 +6,7 @@ mod interface {
     include!(concat!(env!("OUT_DIR"), "/interface.rs"));
 }
 
-use fmi2::binding::{finite, name_of, non_negative, positive};
+use fmi2::binding::{finite, non_negative, positive};
 use fmi2::{FmuModel, ModelError, VariableInfo};
 use fmu_common::variable_for_field;
 use interface::*;
@@ -54,10 +54,9 @@ fmi2::field_table!(fn param / fn param_mut for PlantFmu: f64 { s =>
 impl PlantFmu {
     /// The check a parameter must pass on its own, at the fmi2SetReal that sets it.
     fn check_param(vr: u32, v: f64) -> Result<f64, ModelError> {
-        let name = name_of(VARIABLES, vr);
         match vr {
             VR_JX | VR_JY | VR_JZ | VR_K | VR_K_PSI | VR_W | VR_L | VR_M | VR_G
-            | VR_MAX_SUBSTEP => positive(name, v),
+            | VR_MAX_SUBSTEP => positive(VARIABLES, vr, v),
             VR_D_THETA
             | VR_D_PHI
             | VR_D_PSI
@@ -67,8 +66,8 @@ impl PlantFmu {
             | VR_NOISE_POSITION_STD
             | VR_NOISE_VELOCITY_STD
             | VR_NOISE_ANGLE_STD
-            | VR_NOISE_RATE_STD => non_negative(name, v),
-            _ => finite(name, v),
+            | VR_NOISE_RATE_STD => non_negative(VARIABLES, vr, v),
+            _ => finite(VARIABLES, vr, v),
         }
     }
 
@@ -128,6 +127,10 @@ impl FmuModel for PlantFmu {
         VARIABLES
     }
 
+    fn variable_index(ty: fmi2::VarType, vr: u32) -> Option<usize> {
+        variable_index(ty, vr)
+    }
+
     fn instantiate(_resources: Option<&std::path::Path>) -> Self {
         let config = PlantConfig::default();
         let hover_pwm = config.vehicle.hover_pwm();
@@ -154,7 +157,7 @@ impl FmuModel for PlantFmu {
 
     fn set_real(&mut self, vr: u32, v: f64) -> Result<(), ModelError> {
         if let Some(i) = input_index(vr) {
-            self.u[i] = finite(name_of(VARIABLES, vr), v)?;
+            self.u[i] = finite(VARIABLES, vr, v)?;
             return Ok(());
         }
         let v = Self::check_param(vr, v)?;
@@ -210,8 +213,7 @@ impl FmuModel for PlantFmu {
             .plant
             .as_mut()
             .ok_or_else(|| ModelError::new("plant not initialised"))?;
-        plant.step(&self.u, h);
-        Ok(())
+        plant.try_step(&self.u, h).map_err(ModelError::new)
     }
 }
 

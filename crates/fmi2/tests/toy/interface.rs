@@ -41,3 +41,18 @@ pub static VARIABLES: &[::fmi2::VariableInfo] = &[
     ::fmi2::VariableInfo { name: "enabled", vr: 0, ty: ::fmi2::VarType::Boolean, causality: ::fmi2::Causality::Parameter, variability: ::fmi2::Variability::Fixed, start: ::fmi2::Start::Boolean(true) },
     ::fmi2::VariableInfo { name: "label", vr: 0, ty: ::fmi2::VarType::String, causality: ::fmi2::Causality::Parameter, variability: ::fmi2::Variability::Fixed, start: ::fmi2::Start::String("toy") },
 ];
+/// Index into `VARIABLES` of (type, value reference); the match compiles to jump tables.
+pub fn variable_index(ty: ::fmi2::VarType, vr: u32) -> Option<usize> {
+    match (ty, vr) {
+        (::fmi2::VarType::Real, 0) => Some(0),
+        (::fmi2::VarType::Real, 1) => Some(1),
+        (::fmi2::VarType::Real, 2) => Some(2),
+        (::fmi2::VarType::Real, 3) => Some(3),
+        (::fmi2::VarType::Real, 4) => Some(4),
+        (::fmi2::VarType::Integer, 0) => Some(5),
+        (::fmi2::VarType::Integer, 1) => Some(6),
+        (::fmi2::VarType::Boolean, 0) => Some(7),
+        (::fmi2::VarType::String, 0) => Some(8),
+        _ => None,
+    }
+}
