@@ -65,3 +65,24 @@ def test_bad_input_gives_a_one_line_error_and_exit_status_2(args, expected, tmp_
 def test_controller_fmu_override_is_used(tmp_path):
     p = cosim("--controller-fmu", CONTROLLER_FMU, "--stop-time", "2", "--no-plots", "--out", str(tmp_path))
     assert p.returncode == 0, p.stderr
+
+
+@pytest.mark.parametrize(
+    "args, expected",
+    [
+        (["--ssp", "/nonexistent.ssp"], "/nonexistent.ssp"),
+        (["--set", "plant.Jxx=0.05"], "has no variable 'Jxx'"),
+        (["--set", "plant.Jx=abc"], "'abc' is not a valid Real value"),
+        (["--step", "0"], "communication step must be positive"),
+        (["--step", "abc"], "'abc' is not a number"),
+        (["--bogus"], "unknown option '--bogus'"),
+    ],
+)
+def test_native_master_bad_input_gives_a_one_line_error_and_exit_status_2(args, expected):
+    from conftest import NATIVE_BIN, SSP
+
+    full = args if "--ssp" in args else ["--ssp", SSP, *args]
+    p = subprocess.run([NATIVE_BIN, *full, "--stop-time", "0.01"], capture_output=True, text=True)
+    assert p.returncode == 2, (p.returncode, p.stdout, p.stderr)
+    assert expected in p.stderr, p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1, p.stderr
