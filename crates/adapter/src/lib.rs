@@ -8,6 +8,7 @@
 //! - [`safety`]: arming/watchdog/failsafe; [`flight_log`]: SPSC queue → CSV writer thread
 //! - [`config`]: the TOML files; [`sim_server`], [`faults`], [`plant_backend`]: mac-sim-vehicle
 
+pub mod cli;
 pub mod clock;
 pub mod config;
 pub mod faults;

@@ -13,27 +13,12 @@ use std::sync::Arc;
 const USAGE: &str = "usage: mac-adapter CONFIG.toml [--log PATH]";
 
 fn main() -> ExitCode {
-    let mut args = std::env::args().skip(1);
-    let mut config = None;
-    let mut log = None;
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--log" => log = args.next().map(PathBuf::from),
-            "-h" | "--help" => {
-                println!("{USAGE}");
-                return ExitCode::SUCCESS;
-            }
-            _ if config.is_none() => config = Some(PathBuf::from(a)),
-            _ => {
-                eprintln!("{USAGE}");
-                return ExitCode::from(2);
-            }
-        }
-    }
-    let Some(path) = config else {
-        eprintln!("{USAGE}");
-        return ExitCode::from(2);
+    let args = match mac_adapter::cli::parse(USAGE, "--log") {
+        Ok(a) => a,
+        Err(code) => return code,
     };
+    let path = args.config;
+    let log = args.option.map(PathBuf::from);
     let mut cfg: AdapterConfig = match read_file(&path).and_then(|c: AdapterConfig| {
         c.validate()?;
         Ok(c)

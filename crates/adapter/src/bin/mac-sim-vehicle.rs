@@ -5,7 +5,6 @@
 use mac_adapter::config::{read_file, SimServerConfig};
 use mac_adapter::sim_server::SimServer;
 use std::io::Write;
-use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
@@ -13,27 +12,12 @@ use std::sync::Arc;
 const USAGE: &str = "usage: mac-sim-vehicle CONFIG.toml [--bind ADDR]";
 
 fn main() -> ExitCode {
-    let mut args = std::env::args().skip(1);
-    let mut config = None;
-    let mut bind = None;
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--bind" => bind = args.next(),
-            "-h" | "--help" => {
-                println!("{USAGE}");
-                return ExitCode::SUCCESS;
-            }
-            _ if config.is_none() => config = Some(PathBuf::from(a)),
-            _ => {
-                eprintln!("{USAGE}");
-                return ExitCode::from(2);
-            }
-        }
-    }
-    let Some(path) = config else {
-        eprintln!("{USAGE}");
-        return ExitCode::from(2);
+    let args = match mac_adapter::cli::parse(USAGE, "--bind") {
+        Ok(a) => a,
+        Err(code) => return code,
     };
+    let path = args.config;
+    let bind = args.option;
     let mut cfg: SimServerConfig = match read_file(&path) {
         Ok(c) => c,
         Err(e) => {
