@@ -162,3 +162,21 @@ macro_rules! __export_fmu_fns {
         )*
     };
 }
+
+/// Inside `impl FmuModel for ...`: the identity and variable table items, taken from the
+/// generated interface (`GUID`, `MODEL_IDENTIFIER`, `VARIABLES`, `variable_index` in scope).
+#[macro_export]
+macro_rules! generated_interface {
+    () => {
+        const GUID: &'static str = GUID;
+        const MODEL_IDENTIFIER: &'static str = MODEL_IDENTIFIER;
+
+        fn variables() -> &'static [$crate::VariableInfo] {
+            VARIABLES
+        }
+
+        fn variable_index(ty: $crate::VarType, vr: u32) -> Option<usize> {
+            variable_index(ty, vr)
+        }
+    };
+}

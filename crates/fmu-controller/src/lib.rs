@@ -12,7 +12,7 @@ mod interface {
 }
 
 use fmi2::binding::{finite, in_range, non_negative, positive};
-use fmi2::{FmuModel, ModelError, VariableInfo};
+use fmi2::{FmuModel, ModelError};
 use fmu_common::variable_for_field;
 use interface::*;
 use mixing_adaptive::config::{CandidateDesign, ReferenceSource};
@@ -185,16 +185,7 @@ impl ControllerFmu {
 }
 
 impl FmuModel for ControllerFmu {
-    const GUID: &'static str = GUID;
-    const MODEL_IDENTIFIER: &'static str = MODEL_IDENTIFIER;
-
-    fn variables() -> &'static [VariableInfo] {
-        VARIABLES
-    }
-
-    fn variable_index(ty: fmi2::VarType, vr: u32) -> Option<usize> {
-        variable_index(ty, vr)
-    }
+    fmi2::generated_interface!();
 
     fn instantiate(_resources: Option<&std::path::Path>) -> Self {
         let config = ControllerConfig::default();

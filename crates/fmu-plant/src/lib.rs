@@ -7,7 +7,7 @@ mod interface {
 }
 
 use fmi2::binding::{finite, non_negative, positive};
-use fmi2::{FmuModel, ModelError, VariableInfo};
+use fmi2::{FmuModel, ModelError};
 use fmu_common::variable_for_field;
 use interface::*;
 use mixing_adaptive::{Plant, PlantConfig};
@@ -120,16 +120,7 @@ fn input_index(vr: u32) -> Option<usize> {
 }
 
 impl FmuModel for PlantFmu {
-    const GUID: &'static str = GUID;
-    const MODEL_IDENTIFIER: &'static str = MODEL_IDENTIFIER;
-
-    fn variables() -> &'static [VariableInfo] {
-        VARIABLES
-    }
-
-    fn variable_index(ty: fmi2::VarType, vr: u32) -> Option<usize> {
-        variable_index(ty, vr)
-    }
+    fmi2::generated_interface!();
 
     fn instantiate(_resources: Option<&std::path::Path>) -> Self {
         let config = PlantConfig::default();
