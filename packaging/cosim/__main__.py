@@ -81,7 +81,7 @@ def _run_one(args, mode):
     with open(os.path.join(args.out, f"{name}_summary.json"), "w") as f:
         json.dump({"case": result.case, "mode": mode, "master": args.master, "summary": s}, f, indent=2, default=str)
     figures = [] if args.no_plots else plots.experiment_figures(result, jx, jy, args.out, name)
-    print(metrics.format_summary(f"{mode} ({args.master}, h = {args.step} s)", s))
+    print(metrics.format_summary(f"{mode} ({args.master}, h = {args.step} s)", s, mode == "adaptive"))
     print(f"  wrote {csv_path}" + (f" and {len(figures)} figures" if figures else ""))
     return result
 

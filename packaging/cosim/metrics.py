@@ -25,12 +25,17 @@ def summary(result, true_jx, true_jy, settle=1.0):
     }
 
 
-def format_summary(label, s):
+def format_summary(label, s, adaptive=True):
+    estimates = (
+        f"  1/Jx estimate {s['alpha_hat_pitch']:.3f} (true {s['true_alpha_pitch']:.3f}), "
+        f"1/Jy estimate {s['alpha_hat_roll']:.3f} (true {s['true_alpha_roll']:.3f})"
+        if adaptive
+        else f"  fixed candidate, no estimation (true 1/Jx {s['true_alpha_pitch']:.3f}, 1/Jy {s['true_alpha_roll']:.3f})"
+    )
     lines = [
         f"{label}:",
         f"  x-y tracking RMS {100 * s['xy_rms']:.2f} cm, z RMS {100 * s['z_rms']:.3f} cm (max {100 * s['z_max_error']:.3f} cm)",
-        f"  1/Jx estimate {s['alpha_hat_pitch']:.3f} (true {s['true_alpha_pitch']:.3f}), "
-        f"1/Jy estimate {s['alpha_hat_roll']:.3f} (true {s['true_alpha_roll']:.3f})",
+        estimates,
         f"  run time {s['wall_time']:.2f} s, {s['real_time_factor']:.1f}x real time",
     ]
     if s.get("fmu_time") is not None:

@@ -85,10 +85,11 @@ def comparison_figure(results, out_dir, name="comparison_adaptive_fixed.png"):
         err = np.hypot(r.column("x") - r.column("x_ref_active"), r.column("y") - r.column("y_ref_active"))
         axes[0].plot(r.column("x"), r.column("y"), label=label)
         axes[1].plot(t, 100 * err, label=label)
-        axes[2].plot(t, r.column("alpha_hat_pitch"), label=label)
+        if "fixed" not in label:  # fixed mode does not estimate: its alpha_hat is just the initial value
+            axes[2].plot(t, r.column("alpha_hat_pitch"), label=label)
     axes[0].set(xlabel="x (m)", ylabel="y (m)", title="x-y path", aspect="equal")
     axes[1].set(xlabel="time (s)", ylabel="x-y error (cm)", title="tracking error")
-    axes[2].set(xlabel="time (s)", ylabel="1/Jx used", title="estimate of 1/Jx (fixed: none)")
+    axes[2].set(xlabel="time (s)", ylabel="1/Jx estimate", title="estimate of 1/Jx (fixed mode does not estimate)")
     for ax in axes:
         ax.grid(True)
         ax.legend()
