@@ -52,6 +52,8 @@ pub struct Controller {
     pitch_estimator: LeastSquaresEstimator,
     roll_estimator: LeastSquaresEstimator,
     output: ControllerOutput,
+    /// The reference the last sample used (hosts report it without computing it again).
+    reference_used: References,
 }
 
 impl Controller {
@@ -70,6 +72,7 @@ impl Controller {
             integral: [0.0; 4],
             v_hat: [0.0; 4],
             output: ControllerOutput::default(),
+            reference_used: References::default(),
         };
         c.reset();
         Ok(c)
@@ -81,6 +84,7 @@ impl Controller {
         let ts = d.config.sample_period;
         let hover = d.config.vehicle.hover_pwm();
         self.time = 0.0;
+        self.reference_used = References::default();
         self.v_hat = [hover; 4];
         let k = &d.altitude_gain;
         self.integral = [0.0, 0.0, -(1.0 + k[3]) * hover / k[0], 0.0];
@@ -146,6 +150,7 @@ impl Controller {
         let cfg = &d.config;
         let ts = cfg.sample_period;
         let r = self.reference(given);
+        self.reference_used = r;
         let (theta_ref, phi_ref) = attitude_references(&cfg.outer, cfg.vehicle.g, m, &r);
 
         // Axis actuator states from the rotor model (same transform as eq. 5's inverse).
@@ -195,6 +200,11 @@ impl Controller {
         }
         self.time += ts;
         &self.output
+    }
+
+    /// The reference in force at the last [`Controller::step`].
+    pub fn reference_used(&self) -> &References {
+        &self.reference_used
     }
 
     pub fn integrals(&self) -> &[f64; 4] {

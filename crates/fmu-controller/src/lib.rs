@@ -308,8 +308,8 @@ impl FmuModel for ControllerFmu {
             if next >= end - tolerance {
                 break;
             }
-            self.active = self.controller.reference(&self.given);
             self.controller.step(&self.measured, &self.given);
+            self.active = *self.controller.reference_used();
             self.samples_done += 1;
         }
         Ok(())
