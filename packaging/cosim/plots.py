@@ -16,6 +16,20 @@ def _save(fig, path):
     return path
 
 
+def _stacked_against_reference(t, rows, names, title, size, path):
+    """One panel per (signal, reference, y label), sharing the time axis."""
+    fig, axes = plt.subplots(len(rows), 1, figsize=size, sharex=True)
+    for ax, (signal, reference, label) in zip(axes, rows):
+        ax.plot(t, signal, label=names[0])
+        ax.plot(t, reference, "--", label=names[1])
+        ax.set_ylabel(label)
+        ax.grid(True)
+    axes[0].legend(loc="upper right")
+    axes[0].set_title(title)
+    axes[-1].set_xlabel("time (s)")
+    return _save(fig, path)
+
+
 def experiment_figures(result, true_jx, true_jy, out_dir, prefix="paper"):
     """Writes the PNGs for one run; returns their paths."""
     c = result.column
@@ -39,16 +53,9 @@ def experiment_figures(result, true_jx, true_jy, out_dir, prefix="paper"):
     ax.legend()
     paths.append(_save(fig, os.path.join(out_dir, f"{prefix}_xy_path.png")))
 
-    fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
-    for ax, name, label in zip(axes, "xyz", ["x (m)", "y (m)", "z (m)"]):
-        ax.plot(t, c(name), label="actual")
-        ax.plot(t, c(f"{name}_ref_active"), "--", label="desired")
-        ax.set_ylabel(label)
-        ax.grid(True)
-    axes[0].legend(loc="upper right")
-    axes[0].set_title("Position against time (cf. Fig. 8)")
-    axes[-1].set_xlabel("time (s)")
-    paths.append(_save(fig, os.path.join(out_dir, f"{prefix}_xyz_time.png")))
+    rows = [(c(n), c(f"{n}_ref_active"), f"{n} (m)") for n in "xyz"]
+    path = os.path.join(out_dir, f"{prefix}_xyz_time.png")
+    paths.append(_stacked_against_reference(t, rows, ("actual", "desired"), "Position against time (cf. Fig. 8)", (8, 7), path))
 
     fig, ax = plt.subplots(figsize=(8, 4.5))
     ax.plot(t, c("alpha_hat_pitch"), label="estimate of 1/Jx")
@@ -62,16 +69,10 @@ def experiment_figures(result, true_jx, true_jy, out_dir, prefix="paper"):
     ax.legend()
     paths.append(_save(fig, os.path.join(out_dir, f"{prefix}_inverse_inertia.png")))
 
-    fig, axes = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
-    for ax, name, label in zip(axes, ["theta", "phi"], ["pitch θ (rad)", "roll φ (rad)"]):
-        ax.plot(t, c(name), label="measured")
-        ax.plot(t, c(f"{name}_ref"), "--", label="reference")
-        ax.set_ylabel(label)
-        ax.grid(True)
-    axes[0].legend(loc="upper right")
-    axes[0].set_title("Attitude against its references (cf. Fig. 9)")
-    axes[-1].set_xlabel("time (s)")
-    paths.append(_save(fig, os.path.join(out_dir, f"{prefix}_attitude.png")))
+    rows = [(c(n), c(f"{n}_ref"), label) for n, label in (("theta", "pitch θ (rad)"), ("phi", "roll φ (rad)"))]
+    path = os.path.join(out_dir, f"{prefix}_attitude.png")
+    title = "Attitude against its references (cf. Fig. 9)"
+    paths.append(_stacked_against_reference(t, rows, ("measured", "reference"), title, (8, 5.5), path))
     return paths
 
 
