@@ -190,14 +190,16 @@ impl<M: FmuModel> Instance<M> {
         Status::Ok
     }
 
-    /// Shared by the typed setters: VR check, causality/variability/state check,
-    /// then the model (which also judges NaN and infinity).
+    /// Shared by the typed setters, all or nothing: first every value is checked (VR,
+    /// causality/variability/state, then the model's own `check`, which also judges NaN and
+    /// infinity); only when all pass are they applied. No allocation unless something fails.
     fn set_values<T: Copy>(
         &mut self,
         call: Call,
         ty: VarType,
         vrs: &[u32],
         values: &[T],
+        check: impl Fn(&M, u32, T) -> Result<(), ModelError>,
         set: impl Fn(&mut M, u32, T) -> Result<(), ModelError>,
     ) -> Status {
         let phase = self.layer.phase;
@@ -217,6 +219,11 @@ impl<M: FmuModel> Instance<M> {
                     ),
                 );
             }
+            if let Err(e) = check(&self.model, *vr, *v) {
+                return self.fail(call, &e);
+            }
+        }
+        for (vr, v) in vrs.iter().zip(values) {
             if let Err(e) = set(&mut self.model, *vr, *v) {
                 return self.fail(call, &e);
             }
@@ -239,7 +246,14 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
-        self.set_values(sm::SET_REAL, VarType::Real, vrs, values, M::set_real)
+        self.set_values(
+            sm::SET_REAL,
+            VarType::Real,
+            vrs,
+            values,
+            M::check_real,
+            M::set_real,
+        )
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
@@ -248,6 +262,7 @@ impl<M: FmuModel> Instance<M> {
             VarType::Integer,
             vrs,
             values,
+            M::check_integer,
             M::set_integer,
         )
     }
@@ -259,6 +274,7 @@ impl<M: FmuModel> Instance<M> {
             VarType::Boolean,
             vrs,
             values,
+            |m, vr, v| m.check_boolean(vr, v != 0),
             |m, vr, v| m.set_boolean(vr, v != 0),
         )
     }
@@ -346,6 +362,14 @@ impl<M: FmuModel> Instance<M> {
         // SAFETY: the importer passes a state it got from us (checked by tag).
         match unsafe { Snapshot::<M>::from_ptr(state) } {
             Some(s) => {
+                // A snapshot taken from this instance met the invariants then; an in-memory
+                // one can still have been written over by the importer, so check it again.
+                if let Err(e) = s.model.validate_state(s.layer.phase.initialized()) {
+                    return self.fail_msg(
+                        sm::SET_FMU_STATE,
+                        &format!("FMU state refused, nothing changed: {e}"),
+                    );
+                }
                 self.model = s.model.clone();
                 self.layer = s.layer;
                 Status::Ok
@@ -431,6 +455,9 @@ impl<M: FmuModel> Instance<M> {
         };
         if layer.phase == Phase::Fatal {
             return self.fail_msg(call, "serialized FMU state was taken in state Fatal");
+        }
+        if let Err(e) = model.validate_state(layer.phase.initialized()) {
+            return self.fail_msg(call, &format!("serialized FMU state refused: {e}"));
         }
         let snap = Snapshot::new(layer, model);
         if slot.is_null() {

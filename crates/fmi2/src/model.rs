@@ -67,6 +67,30 @@ pub trait FmuModel:
         Err(ModelError::unknown_vr(vr))
     }
 
+    /// Would `set_real(vr, v)` accept `v`? Checked for every value of an fmi2SetReal before
+    /// any is applied, so a call with one bad value changes nothing (all or nothing). The
+    /// default accepts everything and leaves the judgement to `set_real`.
+    fn check_real(&self, _vr: u32, _v: f64) -> Result<(), ModelError> {
+        Ok(())
+    }
+    /// As [`FmuModel::check_real`], for fmi2SetInteger.
+    fn check_integer(&self, _vr: u32, _v: i32) -> Result<(), ModelError> {
+        Ok(())
+    }
+    /// As [`FmuModel::check_real`], for fmi2SetBoolean.
+    fn check_boolean(&self, _vr: u32, _v: bool) -> Result<(), ModelError> {
+        Ok(())
+    }
+
+    /// The invariants every instance that has left Initialization Mode meets (parameters in
+    /// range, internal states finite, ...). A state restored by fmi2SetFMUstate or
+    /// fmi2DeSerializeFMUstate must meet exactly these or be refused, naming the field.
+    /// `initialized` is false for a state taken before exitInitializationMode, where only
+    /// the parameter checks apply.
+    fn validate_state(&self, _initialized: bool) -> Result<(), ModelError> {
+        Ok(())
+    }
+
     fn enter_initialization(&mut self, _start_time: f64) -> Result<(), ModelError> {
         Ok(())
     }

@@ -21,6 +21,11 @@ impl Phase {
         self as u32
     }
 
+    /// Past exitInitializationMode, with a model built from its parameters.
+    pub fn initialized(self) -> bool {
+        matches!(self, Phase::StepComplete | Phase::Terminated)
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             Phase::Instantiated => "Instantiated",
