@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="MixingAdaptiveController" guid="{b0414c09-0cff-5b38-8797-8da57ca98027}"
-  description="Mixing adaptive controller for the Qball-X4 quadrotor (ECC 2015): sample-and-hold, PWM outputs"
+  description="Mixing adaptive controller for the Quanser Qball-X4 quadrotor (Büyükkabasakal et al., ECC 2015): seven LQR candidate pitch/roll controllers blended by bump functions of a least-squares estimate of 1/J, fixed LQR altitude and yaw loops, an outer position loop, PWM outputs u1..u4 (eq. 5). Sample-and-hold on the grid startTime + k*sample_period: a communication step runs every sample inside it on the inputs held at its start. trajectory = 1 flies the paper's square."
   generationTool="mixing-adaptive (hand-maintained; GUID checked by crates/fmi2-description)"
   variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MixingAdaptiveController" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>

@@ -1,8 +1,16 @@
 #!/usr/bin/env bash
-# Builds both FMUs (release) and packages them, with the SSP of the paper's experiment, into dist/.
+# Builds every FMU (release) and packages them, with the SSP of every system declared in
+# packaging/systems/, into dist/. An FMU is any workspace crate that builds a cdylib: adding one
+# needs no change here.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo build --release -p fmu-controller -p fmu-plant -p packager
+fmu_packages=()
+for manifest in crates/*/Cargo.toml; do
+    if grep -q 'crate-type *= *\[.*"cdylib"' "$manifest"; then
+        fmu_packages+=(-p "$(sed -n 's/^name *= *"\(.*\)"/\1/p' "$manifest" | head -n1)")
+    fi
+done
+cargo build --release "${fmu_packages[@]}" -p packager
 # The in-process baseline, which the co-simulation tests compare against.
 cargo build --release -p mixing-adaptive --bin closed-loop
 # The native Rust master (the fmi crate as importer).

@@ -20,7 +20,7 @@ def _parser():
     r.add_argument("--algorithm", choices=["gauss-seidel", "jacobi"], default="gauss-seidel",
                    help="fmpy master ordering (libcosim is always jacobi)")
     r.add_argument("--step", type=float, default=0.001, help="communication step in s (default: %(default)s)")
-    r.add_argument("--stop-time", type=float, default=None, help="default: the SSP's stop time (93 s)")
+    r.add_argument("--stop-time", type=float, default=None, help="default: the SSP's stop time")
     r.add_argument("--inverse-inertia", type=float, default=None, metavar="A",
                    help="true 1/Jx = 1/Jy of the plant (default: nominal 33.3)")
     r.add_argument("--mode", choices=["adaptive", "fixed", "both"], default="adaptive")
@@ -34,46 +34,87 @@ def _parser():
     return p
 
 
-def _true_inertias(overrides):
-    jx = jy = 0.03
+def _component_with(models, variable, causality):
+    """The one component whose FMU has `variable` with that causality, by its SSD name: the
+    vehicle is the one that outputs the attitude, the controller the one that can adapt."""
+    found = [n for n, md in models.items() if any(v.name == variable and v.causality == causality for v in md.modelVariables)]
+    if len(found) != 1:
+        raise UserError(f"this option needs exactly one component with {causality} '{variable}', found {found or 'none'}")
+    return found[0]
+
+
+def _plant(models):
+    return _component_with(models, "theta", "output")
+
+
+def _controller(models):
+    return _component_with(models, "adaptive", "parameter")
+
+
+def _true_inertias(models, overrides):
+    """The plant's Jx, Jy as the run uses them: the FMU's start values, then the overrides."""
+    plant = _plant(models)
+    start = {v.name: float(v.start) for v in models[plant].modelVariables if v.name in ("Jx", "Jy")}
     for item in overrides:
         key, _, value = item.partition("=")
         try:
-            if key == "plant.Jx":
-                jx = float(value)
-            elif key == "plant.Jy":
-                jy = float(value)
+            if key in (f"{plant}.Jx", f"{plant}.Jy"):
+                start[key.split(".", 1)[1]] = float(value)
         except ValueError:
             pass  # the FMU master reports the bad value
-    return jx, jy
+    return start["Jx"], start["Jy"]
+
+
+def _models(system, args):
+    """Component name -> fmpy ModelDescription of the FMU the run uses."""
+    from fmpy import read_model_description
+
+    paths = dict(system.fmu_paths)
+    if args.controller_fmu or args.plant_fmu:
+        first = {name: read_model_description(p) for name, p in paths.items()}  # the SSP's own
+        if args.controller_fmu:
+            paths[_controller(first)] = args.controller_fmu
+        if args.plant_fmu:
+            paths[_plant(first)] = args.plant_fmu
+    models = {}
+    for name, path in paths.items():
+        if not os.path.isfile(path):
+            raise UserError(f"FMU not found: {path}")
+        try:
+            models[name] = read_model_description(path)
+        except Exception as e:  # fmpy raises plain Exceptions for bad archives
+            raise UserError(f"{path}: not a readable FMU ({e})")
+    return paths, models
 
 
 def _run_one(args, mode):
-    from . import csv_out, metrics, plots
+    from . import csv_out, metrics, plots, ssp
 
+    system = ssp.load(args.ssp)
+    paths, models = _models(system, args)
     overrides = list(args.set)
     if args.inverse_inertia is not None:
         if not args.inverse_inertia > 0:
             raise UserError(f"--inverse-inertia must be positive, got {args.inverse_inertia}")
         j = 1.0 / args.inverse_inertia
-        overrides = [f"plant.Jx={j!r}", f"plant.Jy={j!r}"] + overrides
+        plant = _plant(models)
+        overrides = [f"{plant}.Jx={j!r}", f"{plant}.Jy={j!r}"] + overrides
     if mode == "fixed":
-        overrides.append("controller.adaptive=false")
+        controller = _controller(models)
+        overrides.append(f"{controller}.adaptive=false")
         if args.fixed_candidate is not None:
-            overrides.append(f"controller.fixed_candidate={args.fixed_candidate}")
+            overrides.append(f"{controller}.fixed_candidate={args.fixed_candidate}")
     if args.master == "fmpy":
-        from . import fmpy_master, ssp
+        from . import fmpy_master
 
-        system = ssp.load(args.ssp)
-        paths = {k: v for k, v in (("controller", args.controller_fmu), ("plant", args.plant_fmu)) if v}
         result = fmpy_master.run(system, args.step, args.stop_time, overrides, paths, args.profile, args.algorithm)
     else:
         from . import libcosim_master
 
-        if overrides != list(args.set) or args.set:
+        if overrides != list(args.set) or args.set or paths != system.fmu_paths:
             raise UserError("the libcosim master runs the SSP as it is: use the fmpy master for overrides")
-        result = libcosim_master.run(args.ssp, args.step, args.stop_time or 93.0)
-    jx, jy = _true_inertias(overrides)
+        result = libcosim_master.run(args.ssp, args.step, args.stop_time)
+    jx, jy = _true_inertias(models, overrides)
     suffix = "" if mode == "adaptive" else "_fixed"
     name = f"{args.name}{suffix}"
     csv_path = csv_out.write(result, os.path.join(args.out, f"{name}.csv"))

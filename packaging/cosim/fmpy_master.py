@@ -1,9 +1,12 @@
-"""The closed loop driven by fmpy's low-level FMU2Slave API.
+"""Any SSP's closed loop driven by fmpy's low-level FMU2Slave API.
 
-Master algorithm (the same as the in-process baseline and the native Rust master): at each
-communication point t_k = k*h the plant's outputs go to the controller's inputs along the SSP
-connections, the controller steps [t_k, t_k+h), its outputs go to the plant, the plant steps
-[t_k, t_k+h). One row per communication point records what the controller saw and did.
+Master algorithm (the same as the native Rust master's; for the paper's system it is the
+in-process baseline's): the components step in the SSD's order. At each communication point
+t_k = k*h each component in turn takes its inputs from the current outputs of their sources
+(along the SSP connections) and steps [t_k, t_k+h). Row k records each component's outputs as the
+round exchanged them: after its step when a component later in the order reads them, before it
+otherwise (for the paper's system: the plant's state at t_k and the controller's command for
+[t_k, t_k+h)). Jacobi: every component reads the outputs as they were at t_k, then all step.
 """
 
 import ctypes
@@ -24,10 +27,6 @@ from fmpy.fmi1 import FMICallException
 import fmpy
 
 from . import UserError, ssp
-
-# Recorded per step: every plant output and every controller output, by name.
-CONTROLLER = "controller"
-PLANT = "plant"
 
 
 @dataclass
@@ -113,16 +112,17 @@ class _Fmu:
         self.slave.freeInstance()
 
 
-def _parse_overrides(overrides):
-    """["plant.Jx=0.05", ...] -> {"plant": {"Jx": "0.05"}, ...}"""
-    out = {CONTROLLER: {}, PLANT: {}}
+def parse_overrides(overrides, components):
+    """["plant.Jx=0.05", ...] -> {"plant": {"Jx": "0.05"}, ...} for the given component names."""
+    out = {name: {} for name in components}
     for item in overrides or []:
         if "=" not in item:
             raise UserError(f"parameter override '{item}' is not of the form component.name=value")
         key, value = item.split("=", 1)
         comp, _, name = key.partition(".")
         if comp not in out or not name:
-            raise UserError(f"parameter override '{item}': the name must start with 'controller.' or 'plant.'")
+            known = ", ".join(f"'{c}.'" for c in out)
+            raise UserError(f"parameter override '{item}': the name must start with one of {known}")
         out[comp][name] = value
     return out
 
@@ -132,23 +132,29 @@ ALGORITHMS = ("gauss-seidel", "jacobi")
 
 def run(system, step=0.001, stop_time=None, overrides=None, fmu_paths=None, profile=False, algorithm="gauss-seidel"):
     """Runs the closed loop of `system` (an ssp.System). `overrides`: ["plant.Jx=0.05", ...];
-    `fmu_paths`: {"controller": path, "plant": path} to use other FMU files. `algorithm`:
-    "gauss-seidel" (controller first, its output reaches the plant in the same step: the
-    in-process baseline) or "jacobi" (both step on the previous outputs, as libcosim does)."""
+    `fmu_paths`: {"controller": path, ...} to use other FMU files for some components.
+    `algorithm`: "gauss-seidel" (in the SSD's component order) or "jacobi" (all step on the
+    outputs of t_k, as libcosim does)."""
     if algorithm not in ALGORITHMS:
         raise UserError(f"unknown algorithm '{algorithm}' (choose {' or '.join(ALGORITHMS)})")
     if not (isinstance(step, (int, float)) and step > 0 and np.isfinite(step)):
         raise UserError(f"communication step must be a positive number of seconds, got {step}")
     stop_time = system.stop_time if stop_time is None else stop_time
+    if stop_time is None:
+        raise UserError(f"{system.name}: the SSD gives no stop time; pass one")
     if not (stop_time > 0):
         raise UserError(f"stop time must be positive, got {stop_time}")
     paths = dict(system.fmu_paths)
-    paths.update(fmu_paths or {})
-    sets = _parse_overrides(overrides)
+    for name, path in (fmu_paths or {}).items():
+        if name not in paths:
+            raise UserError(f"no component '{name}' in {system.name} to take the FMU {path}")
+        paths[name] = path
+    sets = parse_overrides(overrides, list(system.components))
     fmus = {}
     try:
-        for name in (CONTROLLER, PLANT):
+        for name in system.components:
             fmus[name] = _Fmu(paths[name], name)
+        ssp.check_connections(system, {name: f.md for name, f in fmus.items()})
         for name, fmu in fmus.items():
             fmu.slave.setupExperiment(startTime=0.0)
             # The SSP's parameter bindings first, then the user's overrides.
@@ -161,36 +167,64 @@ def run(system, step=0.001, stop_time=None, overrides=None, fmu_paths=None, prof
                 fmu.slave.exitInitializationMode()
             except FMICallException:
                 raise UserError(f"{name} refused its parameters: {fmu.last_error()}")
-        return _step_loop(system, fmus, step, stop_time, profile, sets, algorithm == "jacobi")
+        result = _step_loop(system, fmus, step, stop_time, profile, sets, algorithm == "jacobi")
+        result.case["fmus"] = paths  # which FMU file each component ran
+        return result
     finally:
         for fmu in fmus.values():
             fmu.free()
 
 
+def column_names(recorded):
+    """recorded: [(component, [output names])] -> "time" and each output's name, or
+    "component.name" where two components share that name."""
+    count = {}
+    for _, names in recorded:
+        for n in names:
+            count[n] = count.get(n, 0) + 1
+    return ["time"] + [n if count[n] == 1 else f"{comp}.{n}" for comp, names in recorded for n in names]
+
+
+class _Feed:
+    """The Real connections from one source component into one target: VR arrays and a buffer."""
+
+    def __init__(self, source, src_fmu, dst_fmu, connections):
+        self.source = source
+        self.n = len(connections)
+        self.from_vrs = src_fmu.vrs([c.start_connector for c in connections])
+        self.to_vrs = dst_fmu.vrs([c.end_connector for c in connections])
+        self.buffer = (ctypes.c_double * self.n)()
+
+
 def _step_loop(system, fmus, h, stop_time, profile, sets, jacobi):
-    ctrl, plant = fmus[CONTROLLER].slave, fmus[PLANT].slave
-    # Wiring from the SSP: plant outputs -> controller inputs, controller outputs -> plant inputs.
-    to_ctrl = system.inputs_of(CONTROLLER)
-    to_plant = system.inputs_of(PLANT)
-    meas_from = fmus[PLANT].vrs([c.start_connector for c in to_ctrl])
-    meas_to = fmus[CONTROLLER].vrs([c.end_connector for c in to_ctrl])
-    u_from = fmus[CONTROLLER].vrs([c.start_connector for c in to_plant])
-    u_to = fmus[PLANT].vrs([c.end_connector for c in to_plant])
-    meas = (ctypes.c_double * len(to_ctrl))()
-    u = (ctypes.c_double * len(to_plant))()
-    # Everything else worth recording: all Real outputs of both FMUs.
-    rec_plant = [v.name for v in fmus[PLANT].md.modelVariables if v.causality == "output" and v.type == "Real"]
-    rec_ctrl = [v.name for v in fmus[CONTROLLER].md.modelVariables if v.causality == "output" and v.type == "Real"]
-    rp_vr, rc_vr = fmus[PLANT].vrs(rec_plant), fmus[CONTROLLER].vrs(rec_ctrl)
-    rp, rc = (ctypes.c_double * len(rec_plant))(), (ctypes.c_double * len(rec_ctrl))()
-    rp_np, rc_np = np.frombuffer(rp, dtype=np.float64), np.frombuffer(rc, dtype=np.float64)
+    order = list(system.components)
+    slaves = [fmus[n].slave for n in order]
+    # Wiring from the SSP: per component, one feed per source component.
+    feeds = []
+    for name in order:
+        by_source = {}
+        for c in system.inputs_of(name):
+            by_source.setdefault(c.start_element, []).append(c)
+        feeds.append([(order.index(src), _Feed(src, fmus[src], fmus[name], cs)) for src, cs in by_source.items()])
+    read_later = [any(src == i for later in feeds[i + 1 :] for src, _ in later) for i in range(len(order))]
+    # Everything worth recording: all Real outputs of every component.
+    recorded = [(n, [v.name for v in fmus[n].md.modelVariables if v.causality == "output" and v.type == "Real"]) for n in order]
+    rec_vrs = [fmus[n].vrs(names) for n, names in recorded]
+    rec_bufs = [(ctypes.c_double * len(names))() for _, names in recorded]
+    rec_np = [np.frombuffer(b, dtype=np.float64) for b in rec_bufs]
+    offsets = np.cumsum([1] + [len(names) for _, names in recorded])
     n_steps = int(round(stop_time / h))
-    data = np.empty((n_steps, 1 + len(rec_plant) + len(rec_ctrl)))
-    n_p = len(rec_plant)
-    get_c, set_c, step_c = ctrl.fmi2GetReal, ctrl.fmi2SetReal, ctrl.fmi2DoStep
-    get_p, set_p, step_p = plant.fmi2GetReal, plant.fmi2SetReal, plant.fmi2DoStep
-    cc, pc = ctrl.component, plant.component
-    nm, nu, nrp, nrc = len(to_ctrl), len(to_plant), len(rec_plant), len(rec_ctrl)
+    data = np.empty((n_steps, offsets[-1]))
+    comps = [s.component for s in slaves]
+    get = [s.fmi2GetReal for s in slaves]
+    put = [s.fmi2SetReal for s in slaves]
+    step = [s.fmi2DoStep for s in slaves]
+    # Per component: (component, get, set, step, feeds as (source get, source component, feed),
+    # record VRs, count, buffer, read after the step?, row slice).
+    plan = []
+    for i in range(len(order)):
+        sources = [(get[src], comps[src], f) for src, f in feeds[i]]
+        plan.append((comps[i], get[i], put[i], step[i], sources, rec_vrs[i], len(recorded[i][1]), rec_bufs[i], read_later[i]))
     fmu_time = 0.0
     clock = time.perf_counter
     started = clock()
@@ -198,28 +232,32 @@ def _step_loop(system, fmus, h, stop_time, profile, sets, jacobi):
         t = k * h
         if profile:
             t0 = clock()
-        get_p(pc, meas_from, nm, meas)
-        get_p(pc, rp_vr, nrp, rp)
-        set_c(cc, meas_to, nm, meas)
         if jacobi:
-            # The plant steps on the controller's previous output (recorded with it).
-            get_c(cc, u_from, nu, u)
-            get_c(cc, rc_vr, nrc, rc)
-            set_p(pc, u_to, nu, u)
-            step_c(cc, t, h, 1)
-            step_p(pc, t, h, 1)
+            for comp, g, _, _, sources, rvr, nr, rbuf, _ in plan:
+                for sg, sc, f in sources:
+                    sg(sc, f.from_vrs, f.n, f.buffer)
+                g(comp, rvr, nr, rbuf)
+            for comp, _, p, s, sources, _, _, _, _ in plan:
+                for _, _, f in sources:
+                    p(comp, f.to_vrs, f.n, f.buffer)
+                s(comp, t, h, 1)
         else:
-            step_c(cc, t, h, 1)
-            get_c(cc, u_from, nu, u)
-            get_c(cc, rc_vr, nrc, rc)
-            set_p(pc, u_to, nu, u)
-            step_p(pc, t, h, 1)
+            for comp, g, p, s, sources, rvr, nr, rbuf, after in plan:
+                for sg, sc, f in sources:
+                    sg(sc, f.from_vrs, f.n, f.buffer)
+                    p(comp, f.to_vrs, f.n, f.buffer)
+                if after:
+                    s(comp, t, h, 1)
+                    g(comp, rvr, nr, rbuf)
+                else:
+                    g(comp, rvr, nr, rbuf)
+                    s(comp, t, h, 1)
         if profile:
             fmu_time += clock() - t0
         row = data[k]
         row[0] = t
-        row[1 : 1 + n_p] = rp_np
-        row[1 + n_p :] = rc_np
+        for i, values in enumerate(rec_np):
+            row[offsets[i] : offsets[i + 1]] = values
     wall = clock() - started
     case = {"step": h, "stop_time": stop_time, "overrides": sets, "algorithm": "jacobi" if jacobi else "gauss-seidel"}
-    return Result(["time"] + rec_plant + rec_ctrl, data, wall, fmu_time if profile else None, case)
+    return Result(column_names(recorded), data, wall, fmu_time if profile else None, case)

@@ -8,12 +8,14 @@ import time
 
 import numpy as np
 
-from . import UserError
-from .fmpy_master import Result
+from . import UserError, ssp
+from .fmpy_master import Result, column_names
 
 
-def run(ssp_path, step=None, stop_time=93.0):
-    """`step` in seconds (None: the SSP's own FixedStepAlgorithm annotation)."""
+def run(ssp_path, step=None, stop_time=None):
+    """`step` in seconds (None: the SSP's own FixedStepAlgorithm annotation); `stop_time` in
+    seconds (None: the SSP's DefaultExperiment). Records every Real output of every component,
+    in the SSD's component order, named as the fmpy master names them."""
     from libcosimpy.CosimEnums import CosimVariableType
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimObserver import CosimObserver
@@ -25,6 +27,13 @@ def run(ssp_path, step=None, stop_time=93.0):
         raise UserError(f"system description not found: {ssp_path}")
     if step is not None and not step > 0:
         raise UserError(f"communication step must be positive, got {step}")
+    system = ssp.describe(ssp_path)
+    stop_time = system.stop_time if stop_time is None else stop_time
+    if stop_time is None:
+        raise UserError(f"{ssp_path}: the SSD gives no stop time; pass one")
+    h = step if step is not None else system.step_size
+    if h is None:
+        raise UserError(f"{ssp_path} declares no FixedStepAlgorithm step; pass step=")
     try:
         if step is None:
             execution = CosimExecution.from_ssp_file(ssp_path=os.path.abspath(ssp_path))
@@ -36,12 +45,11 @@ def run(ssp_path, step=None, stop_time=93.0):
     variables = {
         name: {v.name.decode(): v for v in execution.slave_variables(index)} for name, index in slaves.items()
     }
-    h = step if step is not None else _ssp_step(ssp_path)
     n_steps = int(round(stop_time / h))
     observer = CosimObserver.create_time_series(buffer_size=n_steps + 2)
     execution.add_observer(observer)
     recorded = []
-    for comp in ("plant", "controller"):
+    for comp in system.components:
         for name, v in variables[comp].items():
             # causality 2 = output, type 0 = real in libcosim's C API enums
             if v.causality == 2 and v.type == 0:
@@ -51,7 +59,6 @@ def run(ssp_path, step=None, stop_time=93.0):
     if not execution.step(n_steps):
         raise UserError("libcosim failed while stepping (see its log)")
     wall = time.perf_counter() - started
-    columns = ["time"]
     # The observer keeps the outputs after each step j = 1..n, at t_j = j*h: rows t_1 .. t_n.
     data = None
     for i, (comp, name, ref) in enumerate(recorded, start=1):
@@ -60,15 +67,8 @@ def run(ssp_path, step=None, stop_time=93.0):
             data = np.empty((len(values), 1 + len(recorded)))
             data[:, 0] = np.asarray(times) * 1e-9
         data[:, i] = values
-        columns.append(name)
+    by_component = [(c, [n for comp, n, _ in recorded if comp == c]) for c in system.components]
+    columns = column_names(by_component)
     case = {"step": h, "stop_time": stop_time, "overrides": {}, "algorithm": "libcosim (jacobi)"}
     return Result(columns, data, wall, None, case)
 
-
-def _ssp_step(ssp_path):
-    from . import ssp
-
-    s = ssp.load(ssp_path)
-    if s.step_size is None:
-        raise UserError(f"{ssp_path} declares no FixedStepAlgorithm step; pass step=")
-    return s.step_size

@@ -1,6 +1,7 @@
-"""Reads the system description (SSP 1.0) that couples the controller and the plant: components,
-their FMUs, parameter bindings and the name-to-name connections. Every master takes its wiring
-from here, so it is written down once (by the packager, from the model descriptions)."""
+"""Reads a system description (SSP 1.0): components in stepping order, their FMUs, parameter
+bindings, the connections and the default experiment. This is the project's only SSD reader in
+Python; the Rust one (crates/packager/src/ssp.rs) must read the same structure from the same file
+(tests/python/test_ssp_readers.py). Every master takes its wiring from here."""
 
 import os
 import tempfile
@@ -37,7 +38,7 @@ class System:
     name: str
     components: dict  # name -> Component
     connections: list
-    stop_time: float
+    stop_time: float | None  # None: the SSD gives none
     step_size: float | None
     fmu_paths: dict  # component name -> extracted .fmu path
 
@@ -64,34 +65,94 @@ def _parse_ssd(text):
         for c in system.iterfind("ssd:Connections/ssd:Connection", NS)
     ]
     exp = root.find("ssd:DefaultExperiment", NS)
-    stop = float(exp.get("stopTime", "93")) if exp is not None else 93.0
+    stop = _number(exp.get("stopTime"), "stopTime") if exp is not None else None
     step = None
     for alg in root.iter():
         if alg.tag.endswith("FixedStepAlgorithm"):
-            step = float(alg.get("baseStepSize"))
+            step = _number(alg.get("baseStepSize"), "baseStepSize")
     return root.get("name"), components, connections, stop, step
+
+
+def _number(text, what):
+    if text is None:
+        return None
+    try:
+        return float(text)
+    except ValueError:
+        raise UserError(f"SystemStructure.ssd: {what} = '{text}' is not a number")
+
+
+def check_connections(system, models):
+    """Refuses wiring no master can run (the same rules as the Rust check_connections): unknown
+    components or connectors, a start that is not an output, an end that is not an input,
+    mismatched types, and an input fed twice. `models`: component name -> fmpy ModelDescription."""
+    fed = {}
+    for c in system.connections:
+        what = f"connection {c.start_element}.{c.start_connector} -> {c.end_element}.{c.end_connector}"
+
+        def variable(element, connector):
+            md = models.get(element)
+            if md is None:
+                raise UserError(f"{what}: connection names unknown component '{element}'")
+            for v in md.modelVariables:
+                if v.name == connector:
+                    return v
+            raise UserError(f"{what}: component '{element}' has no variable '{connector}'")
+
+        start, end = variable(c.start_element, c.start_connector), variable(c.end_element, c.end_connector)
+        if start.causality != "output":
+            raise UserError(f"{what}: the start is not an output")
+        if end.causality != "input":
+            raise UserError(f"{what}: the end is not an input")
+        if start.type != end.type:
+            raise UserError(f"{what}: type {start.type} does not match type {end.type}")
+        key = (c.end_element, c.end_connector)
+        if key in fed:
+            raise UserError(f"{what}: input {key[0]}.{key[1]} is already fed by {fed[key]}")
+        fed[key] = f"{c.start_element}.{c.start_connector}"
+
+
+def _open(ssp_path):
+    if not os.path.isfile(ssp_path):
+        raise UserError(f"system description not found: {ssp_path} (build it with packaging/build_fmus.sh)")
+    try:
+        return zipfile.ZipFile(ssp_path)
+    except zipfile.BadZipFile:
+        raise UserError(f"{ssp_path} is not an SSP archive (not a zip file)")
+
+
+def _read(archive, ssp_path):
+    try:
+        text = archive.read("SystemStructure.ssd")
+    except KeyError:
+        raise UserError(f"{ssp_path} has no SystemStructure.ssd")
+    try:
+        return _parse_ssd(text)
+    except ET.ParseError as e:
+        raise UserError(f"{ssp_path}: SystemStructure.ssd is not well-formed XML ({e})")
+
+
+def describe(ssp_path):
+    """The System of an .ssp archive without extracting its FMUs (fmu_paths is empty)."""
+    with _open(ssp_path) as archive:
+        name, components, connections, stop, step = _read(archive, ssp_path)
+    return System(name, components, connections, stop, step, {})
 
 
 def load(ssp_path, workdir=None):
     """Opens an .ssp archive, extracts its FMUs to `workdir` (a temporary directory by default)
     and returns the System."""
-    if not os.path.isfile(ssp_path):
-        raise UserError(f"system description not found: {ssp_path} (build it with packaging/build_fmus.sh)")
-    try:
-        archive = zipfile.ZipFile(ssp_path)
-    except zipfile.BadZipFile:
-        raise UserError(f"{ssp_path} is not an SSP archive (not a zip file)")
-    with archive:
-        try:
-            text = archive.read("SystemStructure.ssd")
-        except KeyError:
-            raise UserError(f"{ssp_path} has no SystemStructure.ssd")
-        name, components, connections, stop, step = _parse_ssd(text)
+    with _open(ssp_path) as archive:
+        name, components, connections, stop, step = _read(archive, ssp_path)
         workdir = workdir or tempfile.mkdtemp(prefix="ssp-")
         fmu_paths = {}
         for comp in components.values():
             target = os.path.join(workdir, os.path.basename(comp.source))
+            try:
+                data = archive.read(comp.source)
+            except KeyError:
+                raise UserError(f"{ssp_path}: component '{comp.name}' names {comp.source}, which the archive does not hold")
             with open(target, "wb") as f:
-                f.write(archive.read(comp.source))
+                f.write(data)
             fmu_paths[comp.name] = target
     return System(name, components, connections, stop, step, fmu_paths)

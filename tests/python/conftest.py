@@ -53,3 +53,16 @@ def in_process_run(inverse_inertia=None):
         args += ["--jx", repr(1.0 / inverse_inertia), "--jy", repr(1.0 / inverse_inertia)]
     subprocess.run(args, check=True, capture_output=True)
     return np.genfromtxt(out, delimiter=",", names=True)
+
+
+def make_ssp(path, edit):
+    """A copy of the packaged SSP whose SystemStructure.ssd is `edit(text)`; the FMUs are kept."""
+    import zipfile
+
+    with zipfile.ZipFile(SSP) as src, zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as dst:
+        for item in src.infolist():
+            data = src.read(item.filename)
+            if item.filename == "SystemStructure.ssd":
+                data = edit(data.decode("utf-8")).encode("utf-8")
+            dst.writestr(item, data)
+    return str(path)

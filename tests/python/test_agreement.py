@@ -1,5 +1,6 @@
-"""The masters agree: fmpy (Gauss-Seidel) = the core's in-process loop, sample for sample;
-fmpy (Jacobi) = libcosim running the SSP as it is."""
+"""The masters agree: fmpy (Gauss-Seidel), the native Rust master and the core's in-process loop
+give the same samples bit for bit; fmpy (Jacobi) = libcosim running the SSP as it is, to
+round-off (libcosim forms t and h from integer nanoseconds)."""
 
 import numpy as np
 
@@ -16,15 +17,15 @@ def relative_difference(a, b):
     return float(np.max(np.abs(a - b)) / max(np.max(np.abs(b)), 1e-6))
 
 
-def test_fmpy_gauss_seidel_matches_the_in_process_core_to_1e_9():
+def test_fmpy_gauss_seidel_matches_the_in_process_core_bit_for_bit():
     for inverse_inertia in (None, 15.0):
         r = fmpy_run(inverse_inertia)
         base = in_process_run(inverse_inertia)
         assert len(base) == r.data.shape[0] == 93000
         assert np.array_equal(r.column("time"), base["time"])
         for name in COMPARED:
-            d = relative_difference(r.column(name), base[name])
-            assert d <= 1e-9, (inverse_inertia, name, d)
+            # Same algorithm, same arithmetic in the same order: identical doubles.
+            assert np.array_equal(r.column(name), base[name]), (inverse_inertia, name, relative_difference(r.column(name), base[name]))
 
 
 def test_libcosim_runs_the_ssp_as_it_is_and_matches_fmpy_jacobi():
@@ -52,7 +53,7 @@ def test_jacobi_and_gauss_seidel_differ_only_by_the_one_step_actuation_delay():
     assert np.max(np.abs(j.column("x") - gs.column("x"))) < 1e-3
 
 
-def test_native_rust_master_matches_fmpy_to_1e_9(tmp_path):
+def test_native_rust_master_matches_fmpy_bit_for_bit(tmp_path):
     import subprocess
 
     from conftest import NATIVE_BIN
@@ -60,10 +61,13 @@ def test_native_rust_master_matches_fmpy_to_1e_9(tmp_path):
     out = tmp_path / "native.csv"
     p = subprocess.run([NATIVE_BIN, "--ssp", SSP, "--out", str(out)], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
-    native = np.genfromtxt(out, delimiter=",", names=True)
+    with open(out) as f:
+        header = f.readline().strip().split(",")
+    native = np.loadtxt(out, delimiter=",", skiprows=1)
     r = fmpy_run(None)
-    assert len(native) == r.data.shape[0]
-    assert np.array_equal(native["time"], r.column("time"))
-    for name in COMPARED:
-        d = relative_difference(native[name], r.column(name))
-        assert d <= 1e-9, (name, d)
+    # Every recorded column, by the same names, and the same doubles (the CSV holds each value's
+    # shortest round-trip form).
+    assert header == r.columns
+    assert native.shape == r.data.shape
+    for i, name in enumerate(header):
+        assert np.array_equal(native[:, i], r.data[:, i]), name

@@ -50,7 +50,7 @@ def test_both_modes_write_csv_with_the_columns_and_non_trivial_figures(tmp_path)
         (["--step", "-0.001"], "--step must be a positive number"),
         (["--step", "abc"], "invalid float value"),
         (["--ssp", "/nonexistent.ssp"], "system description not found"),
-        (["--set", "Jx=0.05"], "must start with 'controller.' or 'plant.'"),
+        (["--set", "Jx=0.05"], "must start with one of 'controller.', 'plant.'"),
     ],
 )
 def test_bad_input_gives_a_one_line_error_and_exit_status_2(args, expected, tmp_path):
@@ -63,8 +63,22 @@ def test_bad_input_gives_a_one_line_error_and_exit_status_2(args, expected, tmp_
 
 
 def test_controller_fmu_override_is_used(tmp_path):
-    p = cosim("--controller-fmu", CONTROLLER_FMU, "--stop-time", "2", "--no-plots", "--out", str(tmp_path))
+    import json
+    import shutil
+
+    # A copy elsewhere runs, and the summary says that this file, not the SSP's, was flown.
+    copy = tmp_path / "OtherController.fmu"
+    shutil.copy(CONTROLLER_FMU, copy)
+    p = cosim("--controller-fmu", str(copy), "--stop-time", "2", "--no-plots", "--out", str(tmp_path))
     assert p.returncode == 0, p.stderr
+    with open(tmp_path / "paper_experiment_summary.json") as f:
+        case = json.load(f)["case"]
+    assert case["fmus"]["controller"] == str(copy)
+    assert case["fmus"]["plant"].endswith("QuadrotorPlant.fmu")
+    # A broken file at that path is what fails: the override is really read.
+    copy.write_bytes(b"not a zip")
+    p = cosim("--controller-fmu", str(copy), "--stop-time", "2", "--no-plots", "--out", str(tmp_path))
+    assert p.returncode == 2 and str(copy) in p.stderr, p.stderr
 
 
 @pytest.mark.parametrize(

@@ -20,8 +20,8 @@ def test_fmpy_validate_finds_no_problem_in_either_fmu():
 
 
 def test_plant_alone_with_default_start_values_stays_in_hover():
-    r = simulate_fmu(PLANT_FMU, stop_time=5.0)
-    assert len(r) > 100
+    r = simulate_fmu(PLANT_FMU, stop_time=5.0, output_interval=0.01)
+    assert len(r) == 501 and r["time"][-1] == 5.0
     # Default inputs are the hover PWM and the default initial state is hover at the corner.
     assert np.allclose(r["z"], 0.45, atol=1e-12)
     assert np.allclose(r["x"], -0.5, atol=1e-12)
@@ -29,8 +29,8 @@ def test_plant_alone_with_default_start_values_stays_in_hover():
 
 
 def test_controller_alone_with_default_start_values_commands_hover():
-    r = simulate_fmu(CONTROLLER_FMU, stop_time=5.0)
-    assert len(r) > 100
+    r = simulate_fmu(CONTROLLER_FMU, stop_time=5.0, output_interval=0.01)
+    assert len(r) == 501 and r["time"][-1] == 5.0
     # Inputs default to the vehicle hovering on its reference: the command stays the hover PWM.
     for name in ("u1", "u2", "u3", "u4"):
         assert np.allclose(r[name], HOVER_PWM, rtol=1e-9), name

@@ -1,8 +1,6 @@
 //! The native master: the same loop as the fmpy master (see packaging/cosim/fmpy_master.py) on
-//! the same packaged FMUs, loaded through the `fmi` crate, wired from the SSP.
-//!
-//! Gauss–Seidel, controller first: at t_k = k·h the plant's outputs go to the controller, the
-//! controller steps, its outputs go to the plant, the plant steps. One row per t_k.
+//! the same packaged FMUs, loaded through the `fmi` crate, for any SSP: components, their order
+//! and the wiring all come from the SSD (see [`run`]).
 
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
@@ -174,11 +172,13 @@ pub fn load(name: &str, path: &Path) -> Result<Unit, String> {
 /// What to run: step, stop time, parameter overrides ("plant.Jx", "0.05").
 pub struct Case {
     pub step: f64,
+    /// `None`: the SSD's DefaultExperiment stop time.
     pub stop_time: Option<f64>,
     pub overrides: Vec<(String, String)>,
 }
 
-/// The recorded run: columns ("time", then every Real output of plant and controller) and rows.
+/// The recorded run: columns ("time", then every Real output of every component, in the SSD's
+/// component order) and rows.
 pub struct Run {
     pub columns: Vec<String>,
     /// Row-major, `columns.len()` values per row (one flat allocation for the whole run).
@@ -216,6 +216,40 @@ fn index(units: &[Unit], name: &str) -> Result<usize, String> {
         .ok_or_else(|| format!("no component '{name}'"))
 }
 
+/// The Real connections into one component: source component, its VRs, and the target VRs.
+struct Feed {
+    from: usize,
+    from_vrs: Vec<u32>,
+    to_vrs: Vec<u32>,
+    buffer: Vec<f64>,
+}
+
+/// Column names: an output's own name, or `component.name` where two components share it.
+fn column_names(units: &[Unit], recorded: &[Vec<(String, u32)>]) -> Vec<String> {
+    let mut columns = vec!["time".to_string()];
+    for (u, outs) in units.iter().zip(recorded) {
+        for (name, _) in outs {
+            let shared = recorded
+                .iter()
+                .filter(|o| o.iter().any(|(n, _)| n == name))
+                .count()
+                > 1;
+            columns.push(if shared {
+                format!("{}.{name}", u.name)
+            } else {
+                name.clone()
+            });
+        }
+    }
+    columns
+}
+
+/// Runs any SSP: every component of the SSD, Gauss–Seidel in the SSD's component order. At
+/// t_k = k·h each component in turn takes its inputs from the outputs of their sources as they
+/// are at that moment, then steps [t_k, t_k + h). Row k records each component's outputs as the
+/// round exchanged them: after its step when a component later in the order reads them, before
+/// it otherwise (for the paper's system: the plant's state at t_k and the controller's command
+/// for [t_k, t_k + h)).
 pub fn run(system: &System, case: &Case) -> Result<Run, String> {
     if !(case.step.is_finite() && case.step > 0.0) {
         return Err(format!(
@@ -224,12 +258,19 @@ pub fn run(system: &System, case: &Case) -> Result<Run, String> {
         ));
     }
     let h = case.step;
-    let stop = case.stop_time.unwrap_or(system.description.stop_time);
+    let stop = case
+        .stop_time
+        .or(system.description.stop_time)
+        .ok_or("the SSD gives no stop time: pass one")?;
+    if !(stop.is_finite() && stop > 0.0) {
+        return Err(format!("stop time must be positive, got {stop}"));
+    }
     let mut units = Vec::new();
     for (name, path) in &system.fmu_paths {
         units.push(load(name, path)?);
     }
-    let (ci, pi) = (index(&units, "controller")?, index(&units, "plant")?);
+    let models: Vec<_> = units.iter().map(|u| (u.name.as_str(), &u.md)).collect();
+    packager::ssp::check_connections(&system.description.connections, &models)?;
     // Parameters right after instantiation (the SSP's bindings, then the overrides), as
     // importers commonly do, then initialisation.
     for (comp, described) in units.iter_mut().zip(&system.description.components) {
@@ -247,67 +288,78 @@ pub fn run(system: &System, case: &Case) -> Result<Run, String> {
     for u in units.iter_mut() {
         u.initialise(0.0)?;
     }
-    // Wiring from the SSP.
-    let wires = |to: &str| -> Result<(Vec<u32>, Vec<u32>), String> {
-        let (from_unit, to_unit) = if to == "controller" {
-            (&units[pi], &units[ci])
-        } else {
-            (&units[ci], &units[pi])
+    // Wiring from the SSP, grouped per receiving component and source.
+    let mut feeds: Vec<Vec<Feed>> = units.iter().map(|_| Vec::new()).collect();
+    for c in &system.description.connections {
+        let (from, to) = (
+            index(&units, &c.from_element)?,
+            index(&units, &c.to_element)?,
+        );
+        let (from_vr, to_vr) = (
+            units[from].vr(&c.from_connector)?,
+            units[to].vr(&c.to_connector)?,
+        );
+        let group = match feeds[to].iter_mut().position(|f| f.from == from) {
+            Some(g) => g,
+            None => {
+                feeds[to].push(Feed {
+                    from,
+                    from_vrs: Vec::new(),
+                    to_vrs: Vec::new(),
+                    buffer: Vec::new(),
+                });
+                feeds[to].len() - 1
+            }
         };
-        let conns = system
-            .description
-            .connections
-            .iter()
-            .filter(|c| c.to_element == to);
-        let mut from = Vec::new();
-        let mut into = Vec::new();
-        for c in conns {
-            from.push(from_unit.vr(&c.from_connector)?);
-            into.push(to_unit.vr(&c.to_connector)?);
-        }
-        Ok((from, into))
-    };
-    let (meas_from, meas_to) = wires("controller")?;
-    let (u_from, u_to) = wires("plant")?;
-    let rec_p = real_outputs(&units[pi]);
-    let rec_c = real_outputs(&units[ci]);
-    let rp_vr: Vec<u32> = rec_p.iter().map(|v| v.1).collect();
-    let rc_vr: Vec<u32> = rec_c.iter().map(|v| v.1).collect();
-    let mut meas = vec![0.0; meas_from.len()];
-    let mut u = vec![0.0; u_from.len()];
+        let f = &mut feeds[to][group];
+        f.from_vrs.push(from_vr);
+        f.to_vrs.push(to_vr);
+        f.buffer.push(0.0);
+    }
+    // Record after the step when a later component reads the outputs in the same round.
+    let read_later: Vec<bool> = (0..units.len())
+        .map(|i| feeds[i + 1..].iter().flatten().any(|f| f.from == i))
+        .collect();
+    let recorded: Vec<Vec<(String, u32)>> = units.iter().map(real_outputs).collect();
+    let record_vrs: Vec<Vec<u32>> = recorded
+        .iter()
+        .map(|o| o.iter().map(|v| v.1).collect())
+        .collect();
+    let mut offsets = vec![1usize];
+    for r in &record_vrs {
+        offsets.push(offsets.last().copied().unwrap_or(1) + r.len());
+    }
+    let width = offsets.last().copied().unwrap_or(1);
     let steps = (stop / h).round() as usize;
-    let width = 1 + rp_vr.len() + rc_vr.len();
     let mut data = vec![0.0; steps * width];
     let started = std::time::Instant::now();
     for (k, row) in data.chunks_mut(width).enumerate() {
         let t = k as f64 * h;
         row[0] = t;
-        let (c, p) = if ci < pi {
-            let (a, b) = units.split_at_mut(pi);
-            (&mut a[ci], &mut b[0])
-        } else {
-            let (a, b) = units.split_at_mut(ci);
-            (&mut b[0], &mut a[pi])
-        };
-        let n_p = rp_vr.len();
-        p.get_reals(&meas_from, &mut meas)?;
-        p.get_reals(&rp_vr, &mut row[1..1 + n_p])?;
-        c.set_reals(&meas_to, &meas)?;
-        c.do_step(t, h)?;
-        c.get_reals(&u_from, &mut u)?;
-        c.get_reals(&rc_vr, &mut row[1 + n_p..])?;
-        p.set_reals(&u_to, &u)?;
-        p.do_step(t, h)?;
+        for i in 0..units.len() {
+            for f in feeds[i].iter_mut() {
+                units[f.from].get_reals(&f.from_vrs, &mut f.buffer)?;
+            }
+            let u = &mut units[i];
+            for f in &feeds[i] {
+                u.set_reals(&f.to_vrs, &f.buffer)?;
+            }
+            let slot = &mut row[offsets[i]..offsets[i + 1]];
+            if read_later[i] {
+                u.do_step(t, h)?;
+                u.get_reals(&record_vrs[i], slot)?;
+            } else {
+                u.get_reals(&record_vrs[i], slot)?;
+                u.do_step(t, h)?;
+            }
+        }
     }
     let wall_time = started.elapsed().as_secs_f64();
     for u in units.iter_mut() {
         let _ = u.instance.terminate();
     }
-    let mut columns = vec!["time".to_string()];
-    columns.extend(rec_p.into_iter().map(|v| v.0));
-    columns.extend(rec_c.into_iter().map(|v| v.0));
     Ok(Run {
-        columns,
+        columns: column_names(&units, &recorded),
         data,
         wall_time,
     })

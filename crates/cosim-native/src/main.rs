@@ -1,4 +1,6 @@
 //! `cosim-native [--ssp FILE] [--step H] [--stop-time T] [--set comp.name=value]... [--out FILE.csv]`
+//! runs the SSP's closed loop; `cosim-native --describe [--ssp FILE]` prints the structure read
+//! from its SSD as JSON (the cross-language check of the two SSD readers uses it).
 
 use cosim_native::{open_ssp, run, Case};
 use std::io::{BufWriter, Write};
@@ -20,6 +22,7 @@ fn main_inner() -> Result<(), String> {
         overrides: Vec::new(),
     };
     let mut out: Option<PathBuf> = None;
+    let mut describe = false;
     while let Some(a) = args.next() {
         match a.as_str() {
             "--ssp" => ssp = args.next().ok_or("--ssp needs a file")?.into(),
@@ -33,10 +36,17 @@ fn main_inner() -> Result<(), String> {
                 case.overrides.push((k.to_string(), v.to_string()));
             }
             "--out" => out = Some(args.next().ok_or("--out needs a file")?.into()),
+            "--describe" => describe = true,
             other => return Err(format!("unknown option '{other}'")),
         }
     }
     let system = open_ssp(&ssp)?;
+    if describe {
+        let json = serde_json::to_string_pretty(&system.description)
+            .map_err(|e| format!("cannot write the description as JSON: {e}"))?;
+        println!("{json}");
+        return Ok(());
+    }
     let r = run(&system, &case)?;
     let sim = r.len() as f64 * case.step;
     println!(

@@ -1,10 +1,13 @@
-//! Packaging: `.fmu` archives (checklist items 1-2) and the SSP of the paper's experiment, both
-//! deterministic (sorted entries, fixed timestamps and permissions), so the same inputs give the
-//! same bytes.
+//! Packaging: the `.fmu` archive of every model in modelDescription/ (checklist items 1-2) and
+//! the SSP of every system declared in packaging/systems/. Both are deterministic (sorted
+//! entries, fixed timestamps and permissions), so the same inputs give the same bytes.
 
 pub mod archive;
 pub mod ssp;
+pub mod systems;
 
+use fmi2_description::model::{Causality, ModelDescription, StartValue};
+use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
 /// One FMU to package.
@@ -15,24 +18,77 @@ pub struct FmuSpec {
     pub library: PathBuf,
 }
 
-/// The model identifier declared in a model description.
-pub fn model_identifier(xml_path: &Path) -> Result<String, String> {
+/// Reads and parses a model description, naming the file in any error.
+pub fn read_model_description(xml_path: &Path) -> Result<ModelDescription, String> {
     let text =
         std::fs::read_to_string(xml_path).map_err(|e| format!("{}: {e}", xml_path.display()))?;
-    let md = fmi2_description::parse(&text).map_err(|e| format!("{}: {e}", xml_path.display()))?;
+    fmi2_description::parse(&text).map_err(|e| format!("{}: {e}", xml_path.display()))
+}
+
+/// The co-simulation model identifier of a model description.
+pub fn identifier_of(md: &ModelDescription) -> Option<&str> {
     md.co_simulation
         .as_ref()
-        .map(|cs| cs.model_identifier.clone())
+        .map(|cs| cs.model_identifier.as_str())
+}
+
+/// The model identifier declared in a model description.
+pub fn model_identifier(xml_path: &Path) -> Result<String, String> {
+    let md = read_model_description(xml_path)?;
+    identifier_of(&md)
+        .map(str::to_string)
         .ok_or_else(|| format!("{}: no CoSimulation element", xml_path.display()))
+}
+
+/// The file name cargo gives the cdylib of the crate that implements `model_identifier`: the
+/// crate's `[lib] name` is the identifier in snake case (`QuadrotorPlant` -> `quadrotor_plant`),
+/// so no table has to list which crate builds which FMU.
+pub fn library_file_name(model_identifier: &str) -> String {
+    let mut snake = String::new();
+    for (i, ch) in model_identifier.chars().enumerate() {
+        if ch.is_ascii_uppercase() {
+            if i > 0 {
+                snake.push('_');
+            }
+            snake.push(ch.to_ascii_lowercase());
+        } else {
+            snake.push(ch);
+        }
+    }
+    format!("lib{snake}.so")
+}
+
+/// Every `*.xml` in `dir`, sorted by file name (so packaging order does not depend on the
+/// filesystem).
+pub fn model_descriptions_in(dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let entries = std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let mut found = Vec::new();
+    for entry in entries {
+        let path = entry.map_err(|e| format!("{}: {e}", dir.display()))?.path();
+        if path.extension().is_some_and(|x| x == "xml") {
+            found.push(path);
+        }
+    }
+    found.sort();
+    if found.is_empty() {
+        return Err(format!("{}: no model descriptions (*.xml)", dir.display()));
+    }
+    Ok(found)
 }
 
 /// Writes `<out>/<modelIdentifier>.fmu` and returns its path.
 pub fn package_fmu(spec: &FmuSpec, out: &Path) -> Result<PathBuf, String> {
-    let id = model_identifier(&spec.model_description)?;
+    let md = read_model_description(&spec.model_description)?;
+    let id = identifier_of(&md).ok_or_else(|| {
+        format!(
+            "{}: no CoSimulation element",
+            spec.model_description.display()
+        )
+    })?;
     let read = |p: &Path| std::fs::read(p).map_err(|e| format!("{}: {e}", p.display()));
     let xml = read(&spec.model_description)?;
     let library = read(&spec.library)?;
-    let index = documentation_index(&id);
+    let index = documentation_index(&md);
     let entries = vec![
         ("modelDescription.xml".to_string(), xml),
         (format!("binaries/linux64/{id}.so"), library),
@@ -52,26 +108,124 @@ MIT OR Apache-2.0, at your option. It statically links the Rust standard library
 Apache-2.0) and crates under MIT/Apache-2.0 licenses: nalgebra (Apache-2.0), serde, postcard, \
 crc32fast, percent-encoding, rand, rand_chacha, rand_distr.\n";
 
-fn documentation_index(id: &str) -> String {
-    let about = match id {
-        "MixingAdaptiveController" => {
-            "Mixing adaptive controller for the Quanser Qball-X4 (Büyükkabasakal et al., ECC 2015): \
-             seven LQR candidate pitch/roll controllers blended by bump functions of a \
-             least-squares estimate of 1/J, fixed LQR altitude and yaw loops, an outer position \
-             loop, PWM outputs u1..u4 (eq. 5). Sample-and-hold on a fixed grid of period \
-             sample_period (0.5 ms); a communication step runs every sample that falls inside it \
-             on the inputs held at its start. Set trajectory = 1 to fly the paper's square."
-        }
-        _ => {
-            "Nonlinear Qball-X4 quadrotor (eq. 2; eq. 1's coupling and drag terms as options) with \
-             first-order actuators (eq. 3), integrated by RK4 sub-steps of at most max_substep. \
-             Inputs u1..u4 (PWM) are held over each communication step. Optional seeded \
-             measurement noise."
-        }
-    };
+fn html(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// `documentation/index.html`, written from the model description alone: its description and a
+/// table of the inputs, outputs and parameters. A new FMU therefore needs no text here.
+pub fn documentation_index(md: &ModelDescription) -> String {
+    let id = html(identifier_of(md).unwrap_or(&md.model_name));
+    let about = html(md.description.as_deref().unwrap_or(""));
+    let mut rows = String::new();
+    for v in &md.model_variables.variables {
+        let causality = match v.causality {
+            Causality::Input => "input",
+            Causality::Output => "output",
+            Causality::Parameter => "parameter",
+            _ => continue,
+        };
+        let ty = v.var_type().map(|t| t.as_str()).unwrap_or("?");
+        let unit = v
+            .real
+            .as_ref()
+            .and_then(|r| r.unit.as_deref())
+            .unwrap_or("");
+        let start = match v.start() {
+            Some(StartValue::Real(x)) => format!("{x:?}"),
+            Some(StartValue::Integer(i)) => i.to_string(),
+            Some(StartValue::Boolean(b)) => b.to_string(),
+            Some(StartValue::String(t)) => t,
+            None => String::new(),
+        };
+        let _ = writeln!(
+            rows,
+            "<tr><td>{}</td><td>{causality}</td><td>{ty}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            html(&v.name),
+            html(unit),
+            html(&start),
+            html(v.description.as_deref().unwrap_or(""))
+        );
+    }
     format!(
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{id}</title></head>\n\
-         <body><h1>{id}</h1><p>{about}</p><p>FMI 2.0 co-simulation, linux64. See LICENSE.txt.</p>\
-         </body></html>\n"
+         <body><h1>{id}</h1><p>{about}</p><p>FMI 2.0 co-simulation, linux64. See LICENSE.txt.</p>\n\
+         <table><tr><th>name</th><th>causality</th><th>type</th><th>unit</th><th>start</th>\
+         <th>description</th></tr>\n{rows}</table></body></html>\n"
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn models_dir() -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../modelDescription")
+    }
+
+    #[test]
+    fn library_names_follow_the_crates_lib_names() {
+        assert_eq!(
+            library_file_name("MixingAdaptiveController"),
+            "libmixing_adaptive_controller.so"
+        );
+        assert_eq!(library_file_name("QuadrotorPlant"), "libquadrotor_plant.so");
+        assert_eq!(library_file_name("Wind"), "libwind.so");
+    }
+
+    /// Every model in modelDescription/ is found, and the cdylib its crate declares has the
+    /// name the packager looks for (so a new FMU crate is packaged without a table entry).
+    #[test]
+    fn every_model_has_a_crate_whose_cdylib_the_packager_finds() {
+        let crates = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let mut lib_names = Vec::new();
+        for entry in std::fs::read_dir(&crates).unwrap() {
+            let manifest = entry.unwrap().path().join("Cargo.toml");
+            let Ok(text) = std::fs::read_to_string(&manifest) else {
+                continue;
+            };
+            let toml: toml::Value = toml::from_str(&text).unwrap();
+            if let Some(lib) = toml.get("lib") {
+                let cdylib = lib
+                    .get("crate-type")
+                    .and_then(|t| t.as_array())
+                    .is_some_and(|t| t.iter().any(|x| x.as_str() == Some("cdylib")));
+                if cdylib {
+                    let name = lib.get("name").and_then(|n| n.as_str()).unwrap();
+                    lib_names.push(format!("lib{name}.so"));
+                }
+            }
+        }
+        let xmls = model_descriptions_in(&models_dir()).unwrap();
+        assert!(xmls.len() >= 2, "{xmls:?}");
+        for xml in xmls {
+            let id = model_identifier(&xml).unwrap();
+            assert!(
+                lib_names.contains(&library_file_name(&id)),
+                "{id}: no crate builds {} (found {lib_names:?})",
+                library_file_name(&id)
+            );
+        }
+    }
+
+    #[test]
+    fn documentation_is_written_from_the_model_description() {
+        for xml in model_descriptions_in(&models_dir()).unwrap() {
+            let md = read_model_description(&xml).unwrap();
+            let page = documentation_index(&md);
+            let about = md.description.clone().unwrap();
+            assert!(page.contains(&html(&about)), "{}", xml.display());
+            for v in &md.model_variables.variables {
+                let listed = page.contains(&format!("<tr><td>{}</td>", html(&v.name)));
+                let public = matches!(
+                    v.causality,
+                    Causality::Input | Causality::Output | Causality::Parameter
+                );
+                assert_eq!(listed, public, "{}: {}", xml.display(), v.name);
+            }
+        }
+    }
 }

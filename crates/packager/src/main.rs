@@ -1,62 +1,109 @@
-//! `package-fmus [--target-dir DIR] [--out DIR]`: packages the two FMUs from a release build and
-//! the SSP of the paper's experiment. Run through `packaging/build_fmus.sh`, which builds first.
+//! `package-fmus [--target-dir DIR] [--out DIR] [--models DIR] [--systems DIR]`: packages the
+//! FMU of every model description in `--models` (default modelDescription/) from a release build,
+//! and the SSP of every system declared in `--systems` (default packaging/systems/). Run through
+//! `packaging/build_fmus.sh`, which builds first.
 
-use packager::ssp::{system_structure, write_ssp, Element};
-use packager::{package_fmu, FmuSpec};
-use std::path::{Path, PathBuf};
+use packager::ssp::{check_connections, connections, system_structure, write_ssp, Element};
+use packager::systems::{system_files_in, SystemSpec};
+use packager::{
+    identifier_of, library_file_name, model_descriptions_in, package_fmu, read_model_description,
+    FmuSpec,
+};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
-fn parse(path: &Path) -> Result<fmi2_description::model::ModelDescription, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    fmi2_description::parse(&text).map_err(|e| format!("{}: {e}", path.display()))
+struct Options {
+    target: PathBuf,
+    out: PathBuf,
+    models: PathBuf,
+    systems: PathBuf,
+}
+
+fn options() -> Result<Options, String> {
+    let mut o = Options {
+        target: "target/release".into(),
+        out: "dist".into(),
+        models: "modelDescription".into(),
+        systems: "packaging/systems".into(),
+    };
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        let slot = match a.as_str() {
+            "--target-dir" => &mut o.target,
+            "--out" => &mut o.out,
+            "--models" => &mut o.models,
+            "--systems" => &mut o.systems,
+            other => return Err(format!("unknown option '{other}'")),
+        };
+        *slot = args.next().ok_or(format!("{a} needs a value"))?.into();
+    }
+    Ok(o)
+}
+
+/// A packaged model: identifier, description, and the .fmu written.
+struct Packaged {
+    id: String,
+    md: fmi2_description::model::ModelDescription,
+    fmu: PathBuf,
 }
 
 fn run() -> Result<(), String> {
-    let mut args = std::env::args().skip(1);
-    let mut target = PathBuf::from("target/release");
-    let mut out = PathBuf::from("dist");
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--target-dir" => target = args.next().ok_or("--target-dir needs a value")?.into(),
-            "--out" => out = args.next().ok_or("--out needs a value")?.into(),
-            other => return Err(format!("unknown option '{other}'")),
-        }
+    let o = options()?;
+    std::fs::create_dir_all(&o.out).map_err(|e| format!("{}: {e}", o.out.display()))?;
+    let mut packaged = Vec::new();
+    for xml in model_descriptions_in(&o.models)? {
+        let md = read_model_description(&xml)?;
+        let id = identifier_of(&md)
+            .ok_or_else(|| format!("{}: no CoSimulation element", xml.display()))?
+            .to_string();
+        let spec = FmuSpec {
+            model_description: xml,
+            library: o.target.join(library_file_name(&id)),
+        };
+        let fmu = package_fmu(&spec, &o.out)?;
+        println!("packaged {}", fmu.display());
+        packaged.push(Packaged { id, md, fmu });
     }
-    std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let controller_xml = PathBuf::from("modelDescription/MixingAdaptiveController.xml");
-    let plant_xml = PathBuf::from("modelDescription/QuadrotorPlant.xml");
-    let controller = package_fmu(
-        &FmuSpec {
-            model_description: controller_xml.clone(),
-            library: target.join("libmixing_adaptive_controller.so"),
-        },
-        &out,
-    )?;
-    let plant = package_fmu(
-        &FmuSpec {
-            model_description: plant_xml.clone(),
-            library: target.join("libquadrotor_plant.so"),
-        },
-        &out,
-    )?;
-    let (cmd, pmd) = (parse(&controller_xml)?, parse(&plant_xml)?);
-    let elements = [
-        Element {
-            name: "controller",
-            md: &cmd,
-            parameters: &[("trajectory", "Integer", "1")],
-        },
-        Element {
-            name: "plant",
-            md: &pmd,
-            parameters: &[],
-        },
-    ];
-    let ssd = system_structure("PaperExperiment", &elements, 93.0, 0.001);
-    let ssp = out.join("PaperExperiment.ssp");
-    write_ssp(&ssp, ssd, &[&controller, &plant])?;
-    for p in [&controller, &plant, &ssp] {
-        println!("packaged {}", p.display());
+    for file in system_files_in(&o.systems)? {
+        let spec = SystemSpec::read(&file)?;
+        let mut elements = Vec::new();
+        for c in &spec.components {
+            let p = packaged.iter().find(|p| p.id == c.model).ok_or_else(|| {
+                format!(
+                    "{}: component '{}': no model '{}' in {}",
+                    file.display(),
+                    c.name,
+                    c.model,
+                    o.models.display()
+                )
+            })?;
+            elements.push((c, p));
+        }
+        let elements: Vec<Element> = elements
+            .iter()
+            .map(|(c, p)| Element {
+                name: &c.name,
+                md: &p.md,
+                parameters: &c.parameters,
+            })
+            .collect();
+        let models: Vec<_> = elements.iter().map(|e| (e.name, e.md)).collect();
+        check_connections(&connections(&elements), &models)
+            .map_err(|e| format!("{}: {e}", file.display()))?;
+        let ssd = system_structure(&spec.name, &elements, spec.stop_time, spec.step_size);
+        let mut fmus: Vec<&std::path::Path> = Vec::new();
+        for c in &spec.components {
+            let p = packaged
+                .iter()
+                .find(|p| p.id == c.model)
+                .expect("found above");
+            if !fmus.contains(&p.fmu.as_path()) {
+                fmus.push(&p.fmu);
+            }
+        }
+        let ssp = o.out.join(format!("{}.ssp", spec.name));
+        write_ssp(&ssp, ssd, &fmus)?;
+        println!("packaged {}", ssp.display());
     }
     Ok(())
 }

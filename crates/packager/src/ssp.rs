@@ -1,9 +1,11 @@
-//! The SSP 1.0 system of the paper's experiment: controller and plant, connected name to name
-//! (every input of one FMU that has a same-named output in the other), with the parameter that
-//! makes the controller fly the built-in square. The masters (fmpy, native Rust) read their
-//! wiring from this file, so it is written down once.
+//! SSP 1.0 systems: components connected name to name (every input of one FMU that has a
+//! same-named output in another), with bound parameters and a default experiment. The masters
+//! (fmpy, libcosim, native Rust) read their wiring from the SSD, so it is written down once; the
+//! reader here is this project's only SSD reader in Rust.
 
+use crate::systems::ParameterSpec;
 use fmi2_description::model::{Causality, ModelDescription, VarType};
+use serde::Serialize;
 use std::fmt::Write;
 use std::path::Path;
 
@@ -11,12 +13,12 @@ use std::path::Path;
 pub struct Element<'a> {
     pub name: &'a str,
     pub md: &'a ModelDescription,
-    /// Parameter values bound in the SSD (name, SSV type element, value).
-    pub parameters: &'a [(&'a str, &'a str, &'a str)],
+    /// Parameter values bound in the SSD.
+    pub parameters: &'a [ParameterSpec],
 }
 
 /// A connection `from.output -> to.input`.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 pub struct Connection {
     pub from_element: String,
     pub from_connector: String,
@@ -60,6 +62,59 @@ pub fn connections(elements: &[Element]) -> Vec<Connection> {
         }
     }
     out
+}
+
+/// Refuses wiring no master can run: a connection between unknown components or connectors, a
+/// start that is not an output or an end that is not an input, mismatched types, and an input
+/// fed by more than one connection. `models` gives each component's model description.
+pub fn check_connections(
+    connections: &[Connection],
+    models: &[(&str, &ModelDescription)],
+) -> Result<(), String> {
+    let variable = |element: &str, connector: &str| {
+        let (_, md) = models
+            .iter()
+            .find(|(name, _)| *name == element)
+            .ok_or_else(|| format!("connection names unknown component '{element}'"))?;
+        md.model_variables
+            .variables
+            .iter()
+            .find(|v| v.name == connector)
+            .ok_or_else(|| format!("component '{element}' has no variable '{connector}'"))
+    };
+    for (i, c) in connections.iter().enumerate() {
+        let what = format!(
+            "connection {}.{} -> {}.{}",
+            c.from_element, c.from_connector, c.to_element, c.to_connector
+        );
+        let from =
+            variable(&c.from_element, &c.from_connector).map_err(|e| format!("{what}: {e}"))?;
+        let to = variable(&c.to_element, &c.to_connector).map_err(|e| format!("{what}: {e}"))?;
+        if from.causality != Causality::Output {
+            return Err(format!("{what}: the start is not an output"));
+        }
+        if to.causality != Causality::Input {
+            return Err(format!("{what}: the end is not an input"));
+        }
+        if from.var_type() != to.var_type() {
+            let name = |t: Option<VarType>| t.map(|t| t.as_str()).unwrap_or("?");
+            return Err(format!(
+                "{what}: type {} does not match type {}",
+                name(from.var_type()),
+                name(to.var_type())
+            ));
+        }
+        let fed_before = connections[..i]
+            .iter()
+            .find(|d| d.to_element == c.to_element && d.to_connector == c.to_connector);
+        if let Some(d) = fed_before {
+            return Err(format!(
+                "{what}: input {}.{} is already fed by {}.{}",
+                c.to_element, c.to_connector, d.from_element, d.from_connector
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn escape(s: &str) -> String {
@@ -120,12 +175,13 @@ pub fn system_structure(
                 escape(e.name)
             );
             let _ = writeln!(s, "                <ssv:Parameters>");
-            for (p, ty, value) in e.parameters {
+            for p in e.parameters {
                 let _ = writeln!(
                     s,
-                    r#"                  <ssv:Parameter name="{}"><ssv:{ty} value="{}"/></ssv:Parameter>"#,
-                    escape(p),
-                    escape(value)
+                    r#"                  <ssv:Parameter name="{}"><ssv:{} value="{}"/></ssv:Parameter>"#,
+                    escape(&p.name),
+                    p.ty,
+                    escape(&p.value)
                 );
             }
             let _ = writeln!(
@@ -180,18 +236,19 @@ pub fn write_ssp(path: &Path, ssd: String, fmus: &[&Path]) -> Result<(), String>
 }
 
 /// What a master needs from an SSD: components (with FMU source and bound parameters), the
-/// connections, and the default experiment.
-#[derive(Debug, Clone, PartialEq)]
+/// connections, and the default experiment. `stop_time` and `step_size` are `None` where the
+/// SSD does not give them: a master then needs them from its user.
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SystemDescription {
     pub name: String,
     pub components: Vec<ComponentDescription>,
     pub connections: Vec<Connection>,
-    pub stop_time: f64,
+    pub stop_time: Option<f64>,
     pub step_size: Option<f64>,
 }
 
 /// One component of the SSD: instance name, FMU source inside the SSP, bound parameters.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ComponentDescription {
     pub name: String,
     pub source: String,
@@ -199,11 +256,21 @@ pub struct ComponentDescription {
 }
 
 /// A parameter value bound in the SSD: name, SSV type element (Real, Integer, ...), value text.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BoundParameter {
     pub name: String,
     pub ty: String,
     pub value: String,
+}
+
+/// An optional numeric attribute: absent is `None`, present but not a number is an error.
+fn number(text: Option<String>, what: &str) -> Result<Option<f64>, String> {
+    text.map(|t| {
+        t.trim()
+            .parse()
+            .map_err(|_| format!("SystemStructure.ssd: {what} = '{t}' is not a number"))
+    })
+    .transpose()
 }
 
 /// Parses the SystemStructure.ssd text (the subset this project writes and SSP 1.0 defines).
@@ -214,7 +281,7 @@ pub fn read_system_structure(text: &str) -> Result<SystemDescription, String> {
         name: String::new(),
         components: Vec::new(),
         connections: Vec::new(),
-        stop_time: 0.0,
+        stop_time: None,
         step_size: None,
     };
     let mut parameter: Option<String> = None;
@@ -259,12 +326,8 @@ pub fn read_system_structure(text: &str) -> Result<SystemDescription, String> {
                 to_element: need("endElement")?,
                 to_connector: need("endConnector")?,
             }),
-            b"DefaultExperiment" => {
-                sys.stop_time = attr("stopTime").and_then(|v| v.parse().ok()).unwrap_or(0.0)
-            }
-            b"FixedStepAlgorithm" => {
-                sys.step_size = attr("baseStepSize").and_then(|v| v.parse().ok())
-            }
+            b"DefaultExperiment" => sys.stop_time = number(attr("stopTime"), "stopTime")?,
+            b"FixedStepAlgorithm" => sys.step_size = number(attr("baseStepSize"), "baseStepSize")?,
             _ => {}
         }
     }
@@ -337,11 +400,16 @@ mod tests {
     #[test]
     fn what_is_written_is_read_back() {
         let (c, p) = (md("MixingAdaptiveController.xml"), md("QuadrotorPlant.xml"));
+        let trajectory = [ParameterSpec {
+            name: "trajectory".into(),
+            ty: "Integer".into(),
+            value: "1".into(),
+        }];
         let elements = [
             Element {
                 name: "controller",
                 md: &c,
-                parameters: &[("trajectory", "Integer", "1")],
+                parameters: &trajectory,
             },
             Element {
                 name: "plant",
@@ -353,7 +421,7 @@ mod tests {
         let sys = read_system_structure(&text).unwrap();
         assert_eq!(sys.name, "PaperExperiment");
         assert_eq!(sys.connections, connections(&elements));
-        assert_eq!(sys.stop_time, 93.0);
+        assert_eq!(sys.stop_time, Some(93.0));
         assert_eq!(sys.step_size, Some(0.001));
         assert_eq!(sys.components[0].name, "controller");
         assert_eq!(
@@ -367,5 +435,93 @@ mod tests {
         };
         assert_eq!(sys.components[0].parameters, vec![bound]);
         assert_eq!(sys.components[1].source, "resources/QuadrotorPlant.fmu");
+    }
+
+    fn paper_models() -> (ModelDescription, ModelDescription) {
+        (md("MixingAdaptiveController.xml"), md("QuadrotorPlant.xml"))
+    }
+
+    fn conn(from: (&str, &str), to: (&str, &str)) -> Connection {
+        Connection {
+            from_element: from.0.into(),
+            from_connector: from.1.into(),
+            to_element: to.0.into(),
+            to_connector: to.1.into(),
+        }
+    }
+
+    #[test]
+    fn the_generated_wiring_passes_the_connection_check() {
+        let (c, p) = paper_models();
+        let elements = [
+            Element {
+                name: "controller",
+                md: &c,
+                parameters: &[],
+            },
+            Element {
+                name: "plant",
+                md: &p,
+                parameters: &[],
+            },
+        ];
+        let models = [("controller", &c), ("plant", &p)];
+        assert_eq!(check_connections(&connections(&elements), &models), Ok(()));
+    }
+
+    #[test]
+    fn the_connection_check_refuses_double_feeds_and_mismatches() {
+        let (c, p) = paper_models();
+        let models = [("controller", &c), ("plant", &p)];
+        let check = |conns: &[Connection]| check_connections(conns, &models).unwrap_err();
+        let twice = [
+            conn(("controller", "u1"), ("plant", "u1")),
+            conn(("controller", "u2"), ("plant", "u1")),
+        ];
+        assert_eq!(
+            check(&twice),
+            "connection controller.u2 -> plant.u1: input plant.u1 is already fed by controller.u1"
+        );
+        // `saturated` is a Boolean output, u1 a Real input.
+        let types = [conn(("controller", "saturated"), ("plant", "u1"))];
+        assert_eq!(
+            check(&types),
+            "connection controller.saturated -> plant.u1: type Boolean does not match type Real"
+        );
+        let backwards = [conn(("plant", "u1"), ("controller", "u1"))];
+        assert_eq!(
+            check(&backwards),
+            "connection plant.u1 -> controller.u1: the start is not an output"
+        );
+        let into_output = [conn(("plant", "x"), ("controller", "u1"))];
+        assert_eq!(
+            check(&into_output),
+            "connection plant.x -> controller.u1: the end is not an input"
+        );
+        let unknown = [conn(("wind", "w"), ("plant", "u1"))];
+        assert_eq!(
+            check(&unknown),
+            "connection wind.w -> plant.u1: connection names unknown component 'wind'"
+        );
+        let no_var = [conn(("controller", "u9"), ("plant", "u1"))];
+        assert_eq!(
+            check(&no_var),
+            "connection controller.u9 -> plant.u1: component 'controller' has no variable 'u9'"
+        );
+    }
+
+    #[test]
+    fn an_ssd_without_default_experiment_has_no_stop_time_and_bad_numbers_are_errors() {
+        let bare = r#"<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="S"><ssd:System name="S"/></ssd:SystemStructureDescription>"#;
+        let sys = read_system_structure(bare).unwrap();
+        assert_eq!((sys.stop_time, sys.step_size), (None, None));
+        let bad = bare.replace(
+            "<ssd:System name=\"S\"/>",
+            "<ssd:System name=\"S\"/><ssd:DefaultExperiment stopTime=\"soon\"/>",
+        );
+        assert_eq!(
+            read_system_structure(&bad).unwrap_err(),
+            "SystemStructure.ssd: stopTime = 'soon' is not a number"
+        );
     }
 }
