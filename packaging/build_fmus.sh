@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Builds every FMU (release) and packages them, with the SSP of every system declared in
-# packaging/systems/, into dist/. An FMU is any workspace crate that builds a cdylib: adding one
-# needs no change here.
+# Builds every FMU (release, linux64 and win64) and packages them, with the SSP of every system
+# declared in packaging/systems/, into dist/. An FMU is any workspace crate that builds a cdylib:
+# adding one needs no change here. win64 needs the Rust target x86_64-pc-windows-gnu and
+# mingw-w64 (packaging/lib/setup.sh installs both).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 fmu_packages=()
@@ -11,8 +12,10 @@ for manifest in crates/*/Cargo.toml; do
     fi
 done
 cargo build --release "${fmu_packages[@]}" -p packager
+cargo build --release --target x86_64-pc-windows-gnu "${fmu_packages[@]}"
 # The in-process baseline, which the co-simulation tests compare against.
 cargo build --release -p mixing-adaptive --bin closed-loop
 # The native Rust master (the fmi crate as importer).
 cargo build --release -p cosim-native
-target/release/package-fmus --target-dir target/release --out dist
+target/release/package-fmus --target-dir target/release \
+    --win64-dir target/x86_64-pc-windows-gnu/release --out dist

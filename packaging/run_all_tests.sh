@@ -13,6 +13,7 @@ cargo fmt --all -- --check
 echo "== cargo clippy"
 cargo clippy --workspace --all-targets -- -D warnings
 build_fmus
+build_windows_importer
 echo "== cargo test"
 cargo test --workspace
 echo "== pytest"

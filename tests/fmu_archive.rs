@@ -94,7 +94,15 @@ fn archive_has_binary_named_after_model_identifier_without_lib_prefix() {
             .filter(|n| n.starts_with("binaries/"))
             .filter(|n| !n.ends_with('/'))
             .collect();
-        assert_eq!(binaries, [format!("binaries/linux64/{id}.so")], "{id}");
+        // linux64 and win64 (tests/python/test_windows.py flies the win64 DLLs under wine).
+        assert_eq!(
+            binaries,
+            [
+                format!("binaries/linux64/{id}.so"),
+                format!("binaries/win64/{id}.dll")
+            ],
+            "{id}"
+        );
         let md = &fmu(id).md;
         assert_eq!(md.co_simulation.as_ref().unwrap().model_identifier, id);
         let so = entries.iter().find(|e| e.name == binaries[0]).unwrap();

@@ -1,9 +1,13 @@
 # Shared set-up steps for the project's commands (sourced, not run).
 
-# Debian packages the build needs: libclang for the `fmi` crate's bindings.
+# Debian packages the build needs: libclang for the `fmi` crate's bindings, mingw-w64 for the
+# win64 FMU binaries; and the tests: wine to run a Windows importer on them.
 ensure_debian_packages() {
     local missing=()
-    dpkg -s libclang-dev >/dev/null 2>&1 || missing+=(libclang-dev)
+    local pkg
+    for pkg in libclang-dev mingw-w64 wine64 "$@"; do
+        dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")
+    done
     if [ ${#missing[@]} -gt 0 ]; then
         echo "== installing Debian packages: ${missing[*]}"
         if [ "$(id -u)" -eq 0 ]; then SUDO=""; else SUDO="sudo"; fi
@@ -27,8 +31,27 @@ ensure_venv() {
     fi
 }
 
-# Both FMUs and the SSP, freshly built into dist/.
+# Every FMU (linux64 and win64) and every SSP, freshly built into dist/.
 build_fmus() {
     echo "== building the FMUs"
+    ensure_rust_targets
     bash packaging/build_fmus.sh
+}
+
+# The Rust targets the FMUs are built for besides the host (win64 through mingw-w64).
+ensure_rust_targets() {
+    if ! rustup target list --installed | grep -qx x86_64-pc-windows-gnu; then
+        echo "== adding the Rust target x86_64-pc-windows-gnu"
+        rustup target add x86_64-pc-windows-gnu
+    fi
+}
+
+# The native Rust master built for Windows: the importer the tests run under wine on the win64
+# binaries. bindgen (for the fmi crate) needs clang's own headers next to mingw's.
+build_windows_importer() {
+    echo "== building the native master for Windows (test importer under wine)"
+    local clang_include
+    clang_include=$(ls -d /usr/lib/llvm-*/lib/clang/*/include | sort -V | tail -n1)
+    BINDGEN_EXTRA_CLANG_ARGS_x86_64_pc_windows_gnu="-I$clang_include" \
+        cargo build --release --target x86_64-pc-windows-gnu -p cosim-native
 }

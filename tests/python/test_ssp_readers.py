@@ -97,3 +97,27 @@ def test_a_stop_time_is_required_when_the_ssd_gives_none(tmp_path):
         fmpy_master.run(ssp.load(str(path)), 0.001)
     p = subprocess.run([NATIVE_BIN, "--ssp", str(path)], capture_output=True, text=True)
     assert p.returncode == 2 and "gives no stop time" in p.stderr, p.stderr
+
+
+def test_the_ssd_gives_one_step_to_libcosim_and_to_omsimulator():
+    """The OSP annotation (libcosim) and OMSimulator's FixedStepMaster annotation carry the same
+    step, the system's own (packaging/systems/PaperExperiment.toml)."""
+    import tomllib
+    import xml.etree.ElementTree as ET
+    import zipfile
+
+    from conftest import ROOT
+
+    with open(f"{ROOT}/packaging/systems/PaperExperiment.toml", "rb") as f:
+        declared = tomllib.load(f)["step_size"]
+    with zipfile.ZipFile(SSP) as z:
+        root = ET.fromstring(z.read("SystemStructure.ssd"))
+    ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
+          "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
+          "oms": "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd",
+          "osp": "http://opensimulationplatform.com/SSP/OSPAnnotations"}
+    oms = root.findall("ssd:System/ssd:Annotations/ssc:Annotation[@type='org.openmodelica']"
+                       "/oms:Annotations/oms:SimulationInformation/oms:FixedStepMaster", ns)
+    osp = root.findall(".//osp:FixedStepAlgorithm", ns)
+    assert len(oms) == 1 and len(osp) == 1
+    assert float(oms[0].get("stepSize")) == float(osp[0].get("baseStepSize")) == declared

@@ -10,12 +10,54 @@ use fmi2_description::model::{Causality, ModelDescription, StartValue};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
+/// A platform an FMU ships a binary for (FMI 2.0 section 2.1: `binaries/<platform>/`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Platform {
+    Linux64,
+    Win64,
+}
+
+impl Platform {
+    pub const ALL: [Platform; 2] = [Platform::Linux64, Platform::Win64];
+
+    /// The folder under `binaries/`.
+    pub fn folder(self) -> &'static str {
+        match self {
+            Platform::Linux64 => "linux64",
+            Platform::Win64 => "win64",
+        }
+    }
+
+    /// The Rust target cargo builds this platform's binary for.
+    pub fn rust_target(self) -> &'static str {
+        match self {
+            Platform::Linux64 => "x86_64-unknown-linux-gnu",
+            Platform::Win64 => "x86_64-pc-windows-gnu",
+        }
+    }
+
+    fn extension(self) -> &'static str {
+        match self {
+            Platform::Linux64 => "so",
+            Platform::Win64 => "dll",
+        }
+    }
+
+    /// What cargo names a cdylib on this platform (`lib` prefix on Linux only).
+    fn cargo_prefix(self) -> &'static str {
+        match self {
+            Platform::Linux64 => "lib",
+            Platform::Win64 => "",
+        }
+    }
+}
+
 /// One FMU to package.
 pub struct FmuSpec {
     /// `modelDescription/<id>.xml`, the interface source of truth.
     pub model_description: PathBuf,
-    /// The cdylib cargo built (`lib<crate>.so`).
-    pub library: PathBuf,
+    /// The cdylib cargo built for each platform (`lib<crate>.so`, `<crate>.dll`).
+    pub libraries: Vec<(Platform, PathBuf)>,
 }
 
 /// Reads and parses a model description, naming the file in any error.
@@ -40,10 +82,10 @@ pub fn model_identifier(xml_path: &Path) -> Result<String, String> {
         .ok_or_else(|| format!("{}: no CoSimulation element", xml_path.display()))
 }
 
-/// The file name cargo gives the cdylib of the crate that implements `model_identifier`: the
-/// crate's `[lib] name` is the identifier in snake case (`QuadrotorPlant` -> `quadrotor_plant`),
-/// so no table has to list which crate builds which FMU.
-pub fn library_file_name(model_identifier: &str) -> String {
+/// The file name cargo gives, on `platform`, the cdylib of the crate that implements
+/// `model_identifier`: the crate's `[lib] name` is the identifier in snake case
+/// (`QuadrotorPlant` -> `quadrotor_plant`), so no table has to list which crate builds which FMU.
+pub fn library_file_name(model_identifier: &str, platform: Platform) -> String {
     let mut snake = String::new();
     for (i, ch) in model_identifier.chars().enumerate() {
         if ch.is_ascii_uppercase() {
@@ -55,7 +97,11 @@ pub fn library_file_name(model_identifier: &str) -> String {
             snake.push(ch);
         }
     }
-    format!("lib{snake}.so")
+    format!(
+        "{}{snake}.{}",
+        platform.cargo_prefix(),
+        platform.extension()
+    )
 }
 
 /// Every `*.xml` in `dir`, sorted by file name (so packaging order does not depend on the
@@ -87,17 +133,24 @@ pub fn package_fmu(spec: &FmuSpec, out: &Path) -> Result<PathBuf, String> {
     })?;
     let read = |p: &Path| std::fs::read(p).map_err(|e| format!("{}: {e}", p.display()));
     let xml = read(&spec.model_description)?;
-    let library = read(&spec.library)?;
-    let index = documentation_index(&md);
-    let entries = vec![
+    let platforms: Vec<_> = spec.libraries.iter().map(|(p, _)| p.folder()).collect();
+    let index = documentation_index(&md, &platforms);
+    let mut entries = vec![
         ("modelDescription.xml".to_string(), xml),
-        (format!("binaries/linux64/{id}.so"), library),
         ("documentation/index.html".to_string(), index.into_bytes()),
         (
             "documentation/LICENSE.txt".to_string(),
             LICENSE_TEXT.as_bytes().to_vec(),
         ),
     ];
+    for (platform, library) in &spec.libraries {
+        let name = format!(
+            "binaries/{}/{id}.{}",
+            platform.folder(),
+            platform.extension()
+        );
+        entries.push((name, read(library)?));
+    }
     let path = out.join(format!("{id}.fmu"));
     archive::write_zip(&path, entries)?;
     Ok(path)
@@ -117,7 +170,7 @@ fn html(s: &str) -> String {
 
 /// `documentation/index.html`, written from the model description alone: its description and a
 /// table of the inputs, outputs and parameters. A new FMU therefore needs no text here.
-pub fn documentation_index(md: &ModelDescription) -> String {
+pub fn documentation_index(md: &ModelDescription, platforms: &[&str]) -> String {
     let id = html(identifier_of(md).unwrap_or(&md.model_name));
     let about = html(md.description.as_deref().unwrap_or(""));
     let mut rows = String::new();
@@ -152,9 +205,10 @@ pub fn documentation_index(md: &ModelDescription) -> String {
     }
     format!(
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{id}</title></head>\n\
-         <body><h1>{id}</h1><p>{about}</p><p>FMI 2.0 co-simulation, linux64. See LICENSE.txt.</p>\n\
+         <body><h1>{id}</h1><p>{about}</p><p>FMI 2.0 co-simulation, {}. See LICENSE.txt.</p>\n\
          <table><tr><th>name</th><th>causality</th><th>type</th><th>unit</th><th>start</th>\
-         <th>description</th></tr>\n{rows}</table></body></html>\n"
+         <th>description</th></tr>\n{rows}</table></body></html>\n",
+        platforms.join(", ")
     )
 }
 
@@ -168,12 +222,16 @@ mod tests {
 
     #[test]
     fn library_names_follow_the_crates_lib_names() {
+        let linux = Platform::Linux64;
         assert_eq!(
-            library_file_name("MixingAdaptiveController"),
+            library_file_name("MixingAdaptiveController", linux),
             "libmixing_adaptive_controller.so"
         );
-        assert_eq!(library_file_name("QuadrotorPlant"), "libquadrotor_plant.so");
-        assert_eq!(library_file_name("Wind"), "libwind.so");
+        assert_eq!(
+            library_file_name("QuadrotorPlant", Platform::Win64),
+            "quadrotor_plant.dll"
+        );
+        assert_eq!(library_file_name("Wind", linux), "libwind.so");
     }
 
     /// Every model in modelDescription/ is found, and the cdylib its crate declares has the
@@ -203,10 +261,10 @@ mod tests {
         assert!(xmls.len() >= 2, "{xmls:?}");
         for xml in xmls {
             let id = model_identifier(&xml).unwrap();
+            let expected = library_file_name(&id, Platform::Linux64);
             assert!(
-                lib_names.contains(&library_file_name(&id)),
-                "{id}: no crate builds {} (found {lib_names:?})",
-                library_file_name(&id)
+                lib_names.contains(&expected),
+                "{id}: no crate builds {expected} (found {lib_names:?})"
             );
         }
     }
@@ -215,7 +273,8 @@ mod tests {
     fn documentation_is_written_from_the_model_description() {
         for xml in model_descriptions_in(&models_dir()).unwrap() {
             let md = read_model_description(&xml).unwrap();
-            let page = documentation_index(&md);
+            let page = documentation_index(&md, &["linux64", "win64"]);
+            assert!(page.contains("FMI 2.0 co-simulation, linux64, win64."));
             let about = md.description.clone().unwrap();
             assert!(page.contains(&html(&about)), "{}", xml.display());
             for v in &md.model_variables.variables {

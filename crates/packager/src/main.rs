@@ -1,19 +1,23 @@
-//! `package-fmus [--target-dir DIR] [--out DIR] [--models DIR] [--systems DIR]`: packages the
-//! FMU of every model description in `--models` (default modelDescription/) from a release build,
-//! and the SSP of every system declared in `--systems` (default packaging/systems/). Run through
-//! `packaging/build_fmus.sh`, which builds first.
+//! `package-fmus [--target-dir DIR] [--win64-dir DIR] [--platforms linux64,win64] [--out DIR]
+//! [--models DIR] [--systems DIR]`: packages the FMU of every model description in `--models`
+//! (default modelDescription/) with its release build for each platform (linux64 from
+//! `--target-dir`, default target/release; win64 from `--win64-dir`, default
+//! target/x86_64-pc-windows-gnu/release), and the SSP of every system declared in `--systems`
+//! (default packaging/systems/). Run through `packaging/build_fmus.sh`, which builds first.
 
 use packager::ssp::{check_connections, connections, system_structure, write_ssp, Element};
 use packager::systems::{system_files_in, SystemSpec};
 use packager::{
     identifier_of, library_file_name, model_descriptions_in, package_fmu, read_model_description,
-    FmuSpec,
+    FmuSpec, Platform,
 };
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 struct Options {
     target: PathBuf,
+    win64: PathBuf,
+    platforms: Vec<Platform>,
     out: PathBuf,
     models: PathBuf,
     systems: PathBuf,
@@ -22,14 +26,32 @@ struct Options {
 fn options() -> Result<Options, String> {
     let mut o = Options {
         target: "target/release".into(),
+        win64: "target/x86_64-pc-windows-gnu/release".into(),
+        platforms: Platform::ALL.to_vec(),
         out: "dist".into(),
         models: "modelDescription".into(),
         systems: "packaging/systems".into(),
     };
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
+        if a == "--platforms" {
+            let list = args.next().ok_or("--platforms needs a value")?;
+            o.platforms = list
+                .split(',')
+                .map(|name| {
+                    Platform::ALL
+                        .into_iter()
+                        .find(|p| p.folder() == name)
+                        .ok_or(format!(
+                            "--platforms: unknown platform '{name}' (linux64, win64)"
+                        ))
+                })
+                .collect::<Result<_, _>>()?;
+            continue;
+        }
         let slot = match a.as_str() {
             "--target-dir" => &mut o.target,
+            "--win64-dir" => &mut o.win64,
             "--out" => &mut o.out,
             "--models" => &mut o.models,
             "--systems" => &mut o.systems,
@@ -56,9 +78,20 @@ fn run() -> Result<(), String> {
         let id = identifier_of(&md)
             .ok_or_else(|| format!("{}: no CoSimulation element", xml.display()))?
             .to_string();
+        let libraries = o
+            .platforms
+            .iter()
+            .map(|&p| {
+                let dir = match p {
+                    Platform::Linux64 => &o.target,
+                    Platform::Win64 => &o.win64,
+                };
+                (p, dir.join(library_file_name(&id, p)))
+            })
+            .collect();
         let spec = FmuSpec {
             model_description: xml,
-            library: o.target.join(library_file_name(&id)),
+            libraries,
         };
         let fmu = package_fmu(&spec, &o.out)?;
         println!("packaged {}", fmu.display());

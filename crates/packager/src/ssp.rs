@@ -135,7 +135,7 @@ pub fn system_structure(
     let _ = writeln!(s, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(
         s,
-        r#"<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations" version="1.0" name="{}" generationTool="mixing-adaptive packager">"#,
+        r#"<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations" xmlns:oms="https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd" version="1.0" name="{}" generationTool="mixing-adaptive packager">"#,
         escape(name)
     );
     let _ = writeln!(s, r#"  <ssd:System name="{}">"#, escape(name));
@@ -205,6 +205,20 @@ pub fn system_structure(
         );
     }
     let _ = writeln!(s, "    </ssd:Connections>");
+    // OMSimulator's command line builds a system only with its own fixed-step master
+    // annotation; the step is the system's own. Other tools ignore the annotation.
+    let _ = writeln!(
+        s,
+        r#"    <ssd:Annotations>
+      <ssc:Annotation type="org.openmodelica">
+        <oms:Annotations>
+          <oms:SimulationInformation>
+            <oms:FixedStepMaster description="oms-ma" stepSize="{step_size}"/>
+          </oms:SimulationInformation>
+        </oms:Annotations>
+      </ssc:Annotation>
+    </ssd:Annotations>"#
+    );
     let _ = writeln!(s, "  </ssd:System>");
     // libcosim reads its fixed step from the OSP annotation; other tools ignore it.
     let _ = writeln!(

@@ -1,0 +1,89 @@
+"""The win64 binaries are tested, not only built: the native Rust master, cross-compiled for
+Windows, runs the paper's closed loop from the SSP on the win64 DLLs under wine, and flies what
+the linux64 binaries fly. Also: every FMU ships both platforms, and the DLLs import only DLLs that
+every Windows has (libgcc and libwinpthread are linked in, not imported)."""
+
+import os
+import shutil
+import subprocess
+import zipfile
+
+import numpy as np
+import pytest
+
+from conftest import CONTROLLER_FMU, NATIVE_BIN, PLANT_FMU, ROOT, SSP
+
+WINDOWS_MASTER = os.path.join(ROOT, "target", "x86_64-pc-windows-gnu", "release", "cosim-native.exe")
+STUB_SOURCE = os.path.join(ROOT, "tests", "windows", "bcryptprimitives_stub.c")
+# DLLs of Windows itself (and of wine). Anything else (libgcc_s_seh-1.dll, libwinpthread-1.dll,
+# a Rust or MSVC runtime) would make the FMU fail to load on a machine without that library.
+SYSTEM_DLLS = {"kernel32.dll", "ntdll.dll", "msvcrt.dll", "userenv.dll", "ws2_32.dll", "advapi32.dll",
+               "bcryptprimitives.dll", "bcrypt.dll", "api-ms-win-core-synch-l1-2-0.dll"}
+
+
+def imported_dlls(dll):
+    out = subprocess.run(["x86_64-w64-mingw32-objdump", "-p", dll], capture_output=True, text=True, check=True).stdout
+    return {line.split("DLL Name:")[1].strip().lower() for line in out.splitlines() if "DLL Name:" in line}
+
+
+@pytest.mark.parametrize("fmu", [CONTROLLER_FMU, PLANT_FMU])
+def test_every_fmu_ships_linux64_and_win64_and_the_dll_needs_only_system_dlls(fmu, tmp_path):
+    identifier = os.path.basename(fmu)[: -len(".fmu")]
+    with zipfile.ZipFile(fmu) as z:
+        binaries = sorted(n for n in z.namelist() if n.startswith("binaries/"))
+        assert binaries == [f"binaries/linux64/{identifier}.so", f"binaries/win64/{identifier}.dll"]
+        dll = tmp_path / f"{identifier}.dll"
+        dll.write_bytes(z.read(f"binaries/win64/{identifier}.dll"))
+    assert dll.read_bytes()[:2] == b"MZ"
+    imports = imported_dlls(str(dll))
+    assert "kernel32.dll" in imports  # the parse found the import table
+    assert imports <= SYSTEM_DLLS, imports - SYSTEM_DLLS
+    # And it exports the FMI 2.0 co-simulation API under the standard names.
+    exports = subprocess.run(["x86_64-w64-mingw32-objdump", "-p", str(dll)], capture_output=True, text=True).stdout
+    for name in ("fmi2Instantiate", "fmi2DoStep", "fmi2GetReal", "fmi2SerializeFMUstate"):
+        assert f"] {name}\n" in exports, name
+
+
+def relative_difference(a, b):
+    """max |a - b| / max |b|, signals at round-off level taken at a 1e-6 scale (as in
+    test_agreement.py)."""
+    return float(np.max(np.abs(a - b)) / max(np.max(np.abs(b)), 1e-6))
+
+
+def read_csv(path):
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+    return header, np.loadtxt(path, delimiter=",", skiprows=1)
+
+
+def test_the_win64_binaries_fly_the_paper_closed_loop_under_wine_like_linux64(tmp_path):
+    assert os.path.isfile(WINDOWS_MASTER), f"{WINDOWS_MASTER} is missing: packaging/run_all_tests.sh builds it"
+    run_dir = tmp_path / "win"
+    run_dir.mkdir()
+    shutil.copy(WINDOWS_MASTER, run_dir)
+    # wine 8.0 has no bcryptprimitives.dll; Rust's std imports ProcessPrng from it. The stub goes
+    # beside the executable, where the loader finds it for the exe and for the FMU DLLs.
+    subprocess.run(["x86_64-w64-mingw32-gcc", "-O2", "-shared", "-o", str(run_dir / "bcryptprimitives.dll"),
+                    STUB_SOURCE, "-ladvapi32"], check=True)
+    env = dict(os.environ, WINEPREFIX=str(tmp_path / "prefix"), WINEDEBUG="-all", WINEDLLOVERRIDES="mscoree,mshtml=")
+    win_csv = run_dir / "flight.csv"
+    p = subprocess.run(["wine", str(run_dir / "cosim-native.exe"), "--ssp", "Z:" + SSP.replace("/", "\\"),
+                        "--out", "Z:" + str(win_csv).replace("/", "\\")],
+                       capture_output=True, text=True, env=env, timeout=300)
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert "93000 steps" in p.stdout, p.stdout
+    linux_csv = tmp_path / "linux.csv"
+    subprocess.run([NATIVE_BIN, "--ssp", SSP, "--out", str(linux_csv)], check=True, capture_output=True)
+    wh, w = read_csv(win_csv)
+    lh, l = read_csv(linux_csv)
+    assert wh == lh and w.shape == l.shape == (93000, len(lh))
+    assert np.array_equal(w[:, 0], l[:, 0])
+    # Not bit for bit: the win64 DLLs call mingw's msvcrt libm (sin, cos, exp, ...), which rounds
+    # some results differently from glibc's. Those last-bit differences grow a little through
+    # the closed loop; 1e-6 of each signal's scale bounds them with a wide margin (measured:
+    # 2e-8, on the yaw rate at its 1e-6 floor).
+    for i, name in enumerate(lh[1:], start=1):
+        assert relative_difference(w[:, i], l[:, i]) <= 1e-6, (name, relative_difference(w[:, i], l[:, i]))
+    # The same flight: the square was flown (the comparison is not of constants).
+    x = lh.index("x")
+    assert np.ptp(w[:, x]) > 0.9
