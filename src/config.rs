@@ -4,6 +4,7 @@
 use crate::control::axis_model::{design_axis_gain, sampled_spectral_radius, Gain};
 use crate::control::estimator::EstimatorParams;
 use crate::control::mixing::{CandidateSet, MAX_CANDIDATES};
+use crate::limits;
 use crate::params::VehicleParams;
 use crate::reference::SquareTrajectory;
 use serde::{Deserialize, Serialize};
@@ -74,6 +75,9 @@ pub struct EstimatorConfig {
     pub alpha_hat0: f64,
     /// Forgetting factor β of eq. 23.
     pub forgetting: f64,
+    /// Bound on the covariance p, as least-squares implementations with forgetting keep it:
+    /// without excitation p grows by (1 + β Ts) per sample and would reach infinity.
+    pub p_max: f64,
     /// Projection set Ω = [alpha_min, alpha_max].
     pub alpha_min: f64,
     pub alpha_max: f64,
@@ -86,6 +90,7 @@ impl Default for EstimatorConfig {
             p0: 1e9,
             alpha_hat0: 25.0,
             forgetting: 0.0,
+            p_max: 1e12,
             alpha_min: 0.0,
             alpha_max: 50.0,
         }
@@ -204,30 +209,6 @@ fn err<T>(field: impl Into<String>, message: impl Into<String>) -> Result<T, Con
     })
 }
 
-fn positive(field: &str, v: f64) -> Result<(), ConfigError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        err(field, format!("{v} must be a finite number > 0"))
-    }
-}
-
-fn non_negative(field: &str, v: f64) -> Result<(), ConfigError> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        err(field, format!("{v} must be a finite number ≥ 0"))
-    }
-}
-
-fn finite(field: &str, v: f64) -> Result<(), ConfigError> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        err(field, format!("{v} must be finite"))
-    }
-}
-
 /// The validated, designed controller: everything derived from a configuration once.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Design {
@@ -242,7 +223,7 @@ pub struct Design {
 impl ControllerConfig {
     /// Checks every field and designs the loops; the first problem found is returned.
     pub fn validated(&self) -> Result<Design, ConfigError> {
-        positive("sample_period", self.sample_period)?;
+        limits::SAMPLE_PERIOD.check("sample_period", self.sample_period)?;
         self.vehicle.validate("vehicle")?;
         self.check_estimator()?;
         self.check_subsets()?;
@@ -272,6 +253,7 @@ impl ControllerConfig {
             alpha_max: e.alpha_max,
             forgetting: e.forgetting,
             p0: e.p0,
+            p_max: e.p_max,
             alpha_hat0: e.alpha_hat0,
         };
         Ok(Design {
@@ -286,18 +268,25 @@ impl ControllerConfig {
 
     fn check_estimator(&self) -> Result<(), ConfigError> {
         let e = &self.estimator;
-        positive("estimator.lambda", e.lambda)?;
-        positive("estimator.p0", e.p0)?;
-        non_negative("estimator.forgetting", e.forgetting)?;
-        non_negative("estimator.alpha_min", e.alpha_min)?;
-        finite("estimator.alpha_max", e.alpha_max)?;
+        limits::LAMBDA.check("estimator.lambda", e.lambda)?;
+        limits::COVARIANCE.check("estimator.p0", e.p0)?;
+        limits::COVARIANCE.check("estimator.p_max", e.p_max)?;
+        if e.p0 > e.p_max {
+            return err(
+                "estimator.p0",
+                format!("{:?} must not exceed p_max = {:?}", e.p0, e.p_max),
+            );
+        }
+        limits::FORGETTING.check("estimator.forgetting", e.forgetting)?;
+        limits::ALPHA.check("estimator.alpha_min", e.alpha_min)?;
+        limits::ALPHA.check("estimator.alpha_max", e.alpha_max)?;
         if e.alpha_max <= e.alpha_min {
             return err(
                 "estimator.alpha_max",
                 format!("{} must exceed alpha_min = {}", e.alpha_max, e.alpha_min),
             );
         }
-        finite("estimator.alpha_hat0", e.alpha_hat0)?;
+        limits::ALPHA.check("estimator.alpha_hat0", e.alpha_hat0)?;
         if !(e.alpha_min..=e.alpha_max).contains(&e.alpha_hat0) {
             return err(
                 "estimator.alpha_hat0",
@@ -323,8 +312,8 @@ impl ControllerConfig {
         }
         for (j, [lo, hi]) in s.iter().enumerate() {
             let field = format!("subsets[{j}]");
-            finite(&field, *lo)?;
-            finite(&field, *hi)?;
+            limits::ALPHA.check(&field, *lo)?;
+            limits::ALPHA.check(&field, *hi)?;
             if hi <= lo {
                 return err(field, format!("[{lo}, {hi}] is empty"));
             }
@@ -370,7 +359,7 @@ impl ControllerConfig {
                 }
                 for (j, k) in self.candidate_gains.iter().enumerate() {
                     for (i, v) in k.iter().enumerate() {
-                        finite(&format!("candidate_gains[{j}][{i}]"), *v)?;
+                        limits::GAIN.check(&format!("candidate_gains[{j}][{i}]"), *v)?;
                     }
                 }
                 Ok(self.candidate_gains.clone())
@@ -401,14 +390,11 @@ impl ControllerConfig {
     }
 
     fn check_outer_and_pwm(&self) -> Result<(), ConfigError> {
-        non_negative("outer.kp", self.outer.kp)?;
-        non_negative("outer.kd", self.outer.kd)?;
-        positive("outer.angle_limit", self.outer.angle_limit)?;
-        if self.outer.angle_limit >= std::f64::consts::FRAC_PI_2 {
-            return err("outer.angle_limit", "must be below π/2");
-        }
-        finite("pwm_min", self.pwm_min)?;
-        finite("pwm_max", self.pwm_max)?;
+        limits::OUTER_GAIN.check("outer.kp", self.outer.kp)?;
+        limits::OUTER_GAIN.check("outer.kd", self.outer.kd)?;
+        limits::ANGLE_LIMIT.check("outer.angle_limit", self.outer.angle_limit)?;
+        limits::PWM.check("pwm_min", self.pwm_min)?;
+        limits::PWM.check("pwm_max", self.pwm_max)?;
         if self.pwm_max <= self.pwm_min {
             return err(
                 "pwm_max",
@@ -487,9 +473,20 @@ fn design_weights(
     r_field: &str,
 ) -> Result<Gain, ConfigError> {
     for (i, q) in weights.q.iter().enumerate() {
-        non_negative(&format!("{q_field}[{i}]"), *q)?;
+        limits::LQR_Q.check(&format!("{q_field}[{i}]"), *q)?;
     }
-    positive(r_field, weights.r)?;
-    design_axis_gain(sigma, w, &weights.q, weights.r)
-        .or_else(|e| err(q_field, format!("{name} loop: {e}")))
+    limits::LQR_R.check(r_field, weights.r)?;
+    let gain = design_axis_gain(sigma, w, &weights.q, weights.r)
+        .or_else(|e| err(q_field, format!("{name} loop: {e}")))?;
+    // A designed gain outside the envelope would make the step's products overflow.
+    if let Some(k) = gain.iter().find(|k| !limits::GAIN.contains(**k)) {
+        return err(
+            q_field,
+            format!(
+                "{name} loop: the design gives gain {k:?}, outside {}; change the weights",
+                limits::GAIN
+            ),
+        );
+    }
+    Ok(gain)
 }

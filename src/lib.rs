@@ -8,6 +8,7 @@
 pub mod closed_loop;
 pub mod config;
 pub mod control;
+pub mod limits;
 pub mod params;
 pub mod plant;
 pub mod reference;

@@ -61,26 +61,23 @@ impl VehicleParams {
         self.m * self.g / (4.0 * self.k_thrust)
     }
 
-    /// Every parameter must be finite and positive; `prefix` names the struct in errors.
+    /// Every parameter must lie in its physical range (`crate::limits`); `prefix` names the
+    /// struct in errors.
     pub fn validate(&self, prefix: &str) -> Result<(), ConfigError> {
+        use crate::limits::*;
         let fields = [
-            ("jx", self.jx),
-            ("jy", self.jy),
-            ("jz", self.jz),
-            ("k_thrust", self.k_thrust),
-            ("k_yaw", self.k_yaw),
-            ("w", self.w),
-            ("l", self.l),
-            ("m", self.m),
-            ("g", self.g),
+            ("jx", self.jx, INERTIA),
+            ("jy", self.jy, INERTIA),
+            ("jz", self.jz, INERTIA),
+            ("k_thrust", self.k_thrust, THRUST_GAIN),
+            ("k_yaw", self.k_yaw, YAW_GAIN),
+            ("w", self.w, BANDWIDTH),
+            ("l", self.l, ARM_LENGTH),
+            ("m", self.m, MASS),
+            ("g", self.g, GRAVITY),
         ];
-        for (name, v) in fields {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(ConfigError {
-                    field: format!("{prefix}.{name}"),
-                    message: format!("{v} must be a finite number > 0"),
-                });
-            }
+        for (name, v, range) in fields {
+            range.check(&format!("{prefix}.{name}"), v)?;
         }
         Ok(())
     }

@@ -111,35 +111,33 @@ impl SquareTrajectory {
                 message: why,
             })
         };
+        let range =
+            |name: &str, r: crate::limits::Range, v: f64| r.check(&format!("{prefix}.{name}"), v);
         for (i, v) in self.start.iter().enumerate() {
-            if !v.is_finite() {
-                return bad(&format!("start[{i}]"), format!("{v} must be finite"));
-            }
+            range(&format!("start[{i}]"), crate::limits::POSITION, *v)?;
         }
-        for (name, v) in [
-            ("side", self.side),
-            ("altitude", self.altitude),
-            ("yaw", self.yaw),
-        ] {
-            if !v.is_finite() {
-                return bad(name, format!("{v} must be finite"));
-            }
-        }
-        if !(self.leg_duration.is_finite() && self.leg_duration > 0.0) {
-            return bad("leg_duration", format!("{} must be > 0", self.leg_duration));
-        }
+        range("side", crate::limits::POSITION, self.side)?;
+        range("altitude", crate::limits::POSITION, self.altitude)?;
+        range("yaw", crate::limits::ANGLE, self.yaw)?;
+        range(
+            "leg_duration",
+            crate::limits::LEG_DURATION,
+            self.leg_duration,
+        )?;
         if !(self.duration.is_finite() && self.duration > 0.0) {
             return bad("duration", format!("{} must be > 0", self.duration));
         }
         for i in 0..4 {
             let t0 = self.leg_starts[i];
-            let ok = t0.is_finite()
-                && t0 >= 0.0
+            let ok = crate::limits::TRAJECTORY_TIME.contains(t0)
                 && (i == 0 || t0 >= self.leg_starts[i - 1] + self.leg_duration);
             if !ok {
                 return bad(
                     &format!("leg_starts[{i}]"),
-                    format!("{t0} must be ≥ 0 and start after the previous leg ends"),
+                    format!(
+                        "{t0:?} must be in {} and start after the previous leg ends",
+                        crate::limits::TRAJECTORY_TIME
+                    ),
                 );
             }
         }

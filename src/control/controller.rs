@@ -4,6 +4,12 @@
 //! blended candidate gains driven by their own α̂; altitude and yaw by fixed LQR gains; eq. 5
 //! mixing with saturation; then the internal actuator model, estimators and integrators advance.
 //! Everything lives in fixed-size fields: the step never allocates.
+//!
+//! Invariants (README, "Safety invariants"): for every accepted configuration and any input,
+//! the PWM outputs are finite and within [pwm_min, pwm_max], and the estimator, filter,
+//! actuator-model and integrator states stay finite and within their bounds. The step
+//! conditions its inputs into the envelope of `crate::limits` first, which bounds every
+//! product; [`Controller::validate`] checks a restored controller against the same invariants.
 
 use super::axis_model::Gain;
 use super::estimator::LeastSquaresEstimator;
@@ -11,6 +17,7 @@ use super::mixing::MAX_CANDIDATES;
 use super::outer_loop::attitude_references;
 use super::pwm::{mix, unmix};
 use crate::config::{ConfigError, ControllerConfig, Design, ReferenceSource};
+use crate::limits::{self, Range};
 use crate::reference::References;
 use crate::signals::{ControllerOutput, Measurements};
 use serde::{Deserialize, Serialize};
@@ -87,7 +94,8 @@ impl Controller {
         self.reference_used = References::default();
         self.v_hat = [hover; 4];
         let k = &d.altitude_gain;
-        self.integral = [0.0, 0.0, -(1.0 + k[3]) * hover / k[0], 0.0];
+        let preset = limits::INTEGRAL.condition(-(1.0 + k[3]) * hover / k[0], 0.0);
+        self.integral = [0.0, 0.0, preset, 0.0];
         self.pitch_estimator = LeastSquaresEstimator::new(d.pitch_estimator, ts);
         self.roll_estimator = LeastSquaresEstimator::new(d.roll_estimator, ts);
         self.output = ControllerOutput {
@@ -144,12 +152,14 @@ impl Controller {
     }
 
     /// One sample period: measurements and references in, saturated PWM out.
-    /// The caller guarantees finite measurements (hosts check them and report which is bad).
-    pub fn step(&mut self, m: &Measurements, given: &References) -> &ControllerOutput {
+    /// Inputs are conditioned into the envelope of `crate::limits` (NaN counts as 0); hosts
+    /// should refuse values outside it and report which, as the FMU does.
+    pub fn step(&mut self, measured: &Measurements, given: &References) -> &ControllerOutput {
+        let m = &conditioned_measurements(measured);
+        let r = conditioned_references(&self.reference(given));
         let d = &self.design;
         let cfg = &d.config;
         let ts = cfg.sample_period;
-        let r = self.reference(given);
         self.reference_used = r;
         let (theta_ref, phi_ref) = attitude_references(&cfg.outer, cfg.vehicle.g, m, &r);
 
@@ -182,8 +192,10 @@ impl Controller {
 
         let raw = mix(out.u_theta, out.u_phi, out.u_z, out.u_psi);
         out.saturated = false;
+        let pwm_range = Range::new(cfg.pwm_min, cfg.pwm_max);
         for (p, u) in out.pwm.iter_mut().zip(raw) {
-            *p = u.clamp(cfg.pwm_min, cfg.pwm_max);
+            // NaN-proof (a NaN command becomes pwm_min and counts as saturated).
+            *p = pwm_range.condition(u, cfg.pwm_min);
             out.saturated |= *p != u;
         }
 
@@ -195,7 +207,7 @@ impl Controller {
         // Conditional integration: while a rotor is saturated the integrators hold (anti-windup).
         if !out.saturated {
             for (acc, err) in self.integral.iter_mut().zip(e) {
-                *acc += ts * err;
+                *acc = limits::INTEGRAL.condition(*acc + ts * err, *acc);
             }
         }
         self.time += ts;
@@ -213,6 +225,135 @@ impl Controller {
 
     pub fn actuator_model(&self) -> &[f64; 4] {
         &self.v_hat
+    }
+
+    /// The (pitch, roll) estimators.
+    pub fn estimators(&self) -> (&LeastSquaresEstimator, &LeastSquaresEstimator) {
+        (&self.pitch_estimator, &self.roll_estimator)
+    }
+
+    /// Checks that this controller (e.g. restored from a saved state) meets exactly the
+    /// invariants of one built by [`Controller::new`] and stepped on any inputs: a valid
+    /// configuration, the design it gives, and every dynamic state finite and within its
+    /// bounds. The error names the field.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let fail = |field: &str, message: String| {
+            Err(ConfigError {
+                field: field.into(),
+                message,
+            })
+        };
+        let cfg = &self.design.config;
+        let design = cfg.validated()?;
+        if design != self.design {
+            return fail(
+                "design",
+                "differs from the design its configuration gives".into(),
+            );
+        }
+        let ts = cfg.sample_period;
+        if self.actuator_decay != (-cfg.vehicle.w * ts).exp() {
+            return fail("actuator_decay", "differs from e^(−w Ts)".into());
+        }
+        if !self.time.is_finite() {
+            return fail("time", format!("{:?} must be finite", self.time));
+        }
+        for (i, v) in self.integral.iter().enumerate() {
+            limits::INTEGRAL.check(&format!("integral[{i}]"), *v)?;
+        }
+        let pwm = Range::new(cfg.pwm_min, cfg.pwm_max);
+        for (i, v) in self.v_hat.iter().enumerate() {
+            pwm.check(&format!("v_hat[{i}]"), *v)?;
+        }
+        let v_bound = cfg.pwm_min.abs().max(cfg.pwm_max.abs());
+        let estimators = [
+            (
+                "pitch_estimator",
+                &self.pitch_estimator,
+                &design.pitch_estimator,
+            ),
+            (
+                "roll_estimator",
+                &self.roll_estimator,
+                &design.roll_estimator,
+            ),
+        ];
+        for (name, est, params) in estimators {
+            if let Err(what) = est.check(params, ts, limits::RATE.max, v_bound) {
+                return fail(name, what.to_string());
+            }
+        }
+        self.validate_output(&pwm)?;
+        let r = &self.reference_used;
+        if conditioned_references(r) != *r {
+            return fail("reference_used", "outside the signal envelope".into());
+        }
+        Ok(())
+    }
+
+    fn validate_output(&self, pwm: &Range) -> Result<(), ConfigError> {
+        let o = &self.output;
+        for (i, v) in o.pwm.iter().enumerate() {
+            pwm.check(&format!("output.pwm[{i}]"), *v)?;
+        }
+        let e = &self.design.config.estimator;
+        let omega = Range::new(e.alpha_min, e.alpha_max);
+        omega.check("output.alpha_hat_pitch", o.alpha_hat_pitch)?;
+        omega.check("output.alpha_hat_roll", o.alpha_hat_roll)?;
+        let unit = Range::new(0.0, 1.0);
+        for (j, (bp, br)) in o.beta_pitch.iter().zip(&o.beta_roll).enumerate() {
+            unit.check(&format!("output.beta_pitch[{j}]"), *bp)?;
+            unit.check(&format!("output.beta_roll[{j}]"), *br)?;
+        }
+        let rest = [o.u_theta, o.u_phi, o.u_z, o.u_psi, o.theta_ref, o.phi_ref];
+        if rest.iter().any(|v| !v.is_finite()) {
+            return Err(ConfigError {
+                field: "output".into(),
+                message: format!("virtual inputs and attitude references {rest:?} must be finite"),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Measurements conditioned into the envelope; NaN becomes 0.
+#[inline]
+fn conditioned_measurements(m: &Measurements) -> Measurements {
+    let (p, v, a, w) = (
+        limits::POSITION,
+        limits::VELOCITY,
+        limits::ANGLE,
+        limits::RATE,
+    );
+    Measurements {
+        x: p.condition(m.x, 0.0),
+        y: p.condition(m.y, 0.0),
+        z: p.condition(m.z, 0.0),
+        vx: v.condition(m.vx, 0.0),
+        vy: v.condition(m.vy, 0.0),
+        vz: v.condition(m.vz, 0.0),
+        theta: a.condition(m.theta, 0.0),
+        phi: a.condition(m.phi, 0.0),
+        psi: a.condition(m.psi, 0.0),
+        theta_dot: w.condition(m.theta_dot, 0.0),
+        phi_dot: w.condition(m.phi_dot, 0.0),
+        psi_dot: w.condition(m.psi_dot, 0.0),
+    }
+}
+
+/// References conditioned into the envelope; NaN becomes 0.
+#[inline]
+fn conditioned_references(r: &References) -> References {
+    let (p, v, acc) = (limits::POSITION, limits::VELOCITY, limits::ACCELERATION);
+    References {
+        x: p.condition(r.x, 0.0),
+        y: p.condition(r.y, 0.0),
+        z: p.condition(r.z, 0.0),
+        psi: limits::ANGLE.condition(r.psi, 0.0),
+        vx: v.condition(r.vx, 0.0),
+        vy: v.condition(r.vy, 0.0),
+        ax: acc.condition(r.ax, 0.0),
+        ay: acc.condition(r.ay, 0.0),
     }
 }
 

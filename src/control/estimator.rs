@@ -4,7 +4,10 @@
 //! the actuator state v, μ = 2Kl/(s+λ)·v, driven by the controller's internal actuator model.
 //! Both filters are discretised exactly for inputs held over a sample. The update of p is the
 //! semi-implicit step p ← p(1+βTs)/(1 + Ts p μ²/m²), which keeps p > 0 for every input, and α̂
-//! uses the updated p so its step gain stays below one (no overshoot for p(0) ~ 1e9).
+//! uses the updated p so its step gain stays below one (no overshoot for p(0) ~ 1e9). p is kept
+//! at most p_max: with forgetting and no excitation it grows by (1 + βTs) per sample.
+//! With the inputs conditioned to the envelope (`crate::limits`) every term is bounded, so α̂,
+//! p and both filters stay finite; a non-finite step is skipped all the same.
 
 /// Estimator settings (see [`crate::config::EstimatorConfig`] for the defaults).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -16,6 +19,8 @@ pub struct EstimatorParams {
     pub alpha_max: f64,
     pub forgetting: f64,
     pub p0: f64,
+    /// Bound on p (forgetting without excitation would grow it without limit).
+    pub p_max: f64,
     pub alpha_hat0: f64,
 }
 
@@ -64,14 +69,18 @@ impl LeastSquaresEstimator {
         let m2 = 1.0 + mu * mu;
         let inside = self.alpha_hat > pr.alpha_min && self.alpha_hat < pr.alpha_max;
         if inside {
-            self.p =
+            let p =
                 self.p * (1.0 + pr.forgetting * self.ts) / (1.0 + self.ts * self.p * mu * mu / m2);
+            // min() also keeps the old p should the update be NaN (it cannot be for finite data).
+            self.p = p.min(pr.p_max);
         }
         let epsilon = (z - self.alpha_hat * mu) / m2;
         let step = self.ts * self.p * epsilon * mu;
         // Projection onto Ω: a step that would leave [α_min, α_max] stops on the boundary; from
         // the boundary only steps back inside are taken.
-        self.alpha_hat = (self.alpha_hat + step).clamp(pr.alpha_min, pr.alpha_max);
+        if step.is_finite() {
+            self.alpha_hat = (self.alpha_hat + step).clamp(pr.alpha_min, pr.alpha_max);
+        }
         self.zeta = self.decay * self.zeta + self.input_weight * eta_dot;
         self.mu = self.decay * self.mu + self.input_weight * pr.input_gain * v;
         self.alpha_hat
@@ -88,6 +97,49 @@ impl LeastSquaresEstimator {
     pub fn regressor(&self) -> f64 {
         self.mu
     }
+
+    pub fn params(&self) -> &EstimatorParams {
+        &self.params
+    }
+
+    /// The invariants every estimator state meets, whatever its inputs were: the same
+    /// parameters and precomputed constants as a fresh one at period `ts`, α̂ in Ω,
+    /// 0 ≤ p ≤ p_max, and filters within the bounds their inputs' envelope implies
+    /// (|η̇| ≤ `rate_bound`, |v| ≤ `v_bound`). `Err` names the field.
+    pub fn check(
+        &self,
+        params: &EstimatorParams,
+        ts: f64,
+        rate_bound: f64,
+        v_bound: f64,
+    ) -> Result<(), &'static str> {
+        let fresh = LeastSquaresEstimator::new(*params, ts);
+        if self.params != *params
+            || self.ts != ts
+            || self.decay != fresh.decay
+            || self.input_weight != fresh.input_weight
+        {
+            return Err("parameters (differ from the design)");
+        }
+        let pr = &self.params;
+        if !(self.alpha_hat >= pr.alpha_min && self.alpha_hat <= pr.alpha_max) {
+            return Err("alpha_hat (outside Ω)");
+        }
+        if !(self.p >= 0.0 && self.p <= pr.p_max) {
+            return Err("p (outside [0, p_max])");
+        }
+        // Each filter is a convex blend of its old value and input/λ: it stays within the
+        // input bound / λ (1e-9 of slack for round-off).
+        let slack = 1.0 + 1e-9;
+        let within = |x: f64, bound: f64| crate::limits::Range::new(-bound, bound).contains(x);
+        if !within(self.zeta, slack * rate_bound / pr.lambda) {
+            return Err("zeta (rate filter out of its bound)");
+        }
+        if !within(self.mu, slack * pr.input_gain * v_bound / pr.lambda) {
+            return Err("mu (regressor filter out of its bound)");
+        }
+        Ok(())
+    }
 }
 
 #[cfg(test)]
@@ -102,6 +154,7 @@ mod tests {
             alpha_max: 50.0,
             forgetting: 0.0,
             p0: 1e9,
+            p_max: 1e12,
             alpha_hat0: 25.0,
         }
     }

@@ -162,16 +162,18 @@ mod tests {
     #[test]
     fn try_step_refuses_unbounded_work_and_reports_divergence() {
         let cfg = PlantConfig {
-            max_substep: 1e-300,
+            max_substep: crate::limits::MAX_SUBSTEP.min,
             ..Default::default()
         };
         let mut p = Plant::new(&cfg).unwrap();
-        let e = p.try_step(&[0.03; 4], 1e-3).unwrap_err();
+        let e = p.try_step(&[0.03; 4], 1.0).unwrap_err();
         assert!(e.contains("sub-steps"), "{e}");
+        // The stiffest accepted actuator with the longest accepted sub-step: RK4 diverges.
         let mut stiff = PlantConfig::default();
-        stiff.vehicle.w = 1e30;
+        stiff.vehicle.w = crate::limits::BANDWIDTH.max;
+        stiff.max_substep = crate::limits::MAX_SUBSTEP.max;
         let mut p = Plant::new(&stiff).unwrap();
-        let e = (0..20).find_map(|_| p.try_step(&[0.03; 4], 1e-3).err());
+        let e = (0..100).find_map(|_| p.try_step(&[0.03; 4], 1.0).err());
         assert!(e.is_some_and(|e| e.contains("non-finite")));
         let mut ok = Plant::new(&PlantConfig::default()).unwrap();
         assert!(ok.try_step(&[0.0286125; 4], 1e-3).is_ok());

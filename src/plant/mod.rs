@@ -72,43 +72,31 @@ impl Default for PlantConfig {
 }
 
 impl PlantConfig {
+    /// Every parameter in its range (`crate::limits`), naming the field.
     pub fn validate(&self) -> Result<(), ConfigError> {
+        use crate::limits::*;
         self.vehicle.validate("vehicle")?;
         for (i, d) in self.options.drag.iter().enumerate() {
-            if !(d.is_finite() && *d >= 0.0) {
-                return Err(ConfigError {
-                    field: format!("options.drag[{i}]"),
-                    message: format!("{d} must be a finite number ≥ 0"),
-                });
-            }
+            DRAG.check(&format!("options.drag[{i}]"), *d)?;
         }
         let i = &self.initial;
-        let all = i
-            .position
-            .iter()
-            .chain(&i.velocity)
-            .chain(&i.attitude)
-            .chain(&i.rates);
-        if let Some(v) = all.clone().find(|v| !v.is_finite()) {
-            return Err(ConfigError {
-                field: "initial".into(),
-                message: format!("{v} must be finite"),
-            });
-        }
-        if let Some(t) = i.thrust {
-            if t.iter().any(|v| !v.is_finite()) {
-                return Err(ConfigError {
-                    field: "initial.thrust".into(),
-                    message: "thrusts must be finite".into(),
-                });
+        let groups = [
+            ("position", i.position, POSITION),
+            ("velocity", i.velocity, VELOCITY),
+            ("attitude", i.attitude, ANGLE),
+            ("rates", i.rates, RATE),
+        ];
+        for (name, values, range) in groups {
+            for (k, v) in values.iter().enumerate() {
+                range.check(&format!("initial.{name}[{k}]"), *v)?;
             }
         }
-        if !(self.max_substep.is_finite() && self.max_substep > 0.0) {
-            return Err(ConfigError {
-                field: "max_substep".into(),
-                message: format!("{} must be > 0", self.max_substep),
-            });
+        if let Some(t) = i.thrust {
+            for (k, v) in t.iter().enumerate() {
+                THRUST.check(&format!("initial.thrust[{k}]"), *v)?;
+            }
         }
+        MAX_SUBSTEP.check("max_substep", self.max_substep)?;
         self.noise.validate()
     }
 }
@@ -179,12 +167,52 @@ impl Plant {
             ));
         }
         self.step(u, dt);
+        let measured_finite = self.measured.first_non_finite().is_none();
         if let Some(i) = self.state.iter().position(|v| !v.is_finite()) {
             return Err(format!(
                 "the plant state became non-finite at t = {} s (state index {i}): the integration \
                  diverged; reduce max_substep or check stiff parameters (w, drag)",
                 self.time
             ));
+        }
+        if !measured_finite {
+            return Err(format!(
+                "the measurement became non-finite at t = {} s",
+                self.time
+            ));
+        }
+        Ok(())
+    }
+
+    /// Checks that this plant (e.g. restored from a saved state) meets the invariants of one
+    /// built by [`Plant::new`] and stepped by [`Plant::try_step`]: a valid configuration,
+    /// the coefficients and noise settings it gives, and a finite state, time and measurement.
+    /// The error names the field.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let fail = |field: &str, message: &str| {
+            Err(ConfigError {
+                field: field.into(),
+                message: message.into(),
+            })
+        };
+        self.config.validate()?;
+        if self.coefficients != Coefficients::new(&self.config) {
+            return fail("coefficients", "differ from those the configuration gives");
+        }
+        if !self.noise.settings_are(&self.config.noise) {
+            return fail("noise", "settings differ from the configuration");
+        }
+        if let Some(i) = self.state.iter().position(|v| !v.is_finite()) {
+            return fail(&format!("state[{i}]"), "must be finite");
+        }
+        if !self.time.is_finite() {
+            return fail("time", "must be finite");
+        }
+        if let Some(i) = self.measured.first_non_finite() {
+            return fail(
+                &format!("measured.{}", Measurements::NAMES[i]),
+                "must be finite",
+            );
         }
         Ok(())
     }

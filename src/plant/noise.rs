@@ -21,18 +21,14 @@ pub struct NoiseConfig {
 
 impl NoiseConfig {
     pub fn validate(&self) -> Result<(), ConfigError> {
-        for (name, v) in [
-            ("position_std", self.position_std),
-            ("velocity_std", self.velocity_std),
-            ("angle_std", self.angle_std),
-            ("rate_std", self.rate_std),
+        use crate::limits::*;
+        for (name, v, range) in [
+            ("position_std", self.position_std, NOISE_POSITION_STD),
+            ("velocity_std", self.velocity_std, NOISE_VELOCITY_STD),
+            ("angle_std", self.angle_std, NOISE_ANGLE_STD),
+            ("rate_std", self.rate_std, NOISE_RATE_STD),
         ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(ConfigError {
-                    field: format!("noise.{name}"),
-                    message: format!("{v} must be a finite number ≥ 0"),
-                });
-            }
+            range.check(&format!("noise.{name}"), v)?;
         }
         Ok(())
     }
@@ -57,6 +53,11 @@ impl MeasurementNoise {
             config: *config,
             rng: ChaCha8Rng::seed_from_u64(config.seed),
         }
+    }
+
+    /// Whether these are the settings `config` gives (the generator state is any).
+    pub fn settings_are(&self, config: &NoiseConfig) -> bool {
+        self.config == *config
     }
 
     /// Adds one draw of noise to each of the twelve channels (none drawn when all are off).
