@@ -29,16 +29,16 @@
   <DefaultExperiment startTime="0" stopTime="93" stepSize="0.001"/>
   <ModelVariables>
     <!-- 1 --><ScalarVariable name="u1" valueReference="1" description="PWM command of rotor 1" causality="input" variability="continuous">
-      <Real start="0.0286125"/>
+      <Real min="-1000" max="1000" start="0.0286125"/>
     </ScalarVariable>
     <!-- 2 --><ScalarVariable name="u2" valueReference="2" description="PWM command of rotor 2" causality="input" variability="continuous">
-      <Real start="0.0286125"/>
+      <Real min="-1000" max="1000" start="0.0286125"/>
     </ScalarVariable>
     <!-- 3 --><ScalarVariable name="u3" valueReference="3" description="PWM command of rotor 3" causality="input" variability="continuous">
-      <Real start="0.0286125"/>
+      <Real min="-1000" max="1000" start="0.0286125"/>
     </ScalarVariable>
     <!-- 4 --><ScalarVariable name="u4" valueReference="4" description="PWM command of rotor 4" causality="input" variability="continuous">
-      <Real start="0.0286125"/>
+      <Real min="-1000" max="1000" start="0.0286125"/>
     </ScalarVariable>
     <!-- 5 --><ScalarVariable name="x" valueReference="5" description="x position (world, z up)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
@@ -89,121 +89,121 @@
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 21 --><ScalarVariable name="Jx" valueReference="21" description="true pitch inertia" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" start="0.03"/>
+      <Real min="1e-06" max="100" unit="kg.m2" start="0.03"/>
     </ScalarVariable>
     <!-- 22 --><ScalarVariable name="Jy" valueReference="22" description="true roll inertia" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" start="0.03"/>
+      <Real min="1e-06" max="100" unit="kg.m2" start="0.03"/>
     </ScalarVariable>
     <!-- 23 --><ScalarVariable name="Jz" valueReference="23" description="true yaw inertia" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" start="0.04"/>
+      <Real min="1e-06" max="100" unit="kg.m2" start="0.04"/>
     </ScalarVariable>
     <!-- 24 --><ScalarVariable name="K" valueReference="24" description="actuator gain (N per unit PWM)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" start="120.0"/>
+      <Real min="0.001" max="100000" unit="N" start="120.0"/>
     </ScalarVariable>
     <!-- 25 --><ScalarVariable name="K_psi" valueReference="25" description="thrust-to-moment gain" causality="parameter" variability="fixed" initial="exact">
-      <Real start="4.0"/>
+      <Real min="0.0001" max="100" start="4.0"/>
     </ScalarVariable>
     <!-- 26 --><ScalarVariable name="w" valueReference="26" description="actuator bandwidth" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" start="15.0"/>
+      <Real min="0.01" max="10000" unit="rad/s" start="15.0"/>
     </ScalarVariable>
     <!-- 27 --><ScalarVariable name="l" valueReference="27" description="arm length" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.2"/>
+      <Real min="0.001" max="10" unit="m" start="0.2"/>
     </ScalarVariable>
     <!-- 28 --><ScalarVariable name="m" valueReference="28" description="mass" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="1.4"/>
+      <Real min="0.001" max="10000" unit="kg" start="1.4"/>
     </ScalarVariable>
     <!-- 29 --><ScalarVariable name="g" valueReference="29" description="gravity" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="9.81"/>
+      <Real min="0.1" max="100" unit="m/s2" start="9.81"/>
     </ScalarVariable>
     <!-- 30 --><ScalarVariable name="inertial_coupling" valueReference="30" description="include eq. 1's gyroscopic/inertial coupling terms" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- 31 --><ScalarVariable name="d_theta" valueReference="31" description="drag coefficient on the theta rate (eq. 1; 0 = off)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="0.0"/>
+      <Real min="0" max="1000" unit="1/s" start="0.0"/>
     </ScalarVariable>
     <!-- 32 --><ScalarVariable name="d_phi" valueReference="32" description="drag coefficient on the phi rate (eq. 1; 0 = off)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="0.0"/>
+      <Real min="0" max="1000" unit="1/s" start="0.0"/>
     </ScalarVariable>
     <!-- 33 --><ScalarVariable name="d_psi" valueReference="33" description="drag coefficient on the psi rate (eq. 1; 0 = off)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="0.0"/>
+      <Real min="0" max="1000" unit="1/s" start="0.0"/>
     </ScalarVariable>
     <!-- 34 --><ScalarVariable name="d_x" valueReference="34" description="drag coefficient on the x rate (eq. 1; 0 = off)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="0.0"/>
+      <Real min="0" max="1000" unit="1/s" start="0.0"/>
     </ScalarVariable>
     <!-- 35 --><ScalarVariable name="d_y" valueReference="35" description="drag coefficient on the y rate (eq. 1; 0 = off)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="0.0"/>
+      <Real min="0" max="1000" unit="1/s" start="0.0"/>
     </ScalarVariable>
     <!-- 36 --><ScalarVariable name="d_z" valueReference="36" description="drag coefficient on the z rate (eq. 1; 0 = off)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="0.0"/>
+      <Real min="0" max="1000" unit="1/s" start="0.0"/>
     </ScalarVariable>
     <!-- 37 --><ScalarVariable name="x0" valueReference="37" description="initial x position (world, z up)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="-0.5"/>
+      <Real min="-10000" max="10000" unit="m" start="-0.5"/>
     </ScalarVariable>
     <!-- 38 --><ScalarVariable name="y0" valueReference="38" description="initial y position" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="-0.5"/>
+      <Real min="-10000" max="10000" unit="m" start="-0.5"/>
     </ScalarVariable>
     <!-- 39 --><ScalarVariable name="z0" valueReference="39" description="initial altitude" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.45"/>
+      <Real min="-10000" max="10000" unit="m" start="0.45"/>
     </ScalarVariable>
     <!-- 40 --><ScalarVariable name="vx0" valueReference="40" description="initial x velocity" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="0.0"/>
+      <Real min="-1000" max="1000" unit="m/s" start="0.0"/>
     </ScalarVariable>
     <!-- 41 --><ScalarVariable name="vy0" valueReference="41" description="initial y velocity" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="0.0"/>
+      <Real min="-1000" max="1000" unit="m/s" start="0.0"/>
     </ScalarVariable>
     <!-- 42 --><ScalarVariable name="vz0" valueReference="42" description="initial z velocity" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="0.0"/>
+      <Real min="-1000" max="1000" unit="m/s" start="0.0"/>
     </ScalarVariable>
     <!-- 43 --><ScalarVariable name="theta0" valueReference="43" description="initial pitch angle" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="0.0"/>
+      <Real min="-1000" max="1000" unit="rad" start="0.0"/>
     </ScalarVariable>
     <!-- 44 --><ScalarVariable name="phi0" valueReference="44" description="initial roll angle" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="0.0"/>
+      <Real min="-1000" max="1000" unit="rad" start="0.0"/>
     </ScalarVariable>
     <!-- 45 --><ScalarVariable name="psi0" valueReference="45" description="initial yaw angle" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="0.0"/>
+      <Real min="-1000" max="1000" unit="rad" start="0.0"/>
     </ScalarVariable>
     <!-- 46 --><ScalarVariable name="theta_dot0" valueReference="46" description="initial pitch rate" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" start="0.0"/>
+      <Real min="-1000" max="1000" unit="rad/s" start="0.0"/>
     </ScalarVariable>
     <!-- 47 --><ScalarVariable name="phi_dot0" valueReference="47" description="initial roll rate" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" start="0.0"/>
+      <Real min="-1000" max="1000" unit="rad/s" start="0.0"/>
     </ScalarVariable>
     <!-- 48 --><ScalarVariable name="psi_dot0" valueReference="48" description="initial yaw rate" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" start="0.0"/>
+      <Real min="-1000" max="1000" unit="rad/s" start="0.0"/>
     </ScalarVariable>
     <!-- 49 --><ScalarVariable name="start_in_hover" valueReference="49" description="true: initial thrusts m g / 4; false: T1_0..T4_0" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- 50 --><ScalarVariable name="T1_0" valueReference="50" description="initial thrust of rotor 1 (when start_in_hover = false)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" start="3.4335"/>
+      <Real min="-1000000" max="1000000" unit="N" start="3.4335"/>
     </ScalarVariable>
     <!-- 51 --><ScalarVariable name="T2_0" valueReference="51" description="initial thrust of rotor 2 (when start_in_hover = false)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" start="3.4335"/>
+      <Real min="-1000000" max="1000000" unit="N" start="3.4335"/>
     </ScalarVariable>
     <!-- 52 --><ScalarVariable name="T3_0" valueReference="52" description="initial thrust of rotor 3 (when start_in_hover = false)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" start="3.4335"/>
+      <Real min="-1000000" max="1000000" unit="N" start="3.4335"/>
     </ScalarVariable>
     <!-- 53 --><ScalarVariable name="T4_0" valueReference="53" description="initial thrust of rotor 4 (when start_in_hover = false)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" start="3.4335"/>
+      <Real min="-1000000" max="1000000" unit="N" start="3.4335"/>
     </ScalarVariable>
     <!-- 54 --><ScalarVariable name="max_substep" valueReference="54" description="longest RK4 sub-step" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.0005"/>
+      <Real min="1e-09" max="1" unit="s" start="0.0005"/>
     </ScalarVariable>
     <!-- 55 --><ScalarVariable name="noise_seed" valueReference="55" description="seed of the measurement noise" causality="parameter" variability="fixed" initial="exact">
       <Integer start="0"/>
     </ScalarVariable>
     <!-- 56 --><ScalarVariable name="noise_position_std" valueReference="56" description="standard deviation of the position measurement noise" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.0"/>
+      <Real min="0" max="10" unit="m" start="0.0"/>
     </ScalarVariable>
     <!-- 57 --><ScalarVariable name="noise_velocity_std" valueReference="57" description="standard deviation of the velocity measurement noise" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="0.0"/>
+      <Real min="0" max="10" unit="m/s" start="0.0"/>
     </ScalarVariable>
     <!-- 58 --><ScalarVariable name="noise_angle_std" valueReference="58" description="standard deviation of the angle measurement noise" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="0.0"/>
+      <Real min="0" max="1" unit="rad" start="0.0"/>
     </ScalarVariable>
     <!-- 59 --><ScalarVariable name="noise_rate_std" valueReference="59" description="standard deviation of the rate measurement noise" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" start="0.0"/>
+      <Real min="0" max="10" unit="rad/s" start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

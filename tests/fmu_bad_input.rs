@@ -308,14 +308,22 @@ fn plant_tiny_max_substep_does_not_hang_do_step() {
 
 #[test]
 fn plant_step_that_produces_non_finite_outputs_is_not_ok() {
+    // Beyond the declared ranges these are refused at fmi2SetReal (issue 8).
     for (name, v) in [("d_x", 1e30), ("w", 1e30)] {
         let i = Instance::new(plant());
+        i.expect(i.set_real_named(name, v), ERROR, name);
+    }
+    // Within them, explicit RK4 still diverges with the stiffest actuator and the longest
+    // sub-step (w h = 1e4, error ×4e14 per step): that must be reported, not returned as fmi2OK.
+    for (name, v, h) in [("w", 1e4, 1.0)] {
+        let i = Instance::new(plant());
         i.expect(i.set_real_named(name, v), OK, name);
+        i.expect(i.set_real_named("max_substep", 1.0), OK, "max_substep");
         i.init();
         let mut statuses = Vec::new();
-        for k in 0..20 {
+        for k in 0..60 {
             i.drive_inputs(k, 0.0);
-            statuses.push(i.step(k as f64 * H, H));
+            statuses.push(i.step(k as f64 * h, h));
             if statuses[k] != OK {
                 break;
             }
@@ -327,7 +335,11 @@ fn plant_step_that_produces_non_finite_outputs_is_not_ok() {
             .all(|x| x.is_finite());
         assert!(
             finite || statuses.iter().any(|&s| s != OK),
-            "{name} = {v:e}: non-finite outputs after 20 fmi2OK steps"
+            "{name} = {v:e}: non-finite outputs after fmi2OK steps"
+        );
+        assert!(
+            statuses.contains(&ERROR),
+            "{name} = {v:e}: the divergence was not reported: {statuses:?}"
         );
     }
 }

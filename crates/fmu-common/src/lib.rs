@@ -1,6 +1,29 @@
 //! Shared by the controller and plant FMU bindings: the FMU variable that a core configuration
 //! field (as named in a `ConfigError`) corresponds to, so errors raised by the core at
-//! exitInitializationMode name what the user actually set.
+//! exitInitializationMode name what the user actually set; and the range check both bindings
+//! apply at fmi2SetReal, with the core's ranges (`mixing_adaptive::limits`).
+
+use fmi2::binding::{name_of, Table};
+use fmi2::ModelError;
+use mixing_adaptive::limits::Range;
+
+/// A Real input or parameter must lie in `range` (the model description declares it as
+/// min/max); the message names the variable and the range.
+pub fn in_range(table: Table, vr: u32, v: f64, range: Range) -> Result<f64, ModelError> {
+    if range.contains(v) {
+        Ok(v)
+    } else {
+        Err(ModelError::new(format!(
+            "{} = {v:?}: must be in {range}",
+            name_of(table, vr)
+        )))
+    }
+}
+
+/// A core configuration error as the FMU reports it: the variable's name, then the message.
+pub fn config_error(e: &mixing_adaptive::ConfigError) -> ModelError {
+    ModelError::new(format!("{}: {}", variable_for_field(&e.field), e.message))
+}
 
 /// Splits `name[3]rest` into ("name", Some(3), "rest").
 fn split_index(field: &str) -> (&str, Option<usize>, &str) {
@@ -16,6 +39,12 @@ fn split_index(field: &str) -> (&str, Option<usize>, &str) {
 
 const GAIN_NAMES: [&str; 4] = ["k_int", "k_err", "k_rate", "k_v"];
 const DRAG_NAMES: [&str; 6] = ["d_theta", "d_phi", "d_psi", "d_x", "d_y", "d_z"];
+const INITIAL_NAMES: [(&str, [&str; 3]); 4] = [
+    ("initial.position", ["x0", "y0", "z0"]),
+    ("initial.velocity", ["vx0", "vy0", "vz0"]),
+    ("initial.attitude", ["theta0", "phi0", "psi0"]),
+    ("initial.rates", ["theta_dot0", "phi_dot0", "psi_dot0"]),
+];
 
 /// FMU variable name(s) for a core field path (0-based indices become 1-based).
 pub fn variable_for_field(field: &str) -> String {
@@ -57,7 +86,20 @@ pub fn variable_for_field(field: &str) -> String {
             Some(i) if i < 6 => DRAG_NAMES[i].into(),
             _ => "d_*".into(),
         },
-        "initial.thrust" => "T1_0..T4_0".into(),
+        "initial.thrust" => match index {
+            Some(i) if i < 4 => format!("T{}_0", i + 1),
+            _ => "T1_0..T4_0".into(),
+        },
+        "initial.position" | "initial.velocity" | "initial.attitude" | "initial.rates" => {
+            let names = INITIAL_NAMES
+                .iter()
+                .find(|(b, _)| *b == base)
+                .map(|(_, n)| n);
+            match (names, index) {
+                (Some(n), Some(i)) if i < 3 => n[i].into(),
+                _ => "x0..psi_dot0".into(),
+            }
+        }
         "initial" => "x0..psi_dot0".into(),
         _ => {
             for (prefix, replacement) in [
@@ -100,5 +142,8 @@ mod tests {
         assert_eq!(v("options.drag[5]"), "d_z");
         assert_eq!(v("noise.rate_std"), "noise_rate_std");
         assert_eq!(v("fixed_candidate"), "fixed_candidate");
+        assert_eq!(v("initial.velocity[2]"), "vz0");
+        assert_eq!(v("initial.rates[0]"), "theta_dot0");
+        assert_eq!(v("initial.thrust[3]"), "T4_0");
     }
 }

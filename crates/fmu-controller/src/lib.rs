@@ -5,19 +5,34 @@
 //! communication step [t, t+h) executes every sample whose time falls inside it, on the inputs
 //! held at t, and the outputs are those of the last sample. So a step that is a multiple of Ts
 //! runs h/Ts samples; a step that is not still keeps the samples on the grid (a step shorter than
-//! Ts may run none and hold the outputs); varying steps are fine.
+//! Ts may run none and hold the outputs); varying steps are fine. One step runs at most
+//! [`MAX_SAMPLES_PER_STEP`] samples, so it ends in bounded time.
+//!
+//! Every Real input and parameter is checked against its range (`mixing_adaptive::limits`,
+//! declared as min/max in the XML) at fmi2SetReal; the whole configuration is checked by the
+//! core at exitInitializationMode, and again, with every dynamic state, when a saved state is
+//! restored ([`FmuModel::validate_state`]). In Initialization Mode the outputs are those of a
+//! preview controller built from the parameters set so far.
 
 mod interface {
     include!(concat!(env!("OUT_DIR"), "/interface.rs"));
 }
 
-use fmi2::binding::{finite, in_range, non_negative, positive};
+use fmi2::binding::in_range;
 use fmi2::{FmuModel, ModelError};
-use fmu_common::variable_for_field;
+use fmu_common::config_error;
 use interface::*;
 use mixing_adaptive::config::{CandidateDesign, ReferenceSource};
+use mixing_adaptive::limits::{self, Range};
 use mixing_adaptive::{Controller, ControllerConfig, Measurements, References};
 use serde::{Deserialize, Serialize};
+
+/// Most controller samples one fmi2DoStep may run (the plant bounds its RK4 sub-steps alike):
+/// about 0.2 s of work.
+pub const MAX_SAMPLES_PER_STEP: f64 = 1e6;
+
+/// The interface has seven candidates (Omega_*[1..7], k_*[1..7], beta_*[1..7]).
+const CANDIDATES: usize = 7;
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ControllerFmu {
@@ -26,12 +41,16 @@ pub struct ControllerFmu {
     measured: Measurements,
     given: References,
     /// The controller: built from the defaults at instantiation (so outputs can be read at once),
-    /// rebuilt from the parameters at exitInitializationMode.
+    /// rebuilt as a preview whenever a parameter is set in Initialization Mode (outputs then
+    /// reflect the parameters so far; an invalid combination keeps the last valid preview), and
+    /// built for good at exitInitializationMode.
     controller: Controller,
     /// The reference in force at the last sample (outputs `*_ref_active`).
     active: References,
     start_time: f64,
     samples_done: u64,
+    /// exitInitializationMode succeeded: the controller is built from `config`.
+    initialized: bool,
 }
 
 fmi2::field_table!(fn param / fn param_mut for ControllerFmu: f64 { s =>
@@ -138,23 +157,100 @@ fmi2::field_table!(fn input / fn input_mut for ControllerFmu: f64 { s =>
 });
 
 impl ControllerFmu {
-    /// The check a parameter must pass on its own, at the fmi2SetReal that sets it; checks that
-    /// need several parameters (subsets covering Ω, loop stability) run at exitInitializationMode.
-    fn check_param(vr: u32, v: f64) -> Result<f64, ModelError> {
-        match vr {
-            VR_SAMPLE_PERIOD | VR_JX | VR_JY | VR_JZ | VR_K | VR_K_PSI | VR_W | VR_L | VR_M
-            | VR_G | VR_CANDIDATE_R | VR_LAMBDA | VR_P0 | VR_ALTITUDE_R | VR_YAW_R
-            | VR_ANGLE_LIMIT | VR_LEG_DURATION => positive(VARIABLES, vr, v),
-            VR_FORGETTING
-            | VR_ALPHA_MIN
-            | VR_KP
-            | VR_KD
-            | VR_CANDIDATE_Q_1..=VR_CANDIDATE_Q_4
+    /// The range of a Real input or parameter (the XML declares the same as min/max).
+    fn range(vr: u32) -> Option<Range> {
+        use limits::*;
+        Some(match vr {
+            VR_X | VR_Y | VR_Z | VR_X_REF | VR_Y_REF | VR_Z_REF => POSITION,
+            VR_VX | VR_VY | VR_VZ | VR_VX_REF | VR_VY_REF => VELOCITY,
+            VR_THETA | VR_PHI | VR_PSI | VR_PSI_REF => ANGLE,
+            VR_THETA_DOT | VR_PHI_DOT | VR_PSI_DOT => RATE,
+            VR_AX_REF | VR_AY_REF => ACCELERATION,
+            VR_SAMPLE_PERIOD => SAMPLE_PERIOD,
+            VR_JX | VR_JY | VR_JZ => INERTIA,
+            VR_K => THRUST_GAIN,
+            VR_K_PSI => YAW_GAIN,
+            VR_W => BANDWIDTH,
+            VR_L => ARM_LENGTH,
+            VR_M => MASS,
+            VR_G => GRAVITY,
+            VR_OMEGA_MIN_1..=VR_OMEGA_MAX_7 => ALPHA,
+            VR_K_INT_1..=VR_K_V_7 => GAIN,
+            VR_CANDIDATE_Q_1..=VR_CANDIDATE_Q_4
             | VR_ALTITUDE_Q_1..=VR_ALTITUDE_Q_4
-            | VR_YAW_Q_1..=VR_YAW_Q_4
-            | VR_LEG_START_1..=VR_LEG_START_4 => non_negative(VARIABLES, vr, v),
-            _ => finite(VARIABLES, vr, v),
+            | VR_YAW_Q_1..=VR_YAW_Q_4 => LQR_Q,
+            VR_CANDIDATE_R | VR_ALTITUDE_R | VR_YAW_R => LQR_R,
+            VR_LAMBDA => LAMBDA,
+            VR_P0 => COVARIANCE,
+            VR_ALPHA_HAT0 | VR_ALPHA_MIN | VR_ALPHA_MAX => ALPHA,
+            VR_FORGETTING => FORGETTING,
+            VR_KP | VR_KD => OUTER_GAIN,
+            VR_ANGLE_LIMIT => ANGLE_LIMIT,
+            VR_PWM_MIN | VR_PWM_MAX => PWM,
+            VR_SQUARE_X0 | VR_SQUARE_Y0 | VR_SQUARE_SIDE | VR_SQUARE_ALTITUDE => POSITION,
+            VR_SQUARE_YAW => ANGLE,
+            VR_LEG_START_1..=VR_LEG_START_4 => TRAJECTORY_TIME,
+            VR_LEG_DURATION => LEG_DURATION,
+            _ => return None,
+        })
+    }
+
+    /// The check a Real input or parameter must pass on its own, at the fmi2SetReal that sets
+    /// it (`check_real` and `set_real` share it, so a passing check means the set succeeds);
+    /// checks that need several parameters (subsets covering Ω, loop stability) run at
+    /// exitInitializationMode.
+    fn checked_real(vr: u32, v: f64) -> Result<f64, ModelError> {
+        let range = Self::range(vr).ok_or_else(|| ModelError::unknown_vr(vr))?;
+        fmu_common::in_range(VARIABLES, vr, v, range)
+    }
+
+    /// As [`ControllerFmu::checked_real`], for the Integer parameters.
+    fn checked_integer(vr: u32, v: i32) -> Result<i32, ModelError> {
+        match vr {
+            VR_CANDIDATE_DESIGN | VR_TRAJECTORY => in_range(VARIABLES, vr, v, 0, 1),
+            VR_FIXED_CANDIDATE => in_range(VARIABLES, vr, v, 1, CANDIDATES as i32),
+            _ => Err(ModelError::unknown_vr(vr)),
         }
+    }
+
+    /// In Initialization Mode: rebuild the preview from the parameters set so far.
+    fn refresh_preview(&mut self) {
+        if self.initialized {
+            return;
+        }
+        if let Ok(mut preview) = Controller::new(&self.config) {
+            preview.set_time(self.start_time);
+            self.controller = preview;
+        }
+    }
+
+    /// The parameter and input checks of fmi2SetReal/SetInteger, on every stored value, and the
+    /// shape the value-reference table relies on (seven subsets and gains).
+    fn validate_values(&self) -> Result<(), ModelError> {
+        let c = &self.config;
+        if c.subsets.len() != CANDIDATES || c.candidate_gains.len() != CANDIDATES {
+            return Err(ModelError::new(format!(
+                "Omega_min/Omega_max and k_*: {} subsets and {} candidate gains, the interface has {CANDIDATES}",
+                c.subsets.len(),
+                c.candidate_gains.len()
+            )));
+        }
+        for v in VARIABLES {
+            if let Some(value) = self.input(v.vr).or_else(|| self.param(v.vr)) {
+                Self::checked_real(v.vr, *value)?;
+            }
+        }
+        Self::checked_integer(
+            VR_FIXED_CANDIDATE,
+            c.fixed_candidate.min(i32::MAX as usize) as i32,
+        )?;
+        if !self.start_time.is_finite() {
+            return Err(ModelError::new(format!(
+                "startTime = {:?}: must be finite",
+                self.start_time
+            )));
+        }
+        Ok(())
     }
 
     fn output(&self, vr: u32) -> Option<f64> {
@@ -173,14 +269,24 @@ impl ControllerFmu {
             VR_U_PHI => o.u_phi,
             VR_U_Z => o.u_z,
             VR_U_PSI => o.u_psi,
-            VR_X_REF_ACTIVE => self.active.x,
-            VR_Y_REF_ACTIVE => self.active.y,
-            VR_Z_REF_ACTIVE => self.active.z,
-            VR_PSI_REF_ACTIVE => self.active.psi,
+            VR_X_REF_ACTIVE => self.active().x,
+            VR_Y_REF_ACTIVE => self.active().y,
+            VR_Z_REF_ACTIVE => self.active().z,
+            VR_PSI_REF_ACTIVE => self.active().psi,
             VR_BETA_PITCH_1..=VR_BETA_PITCH_7 => beta(VR_BETA_PITCH_1, &o.beta_pitch),
             VR_BETA_ROLL_1..=VR_BETA_ROLL_7 => beta(VR_BETA_ROLL_1, &o.beta_roll),
             _ => return None,
         })
+    }
+
+    /// The reference in force: at the last sample, or (before initialisation) the one the
+    /// preview would use with the inputs and parameters set so far.
+    fn active(&self) -> References {
+        if self.initialized {
+            self.active
+        } else {
+            self.controller.reference(&self.given)
+        }
     }
 }
 
@@ -199,6 +305,7 @@ impl FmuModel for ControllerFmu {
             controller,
             start_time: 0.0,
             samples_done: 0,
+            initialized: false,
         };
         // Start values of the inputs, from the XML table (one source of truth).
         for v in VARIABLES {
@@ -220,16 +327,21 @@ impl FmuModel for ControllerFmu {
             .ok_or_else(|| ModelError::unknown_vr(vr))
     }
 
+    fn check_real(&self, vr: u32, v: f64) -> Result<(), ModelError> {
+        Self::checked_real(vr, v).map(|_| ())
+    }
+
     fn set_real(&mut self, vr: u32, v: f64) -> Result<(), ModelError> {
+        // A refused value changes nothing: the last good value is kept.
+        let v = Self::checked_real(vr, v)?;
         if let Some(slot) = self.input_mut(vr) {
-            // A non-finite measurement or reference is refused and the last good value kept.
-            *slot = finite(VARIABLES, vr, v)?;
+            *slot = v;
             return Ok(());
         }
-        let v = Self::check_param(vr, v)?;
         *self
             .param_mut(vr)
             .ok_or_else(|| ModelError::unknown_vr(vr))? = v;
+        self.refresh_preview();
         Ok(())
     }
 
@@ -243,26 +355,29 @@ impl FmuModel for ControllerFmu {
         })
     }
 
+    fn check_integer(&self, vr: u32, v: i32) -> Result<(), ModelError> {
+        Self::checked_integer(vr, v).map(|_| ())
+    }
+
     fn set_integer(&mut self, vr: u32, v: i32) -> Result<(), ModelError> {
+        let v = Self::checked_integer(vr, v)?;
         let c = &mut self.config;
         match vr {
             VR_CANDIDATE_DESIGN => {
-                c.candidate_design = match in_range(VARIABLES, vr, v, 0, 1)? {
+                c.candidate_design = match v {
                     0 => CandidateDesign::Table,
                     _ => CandidateDesign::Lqr,
                 }
             }
-            VR_FIXED_CANDIDATE => {
-                c.fixed_candidate = in_range(VARIABLES, vr, v, 1, c.subsets.len() as i32)? as usize
-            }
-            VR_TRAJECTORY => {
-                c.reference = match in_range(VARIABLES, vr, v, 0, 1)? {
+            VR_FIXED_CANDIDATE => c.fixed_candidate = v as usize,
+            _ => {
+                c.reference = match v {
                     0 => ReferenceSource::Inputs,
                     _ => ReferenceSource::PaperSquare,
                 }
             }
-            _ => return Err(ModelError::unknown_vr(vr)),
         }
+        self.refresh_preview();
         Ok(())
     }
 
@@ -274,27 +389,58 @@ impl FmuModel for ControllerFmu {
         }
     }
 
-    fn set_boolean(&mut self, vr: u32, v: bool) -> Result<(), ModelError> {
+    fn check_boolean(&self, vr: u32, _v: bool) -> Result<(), ModelError> {
         match vr {
-            VR_ADAPTIVE => self.config.adaptive = v,
-            _ => return Err(ModelError::unknown_vr(vr)),
+            VR_ADAPTIVE => Ok(()),
+            _ => Err(ModelError::unknown_vr(vr)),
+        }
+    }
+
+    fn set_boolean(&mut self, vr: u32, v: bool) -> Result<(), ModelError> {
+        self.check_boolean(vr, v)?;
+        self.config.adaptive = v;
+        self.refresh_preview();
+        Ok(())
+    }
+
+    /// One validation: the values pass the fmi2Set* checks, and the controller meets the
+    /// invariants of a fresh one (`Controller::validate`: the configuration, the design it
+    /// gives, every dynamic state finite and in bounds). After initialisation the controller
+    /// must also be the one built from these parameters.
+    fn validate_state(&self, initialized: bool) -> Result<(), ModelError> {
+        self.validate_values()?;
+        if initialized != self.initialized {
+            return Err(ModelError::new(
+                "the model's initialisation flag disagrees with the FMU phase",
+            ));
+        }
+        if initialized && self.config != *self.controller.config() {
+            return Err(ModelError::new(
+                "the parameters differ from the configuration the controller was built from",
+            ));
+        }
+        self.controller.validate().map_err(|e| config_error(&e))?;
+        let a = &self.active;
+        let active = [a.x, a.y, a.z, a.psi, a.vx, a.vy, a.ax, a.ay];
+        if active.iter().any(|v| !v.is_finite()) {
+            return Err(ModelError::new("*_ref_active: must be finite"));
         }
         Ok(())
     }
 
     fn enter_initialization(&mut self, start_time: f64) -> Result<(), ModelError> {
         self.start_time = start_time;
+        self.controller.set_time(start_time);
         Ok(())
     }
 
     fn exit_initialization(&mut self) -> Result<(), ModelError> {
-        let mut controller = Controller::new(&self.config).map_err(|e| {
-            ModelError::new(format!("{}: {}", variable_for_field(&e.field), e.message))
-        })?;
+        let mut controller = Controller::new(&self.config).map_err(|e| config_error(&e))?;
         controller.set_time(self.start_time);
         self.controller = controller;
         self.samples_done = 0;
         self.active = self.controller.reference(&self.given);
+        self.initialized = true;
         Ok(())
     }
 
@@ -303,7 +449,16 @@ impl FmuModel for ControllerFmu {
         let end = t + h;
         // A sample that falls on `end` (within round-off) belongs to the next step.
         let tolerance = 1e-9 * ts;
-        loop {
+        let first = self.start_time + self.samples_done as f64 * ts;
+        let due = ((end - tolerance - first) / ts).ceil();
+        if due.is_nan() || due > MAX_SAMPLES_PER_STEP {
+            return Err(ModelError::new(format!(
+                "communicationStepSize = {h:?} s needs {due:e} samples of sample_period = {ts:?} s \
+                 (at most {MAX_SAMPLES_PER_STEP:e} per step): take shorter steps"
+            )));
+        }
+        // The bound above also caps the loop (two more for round-off at the edges).
+        for _ in 0..MAX_SAMPLES_PER_STEP as u64 + 2 {
             let next = self.start_time + self.samples_done as f64 * ts;
             if next >= end - tolerance {
                 break;

@@ -6,10 +6,10 @@ mod interface {
     include!(concat!(env!("OUT_DIR"), "/interface.rs"));
 }
 
-use fmi2::binding::{finite, non_negative, positive};
 use fmi2::{FmuModel, ModelError};
-use fmu_common::variable_for_field;
+use fmu_common::config_error;
 use interface::*;
+use mixing_adaptive::limits::{self, Range};
 use mixing_adaptive::{Plant, PlantConfig};
 use serde::{Deserialize, Serialize};
 
@@ -52,23 +52,38 @@ fmi2::field_table!(fn param / fn param_mut for PlantFmu: f64 { s =>
 });
 
 impl PlantFmu {
-    /// The check a parameter must pass on its own, at the fmi2SetReal that sets it.
-    fn check_param(vr: u32, v: f64) -> Result<f64, ModelError> {
-        match vr {
-            VR_JX | VR_JY | VR_JZ | VR_K | VR_K_PSI | VR_W | VR_L | VR_M | VR_G
-            | VR_MAX_SUBSTEP => positive(VARIABLES, vr, v),
-            VR_D_THETA
-            | VR_D_PHI
-            | VR_D_PSI
-            | VR_D_X
-            | VR_D_Y
-            | VR_D_Z
-            | VR_NOISE_POSITION_STD
-            | VR_NOISE_VELOCITY_STD
-            | VR_NOISE_ANGLE_STD
-            | VR_NOISE_RATE_STD => non_negative(VARIABLES, vr, v),
-            _ => finite(VARIABLES, vr, v),
-        }
+    /// The range of a Real input or parameter (the XML declares the same as min/max).
+    fn range(vr: u32) -> Option<Range> {
+        use limits::*;
+        Some(match vr {
+            VR_U1 | VR_U2 | VR_U3 | VR_U4 => PWM,
+            VR_JX | VR_JY | VR_JZ => INERTIA,
+            VR_K => THRUST_GAIN,
+            VR_K_PSI => YAW_GAIN,
+            VR_W => BANDWIDTH,
+            VR_L => ARM_LENGTH,
+            VR_M => MASS,
+            VR_G => GRAVITY,
+            VR_D_THETA | VR_D_PHI | VR_D_PSI | VR_D_X | VR_D_Y | VR_D_Z => DRAG,
+            VR_X0 | VR_Y0 | VR_Z0 => POSITION,
+            VR_VX0 | VR_VY0 | VR_VZ0 => VELOCITY,
+            VR_THETA0 | VR_PHI0 | VR_PSI0 => ANGLE,
+            VR_THETA_DOT0 | VR_PHI_DOT0 | VR_PSI_DOT0 => RATE,
+            VR_T1_0 | VR_T2_0 | VR_T3_0 | VR_T4_0 => THRUST,
+            VR_MAX_SUBSTEP => MAX_SUBSTEP,
+            VR_NOISE_POSITION_STD => NOISE_POSITION_STD,
+            VR_NOISE_VELOCITY_STD => NOISE_VELOCITY_STD,
+            VR_NOISE_ANGLE_STD => NOISE_ANGLE_STD,
+            VR_NOISE_RATE_STD => NOISE_RATE_STD,
+            _ => return None,
+        })
+    }
+
+    /// The check a Real input or parameter must pass on its own, at the fmi2SetReal that sets
+    /// it (`check_real` and `set_real` share it, so a passing check means the set succeeds).
+    fn checked_real(vr: u32, v: f64) -> Result<f64, ModelError> {
+        let range = Self::range(vr).ok_or_else(|| ModelError::unknown_vr(vr))?;
+        fmu_common::in_range(VARIABLES, vr, v, range)
     }
 
     fn output(&self, vr: u32) -> Option<f64> {
@@ -102,9 +117,7 @@ impl PlantFmu {
         let mut cfg = self.config.clone();
         cfg.noise.seed = self.noise_seed as u32 as u64;
         cfg.initial.thrust = (!self.start_in_hover).then_some(self.initial_thrust);
-        Plant::new(&cfg).map_err(|e| {
-            ModelError::new(format!("{}: {}", variable_for_field(&e.field), e.message))
-        })
+        Plant::new(&cfg).map_err(|e| config_error(&e))
     }
 }
 
@@ -146,12 +159,17 @@ impl FmuModel for PlantFmu {
             .ok_or_else(|| ModelError::unknown_vr(vr))
     }
 
+    fn check_real(&self, vr: u32, v: f64) -> Result<(), ModelError> {
+        Self::checked_real(vr, v).map(|_| ())
+    }
+
     fn set_real(&mut self, vr: u32, v: f64) -> Result<(), ModelError> {
+        // A refused value changes nothing: the last good value is kept.
+        let v = Self::checked_real(vr, v)?;
         if let Some(i) = input_index(vr) {
-            self.u[i] = finite(VARIABLES, vr, v)?;
+            self.u[i] = v;
             return Ok(());
         }
-        let v = Self::check_param(vr, v)?;
         *self
             .param_mut(vr)
             .ok_or_else(|| ModelError::unknown_vr(vr))? = v;
@@ -192,6 +210,49 @@ impl FmuModel for PlantFmu {
         }
         self.plant = self.build().ok();
         Ok(())
+    }
+
+    fn check_integer(&self, vr: u32, _v: i32) -> Result<(), ModelError> {
+        match vr {
+            VR_NOISE_SEED => Ok(()),
+            _ => Err(ModelError::unknown_vr(vr)),
+        }
+    }
+
+    fn check_boolean(&self, vr: u32, _v: bool) -> Result<(), ModelError> {
+        match vr {
+            VR_INERTIAL_COUPLING | VR_START_IN_HOVER => Ok(()),
+            _ => Err(ModelError::unknown_vr(vr)),
+        }
+    }
+
+    /// One validation: every stored value passes its fmi2SetReal check, and the plant (the
+    /// preview before initialisation) meets the invariants of a fresh one
+    /// (`Plant::validate`); after initialisation it must exist and be built from these
+    /// parameters.
+    fn validate_state(&self, initialized: bool) -> Result<(), ModelError> {
+        for v in VARIABLES {
+            let value = input_index(v.vr)
+                .map(|i| self.u[i])
+                .or_else(|| self.param(v.vr).copied());
+            if let Some(value) = value {
+                Self::checked_real(v.vr, value)?;
+            }
+        }
+        match &self.plant {
+            Some(plant) => {
+                plant.validate().map_err(|e| config_error(&e))?;
+                let built = self.build()?;
+                if initialized && plant.config() != built.config() {
+                    return Err(ModelError::new(
+                        "the parameters differ from the configuration the plant was built from",
+                    ));
+                }
+                Ok(())
+            }
+            None if initialized => Err(ModelError::new("plant: missing after initialisation")),
+            None => Ok(()),
+        }
     }
 
     fn exit_initialization(&mut self) -> Result<(), ModelError> {
