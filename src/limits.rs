@@ -29,16 +29,13 @@ impl Range {
     /// The nearest value in the range; NaN becomes `nan_to` (callers pick a safe value).
     #[inline]
     pub fn condition(&self, v: f64, nan_to: f64) -> f64 {
-        if v >= self.min {
-            if v <= self.max {
-                v
-            } else {
-                self.max
-            }
-        } else if v < self.min {
-            self.min
-        } else {
+        // max/min are branch-free (and return the other operand for NaN); the select keeps
+        // NaN out.
+        let clamped = v.max(self.min).min(self.max);
+        if v.is_nan() {
             nan_to
+        } else {
+            clamped
         }
     }
 

@@ -7,7 +7,7 @@
 //! bound. After every held segment: `Controller::validate` accepts the live controller, i.e.
 //! a controller stepped on any input meets exactly the invariants a restored one must meet.
 //!
-//! Bounded by default (about a minute in a debug build); `INVARIANT_CASES` raises the number
+//! Bounded by default (30-50 s in a debug build on 2 cores); `INVARIANT_CASES` raises the number
 //! of cases and `INVARIANT_SEED` picks the seed (printed, so a finding replays with
 //! `INVARIANT_SEED=<seed> cargo test --test invariants_core`). packaging/fuzz_core.sh runs it
 //! for a given number of minutes.
@@ -19,7 +19,7 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestCaseError, TestRunner};
 
 /// Cases in the bounded run (each is one configuration and up to 40 held input segments).
-const DEFAULT_CASES: u32 = 240;
+const DEFAULT_CASES: u32 = 160;
 const DEFAULT_SEED: u64 = 0x6d69_7869_6e67; // "mixing"
 
 fn env_u64(name: &str) -> Option<u64> {

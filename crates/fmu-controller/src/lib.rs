@@ -509,6 +509,25 @@ mod tests {
     }
 
     #[test]
+    fn preview_follows_parameters_until_initialisation_then_stays() {
+        let mut c = ControllerFmu::instantiate(None);
+        c.set_real(VR_M, 1.6).unwrap();
+        let hover = 1.6 * 9.81 / 480.0;
+        assert!((c.get_real(VR_U1).unwrap() - hover).abs() < 1e-15);
+        // An invalid combination keeps the last valid preview.
+        c.set_real(VR_OMEGA_MAX_7, 45.0).unwrap();
+        assert!((c.get_real(VR_U1).unwrap() - hover).abs() < 1e-15);
+        c.set_real(VR_OMEGA_MAX_7, 50.0).unwrap();
+        c.exit_initialization().unwrap();
+        c.validate_state(true).unwrap();
+        c.set_real(VR_X_REF, 0.25).unwrap();
+        // After initialisation *_ref_active is what the last sample used.
+        assert_eq!(c.get_real(VR_X_REF_ACTIVE).unwrap(), -0.5);
+        c.do_step(0.0, 1e-3).unwrap();
+        assert_eq!(c.get_real(VR_X_REF_ACTIVE).unwrap(), 0.25);
+    }
+
+    #[test]
     fn samples_stay_on_the_grid_whatever_the_step() {
         let mut c = ControllerFmu::instantiate(None);
         c.exit_initialization().unwrap();
@@ -545,6 +564,20 @@ mod interface_tests {
                 let expected = format!("{base}[{}]", i + 1);
                 assert_eq!(name(vr), Some(expected.as_str()), "VR {vr}");
             }
+        }
+        // The range table matches these two interleaved groups as ranges too.
+        for vr in VR_OMEGA_MIN_1..=VR_OMEGA_MAX_7 {
+            assert!(
+                name(vr).is_some_and(|n| n.starts_with("Omega_m")),
+                "VR {vr}"
+            );
+        }
+        for vr in VR_K_INT_1..=VR_K_V_7 {
+            let n = name(vr).unwrap_or("");
+            let gain = ["k_int[", "k_err[", "k_rate[", "k_v["]
+                .iter()
+                .any(|p| n.starts_with(p));
+            assert!(gain, "VR {vr} is {n}");
         }
     }
 }
