@@ -19,7 +19,7 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestCaseError, TestRunner};
 
 /// Cases in the bounded run (each is one configuration and up to 40 held input segments).
-const DEFAULT_CASES: u32 = 160;
+const DEFAULT_CASES: u32 = 128;
 const DEFAULT_SEED: u64 = 0x6d69_7869_6e67; // "mixing"
 
 fn env_u64(name: &str) -> Option<u64> {

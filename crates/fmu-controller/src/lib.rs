@@ -213,6 +213,37 @@ impl ControllerFmu {
         }
     }
 
+    /// Names the first parameter whose value differs from the configuration the controller
+    /// was built from (the error path of `validate_state`).
+    fn differing_parameter(&self) -> ModelError {
+        let built = ControllerFmu {
+            config: self.controller.config().clone(),
+            ..self.clone()
+        };
+        if built.validate_values().is_err() {
+            return ModelError::new(
+                "the controller was built from a configuration of another shape (Omega_min/Omega_max, k_*)",
+            );
+        }
+        let differs = |v: &fmi2::VariableInfo| match v.ty {
+            fmi2::VarType::Real => {
+                let bits = |m: &Self| m.get_real(v.vr).ok().map(f64::to_bits);
+                bits(self) != bits(&built)
+            }
+            fmi2::VarType::Integer => self.get_integer(v.vr).ok() != built.get_integer(v.vr).ok(),
+            fmi2::VarType::Boolean => self.get_boolean(v.vr).ok() != built.get_boolean(v.vr).ok(),
+            _ => false,
+        };
+        let name = VARIABLES
+            .iter()
+            .filter(|v| v.causality == fmi2::Causality::Parameter)
+            .find(|v| differs(v))
+            .map_or("a parameter", |v| v.name);
+        ModelError::new(format!(
+            "{name}: differs from the value the controller was built from"
+        ))
+    }
+
     /// In Initialization Mode: rebuild the preview from the parameters set so far.
     fn refresh_preview(&mut self) {
         if self.initialized {
@@ -406,18 +437,17 @@ impl FmuModel for ControllerFmu {
     /// One validation: the values pass the fmi2Set* checks, and the controller meets the
     /// invariants of a fresh one (`Controller::validate`: the configuration, the design it
     /// gives, every dynamic state finite and in bounds). After initialisation the controller
-    /// must also be the one built from these parameters.
+    /// must also be the one built from these parameters (the differing one is named).
     fn validate_state(&self, initialized: bool) -> Result<(), ModelError> {
         self.validate_values()?;
-        if initialized != self.initialized {
+        // (A state taken in the Error phase may be from before or after initialisation.)
+        if initialized && !self.initialized {
             return Err(ModelError::new(
                 "the model's initialisation flag disagrees with the FMU phase",
             ));
         }
-        if initialized && self.config != *self.controller.config() {
-            return Err(ModelError::new(
-                "the parameters differ from the configuration the controller was built from",
-            ));
+        if self.initialized && self.config != *self.controller.config() {
+            return Err(self.differing_parameter());
         }
         self.controller.validate().map_err(|e| config_error(&e))?;
         let a = &self.active;
@@ -520,6 +550,12 @@ mod tests {
         c.set_real(VR_OMEGA_MAX_7, 50.0).unwrap();
         c.exit_initialization().unwrap();
         c.validate_state(true).unwrap();
+        // A snapshot taken in the Error phase (initialized = false) after initialisation.
+        c.validate_state(false).unwrap();
+        let mut edited = c.clone();
+        edited.config.sample_period = 4e-4;
+        let e = edited.validate_state(true).unwrap_err();
+        assert!(e.0.starts_with("sample_period: differs"), "{e}");
         c.set_real(VR_X_REF, 0.25).unwrap();
         // After initialisation *_ref_active is what the last sample used.
         assert_eq!(c.get_real(VR_X_REF_ACTIVE).unwrap(), -0.5);

@@ -228,8 +228,8 @@ impl FmuModel for PlantFmu {
 
     /// One validation: every stored value passes its fmi2SetReal check, and the plant (the
     /// preview before initialisation) meets the invariants of a fresh one
-    /// (`Plant::validate`); after initialisation it must exist and be built from these
-    /// parameters.
+    /// (`Plant::validate`) and is the one these parameters build; after initialisation it must
+    /// exist.
     fn validate_state(&self, initialized: bool) -> Result<(), ModelError> {
         for v in VARIABLES {
             let value = input_index(v.vr)
@@ -243,7 +243,8 @@ impl FmuModel for PlantFmu {
             Some(plant) => {
                 plant.validate().map_err(|e| config_error(&e))?;
                 let built = self.build()?;
-                if initialized && plant.config() != built.config() {
+                // The plant (or preview) is always rebuilt from the current parameters.
+                if plant.config() != built.config() {
                     return Err(ModelError::new(
                         "the parameters differ from the configuration the plant was built from",
                     ));
