@@ -56,7 +56,7 @@ impl LeastSquaresEstimator {
 
     /// Restarts the filters with η̇ at rest-consistent values (z = 0 for a steady rate).
     pub fn preset_rate(&mut self, eta_dot: f64) {
-        self.zeta = eta_dot / self.params.lambda;
+        self.zeta = crate::limits::RATE.condition(eta_dot, 0.0) / self.params.lambda;
     }
 
     /// One sample: `eta_dot` is the measured rate, `v` the modelled actuator state of the axis
