@@ -118,7 +118,8 @@ impl Default for RealtimeConfig {
 pub enum FailsafeAction {
     /// Motors to zero at once and disarm.
     Cut,
-    /// Equal PWM of `descend_pwm_fraction` × hover on all rotors for `descend_time_s`, then cut.
+    /// Land: closed-loop on altitude at `descend_rate_mps` while the state is valid; open-loop
+    /// equal PWM (a duration planned from the last known altitude) once it is lost; then cut.
     Descend,
 }
 
@@ -140,12 +141,21 @@ pub struct SafetyConfig {
     /// The stream is stale when no new valid sample came for more than this many periods.
     pub stale_after_periods: u32,
     pub failsafe: FailsafeAction,
+    /// Closed-loop descent: the altitude reference falls at this rate, m/s.
+    pub descend_rate_mps: f64,
+    /// Altitude of the ground in the core frame (z up), m.
+    pub ground_z: f64,
+    /// Closed-loop descent: landed (motors cut) within this height of the ground at rest, m.
+    pub landed_height_m: f64,
+    /// Open-loop descent (state lost): PWM fraction of hover while speeding up to
+    /// `descend_rate_mps`; then hover PWM until the last known altitude is covered; then cut.
     pub descend_pwm_fraction: f64,
-    pub descend_time_s: f64,
     pub recovery: Recovery,
     pub recover_after_healthy_s: f64,
     /// Re-send the arm request this often until the vehicle confirms, s.
     pub arm_retry_s: f64,
+    /// Arm requests before giving up (then motors stay off until an operator re-arms).
+    pub arm_max_attempts: u32,
 }
 
 impl Default for SafetyConfig {
@@ -154,11 +164,47 @@ impl Default for SafetyConfig {
             arm_after_healthy_s: 0.5,
             stale_after_periods: 20,
             failsafe: FailsafeAction::Descend,
+            descend_rate_mps: 0.5,
+            ground_z: 0.0,
+            landed_height_m: 0.05,
             descend_pwm_fraction: 0.95,
-            descend_time_s: 2.0,
             recovery: Recovery::Latch,
             recover_after_healthy_s: 0.5,
             arm_retry_s: 0.2,
+            arm_max_attempts: 10,
+        }
+    }
+}
+
+/// The flight envelope: a sample outside it never reaches the controller, and in flight it
+/// starts the failsafe (a tilt beyond `max_tilt_rad` cuts the motors: equal thrust would drive
+/// a tipped-over vehicle into the ground).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EnvelopeConfig {
+    pub enabled: bool,
+    /// Position box in the core frame (x north, y west, z up), [min, max] m.
+    pub x: [f64; 2],
+    pub y: [f64; 2],
+    pub z: [f64; 2],
+    /// |θ| and |φ| limit, rad.
+    pub max_tilt_rad: f64,
+    /// Limit on each velocity component, m/s.
+    pub max_speed_mps: f64,
+    /// Limit on each Euler-angle rate, rad/s.
+    pub max_rate_rad_s: f64,
+}
+
+impl Default for EnvelopeConfig {
+    fn default() -> Self {
+        EnvelopeConfig {
+            enabled: true,
+            x: [-10.0, 10.0],
+            y: [-10.0, 10.0],
+            z: [-1.0, 20.0],
+            max_tilt_rad: 0.8,
+            max_speed_mps: 5.0,
+            max_rate_rad_s: 8.0,
         }
     }
 }
@@ -246,6 +292,14 @@ pub struct MavlinkConfig {
     /// Tangent-plane origin for `source = "hil_state_quaternion"`.
     pub origin: GeoOrigin,
     pub heartbeat_period_s: f64,
+    /// Datagrams read per period at most (real time), before the rest waits a period.
+    pub drain_max_datagrams: u32,
+    /// Time spent reading per period at most (real time), s.
+    pub drain_max_s: f64,
+    /// A sample stamped further than this after the last one is not believed, s.
+    pub max_time_jump_s: f64,
+    /// This many consecutive, mutually consistent samples re-base the clock (reboot, jump).
+    pub rebase_after_samples: u32,
 }
 
 impl Default for MavlinkConfig {
@@ -260,6 +314,10 @@ impl Default for MavlinkConfig {
             source: MeasurementSource::Odometry,
             origin: GeoOrigin::default(),
             heartbeat_period_s: 1.0,
+            drain_max_datagrams: 1024,
+            drain_max_s: 2e-4,
+            max_time_jump_s: 1.0,
+            rebase_after_samples: 5,
         }
     }
 }
@@ -316,36 +374,94 @@ pub struct AdapterConfig {
     pub clock: LoopConfig,
     pub realtime: RealtimeConfig,
     pub safety: SafetyConfig,
+    pub envelope: EnvelopeConfig,
     pub log: LogConfig,
     pub reference: HoldReference,
 }
 
-/// Parses TOML, naming the dotted path of the offending key on failure.
+/// Keys an adapter file must set: an empty file would otherwise fly the defaults at
+/// SCHED_FIFO 80 against whatever answers on the default port.
+const REQUIRED: [&str; 2] = ["loop.mode", "vehicle.kind"];
+const REQUIRED_MAVLINK: &str = "vehicle.mavlink.remote";
+
+/// Largest flight-log queue (records of ≈ 0.5 kB: ≈ 130 MB, 2 min at 2 kHz).
+pub const MAX_QUEUE_CAPACITY: usize = 1 << 18;
+
+/// 1-based line and column of byte `offset` in `text`.
+fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
+/// Parses TOML, naming the dotted path of the offending key and its line:column on failure.
 pub fn parse_toml<T: DeserializeOwned>(text: &str) -> Result<T, AdapterConfigError> {
     let de = toml::Deserializer::new(text);
     serde_path_to_error::deserialize(de).map_err(|e| {
         let path = e.path().to_string();
         let inner = e.into_inner();
+        let at = inner.span().map(|s| line_column(text, s.start));
+        let message = match at {
+            Some((l, c)) => format!("line {l}, column {c}: {}", inner.message()),
+            None => inner.message().to_string(),
+        };
         AdapterConfigError {
             field: if path == "." { "(file)".into() } else { path },
-            message: inner.message().to_string(),
+            message,
         }
     })
 }
 
-pub fn read_file<T: DeserializeOwned>(path: &Path) -> Result<T, AdapterConfigError> {
-    let text = std::fs::read_to_string(path).map_err(|e| AdapterConfigError {
+fn read_text(path: &Path) -> Result<String, AdapterConfigError> {
+    std::fs::read_to_string(path).map_err(|e| AdapterConfigError {
         field: "(file)".into(),
         message: format!("{}: {e}", path.display()),
-    })?;
-    parse_toml(&text)
+    })
+}
+
+pub fn read_file<T: DeserializeOwned>(path: &Path) -> Result<T, AdapterConfigError> {
+    parse_toml(&read_text(path)?)
+}
+
+/// Whether the dotted `key` is set in the TOML `text` (which parsed already).
+fn has_key(text: &str, key: &str) -> bool {
+    let Ok(table) = text.parse::<toml::Table>() else {
+        return false;
+    };
+    let mut parts = key.split('.');
+    let Some(first) = parts.next() else {
+        return false;
+    };
+    let mut value = table.get(first);
+    for p in parts {
+        value = value.and_then(|v| v.get(p));
+    }
+    value.is_some()
 }
 
 impl AdapterConfig {
+    /// Parses and validates an adapter file; keys in [`REQUIRED`] must be there.
     pub fn from_toml(text: &str) -> Result<Self, AdapterConfigError> {
         let c: AdapterConfig = parse_toml(text)?;
         c.validate()?;
+        let mut required: Vec<&str> = REQUIRED.to_vec();
+        if c.vehicle.kind == VehicleKind::Mavlink {
+            required.push(REQUIRED_MAVLINK);
+        }
+        for key in required {
+            if !has_key(text, key) {
+                return err(
+                    key,
+                    "is required (the file must say how the loop is clocked and which vehicle it flies)",
+                );
+            }
+        }
         Ok(c)
+    }
+
+    pub fn from_file(path: &Path) -> Result<Self, AdapterConfigError> {
+        Self::from_toml(&read_text(path)?)
     }
 
     pub fn sample_period(&self) -> f64 {
@@ -401,17 +517,58 @@ impl AdapterConfig {
                 format!("{} × hover PWM exceeds pwm_max", s.descend_pwm_fraction),
             );
         }
-        non_negative("safety.descend_time_s", s.descend_time_s)?;
+        if s.descend_pwm_fraction >= 1.0 {
+            return err(
+                "safety.descend_pwm_fraction",
+                format!(
+                    "{} must be < 1 (below hover, or it would not descend)",
+                    s.descend_pwm_fraction
+                ),
+            );
+        }
+        positive("safety.descend_rate_mps", s.descend_rate_mps)?;
+        if !s.ground_z.is_finite() {
+            return err("safety.ground_z", "must be finite");
+        }
+        non_negative("safety.landed_height_m", s.landed_height_m)?;
         non_negative("safety.recover_after_healthy_s", s.recover_after_healthy_s)?;
         positive("safety.arm_retry_s", s.arm_retry_s)?;
-        if self.log.queue_capacity < 2 {
-            return err("log.queue_capacity", "must be ≥ 2");
+        if s.arm_max_attempts == 0 {
+            return err("safety.arm_max_attempts", "must be ≥ 1");
+        }
+        let e = &self.envelope;
+        for (name, [lo, hi]) in [
+            ("envelope.x", e.x),
+            ("envelope.y", e.y),
+            ("envelope.z", e.z),
+        ] {
+            if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+                return err(name, format!("[{lo}, {hi}] must be finite with min < max"));
+            }
+        }
+        positive("envelope.max_tilt_rad", e.max_tilt_rad)?;
+        positive("envelope.max_speed_mps", e.max_speed_mps)?;
+        positive("envelope.max_rate_rad_s", e.max_rate_rad_s)?;
+        if !(2..=MAX_QUEUE_CAPACITY).contains(&self.log.queue_capacity) {
+            return err(
+                "log.queue_capacity",
+                format!(
+                    "{} must be in 2..={MAX_QUEUE_CAPACITY} (records of ≈ 0.5 kB each)",
+                    self.log.queue_capacity
+                ),
+            );
         }
         positive("log.flush_interval_s", self.log.flush_interval_s)?;
-        positive(
-            "vehicle.mavlink.heartbeat_period_s",
-            self.vehicle.mavlink.heartbeat_period_s,
-        )?;
+        let m = &self.vehicle.mavlink;
+        positive("vehicle.mavlink.heartbeat_period_s", m.heartbeat_period_s)?;
+        if m.drain_max_datagrams == 0 {
+            return err("vehicle.mavlink.drain_max_datagrams", "must be ≥ 1");
+        }
+        positive("vehicle.mavlink.drain_max_s", m.drain_max_s)?;
+        positive("vehicle.mavlink.max_time_jump_s", m.max_time_jump_s)?;
+        if m.rebase_after_samples == 0 {
+            return err("vehicle.mavlink.rebase_after_samples", "must be ≥ 1");
+        }
         if self.vehicle.kind == VehicleKind::Simulation {
             Plant::new(&self.vehicle.simulation.plant)
                 .map_err(|e| prefixed("vehicle.simulation.plant", e))?;
@@ -526,17 +683,21 @@ mod tests {
     use super::*;
 
     #[test]
-    fn empty_file_is_the_default() {
-        assert_eq!(
-            AdapterConfig::from_toml("").unwrap(),
-            AdapterConfig::default()
-        );
-        assert!(
-            AdapterConfig::default()
-                .vehicle
-                .simulation
-                .hold_until_armed
-                .0
-        );
+    fn line_and_column_are_one_based() {
+        let t = "a = 1\nbb = [\n";
+        assert_eq!(line_column(t, 0), (1, 1));
+        assert_eq!(line_column(t, 6), (2, 1));
+        assert_eq!(line_column(t, 11), (2, 6));
+    }
+
+    #[test]
+    fn the_required_keys_are_enough() {
+        let c = AdapterConfig::from_toml(
+            "[loop]\nmode = \"lockstep\"\n[vehicle]\nkind = \"simulation\"\n",
+        )
+        .unwrap();
+        assert_eq!(c.clock.mode, Clocking::Lockstep);
+        assert!(c.vehicle.simulation.hold_until_armed.0);
+        assert!(c.envelope.enabled);
     }
 }

@@ -4,6 +4,7 @@
 //! lockstep, waits. Dropping the producer tells the writer to drain, flush and stop.
 
 use crate::config::OnFull;
+use crate::safety::Event;
 use mixing_adaptive::{ControllerOutput, Measurements, References};
 use std::fs::File;
 use std::io::{self, BufWriter, Write};
@@ -30,6 +31,10 @@ pub struct LogRecord {
     pub output: ControllerOutput,
     /// What the vehicle was sent (zeros = motors off).
     pub pwm_sent: [f64; 4],
+    /// A [`crate::safety::Event`] code (0 = none); the writer also prints it.
+    pub event: u8,
+    /// 1 = arm request sent this period, −1 = disarm request, 0 = none.
+    pub arm_request: i8,
 }
 
 /// CSV column names for `n` candidates.
@@ -57,6 +62,7 @@ pub fn header(n: usize) -> String {
     for j in 1..=4 {
         h.push_str(&format!(",pwm_sent_{j}"));
     }
+    h.push_str(",event,arm_request");
     h
 }
 
@@ -97,7 +103,7 @@ fn write_row(w: &mut impl Write, r: &LogRecord, n: usize) -> io::Result<()> {
     for v in o.pwm.iter().chain(&r.pwm_sent) {
         f(w, *v)?;
     }
-    writeln!(w)
+    writeln!(w, ",{},{}", r.event, r.arm_request)
 }
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -150,6 +156,10 @@ impl FlightLog {
                 loop {
                     let mut got = false;
                     while let Ok(r) = consumer.pop() {
+                        if r.event != 0 {
+                            // Told here, off the control thread.
+                            eprintln!("mac-adapter: t = {:.4} s: {}", r.t, Event::text(r.event));
+                        }
                         write_row(&mut out, &r, candidates)?;
                         written += 1;
                         got = true;
@@ -221,31 +231,55 @@ impl FlightLog {
     }
 }
 
-/// Reads a flight log back: column names and rows of numbers (for tests and tools).
-pub fn read_csv(path: &Path) -> io::Result<(Vec<String>, Vec<Vec<f64>>)> {
+/// A flight log read back (for tests and tools).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CsvLog {
+    pub header: Vec<String>,
+    pub rows: Vec<Vec<f64>>,
+    /// The last line, if it was cut short (a log whose writer was stopped mid-line):
+    /// its line number and text. Every full row before it is in `rows`.
+    pub torn: Option<(usize, String)>,
+}
+
+/// Reads a flight log: every full row; a torn last line is reported, not an error. A bad line
+/// anywhere else is an error naming it.
+pub fn read_log(path: &Path) -> io::Result<CsvLog> {
     let text = std::fs::read_to_string(path)?;
-    let mut lines = text.lines();
+    let ends_whole = text.ends_with('\n');
+    let lines: Vec<&str> = text.lines().collect();
     let header: Vec<String> = lines
-        .next()
+        .first()
+        .copied()
         .unwrap_or("")
         .split(',')
         .map(str::to_string)
         .collect();
     let mut rows = Vec::new();
-    for (i, line) in lines.enumerate() {
+    let mut torn = None;
+    let body = lines.len().saturating_sub(1);
+    for (i, line) in lines.iter().skip(1).enumerate() {
         let row: Result<Vec<f64>, _> = line.split(',').map(str::parse::<f64>).collect();
-        let row = row.map_err(|e| io::Error::other(format!("line {}: {e}", i + 2)))?;
-        if row.len() != header.len() {
-            return Err(io::Error::other(format!(
-                "line {}: {} fields, header has {}",
-                i + 2,
-                row.len(),
-                header.len()
-            )));
+        let problem = match row {
+            Ok(r) if r.len() == header.len() => {
+                rows.push(r);
+                continue;
+            }
+            Ok(r) => format!("{} fields, header has {}", r.len(), header.len()),
+            Err(e) => e.to_string(),
+        };
+        if i + 1 == body && !ends_whole {
+            torn = Some((i + 2, line.to_string()));
+        } else {
+            return Err(io::Error::other(format!("line {}: {problem}", i + 2)));
         }
-        rows.push(row);
     }
-    Ok((header, rows))
+    Ok(CsvLog { header, rows, torn })
+}
+
+/// Column names and full rows of a flight log (a torn last line is left out; see [`read_log`]).
+pub fn read_csv(path: &Path) -> io::Result<(Vec<String>, Vec<Vec<f64>>)> {
+    let l = read_log(path)?;
+    Ok((l.header, l.rows))
 }
 
 #[cfg(test)]
@@ -273,6 +307,23 @@ mod tests {
         assert_eq!(h.len(), header(7).split(',').count());
         assert_eq!(rows.len(), 5000);
         assert!(rows.iter().enumerate().all(|(i, r)| r[0] == i as f64));
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn a_torn_last_line_is_reported_and_the_full_rows_kept() {
+        let dir = std::env::temp_dir().join(format!("mac-log-torn-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("log.csv");
+        std::fs::write(&path, "a,b,c\n1,2,3\n4,5,6\n7,8").unwrap();
+        let l = read_log(&path).unwrap();
+        assert_eq!(l.rows, vec![vec![1.0, 2.0, 3.0], vec![4.0, 5.0, 6.0]]);
+        assert_eq!(l.torn, Some((4, "7,8".to_string())));
+        assert_eq!(read_csv(&path).unwrap().1.len(), 2);
+        // A short line in the middle is damage, not a torn end.
+        std::fs::write(&path, "a,b,c\n1,2\n4,5,6\n").unwrap();
+        let e = read_log(&path).unwrap_err().to_string();
+        assert!(e.contains("line 2"), "{e}");
         std::fs::remove_dir_all(&dir).ok();
     }
 

@@ -11,6 +11,7 @@
 pub mod cli;
 pub mod clock;
 pub mod config;
+pub mod envelope;
 pub mod faults;
 pub mod flight_log;
 pub mod fmu_plant;
@@ -20,10 +21,11 @@ pub mod mavlink_vehicle;
 pub mod plant_backend;
 pub mod rt_loop;
 pub mod safety;
+pub mod sample_clock;
 pub mod sim_server;
 pub mod sim_vehicle;
 pub mod stats;
 pub mod vehicle;
 
 pub use config::{AdapterConfig, SimServerConfig};
-pub use rt_loop::{run, RunReport};
+pub use rt_loop::{run, run_with, RunReport};

@@ -23,6 +23,21 @@ pub struct LinkCounters {
     /// Valid datagrams from an address other than the peer.
     pub foreign: u64,
     pub send_errors: u64,
+    /// Receives interrupted by a signal (EINTR), retried.
+    pub interrupted: u64,
+}
+
+/// One receive attempt.
+// Boxing the message would allocate per datagram; the value lives on the stack for one call.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, PartialEq)]
+pub enum Received {
+    /// A valid frame from the peer.
+    Message(MavHeader, MavMessage),
+    /// A datagram arrived and was counted and dropped (corrupt or foreign): more may follow.
+    Dropped,
+    /// Nothing there (would block, or the wait timed out).
+    Empty,
 }
 
 /// Why a datagram was rejected.
@@ -149,34 +164,40 @@ impl MavSocket {
         self.send_raw(&buf[..n]);
     }
 
-    /// Receives one datagram. `Ok(None)`: nothing (would block / timed out), or a datagram that
-    /// was counted and dropped (corrupt or foreign).
-    pub fn recv(&mut self) -> io::Result<Option<(MavHeader, MavMessage)>> {
-        let (n, from) = match self.socket.recv_from(&mut self.rx) {
-            Ok(r) => r,
-            Err(e)
-                if e.kind() == io::ErrorKind::WouldBlock || e.kind() == io::ErrorKind::TimedOut =>
-            {
-                return Ok(None)
+    /// Receives one datagram. A dropped datagram is told apart from an empty socket, so a
+    /// reader can go on draining; a signal (EINTR) retries the receive.
+    pub fn recv(&mut self) -> io::Result<Received> {
+        let (n, from) = loop {
+            match self.socket.recv_from(&mut self.rx) {
+                Ok(r) => break r,
+                Err(e) if e.kind() == io::ErrorKind::Interrupted => self.counters.interrupted += 1,
+                Err(e)
+                    if e.kind() == io::ErrorKind::WouldBlock
+                        || e.kind() == io::ErrorKind::TimedOut =>
+                {
+                    return Ok(Received::Empty)
+                }
+                // Linux reports an earlier ICMP "port unreachable" here; the peer may come back.
+                Err(e) if e.kind() == io::ErrorKind::ConnectionRefused => {
+                    return Ok(Received::Empty)
+                }
+                Err(e) => return Err(e),
             }
-            // Linux reports an earlier ICMP "port unreachable" here; the peer may come back.
-            Err(e) if e.kind() == io::ErrorKind::ConnectionRefused => return Ok(None),
-            Err(e) => return Err(e),
         };
         match decode(&self.rx[..n]) {
             Err(_) => {
                 self.counters.corrupt += 1;
-                Ok(None)
+                Ok(Received::Dropped)
             }
-            Ok(m) => match self.peer {
+            Ok((h, m)) => match self.peer {
                 Some(p) if p != from => {
                     self.counters.foreign += 1;
-                    Ok(None)
+                    Ok(Received::Dropped)
                 }
                 _ => {
                     self.peer = Some(from);
                     self.counters.received += 1;
-                    Ok(Some(m))
+                    Ok(Received::Message(h, m))
                 }
             },
         }

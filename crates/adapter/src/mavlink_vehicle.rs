@@ -6,16 +6,30 @@
 use crate::clock::now_ns;
 use crate::config::{MavlinkConfig, MeasurementSource};
 use crate::frames;
-use crate::link::MavSocket;
-use crate::vehicle::{LinkStats, ReadMode, ReadOutcome, Sample, Vehicle, VehicleError};
-use mavlink::dialects::common::{
-    MavAutopilot, MavCmd, MavMessage, MavModeFlag, MavResult, MavState, MavType, COMMAND_LONG_DATA,
-    HEARTBEAT_DATA,
+use crate::link::{MavSocket, Received};
+use crate::sample_clock::{SampleClock, Verdict};
+use crate::vehicle::{
+    LinkStats, OperatorCommand, ReadMode, ReadOutcome, Sample, Vehicle, VehicleError,
 };
+use mavlink::dialects::common::{
+    MavAutopilot, MavCmd, MavMessage, MavModeFlag, MavResult, MavState, MavType, COMMAND_ACK_DATA,
+    COMMAND_LONG_DATA, HEARTBEAT_DATA,
+};
+use mavlink::MavHeader;
 use std::time::Duration;
 
 /// Blocking receives wake at least this often so a stop request is seen.
 const WAIT_SLICE: Duration = Duration::from_millis(5);
+/// MAV_CMD_COMPONENT_ARM_DISARM param2 that forces a disarm in flight (MAVLink's "kill").
+const FORCE_DISARM: f32 = 21196.0;
+
+/// What one message meant.
+enum Handled {
+    Sample(Sample),
+    /// A measurement that cannot be used (non-finite, timestamp out of line).
+    Unusable,
+    Other,
+}
 
 pub struct MavlinkVehicle {
     cfg: MavlinkConfig,
@@ -24,13 +38,23 @@ pub struct MavlinkVehicle {
     active: bool,
     armed: bool,
     requested_arm: Option<bool>,
+    /// The last arm/disarm command sent and its confirmation count (0 on the first send,
+    /// +1 per repeat of the same command, as MAVLink's command protocol wants).
+    last_arm_command: Option<bool>,
     confirmation: u8,
-    last_time_usec: Option<u64>,
+    clock: SampleClock,
+    /// Time of the last measurement received (used or not): commands answer it, so a lockstep
+    /// vehicle goes on even after a sample the adapter did not use.
+    answer_time_usec: u64,
     last_heartbeat_ns: i64,
     /// Last actuator message, re-sent when a lockstep vehicle repeats its sample (our answer
     /// was lost).
     last_command: Option<MavMessage>,
     pub resent_commands: u64,
+    operator: Option<OperatorCommand>,
+    /// The GCS command that `acknowledge` answers, and its sender's system/component.
+    pending_ack: Option<(MavCmd, u8, u8)>,
+    arm_refusal: Option<u8>,
     stats: LinkStats,
 }
 
@@ -43,11 +67,16 @@ impl MavlinkVehicle {
             active: false,
             armed: false,
             requested_arm: None,
+            last_arm_command: None,
             confirmation: 0,
-            last_time_usec: None,
+            clock: SampleClock::new(cfg.max_time_jump_s, cfg.rebase_after_samples),
+            answer_time_usec: 0,
             last_heartbeat_ns: i64::MIN / 2,
             last_command: None,
             resent_commands: 0,
+            operator: None,
+            pending_ack: None,
+            arm_refusal: None,
             stats: LinkStats::default(),
         }
     }
@@ -89,20 +118,75 @@ impl MavlinkVehicle {
         }
     }
 
-    /// Handles one message; returns a sample if it is a new measurement.
-    fn handle(&mut self, msg: MavMessage) -> Option<Sample> {
-        let (time_usec, m) = match (&msg, self.cfg.source) {
+    /// COMMAND_ACK to the system/component that sent the command.
+    fn send_ack(&mut self, (command, sys, comp): (MavCmd, u8, u8), result: MavResult) {
+        let ack = MavMessage::COMMAND_ACK(COMMAND_ACK_DATA {
+            command,
+            result,
+            target_system: sys,
+            target_component: comp,
+            ..COMMAND_ACK_DATA::default()
+        });
+        if let Some(s) = self.socket.as_mut() {
+            s.send(&ack);
+        }
+    }
+
+    /// A COMMAND_LONG addressed to this adapter (or broadcast), from any system on the link
+    /// (a GCS is routed through the vehicle).
+    fn command(&mut self, from: MavHeader, c: &COMMAND_LONG_DATA) {
+        let sender = (c.command, from.system_id as u8, from.component_id);
+        let to_us = (c.target_system == 0 || c.target_system == self.cfg.system_id)
+            && (c.target_component == 0 || c.target_component == self.cfg.component_id);
+        if !to_us {
+            self.stats.ignored += 1;
+            return;
+        }
+        self.stats.commands_received += 1;
+        if c.command != MavCmd::MAV_CMD_COMPONENT_ARM_DISARM {
+            self.send_ack(sender, MavResult::MAV_RESULT_UNSUPPORTED);
+            return;
+        }
+        let cmd = if c.param1 >= 0.5 {
+            OperatorCommand::Rearm
+        } else if c.param2 == FORCE_DISARM {
+            OperatorCommand::Kill
+        } else {
+            OperatorCommand::Disarm
+        };
+        // A kill or disarm outranks a re-arm that came in the same period.
+        if !(self.operator.is_some() && cmd == OperatorCommand::Rearm) {
+            self.operator = Some(cmd);
+        }
+        self.pending_ack = Some(sender);
+    }
+
+    /// Handles one message from the vehicle's address.
+    fn handle(&mut self, header: MavHeader, msg: MavMessage) -> Handled {
+        if let MavMessage::COMMAND_LONG(c) = &msg {
+            self.command(header, c);
+            return Handled::Other;
+        }
+        // Everything else must come from the configured vehicle (system and component).
+        if header.system_id != self.cfg.target_system as u32
+            || header.component_id != self.cfg.target_component
+        {
+            self.stats.wrong_ids += 1;
+            return Handled::Other;
+        }
+        let (time_usec, reset_counter, m) = match (&msg, self.cfg.source) {
             (MavMessage::ODOMETRY(o), MeasurementSource::Odometry) => {
                 match frames::from_odometry(o) {
-                    Ok(m) => (o.time_usec, m),
+                    Ok(m) => (o.time_usec, Some(o.reset_counter), m),
                     Err(_) => {
                         self.stats.ignored += 1;
-                        return None;
+                        return Handled::Other;
                     }
                 }
             }
             (MavMessage::HIL_STATE_QUATERNION(h), MeasurementSource::HilStateQuaternion) => (
                 h.time_usec,
+                None,
                 frames::from_hil_state_quaternion(h, &self.cfg.origin),
             ),
             (MavMessage::HEARTBEAT(h), _) => {
@@ -110,40 +194,113 @@ impl MavlinkVehicle {
                 self.armed = h
                     .base_mode
                     .contains(MavModeFlag::MAV_MODE_FLAG_SAFETY_ARMED);
-                return None;
+                return Handled::Other;
             }
             (MavMessage::COMMAND_ACK(a), _)
                 if a.command == MavCmd::MAV_CMD_COMPONENT_ARM_DISARM =>
             {
-                if a.result == MavResult::MAV_RESULT_ACCEPTED {
-                    if let Some(want) = self.requested_arm.take() {
-                        self.armed = want;
+                match a.result {
+                    MavResult::MAV_RESULT_ACCEPTED => {
+                        if let Some(want) = self.requested_arm.take() {
+                            self.armed = want;
+                        }
+                    }
+                    MavResult::MAV_RESULT_IN_PROGRESS => {}
+                    refused => {
+                        if self.requested_arm.take() == Some(true) {
+                            self.arm_refusal = Some(refused as u8);
+                        }
                     }
                 }
-                return None;
+                return Handled::Other;
             }
             _ => {
                 self.stats.ignored += 1;
-                return None;
+                return Handled::Other;
             }
         };
-        if self.last_time_usec.is_some_and(|last| time_usec <= last) {
-            self.stats.stale_samples += 1;
-            if self.lockstep && self.last_time_usec == Some(time_usec) {
-                if let Some(cmd) = self.last_command.clone() {
-                    self.resent_commands += 1;
-                    if let Some(s) = self.socket.as_mut() {
-                        s.send(&cmd);
+        if m.first_non_finite().is_some() {
+            self.stats.non_finite += 1;
+            self.answer_time_usec = time_usec;
+            return Handled::Unusable;
+        }
+        match self.clock.judge(time_usec, reset_counter) {
+            Verdict::Fresh => {
+                self.answer_time_usec = time_usec;
+                Handled::Sample(Sample {
+                    time_usec,
+                    measurements: m,
+                })
+            }
+            Verdict::Duplicate => {
+                self.stats.stale_samples += 1;
+                if self.lockstep {
+                    if let Some(cmd) = self.last_command.clone() {
+                        self.resent_commands += 1;
+                        if let Some(s) = self.socket.as_mut() {
+                            s.send(&cmd);
+                        }
                     }
                 }
+                Handled::Other
             }
-            return None;
+            Verdict::Rejected => {
+                self.stats.stale_samples += 1;
+                self.answer_time_usec = time_usec;
+                Handled::Unusable
+            }
         }
-        self.last_time_usec = Some(time_usec);
-        Some(Sample {
-            time_usec,
-            measurements: m,
-        })
+    }
+
+    /// Real time: reads what has arrived, within the drain bounds; keeps the newest sample.
+    fn drain(&mut self) -> Result<ReadOutcome, VehicleError> {
+        let deadline = now_ns() + (self.cfg.drain_max_s * 1e9) as i64;
+        let mut newest = None;
+        let mut left = self.cfg.drain_max_datagrams;
+        loop {
+            if left == 0 || now_ns() >= deadline {
+                self.stats.drain_limited += 1;
+                break;
+            }
+            left -= 1;
+            match self.socket()?.recv()? {
+                Received::Message(h, msg) => {
+                    if let Handled::Sample(s) = self.handle(h, msg) {
+                        newest = Some(s);
+                    }
+                }
+                Received::Dropped => {}
+                Received::Empty => break,
+            }
+        }
+        Ok(newest.map_or(ReadOutcome::Nothing, ReadOutcome::New))
+    }
+
+    /// Lockstep: waits for the next measurement; anything else is handled on the way.
+    fn wait(&mut self, timeout_s: f64) -> Result<ReadOutcome, VehicleError> {
+        let deadline = now_ns() + (timeout_s * 1e9) as i64;
+        while now_ns() < deadline {
+            if let Received::Message(h, msg) = self.socket()?.recv()? {
+                match self.handle(h, msg) {
+                    Handled::Sample(s) => return Ok(ReadOutcome::New(s)),
+                    Handled::Unusable => return Ok(ReadOutcome::Unusable),
+                    Handled::Other => {}
+                }
+            }
+        }
+        Ok(ReadOutcome::Nothing)
+    }
+
+    /// Answers the GCS command taken with `take_operator_command`.
+    pub fn acknowledge(&mut self, accepted: bool) {
+        if let Some(cmd) = self.pending_ack.take() {
+            let result = if accepted {
+                MavResult::MAV_RESULT_ACCEPTED
+            } else {
+                MavResult::MAV_RESULT_DENIED
+            };
+            self.send_ack(cmd, result);
+        }
     }
 }
 
@@ -154,7 +311,11 @@ impl Vehicle for MavlinkVehicle {
             Some(self.cfg.remote),
             self.cfg.system_id,
             self.cfg.component_id,
-        )?;
+        )
+        .map_err(|e| VehicleError::Config {
+            field: "vehicle.mavlink.local".into(),
+            message: format!("cannot bind {}: {e}", self.cfg.local),
+        })?;
         socket.set_wait(if lockstep { Some(WAIT_SLICE) } else { None })?;
         self.lockstep = lockstep;
         self.socket = Some(socket);
@@ -174,26 +335,10 @@ impl Vehicle for MavlinkVehicle {
     }
 
     fn read(&mut self, _t: f64, _dt: f64, mode: ReadMode) -> Result<ReadOutcome, VehicleError> {
-        let mut newest = None;
         match mode {
-            ReadMode::Poll => {
-                // Drain everything that arrived; keep the newest measurement.
-                while let Some((_, msg)) = self.socket()?.recv()? {
-                    if let Some(s) = self.handle(msg) {
-                        newest = Some(s);
-                    }
-                }
-            }
-            ReadMode::Wait { timeout_s } => {
-                let deadline = now_ns() + (timeout_s * 1e9) as i64;
-                while newest.is_none() && now_ns() < deadline {
-                    if let Some((_, msg)) = self.socket()?.recv()? {
-                        newest = self.handle(msg);
-                    }
-                }
-            }
+            ReadMode::Poll => self.drain(),
+            ReadMode::Wait { timeout_s } => self.wait(timeout_s),
         }
-        Ok(newest.map_or(ReadOutcome::Nothing, ReadOutcome::New))
     }
 
     fn send_pwm(
@@ -204,7 +349,7 @@ impl Vehicle for MavlinkVehicle {
         armed: bool,
     ) -> Result<(), VehicleError> {
         // Stamped with the sample it answers, so a lockstep vehicle can match them.
-        let time_usec = self.last_time_usec.unwrap_or(0);
+        let time_usec = self.answer_time_usec;
         let msg = MavMessage::HIL_ACTUATOR_CONTROLS(frames::to_actuator_controls(
             pwm,
             time_usec,
@@ -221,6 +366,13 @@ impl Vehicle for MavlinkVehicle {
 
     fn request_arm(&mut self, arm: bool) -> Result<(), VehicleError> {
         self.requested_arm = Some(arm);
+        // Confirmation counts repeats of one command; a different command starts at 0.
+        if self.last_arm_command == Some(arm) {
+            self.confirmation = self.confirmation.saturating_add(1);
+        } else {
+            self.confirmation = 0;
+            self.last_arm_command = Some(arm);
+        }
         let msg = MavMessage::COMMAND_LONG(COMMAND_LONG_DATA {
             param1: if arm { 1.0 } else { 0.0 },
             command: MavCmd::MAV_CMD_COMPONENT_ARM_DISARM,
@@ -229,7 +381,6 @@ impl Vehicle for MavlinkVehicle {
             confirmation: self.confirmation,
             ..Default::default()
         });
-        self.confirmation = self.confirmation.wrapping_add(1);
         self.socket()?.send(&msg);
         if !arm {
             // Never wait for a disarm to be acknowledged before treating motors as off.
@@ -247,6 +398,19 @@ impl Vehicle for MavlinkVehicle {
         if let Some(sock) = self.socket.as_ref() {
             s.link = sock.counters;
         }
+        s.clock = self.clock.counters;
         s
+    }
+
+    fn take_operator_command(&mut self) -> Option<OperatorCommand> {
+        self.operator.take()
+    }
+
+    fn take_arm_refusal(&mut self) -> Option<u8> {
+        self.arm_refusal.take()
+    }
+
+    fn acknowledge_operator(&mut self, accepted: bool) {
+        self.acknowledge(accepted);
     }
 }

@@ -1,7 +1,8 @@
-//! The control loop: per period read → safety → controller → write → log, clocked by absolute
-//! deadlines (real time) or by the vehicle's samples (lockstep). Nothing in the loop allocates
-//! or touches a file. On stop (signal, flight done, run limit) the motors get zero first, then
-//! the vehicle is disarmed and deactivated, then the log is drained.
+//! The control loop: per period read → envelope → safety → controller → write → log, clocked by
+//! absolute deadlines (real time) or by the vehicle's samples (lockstep). Nothing in the loop
+//! allocates or touches a file. Every way out (signal, flight done, run limit, an I/O error)
+//! goes through the shutdown: motors zero, disarm, deactivate (each step tried even if an
+//! earlier one failed, each logged), then the log is drained.
 //!
 //! Overruns: a period whose work ends after the next deadline counts as an overrun; the next
 //! deadline stays where it was (the loop catches up) unless it fell more than 10 periods behind,
@@ -9,10 +10,15 @@
 
 use crate::clock::{enter_realtime, now_ns, sleep_until, RealtimeRequest, RealtimeStatus};
 use crate::config::{AdapterConfig, AdapterConfigError, Clocking};
+use crate::envelope;
 use crate::flight_log::{FlightLog, LogRecord, LogReport};
-use crate::safety::{Action, Input, Mode, Safety};
-use crate::stats::{LoopStats, StatsSummary};
-use crate::vehicle::{Command, Hardware, LinkStats, ReadMode, ReadOutcome, Vehicle, VehicleError};
+use crate::safety::{Action, Event, Input, Mode, Safety, State};
+use crate::stats::{Histogram, LoopStats, StatsSummary};
+use crate::vehicle::{
+    Command, Hardware, LinkStats, OperatorCommand, ReadMode, ReadOutcome, Vehicle, VehicleError,
+};
+use mixing_adaptive::config::ReferenceSource;
+use mixing_adaptive::control::pwm::mix;
 use mixing_adaptive::{Controller, Measurements, References};
 use std::fmt;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -39,15 +45,22 @@ impl std::error::Error for AdapterError {}
 
 impl From<VehicleError> for AdapterError {
     fn from(e: VehicleError) -> Self {
-        AdapterError::Vehicle(e)
+        match e {
+            VehicleError::Config { field, message } => {
+                AdapterError::Config(AdapterConfigError { field, message })
+            }
+            e => AdapterError::Vehicle(e),
+        }
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub enum StopReason {
     Signal,
     FlightDone,
     RunLimit,
+    /// A vehicle I/O error ended the flight (after the shutdown).
+    Error(String),
 }
 
 #[derive(Debug, Clone)]
@@ -61,6 +74,13 @@ pub struct RunReport {
     pub vehicle_disarms: u32,
     /// Samples that arrived with a NaN/∞ and were not used.
     pub bad_samples: u64,
+    /// Samples outside the flight envelope (not used).
+    pub envelope_violations: u64,
+    /// Operator commands (GCS COMMAND_LONG, SIGUSR1 re-arm) and refused arm requests.
+    pub operator_commands: u32,
+    pub arm_refusals: u32,
+    /// Errors met during the shutdown (each step is still tried).
+    pub shutdown_errors: Vec<String>,
     pub non_finite_commands: u64,
     pub realtime: Option<RealtimeStatus>,
     pub final_mode: Mode,
@@ -88,20 +108,39 @@ impl fmt::Display for RunReport {
         let l = &self.link;
         writeln!(
             f,
-            "link: sent {} received {} corrupt {} foreign {} stale {} ignored {} heartbeats {}",
+            "link: sent {} received {} corrupt {} foreign {} wrong-ids {} stale {} ignored {} heartbeats {} commands {} interrupted {} drain-limited {}",
             l.link.sent,
             l.link.received,
             l.link.corrupt,
             l.link.foreign,
+            l.wrong_ids,
             l.stale_samples,
             l.ignored,
-            l.heartbeats_received
+            l.heartbeats_received,
+            l.commands_received,
+            l.link.interrupted,
+            l.drain_limited
+        )?;
+        let c = &l.clock;
+        writeln!(
+            f,
+            "timestamps: duplicates {} rejected {} re-based {} estimator resets {}",
+            c.duplicates, c.rejected, c.rebased, c.resets
         )?;
         writeln!(
             f,
-            "safety: failsafes {} vehicle disarms {} bad samples {} non-finite commands {}",
-            self.failsafes, self.vehicle_disarms, self.bad_samples, self.non_finite_commands
+            "safety: failsafes {} vehicle disarms {} bad samples {} envelope violations {} operator commands {} arm refusals {} non-finite commands {}",
+            self.failsafes,
+            self.vehicle_disarms,
+            self.bad_samples,
+            self.envelope_violations,
+            self.operator_commands,
+            self.arm_refusals,
+            self.non_finite_commands
         )?;
+        for e in &self.shutdown_errors {
+            writeln!(f, "shutdown error: {e}")?;
+        }
         writeln!(
             f,
             "estimates: 1/Jx {:.3} 1/Jy {:.3}",
@@ -115,6 +154,19 @@ impl fmt::Display for RunReport {
     }
 }
 
+/// Closed-loop descent: collective = hover·(1 + gain·(vz_ref − vz)); with thrust ∝ PWM the
+/// vertical speed settles with a time constant 1/(g·gain) ≈ 0.2 s.
+const DESCENT_SPEED_GAIN: f64 = 0.5;
+
+/// Flags the operator sets from outside the loop (signal handlers).
+#[derive(Default)]
+pub struct Operator {
+    /// Stop: shutdown and exit (SIGINT, SIGTERM).
+    pub stop: AtomicBool,
+    /// Allow arming again after a disarm (SIGUSR1).
+    pub rearm: AtomicBool,
+}
+
 /// Runs the adapter until `stop` is set, the flight is done, or the run limit is reached.
 /// `on_ready` is called once the vehicle is active and real time is set up (for messages).
 pub fn run<V: Vehicle>(
@@ -123,16 +175,33 @@ pub fn run<V: Vehicle>(
     stop: &AtomicBool,
     on_ready: impl FnOnce(&Option<RealtimeStatus>),
 ) -> Result<RunReport, AdapterError> {
+    let rearm = AtomicBool::new(false);
+    run_with(cfg, vehicle, stop, &rearm, on_ready)
+}
+
+/// [`run`] with an operator re-arm flag (swapped back to false when taken).
+pub fn run_with<V: Vehicle>(
+    cfg: &AdapterConfig,
+    vehicle: V,
+    stop: &AtomicBool,
+    rearm: &AtomicBool,
+    on_ready: impl FnOnce(&Option<RealtimeStatus>),
+) -> Result<RunReport, AdapterError> {
     cfg.validate().map_err(AdapterError::Config)?;
     let ts = cfg.sample_period();
     let ts_ns = (ts * 1e9).round() as i64;
     let lockstep = cfg.clock.mode == Clocking::Lockstep;
-    let mut ctrl = Controller::new(&cfg.controller).map_err(|e| {
+    // The loop gives the controller its references (the square, the hold point, or the
+    // descent), so the controller always takes them as inputs.
+    let mut ctrl_cfg = cfg.controller.clone();
+    ctrl_cfg.reference = ReferenceSource::Inputs;
+    let mut ctrl = Controller::new(&ctrl_cfg).map_err(|e| {
         AdapterError::Config(AdapterConfigError {
             field: format!("controller.{}", e.field),
             message: e.message,
         })
     })?;
+    let square = cfg.controller.reference == ReferenceSource::PaperSquare;
     let candidates = ctrl.design().candidates.len();
     let mut hw = Hardware::new(vehicle, cfg.controller.pwm_min, cfg.controller.pwm_max);
     hw.configure(lockstep)?;
@@ -144,7 +213,12 @@ pub fn run<V: Vehicle>(
             candidates,
             cfg.on_full(),
         )
-        .map_err(AdapterError::Log)?,
+        .map_err(|e| {
+            AdapterError::Config(AdapterConfigError {
+                field: "log.path".into(),
+                message: format!("cannot create {}: {e}", p.display()),
+            })
+        })?,
         None => FlightLog::disabled(),
     };
     let rt = (!lockstep).then(|| {
@@ -158,7 +232,7 @@ pub fn run<V: Vehicle>(
     on_ready(&rt);
 
     let hold = cfg.reference;
-    let given = References {
+    let hold_ref = References {
         x: hold.x,
         y: hold.y,
         z: hold.z,
@@ -172,15 +246,133 @@ pub fn run<V: Vehicle>(
     } else {
         ReadMode::Poll
     };
-    let mut safety = Safety::new(&cfg.safety, ts, cfg.controller.vehicle.hover_pwm());
+    let vp = &cfg.controller.vehicle;
+    let mut safety = Safety::new(&cfg.safety, ts, vp.hover_pwm(), vp.g);
     let mut stats = LoopStats::default();
     let max_k = cfg.clock.max_run_s.map(|s| (s / ts).round() as u64);
     let flight_k = cfg.clock.flight_s.map(|s| (s / ts).round() as u64);
     let mut meas = Measurements::default();
     let mut sample_time = 0u64;
     let (mut k, mut flight, mut bad) = (0u64, 0u64, 0u64);
+    // Lateness and resyncs are recorded outside the period (the closure holds `stats`).
+    let mut late = Histogram::default();
+    let mut resyncs = 0u64;
     let start = now_ns();
     let mut deadline = start;
+    // One period; an error ends the loop, and the shutdown below still runs.
+    let mut period =
+        |k: u64, flight: &mut u64, lateness: i64, deadline: i64| -> Result<(), VehicleError> {
+            let work_start = now_ns();
+            let t = k as f64 * ts;
+            let mut fresh = false;
+            let mut fresh_valid = false;
+            let mut timed_out = false;
+            let mut violation = None;
+            match hw.read(t, ts, read_mode)? {
+                ReadOutcome::New(s) => {
+                    fresh = true;
+                    // NaN/∞ never reaches the controller: the sample is dropped and counts as
+                    // missing; so does a sample outside the envelope.
+                    if s.measurements.first_non_finite().is_some() {
+                        bad += 1;
+                    } else if let Some(v) = envelope::check(&cfg.envelope, &s.measurements) {
+                        violation = Some(v);
+                    } else {
+                        meas = s.measurements;
+                        sample_time = s.time_usec;
+                        fresh_valid = true;
+                    }
+                }
+                ReadOutcome::Unusable => {}
+                ReadOutcome::Nothing => timed_out = lockstep,
+            }
+            let from_gcs = hw.take_operator_command();
+            let operator = from_gcs.or_else(|| {
+                rearm
+                    .swap(false, Ordering::Relaxed)
+                    .then_some(OperatorCommand::Rearm)
+            });
+            let out = safety.tick(Input {
+                fresh_valid,
+                timed_out,
+                vehicle_armed: hw.is_armed(),
+                violation,
+                operator,
+                arm_refused: hw.take_arm_refusal(),
+                state: State {
+                    x: meas.x,
+                    y: meas.y,
+                    z: meas.z,
+                    psi: meas.psi,
+                    vz: meas.vz,
+                },
+            });
+            if let (Some(_), Some(accepted)) = (from_gcs, out.operator_accepted) {
+                hw.acknowledge_operator(accepted);
+            }
+            if let Some(arm) = out.arm_request {
+                hw.request_arm(arm)?;
+            }
+            let given = if square {
+                cfg.controller.square.sample(ctrl.time())
+            } else {
+                hold_ref
+            };
+            let (cmd, reference) = match out.action {
+                Action::Control => {
+                    *flight += 1;
+                    (Command::Pwm(ctrl.step(&meas, &given).pwm), given)
+                }
+                Action::Descend([x, y, vz, psi]) => {
+                    // The controller keeps x, y, ψ and the attitude (its altitude error is held at
+                    // zero); the collective is a speed loop around hover, so the rate is the one set.
+                    let r = References {
+                        x,
+                        y,
+                        z: meas.z,
+                        psi,
+                        ..References::default()
+                    };
+                    let o = ctrl.step(&meas, &r);
+                    let hover = vp.hover_pwm();
+                    let u_z = (hover * (1.0 + DESCENT_SPEED_GAIN * (vz - meas.vz)))
+                        .clamp(0.5 * hover, 1.5 * hover);
+                    (Command::Pwm(mix(o.u_theta, o.u_phi, u_z, o.u_psi)), r)
+                }
+                Action::Equal(u) => (Command::Pwm([u; 4]), given),
+                Action::MotorsOff => (Command::MotorsOff, given),
+            };
+            let t_ctrl = ctrl.time();
+            match hw.write(t, ts, &cmd) {
+                // The vehicle disarmed under us: motors-off is the only command left.
+                Err(VehicleError::NotArmed) => hw.write(t, ts, &Command::MotorsOff)?,
+                r => r?,
+            }
+            let work_end = now_ns();
+            let compute = work_end - work_start;
+            stats.compute.record_ns(compute);
+            if !lockstep && work_end > deadline + ts_ns {
+                stats.overruns += 1;
+            }
+            log.push(&LogRecord {
+                k,
+                t,
+                t_ctrl,
+                mode: out.mode as u8,
+                fresh,
+                stale_periods: out.stale_periods,
+                sample_time_usec: sample_time,
+                lateness_us: lateness as f32 * 1e-3,
+                compute_us: compute as f32 * 1e-3,
+                measured: meas,
+                reference,
+                output: *ctrl.output(),
+                pwm_sent: hw.last_sent,
+                event: out.event as u8,
+                arm_request: out.arm_request.map_or(0, |a| if a { 1 } else { -1 }),
+            });
+            Ok(())
+        };
     let stopped_by = loop {
         if stop.load(Ordering::Relaxed) {
             break StopReason::Signal;
@@ -197,96 +389,67 @@ pub fn run<V: Vehicle>(
             sleep_until(deadline);
             let wake = now_ns();
             lateness = wake - deadline;
-            stats.lateness.record_ns(lateness);
+            late.record_ns(lateness);
             if lateness > 10 * ts_ns {
                 deadline = wake;
-                stats.resyncs += 1;
+                resyncs += 1;
             }
         }
-        let work_start = now_ns();
-        let t = k as f64 * ts;
-
-        let mut fresh = false;
-        let mut fresh_valid = false;
-        if let ReadOutcome::New(s) = hw.read(t, ts, read_mode)? {
-            fresh = true;
-            // NaN/∞ never reaches the controller: the sample is dropped and counts as missing.
-            if s.measurements.first_non_finite().is_none() {
-                meas = s.measurements;
-                sample_time = s.time_usec;
-                fresh_valid = true;
-            } else {
-                bad += 1;
-            }
+        if let Err(e) = period(k, &mut flight, lateness, deadline) {
+            break StopReason::Error(e.to_string());
         }
-        let out = safety.tick(Input {
-            fresh_valid,
-            timed_out: lockstep && !fresh,
-            vehicle_armed: hw.is_armed(),
-        });
-        if let Some(arm) = out.arm_request {
-            hw.request_arm(arm)?;
-        }
-        let reference = ctrl.reference(&given);
-        let t_ctrl = ctrl.time();
-        let cmd = match out.action {
-            Action::Control => {
-                flight += 1;
-                Command::Pwm(ctrl.step(&meas, &given).pwm)
-            }
-            Action::Equal(u) => Command::Pwm([u; 4]),
-            Action::MotorsOff => Command::MotorsOff,
-        };
-        match hw.write(t, ts, &cmd) {
-            // The vehicle disarmed under us: motors-off is the only command left.
-            Err(VehicleError::NotArmed) => hw.write(t, ts, &Command::MotorsOff)?,
-            r => r?,
-        }
-        let work_end = now_ns();
-        let compute = work_end - work_start;
-        stats.compute.record_ns(compute);
-        if !lockstep && work_end > deadline + ts_ns {
-            stats.overruns += 1;
-        }
-        log.push(&LogRecord {
-            k,
-            t,
-            t_ctrl,
-            mode: out.mode as u8,
-            fresh,
-            stale_periods: out.stale_periods,
-            sample_time_usec: sample_time,
-            lateness_us: lateness as f32 * 1e-3,
-            compute_us: compute as f32 * 1e-3,
-            measured: meas,
-            reference,
-            output: *ctrl.output(),
-            pwm_sent: hw.last_sent,
-        });
         k += 1;
     };
     let wall_s = (now_ns() - start) as f64 * 1e-9;
 
-    // Motors to zero first, then disarm, then close the link; the log last.
+    // Motors to zero first, then disarm, then close the link; the log last. Every step is
+    // tried and logged even if one before it failed.
     let t = k as f64 * ts;
-    let shutdown = (|| -> Result<(), VehicleError> {
-        hw.write(t, ts, &Command::MotorsOff)?;
-        hw.request_arm(false)?;
-        hw.write(t, ts, &Command::MotorsOff)?;
-        hw.deactivate()
-    })();
+    let mut shutdown_errors = Vec::new();
+    let mut note = |r: Result<(), VehicleError>| {
+        if let Err(e) = r {
+            shutdown_errors.push(e.to_string());
+        }
+    };
+    let final_row = |log: &mut FlightLog, hw: &Hardware<V>, k: u64, event: Event, arm: i8| {
+        log.push(&LogRecord {
+            k,
+            t,
+            t_ctrl: ctrl.time(),
+            mode: Mode::Shutdown as u8,
+            sample_time_usec: sample_time,
+            measured: meas,
+            output: *ctrl.output(),
+            pwm_sent: hw.last_sent,
+            event: event as u8,
+            arm_request: arm,
+            ..LogRecord::default()
+        });
+    };
+    note(hw.write(t, ts, &Command::MotorsOff));
+    final_row(&mut log, &hw, k, Event::ShutdownZero, 0);
+    note(hw.request_arm(false));
+    note(hw.write(t, ts, &Command::MotorsOff));
+    final_row(&mut log, &hw, k + 1, Event::ShutdownDisarm, -1);
+    note(hw.deactivate());
     let log_report = log.finish().map_err(AdapterError::Log)?;
-    shutdown?;
+    stats.lateness = late;
+    stats.resyncs = resyncs;
     let o = ctrl.output();
+    let link = hw.stats();
     Ok(RunReport {
         periods: k,
         flight_periods: flight,
         stats: stats.summary(),
-        link: hw.stats(),
+        link,
         log: log_report,
         failsafes: safety.failsafes,
         vehicle_disarms: safety.vehicle_disarms,
-        bad_samples: bad,
+        bad_samples: bad + link.non_finite,
+        envelope_violations: safety.envelope_violations,
+        operator_commands: safety.operator_commands,
+        arm_refusals: safety.arm_refusals,
+        shutdown_errors,
         non_finite_commands: hw.non_finite_commands,
         realtime: rt,
         final_mode: safety.mode(),

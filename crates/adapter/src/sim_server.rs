@@ -6,7 +6,7 @@ use crate::clock::{now_ns, sleep_until};
 use crate::config::{AdapterConfigError, Clocking, SimMessage, SimServerConfig};
 use crate::faults::{FaultCounters, Faults};
 use crate::frames;
-use crate::link::{LinkCounters, MavSocket};
+use crate::link::{LinkCounters, MavSocket, Received};
 use crate::sim_vehicle::SimCore;
 use mavlink::dialects::common::{
     MavAutopilot, MavCmd, MavMessage, MavModeFlag, MavResult, MavState, MavType, COMMAND_ACK_DATA,
@@ -140,8 +140,10 @@ impl SimServer {
 
     /// Receives one datagram (if any); returns true if something arrived.
     fn receive_one(&mut self) -> bool {
-        let Ok(Some((_, msg))) = self.sock.recv() else {
-            return false;
+        let msg = match self.sock.recv() {
+            Ok(Received::Message(_, msg)) => msg,
+            Ok(Received::Dropped) => return true,
+            _ => return false,
         };
         self.last_rx_ns = Some(now_ns());
         if self.faults.lose_incoming() {
@@ -172,6 +174,7 @@ impl SimServer {
                 let ack = MavMessage::COMMAND_ACK(COMMAND_ACK_DATA {
                     command: c.command,
                     result,
+                    ..COMMAND_ACK_DATA::default()
                 });
                 self.send(&ack);
             }

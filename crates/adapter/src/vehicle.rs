@@ -5,6 +5,7 @@
 //! lifecycle and the "no thrust unless active and armed" rule live once, in [`Hardware`].
 
 use crate::link::LinkCounters;
+use crate::sample_clock::ClockCounters;
 use mixing_adaptive::Measurements;
 use std::fmt;
 
@@ -29,24 +30,53 @@ pub enum ReadMode {
 pub enum ReadOutcome {
     /// A sample newer than any before.
     New(Sample),
+    /// Lockstep: a sample came but was not usable (non-finite, out-of-line timestamp); it was
+    /// answered, so the vehicle goes on. Not a timeout.
+    Unusable,
     /// Nothing new (real time: not yet; lockstep: the wait timed out).
     Nothing,
 }
 
-/// Link health as seen by the adapter.
+/// An operator's command that arrived through the vehicle link (a GCS COMMAND_LONG).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OperatorCommand {
+    /// Disarm: in flight, land (closed-loop descent) and then disarm.
+    Disarm,
+    /// Forced disarm (param2 = 21196): motors off at once.
+    Kill,
+    /// Allow arming again after a disarm (by the vehicle, the GCS, or a refused arm).
+    Rearm,
+}
+
+/// Link health as seen by the adapter: what was dropped, and why.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct LinkStats {
     pub link: LinkCounters,
     /// Measurements that arrived but were not newer than the last one (duplicates, reordering).
     pub stale_samples: u64,
+    /// Timestamp handling: duplicates, rejected jumps, re-based clocks, estimator resets.
+    pub clock: ClockCounters,
+    /// Measurements with a NaN/∞, dropped before the controller.
+    pub non_finite: u64,
     /// Messages of a kind or frame the adapter does not use.
     pub ignored: u64,
+    /// Valid messages from the vehicle's address but another system/component id.
+    pub wrong_ids: u64,
+    /// Periods whose read stopped at the drain bound with datagrams left.
+    pub drain_limited: u64,
     pub heartbeats_received: u64,
+    /// COMMAND_LONGs addressed to the adapter (answered with COMMAND_ACK).
+    pub commands_received: u64,
 }
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum VehicleError {
     Io(String),
+    /// A configured resource that cannot be used (address in use, bad local IP): names the field.
+    Config {
+        field: String,
+        message: String,
+    },
     /// A call that the lifecycle state does not allow, e.g. write before activate.
     Lifecycle {
         call: &'static str,
@@ -60,6 +90,7 @@ impl fmt::Display for VehicleError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             VehicleError::Io(e) => write!(f, "vehicle I/O: {e}"),
+            VehicleError::Config { field, message } => write!(f, "{field}: {message}"),
             VehicleError::Lifecycle { call, state } => {
                 write!(f, "{call} is not allowed while {state:?}")
             }
@@ -98,6 +129,16 @@ pub trait Vehicle: Send {
     /// The vehicle's own word on being armed (ACK / heartbeat).
     fn is_armed(&self) -> bool;
     fn stats(&self) -> LinkStats;
+    /// An operator command received since the last call (GCS COMMAND_LONG).
+    fn take_operator_command(&mut self) -> Option<OperatorCommand> {
+        None
+    }
+    /// A refused arm request since the last call: the MAV_RESULT code (DENIED, FAILED, …).
+    fn take_arm_refusal(&mut self) -> Option<u8> {
+        None
+    }
+    /// Answers the last operator command (COMMAND_ACK accepted or denied).
+    fn acknowledge_operator(&mut self, _accepted: bool) {}
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -217,5 +258,17 @@ impl<V: Vehicle> Hardware<V> {
 
     pub fn stats(&self) -> LinkStats {
         self.vehicle.stats()
+    }
+
+    pub fn take_operator_command(&mut self) -> Option<OperatorCommand> {
+        self.vehicle.take_operator_command()
+    }
+
+    pub fn take_arm_refusal(&mut self) -> Option<u8> {
+        self.vehicle.take_arm_refusal()
+    }
+
+    pub fn acknowledge_operator(&mut self, accepted: bool) {
+        self.vehicle.acknowledge_operator(accepted)
     }
 }

@@ -52,7 +52,10 @@ fn bad_rate_is_named() {
     assert_eq!(f, "loop.rate_hz");
     assert!(m.contains("0.0005"), "{m}");
     assert_eq!(field("[loop]\nrate_hz = 0\n").0, "loop.rate_hz");
-    assert!(AdapterConfig::from_toml("[loop]\nrate_hz = 2000\n").is_ok());
+    assert!(AdapterConfig::from_toml(
+        "[loop]\nmode = \"realtime\"\nrate_hz = 2000\n[vehicle]\nkind = \"simulation\"\n"
+    )
+    .is_ok());
 }
 
 #[test]
@@ -116,5 +119,109 @@ fn the_binary_reports_the_field_and_exits_2() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("loop.rate_hz"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn an_empty_file_is_refused_naming_a_required_key() {
+    let (f, m) = field("");
+    assert_eq!(f, "loop.mode", "{m}");
+    assert!(m.contains("required"), "{m}");
+    let (f, _) = field("[loop]\nmode = \"lockstep\"\n");
+    assert_eq!(f, "vehicle.kind");
+    let (f, _) = field("[loop]\nmode = \"lockstep\"\n[vehicle]\nkind = \"mavlink\"\n");
+    assert_eq!(f, "vehicle.mavlink.remote");
+}
+
+#[test]
+fn toml_syntax_errors_keep_line_and_column() {
+    let (_, m) = field("[loop]\nmode = \"lockstep\"\nmax_run_s = = 3\n");
+    assert!(m.contains("line 3, column"), "{m}");
+    let (f, m) = field("[safety]\n\nstale_after_periods = \"many\"\n");
+    assert_eq!(f, "safety.stale_after_periods");
+    assert!(m.contains("line 3, column 23"), "{m}");
+}
+
+#[test]
+fn a_huge_log_queue_is_refused_before_allocating() {
+    let (f, m) = field("[log]\nqueue_capacity = 100000000000\n");
+    assert_eq!(f, "log.queue_capacity", "{m}");
+    assert!(m.contains("262144"), "{m}");
+}
+
+fn run_binary(dir: &std::path::Path, toml: &str) -> (Option<i32>, String) {
+    let p = dir.join("adapter.toml");
+    std::fs::write(&p, toml).unwrap();
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_mac-adapter"))
+        .arg(&p)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // A refused file ends at once; a run that starts is a failure of this test: bound it.
+    let t0 = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if t0.elapsed() > std::time::Duration::from_secs(10) {
+            child.kill().ok();
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).to_string(),
+    )
+}
+
+const BASE: &str = "[loop]\nmode = \"lockstep\"\nmax_run_s = 0.01\n\
+    [realtime]\nfifo_priority = 0\nlock_memory = false\n[vehicle]\nkind = \"mavlink\"\n";
+
+#[test]
+fn a_port_in_use_or_a_bad_local_address_names_the_field_and_the_address() {
+    let dir = std::env::temp_dir().join(format!("mac-cfg-bind-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let taken = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    let addr = taken.local_addr().unwrap();
+    let (code, err) = run_binary(
+        &dir,
+        &format!("{BASE}[vehicle.mavlink]\nlocal = \"{addr}\"\nremote = \"127.0.0.1:9\"\n"),
+    );
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("vehicle.mavlink.local") && err.contains(&addr.to_string()),
+        "{err}"
+    );
+    // 192.0.2.1 (TEST-NET-1) is not an address of this machine.
+    let (code, err) = run_binary(
+        &dir,
+        &format!(
+            "{BASE}[vehicle.mavlink]\nlocal = \"192.0.2.1:14550\"\nremote = \"127.0.0.1:9\"\n"
+        ),
+    );
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("vehicle.mavlink.local") && err.contains("192.0.2.1:14550"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_missing_log_directory_names_the_path() {
+    let dir = std::env::temp_dir().join(format!("mac-cfg-log-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let missing = dir.join("no-such-dir").join("flight.csv");
+    let (code, err) = run_binary(
+        &dir,
+        &format!(
+            "{BASE}[vehicle.mavlink]\nremote = \"127.0.0.1:9\"\n[log]\npath = \"{}\"\n",
+            missing.display()
+        ),
+    );
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("log.path") && err.contains("no-such-dir"),
+        "{err}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }

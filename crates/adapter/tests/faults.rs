@@ -29,7 +29,7 @@ fn first_in_mode(l: &Log, mode: f64) -> Option<usize> {
 fn stall_triggers_failsafe_in_time_then_resumes() {
     let _g = serial();
     let (mut cfg, dir) = hover_config("stall-resume");
-    cfg.clock.max_run_s = Some(3.0);
+    cfg.clock.max_run_s = Some(6.0); // the descent took the vehicle down a little: time to climb back
     cfg.safety.failsafe = FailsafeAction::Descend;
     cfg.safety.recovery = Recovery::Resume;
     cfg.safety.recover_after_healthy_s = 0.2;

@@ -1,6 +1,6 @@
 //! End to end: mac-sim-vehicle's engine and the adapter over MAVLink/UDP on loopback, lockstep,
 //! the paper's 93 s square. Checks tracking and estimates from the flight log, that the log has
-//! every period, and the lockstep speed.
+//! every period and the two shutdown rows (speed is the benchmark's: bench/realtime.sh).
 
 mod common;
 
@@ -21,15 +21,13 @@ fn paper_square_in_lockstep_over_mavlink() {
     assert_eq!(report.failsafes, 0);
     assert_eq!(report.log.dropped, 0);
 
-    let speed = report.loop_s / report.wall_s;
-    println!("lockstep speed {speed:.1}× real time");
-    // ≥ 20× is the target for optimised builds; debug builds on shared CI get a lower floor.
-    let floor = if cfg!(debug_assertions) { 3.0 } else { 20.0 };
-    assert!(speed >= floor, "lockstep {speed:.1}× real time");
-
     let l = Log::read(&log);
     assert_eq!(l.rows.len() as u64, report.periods, "log misses periods");
-    assert_eq!(report.log.written, report.periods);
+    assert_eq!(report.log.written, report.periods + 2);
+    // The final zero and disarm commands are in the log.
+    assert_eq!(l.shutdown_values("event"), vec![16.0, 17.0]);
+    assert_eq!(l.shutdown_values("arm_request"), vec![0.0, -1.0]);
+    assert_eq!(l.shutdown_values("pwm_sent_1"), vec![0.0, 0.0]);
     let ks = l.values("k");
     assert!(ks.iter().enumerate().all(|(i, k)| *k == i as f64));
 

@@ -1,5 +1,6 @@
 //! SIGTERM during flight: the mac-adapter binary (a child process) must send a zero command
-//! first, disarm, and leave a complete flight log.
+//! first, disarm, and leave a complete flight log; in real time and in lockstep, where the
+//! signal lands in a blocking receive (EINTR) most of the time.
 
 mod common;
 
@@ -20,6 +21,7 @@ fn sigterm_cuts_motors_first_and_leaves_a_complete_log() {
         &config,
         format!(
             "[controller]\nreference = \"paper_square\"\n\
+             [vehicle]\nkind = \"mavlink\"\n\
              [vehicle.mavlink]\nlocal = \"127.0.0.1:0\"\nremote = \"{}\"\n\
              [loop]\nmode = \"realtime\"\nmax_run_s = 20.0\n\
              [realtime]\nfifo_priority = 0\nlock_memory = false\n\
@@ -95,9 +97,102 @@ fn sigterm_cuts_motors_first_and_leaves_a_complete_log() {
         .expect("no period count");
     assert!(out.contains("dropped 0"), "{out}");
     let l = Log::read(&log);
-    assert_eq!(l.rows.len() as u64, written);
-    assert_eq!(written, periods);
+    assert_eq!(l.rows.len() as u64, periods);
+    assert_eq!(written, periods + 2);
+    assert_eq!(l.shutdown_values("event"), vec![16.0, 17.0]);
     let text = std::fs::read_to_string(&log).unwrap();
     assert!(text.ends_with('\n'));
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// One lockstep flight stopped by `signal` once flying; checks the shutdown and the log.
+fn lockstep_signal(run: usize, signal: i32) {
+    let dir = temp_dir(&format!("sig-lockstep-{run}"));
+    let log = dir.join("flight.csv");
+    let sim = RunningSim::start(&sim_config(Clocking::Lockstep));
+    let config = dir.join("adapter.toml");
+    std::fs::write(
+        &config,
+        format!(
+            "[controller]\nreference = \"paper_square\"\n\
+             [vehicle]\nkind = \"mavlink\"\n\
+             [vehicle.mavlink]\nremote = \"{}\"\n\
+             [loop]\nmode = \"lockstep\"\nmax_run_s = 200.0\n\
+             [safety]\narm_after_healthy_s = 0.05\n\
+             [log]\npath = \"{}\"\n",
+            sim.addr,
+            log.display()
+        ),
+    )
+    .unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_mac-adapter"))
+        .arg(&config)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let t0 = Instant::now();
+    // Fly a varying while (0.3–1 s of vehicle time) so the signal lands at different places.
+    let fly_s = 0.3 + 0.1 * run as f64;
+    while !(sim.now().time > fly_s && sim.now().last_command_armed) {
+        assert!(
+            t0.elapsed() < Duration::from_secs(30),
+            "never flew: {:?}",
+            sim.now()
+        );
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    // SAFETY: plain kill(2) on our own child.
+    assert_eq!(unsafe { libc::kill(child.id() as i32, signal) }, 0);
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        assert!(
+            t0.elapsed() < Duration::from_secs(40),
+            "adapter did not exit"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    };
+    let mut out = String::new();
+    child
+        .stdout
+        .take()
+        .unwrap()
+        .read_to_string(&mut out)
+        .unwrap();
+    let mut err = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    assert!(status.success(), "run {run}: exit {status:?}\n{out}\n{err}");
+    assert!(out.contains("stopped by Signal"), "run {run}: {out}");
+    std::thread::sleep(Duration::from_millis(50));
+    let (_, st) = sim.finish();
+    assert_eq!(st.last_command, [0.0; 4], "run {run}");
+    assert!(
+        !st.last_command_armed && !st.armed && st.disarm_requests >= 1,
+        "run {run}: {st:?}"
+    );
+    let text = std::fs::read_to_string(&log).unwrap();
+    assert!(text.ends_with('\n'), "run {run}: torn last line");
+    let l = Log::read(&log);
+    assert_eq!(l.shutdown_values("event"), vec![16.0, 17.0], "run {run}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn sigterm_and_sigint_in_lockstep_always_go_through_the_shutdown() {
+    let _g = serial();
+    for run in 0..8 {
+        let signal = if run % 2 == 0 {
+            libc::SIGTERM
+        } else {
+            libc::SIGINT
+        };
+        lockstep_signal(run, signal);
+    }
 }

@@ -9,6 +9,7 @@ use mac_adapter::RunReport;
 use mixing_adaptive::closed_loop::Record;
 use mixing_adaptive::config::ReferenceSource;
 use mixing_adaptive::{ControllerOutput, Measurements, References};
+pub use std::net::UdpSocket;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
@@ -17,6 +18,15 @@ use std::sync::{Arc, Mutex, MutexGuard};
 pub fn serial() -> MutexGuard<'static, ()> {
     static LOCK: Mutex<()> = Mutex::new(());
     LOCK.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// A loopback port that was free a moment ago (for a process whose port the test must know).
+pub fn free_port() -> u16 {
+    UdpSocket::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port()
 }
 
 pub fn temp_dir(name: &str) -> PathBuf {
@@ -100,16 +110,36 @@ pub fn fly(sim: &SimServerConfig, adapter: &mut AdapterConfig) -> (RunReport, Si
     (report, status)
 }
 
-/// A flight log read back.
+/// Mode code of the log's final rows (motors zero, disarm).
+pub const SHUTDOWN: f64 = 5.0;
+
+/// A flight log read back: the loop's rows, and the shutdown rows after them apart.
 pub struct Log {
     pub header: Vec<String>,
     pub rows: Vec<Vec<f64>>,
+    pub shutdown: Vec<Vec<f64>>,
 }
 
 impl Log {
     pub fn read(path: &Path) -> Log {
-        let (header, rows) = read_csv(path).unwrap();
-        Log { header, rows }
+        let (header, mut rows) = read_csv(path).unwrap();
+        let mode = header.iter().position(|h| h == "mode").unwrap();
+        let first = rows
+            .iter()
+            .position(|r| r[mode] == SHUTDOWN)
+            .unwrap_or(rows.len());
+        let shutdown = rows.split_off(first);
+        Log {
+            header,
+            rows,
+            shutdown,
+        }
+    }
+
+    /// Column `name` of the shutdown rows.
+    pub fn shutdown_values(&self, name: &str) -> Vec<f64> {
+        let c = self.col(name);
+        self.shutdown.iter().map(|r| r[c]).collect()
     }
 
     pub fn col(&self, name: &str) -> usize {

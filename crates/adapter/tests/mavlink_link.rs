@@ -1,0 +1,267 @@
+//! The MAVLink vehicle against a raw UDP peer on loopback, one message at a time: draining past
+//! dropped datagrams (issue 9 item 1), accepting only the configured system/component (item 4),
+//! timestamps that jump (item 5), the GCS disarm with its COMMAND_ACK (item 7) and the
+//! confirmation count of repeated commands (item 10).
+
+mod common;
+
+use common::*;
+use mac_adapter::config::MavlinkConfig;
+use mac_adapter::frames;
+use mac_adapter::link::{decode, encode};
+use mac_adapter::mavlink_vehicle::MavlinkVehicle;
+use mac_adapter::vehicle::{OperatorCommand, ReadMode, ReadOutcome, Vehicle};
+use mavlink::dialects::common::{
+    MavCmd, MavMessage, MavModeFlag, MavResult, COMMAND_LONG_DATA, HEARTBEAT_DATA,
+};
+use mavlink::MavHeader;
+use mixing_adaptive::Measurements;
+use std::time::{Duration, Instant};
+
+/// The vehicle's end of the link and the adapter's vehicle interface, both on loopback.
+struct Pair {
+    peer: UdpSocket,
+    adapter_addr: std::net::SocketAddr,
+    v: MavlinkVehicle,
+    seq: u8,
+}
+
+impl Pair {
+    fn new() -> Pair {
+        let peer = UdpSocket::bind("127.0.0.1:0").unwrap();
+        peer.set_read_timeout(Some(Duration::from_millis(200)))
+            .unwrap();
+        let port = free_port();
+        let cfg = MavlinkConfig {
+            local: format!("127.0.0.1:{port}").parse().unwrap(),
+            remote: peer.local_addr().unwrap(),
+            ..MavlinkConfig::default()
+        };
+        let mut v = MavlinkVehicle::new(&cfg);
+        v.on_configure(false).unwrap();
+        v.on_activate().unwrap();
+        let mut p = Pair {
+            peer,
+            adapter_addr: cfg.local,
+            v,
+            seq: 0,
+        };
+        p.expect(|m| matches!(m, MavMessage::HEARTBEAT(_))); // the adapter's first heartbeat
+        p
+    }
+
+    fn send_as(&mut self, sys: u8, comp: u8, msg: &MavMessage) {
+        let mut buf = [0u8; 280];
+        let h = MavHeader {
+            system_id: sys as u32,
+            component_id: comp,
+            sequence: self.seq,
+        };
+        self.seq = self.seq.wrapping_add(1);
+        let n = encode(&mut buf, h, msg);
+        self.peer.send_to(&buf[..n], self.adapter_addr).unwrap();
+    }
+
+    /// From the configured vehicle (system 1, component 1).
+    fn send(&mut self, msg: &MavMessage) {
+        self.send_as(1, 1, msg);
+    }
+
+    fn odometry(&mut self, time_usec: u64, z: f64) {
+        let m = Measurements {
+            z,
+            ..Measurements::default()
+        };
+        self.send(&MavMessage::ODOMETRY(frames::to_odometry(&m, time_usec)));
+    }
+
+    /// Waits for the datagrams to land, then one real-time read.
+    fn poll(&mut self) -> Option<u64> {
+        std::thread::sleep(Duration::from_millis(20));
+        match self.v.read(0.0, 5e-4, ReadMode::Poll).unwrap() {
+            ReadOutcome::New(s) => Some(s.time_usec),
+            _ => None,
+        }
+    }
+
+    /// The next message from the adapter that `want` accepts (others are skipped).
+    fn expect(&mut self, want: impl Fn(&MavMessage) -> bool) -> MavMessage {
+        let t0 = Instant::now();
+        let mut buf = [0u8; 512];
+        while t0.elapsed() < Duration::from_secs(2) {
+            if let Ok(n) = self.peer.recv(&mut buf) {
+                if let Ok((_, m)) = decode(&buf[..n]) {
+                    if want(&m) {
+                        return m;
+                    }
+                }
+            }
+        }
+        panic!("the adapter did not send the expected message");
+    }
+}
+
+fn heartbeat(armed: bool) -> MavMessage {
+    MavMessage::HEARTBEAT(HEARTBEAT_DATA {
+        base_mode: if armed {
+            MavModeFlag::MAV_MODE_FLAG_SAFETY_ARMED
+        } else {
+            MavModeFlag::empty()
+        },
+        ..HEARTBEAT_DATA::default()
+    })
+}
+
+#[test]
+fn a_read_drains_past_corrupt_and_foreign_datagrams() {
+    let mut p = Pair::new();
+    p.odometry(1000, 0.45);
+    assert_eq!(p.poll(), Some(1000));
+    // 25 garbage datagrams, then a valid sample: one read must reach the sample.
+    for i in 0..25u8 {
+        p.peer.send_to(&[0xFD, i, 0, 0, 1], p.adapter_addr).unwrap();
+    }
+    p.odometry(1500, 0.45);
+    assert_eq!(p.poll(), Some(1500));
+    // Valid heartbeats from another port (foreign), then a sample.
+    let other = UdpSocket::bind("127.0.0.1:0").unwrap();
+    let mut buf = [0u8; 280];
+    let n = encode(
+        &mut buf,
+        MavHeader {
+            system_id: 1,
+            component_id: 1,
+            sequence: 0,
+        },
+        &heartbeat(false),
+    );
+    for _ in 0..50 {
+        other.send_to(&buf[..n], p.adapter_addr).unwrap();
+    }
+    p.odometry(2000, 0.45);
+    assert_eq!(p.poll(), Some(2000));
+    // Several samples in one period: the newest is kept.
+    for t in [2500, 3000, 3500] {
+        p.odometry(t, 0.45);
+    }
+    assert_eq!(p.poll(), Some(3500));
+    let s = p.v.stats();
+    assert_eq!(s.link.corrupt, 25);
+    assert_eq!(s.link.foreign, 50);
+}
+
+#[test]
+fn only_the_configured_system_and_component_count() {
+    let mut p = Pair::new();
+    p.send(&heartbeat(true));
+    p.poll();
+    assert!(p.v.is_armed());
+    // A camera (component 100) and a relayed GCS heartbeat (system 255) say "not armed".
+    p.send_as(1, 100, &heartbeat(false));
+    p.send_as(255, 190, &heartbeat(false));
+    p.poll();
+    assert!(p.v.is_armed(), "a foreign heartbeat changed the armed flag");
+    // Odometry from another component is not a sample.
+    let m = Measurements::default();
+    p.send_as(1, 100, &MavMessage::ODOMETRY(frames::to_odometry(&m, 5000)));
+    assert_eq!(p.poll(), None);
+    p.send(&heartbeat(false));
+    p.poll();
+    assert!(!p.v.is_armed());
+    assert_eq!(p.v.stats().wrong_ids, 3);
+}
+
+#[test]
+fn a_far_future_timestamp_does_not_poison_the_stream() {
+    let mut p = Pair::new();
+    p.odometry(1000, 0.45);
+    assert_eq!(p.poll(), Some(1000));
+    p.odometry(1_000_000_000_000, 0.45);
+    assert_eq!(p.poll(), None);
+    p.odometry(1500, 0.45);
+    assert_eq!(
+        p.poll(),
+        Some(1500),
+        "stream poisoned by one far-future stamp"
+    );
+    p.odometry(2000, 0.45);
+    assert_eq!(p.poll(), Some(2000));
+}
+
+#[test]
+fn a_vehicle_clock_that_goes_back_is_followed() {
+    let mut p = Pair::new();
+    p.odometry(50_000_000, 0.45);
+    assert_eq!(p.poll(), Some(50_000_000));
+    // Reboot: the clock restarts. A few consistent samples re-base it.
+    let mut fresh = Vec::new();
+    for i in 0..8u64 {
+        p.odometry(1000 + 500 * i, 0.45);
+        fresh.push(p.poll());
+    }
+    assert_eq!(fresh[7], Some(4500), "{fresh:?}");
+    assert!(fresh[..4].iter().all(Option::is_none), "{fresh:?}");
+}
+
+#[test]
+fn a_reset_counter_change_is_an_estimator_reset() {
+    let mut p = Pair::new();
+    let mut o = frames::to_odometry(&Measurements::default(), 9_000_000);
+    o.reset_counter = 1;
+    p.send(&MavMessage::ODOMETRY(o.clone()));
+    assert_eq!(p.poll(), Some(9_000_000));
+    o.time_usec = 100;
+    o.reset_counter = 2;
+    p.send(&MavMessage::ODOMETRY(o));
+    assert_eq!(p.poll(), Some(100));
+}
+
+#[test]
+fn a_gcs_disarm_is_taken_and_acknowledged() {
+    let mut p = Pair::new();
+    let disarm = |force: bool, target_system: u8| {
+        MavMessage::COMMAND_LONG(COMMAND_LONG_DATA {
+            command: MavCmd::MAV_CMD_COMPONENT_ARM_DISARM,
+            param1: 0.0,
+            param2: if force { 21196.0 } else { 0.0 },
+            target_system,
+            target_component: 0,
+            ..COMMAND_LONG_DATA::default()
+        })
+    };
+    // From the GCS (system 255), to the adapter's system id 255, and broadcast.
+    p.send_as(255, 190, &disarm(false, 255));
+    p.poll();
+    assert_eq!(p.v.take_operator_command(), Some(OperatorCommand::Disarm));
+    p.v.acknowledge_operator(true);
+    let ack = p.expect(|m| matches!(m, MavMessage::COMMAND_ACK(_)));
+    let MavMessage::COMMAND_ACK(a) = ack else {
+        unreachable!()
+    };
+    assert_eq!(a.command, MavCmd::MAV_CMD_COMPONENT_ARM_DISARM);
+    assert_eq!(a.result, MavResult::MAV_RESULT_ACCEPTED);
+    p.send_as(255, 190, &disarm(true, 0));
+    p.poll();
+    assert_eq!(p.v.take_operator_command(), Some(OperatorCommand::Kill));
+    // Addressed to the vehicle (system 1): not ours.
+    p.send_as(255, 190, &disarm(true, 1));
+    p.poll();
+    assert_eq!(p.v.take_operator_command(), None);
+}
+
+#[test]
+fn confirmation_counts_repeats_of_one_command_only() {
+    let mut p = Pair::new();
+    let mut sent = Vec::new();
+    for arm in [true, true, true, false, false, true] {
+        p.v.request_arm(arm).unwrap();
+        let m = p.expect(|m| matches!(m, MavMessage::COMMAND_LONG(_)));
+        if let MavMessage::COMMAND_LONG(c) = m {
+            sent.push((c.param1, c.confirmation));
+        }
+    }
+    assert_eq!(
+        sent,
+        vec![(1.0, 0), (1.0, 1), (1.0, 2), (0.0, 0), (0.0, 1), (1.0, 0)]
+    );
+}
