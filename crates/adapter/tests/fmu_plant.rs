@@ -1,21 +1,68 @@
 //! The simulated vehicle flying the PACKAGED plant FMU (dist/QuadrotorPlant.fmu, loaded through
 //! the fmi crate) gives the same flight, sample for sample, as the in-process core plant: the
-//! binary validated in co-simulation is the one the adapter is tested against.
+//! binary validated in co-simulation is the one the adapter is tested against. Without dist/,
+//! the test builds and packages the FMU itself.
 
 mod common;
 
 use common::*;
 use mac_adapter::config::{Clocking, PlantBackendKind};
 use std::path::PathBuf;
+use std::process::Command;
+use std::sync::OnceLock;
 
+/// dist/QuadrotorPlant.fmu if packaging/build_fmus.sh made it; otherwise the test builds the
+/// FMU libraries (release, as build_fmus.sh does) and packages them into a temporary directory.
 fn plant_fmu() -> PathBuf {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../dist/QuadrotorPlant.fmu");
-    assert!(
-        p.exists(),
-        "{} is missing: run packaging/build_fmus.sh",
-        p.display()
-    );
-    p
+    static FMU: OnceLock<PathBuf> = OnceLock::new();
+    FMU.get_or_init(|| {
+        let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+        let dist = root.join("dist/QuadrotorPlant.fmu");
+        if dist.exists() {
+            return dist;
+        }
+        // `cargo test` holds the lock of its own profile's build directory while tests run:
+        // a debug test builds release in the same target directory (shared, mostly built);
+        // a release test needs a target directory of its own.
+        let target = std::env::var_os("CARGO_TARGET_DIR")
+            .map(PathBuf::from)
+            .unwrap_or_else(|| root.join("target"));
+        let target = if cfg!(debug_assertions) {
+            target
+        } else {
+            target.join("adapter-fmu-test")
+        };
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        let status = Command::new(&cargo)
+            .args([
+                "build",
+                "--release",
+                "-p",
+                "fmu-controller",
+                "-p",
+                "fmu-plant",
+                "-p",
+                "packager",
+            ])
+            .arg("--target-dir")
+            .arg(&target)
+            .current_dir(&root)
+            .status()
+            .expect("cannot run cargo to build the plant FMU");
+        assert!(status.success(), "building the plant FMU failed: {status}");
+        let out = temp_dir("fmu-dist");
+        let status = Command::new(target.join("release/package-fmus"))
+            .arg("--target-dir")
+            .arg(target.join("release"))
+            .arg("--out")
+            .arg(&out)
+            .current_dir(&root)
+            .status()
+            .expect("cannot run package-fmus");
+        assert!(status.success(), "packaging the plant FMU failed: {status}");
+        out.join("QuadrotorPlant.fmu")
+    })
+    .clone()
 }
 
 fn flight_log(backend: PlantBackendKind, name: &str) -> (Log, u64) {
