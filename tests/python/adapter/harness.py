@@ -1,0 +1,85 @@
+"""Running mac-adapter as a child process for the independent-peer tests."""
+
+import os
+import re
+import signal
+import socket
+import subprocess
+
+import pytest
+
+SIGTERM = signal.SIGTERM
+
+
+def free_port():
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
+class Adapter:
+    """mac-adapter as a child process, configured for one test."""
+
+    def __init__(self, binary, tmp, port, vehicle_port, mode="lockstep", extra="", max_run_s=60.0):
+        self.log = os.path.join(tmp, "flight.csv")
+        config = os.path.join(tmp, "adapter.toml")
+        with open(config, "w") as f:
+            f.write(
+                f"""[controller]
+reference = "inputs"
+[vehicle]
+kind = "mavlink"
+[vehicle.mavlink]
+local = "127.0.0.1:{port}"
+remote = "127.0.0.1:{vehicle_port}"
+[loop]
+mode = "{mode}"
+max_run_s = {max_run_s}
+[realtime]
+fifo_priority = 0
+lock_memory = false
+[log]
+path = "{self.log}"
+{extra}
+"""
+            )
+        self.port = port
+        self.proc = subprocess.Popen([binary, config], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        self.out = self.err = None
+
+    def exited(self):
+        return self.proc.poll() is not None
+
+    def signal(self, sig=SIGTERM):
+        if not self.exited():
+            self.proc.send_signal(sig)
+
+    def finish(self, sig=SIGTERM, timeout=20):
+        """Stops the adapter (if still running) and returns its exit code."""
+        self.signal(sig)
+        try:
+            self.out, self.err = self.proc.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            self.out, self.err = self.proc.communicate()
+            pytest.fail(f"mac-adapter did not stop: {self.err}")
+        return self.proc.returncode
+
+    def count(self, name):
+        """A counter of the run report, e.g. count("failsafes")."""
+        m = re.search(rf"\b{name} (\d+)", self.out or "")
+        assert m, f"no '{name}' in the report:\n{self.out}\n{self.err}"
+        return int(m.group(1))
+
+    def rows(self):
+        """The flight log: header and rows of floats (every line must be whole)."""
+        with open(self.log) as f:
+            text = f.read()
+        assert text.endswith("\n"), "torn last line in the flight log"
+        lines = text.splitlines()
+        header = lines[0].split(",")
+        return header, [[float(x) for x in l.split(",")] for l in lines[1:]]
+
+
