@@ -11,6 +11,9 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.a
 
 @pytest.fixture(scope="session")
 def adapter_bin():
+    # MAC_ADAPTER_BIN: run the peer against another build (e.g. an older one).
+    if os.environ.get("MAC_ADAPTER_BIN"):
+        return os.environ["MAC_ADAPTER_BIN"]
     target = os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target"))
     cargo = os.environ.get("CARGO", "cargo")
     # A no-op when `cargo test` already built it; otherwise builds the debug binary.
