@@ -258,11 +258,6 @@ impl MavlinkVehicle {
         let mut newest = None;
         let mut left = self.cfg.drain_max_datagrams;
         loop {
-            if left == 0 || now_ns() >= deadline {
-                self.stats.drain_limited += 1;
-                break;
-            }
-            left -= 1;
             match self.socket()?.recv()? {
                 Received::Message(h, msg) => {
                     if let Handled::Sample(s) = self.handle(h, msg) {
@@ -271,6 +266,12 @@ impl MavlinkVehicle {
                 }
                 Received::Dropped => {}
                 Received::Empty => break,
+            }
+            // At least one read per period; the bounds only stop a drain with more to come.
+            left -= 1;
+            if left == 0 || now_ns() >= deadline {
+                self.stats.drain_limited += 1;
+                break;
             }
         }
         Ok(newest.map_or(ReadOutcome::Nothing, ReadOutcome::New))

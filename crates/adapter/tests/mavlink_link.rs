@@ -28,15 +28,22 @@ struct Pair {
 
 impl Pair {
     fn new() -> Pair {
+        Pair::with(|_| {})
+    }
+
+    fn with(adjust: impl FnOnce(&mut MavlinkConfig)) -> Pair {
         let peer = UdpSocket::bind("127.0.0.1:0").unwrap();
         peer.set_read_timeout(Some(Duration::from_millis(200)))
             .unwrap();
         let port = free_port();
-        let cfg = MavlinkConfig {
+        let mut cfg = MavlinkConfig {
             local: format!("127.0.0.1:{port}").parse().unwrap(),
             remote: peer.local_addr().unwrap(),
+            // Debug builds read slowly: the time bound is not what these tests are about.
+            drain_max_s: 0.05,
             ..MavlinkConfig::default()
         };
+        adjust(&mut cfg);
         let mut v = MavlinkVehicle::new(&cfg);
         v.on_configure(false).unwrap();
         v.on_activate().unwrap();
@@ -148,6 +155,20 @@ fn a_read_drains_past_corrupt_and_foreign_datagrams() {
     let s = p.v.stats();
     assert_eq!(s.link.corrupt, 25);
     assert_eq!(s.link.foreign, 50);
+}
+
+#[test]
+fn the_drain_is_bounded_and_goes_on_next_period() {
+    let mut p = Pair::with(|c| c.drain_max_datagrams = 10);
+    for i in 0..25u8 {
+        p.peer.send_to(&[0xFD, i, 0, 0, 1], p.adapter_addr).unwrap();
+    }
+    p.odometry(1000, 0.45);
+    assert_eq!(p.poll(), None);
+    assert_eq!(p.v.stats().drain_limited, 1);
+    assert_eq!(p.poll(), None);
+    assert_eq!(p.poll(), Some(1000));
+    assert_eq!(p.v.stats().link.corrupt, 25);
 }
 
 #[test]

@@ -1,4 +1,6 @@
-"""Running mac-adapter as a child process for the independent-peer tests."""
+"""Running mac-adapter as a child process for the independent-peer tests: the binary (built by
+cargo if needed: debug profile, as `cargo test` leaves it; or MAC_ADAPTER_BIN), and the fixtures.
+Not a conftest.py: tests/python's test modules import their own `conftest` by name."""
 
 import os
 import re
@@ -83,3 +85,34 @@ path = "{self.log}"
         return header, [[float(x) for x in l.split(",")] for l in lines[1:]]
 
 
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+
+
+@pytest.fixture(scope="session")
+def adapter_bin():
+    # MAC_ADAPTER_BIN: run the peer against another build (e.g. an older one).
+    if os.environ.get("MAC_ADAPTER_BIN"):
+        return os.environ["MAC_ADAPTER_BIN"]
+    target = os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target"))
+    cargo = os.environ.get("CARGO", "cargo")
+    # A no-op when `cargo test` already built it; otherwise builds the debug binary.
+    subprocess.run([cargo, "build", "-q", "-p", "mac-adapter", "--bin", "mac-adapter"], cwd=ROOT, check=True, timeout=1200)
+    path = os.path.join(target, "debug", "mac-adapter")
+    assert os.path.exists(path), path
+    return path
+
+
+@pytest.fixture
+def adapter(adapter_bin, tmp_path):
+    started = []
+
+    def start(vehicle_port, port, **kw):
+        a = Adapter(adapter_bin, str(tmp_path), port, vehicle_port, **kw)
+        started.append(a)
+        return a
+
+    yield start
+    for a in started:
+        if not a.exited():
+            a.proc.kill()
+            a.proc.wait()

@@ -5,7 +5,7 @@ import multiprocessing
 import signal
 import time
 
-from harness import free_port
+from harness import adapter, adapter_bin, free_port  # noqa: F401 (fixtures)
 from peer import HOVER_PWM, Vehicle, from_euler, mav
 
 ARM_DISARM = mav.MAV_CMD_COMPONENT_ARM_DISARM
