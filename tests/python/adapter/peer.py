@@ -112,6 +112,7 @@ class Vehicle:
         self.last_heartbeat = -1.0
         self.fake = None  # function(state dict) -> state dict, for wrong readings
         self.running = False  # on the stand until the first armed command
+        self.deny_arm = False  # answer arm requests with MAV_RESULT_DENIED
         self.trace = []  # (vehicle time s, NED position, NED velocity) after each step
 
     # --- wire -------------------------------------------------------------------------------
@@ -164,6 +165,9 @@ class Vehicle:
                     stamps.append(m.time_usec)
                 elif kind == "COMMAND_LONG" and m.command == mav.MAV_CMD_COMPONENT_ARM_DISARM:
                     self.arm_requests.append((self.time_usec * 1e-6, m.param1, m.confirmation))
+                    if m.param1 > 0.5 and self.deny_arm:
+                        self.send(self.mav.command_ack_encode(m.command, mav.MAV_RESULT_DENIED))
+                        continue
                     self.armed = m.param1 > 0.5
                     self.send(self.mav.command_ack_encode(m.command, mav.MAV_RESULT_ACCEPTED))
                     self.heartbeat()

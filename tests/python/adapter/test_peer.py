@@ -137,6 +137,17 @@ def test_a_vehicle_disarm_holds_the_motors_until_the_operator_rearms(adapter):
     assert any(armed for _, armed in commands(v, 2.6, 3.0))
 
 
+def test_a_denied_arm_is_not_retried_and_says_why(adapter):
+    v, a = start(adapter)
+    v.deny_arm = True
+    v.lockstep(2.5, events={2.0: lambda v: a.signal()}, stop_when=a.exited)
+    rc = end(v, a)
+    assert rc == 0, a.err
+    assert len(arm_requests(v)) == 1, v.arm_requests
+    assert "arm refused by the vehicle" in a.err, a.err
+    assert a.count("arm refusals") == 1, a.out
+
+
 def _command(v, param1, param2, target=(255, 191)):
     gcs = mav.MAVLink(None, srcSystem=255, srcComponent=190)
     v.send(gcs.command_long_encode(target[0], target[1], ARM_DISARM, 0, param1, param2, 0, 0, 0, 0, 0), gcs)
