@@ -100,7 +100,9 @@ fn hover(
 
 /// Vertical speed of the plant when it first comes within 5 cm of the ground (z = 0).
 fn touchdown_speed(truth: &[Measurements]) -> Option<f64> {
-    truth.iter().find(|m| m.z <= 0.05).map(|m| m.vz.abs())
+    let v = truth.iter().find(|m| m.z <= 0.05).map(|m| m.vz.abs());
+    println!("touchdown speed {v:?} m/s");
+    v
 }
 
 const ARMED_AT: u64 = 400; // samples: well after arming (0.05 s of healthy stream)
@@ -117,21 +119,6 @@ fn an_altitude_spike_never_drives_the_motors_to_full() {
     );
     let hover_pwm = AdapterConfig::default().controller.vehicle.hover_pwm();
     let pwm_max = l.values("pwm_sent_1").iter().cloned().fold(0.0, f64::max);
-    if std::env::var("DEBUG_ENV").is_ok() {
-        let (p, m, z, rz, e) = (
-            l.values("pwm_sent_1"),
-            l.values("mode"),
-            l.values("m_z"),
-            l.values("ref_z"),
-            l.values("event"),
-        );
-        for i in (0..p.len()).step_by(50) {
-            println!(
-                "{i} mode {} pwm {:.4} z {:.3} rz {:.3} ev {} true z {:.3} vz {:.3}",
-                m[i], p[i], z[i], rz[i], e[i], truth[i].z, truth[i].vz
-            );
-        }
-    }
     assert!(
         pwm_max < 1.5 * hover_pwm,
         "PWM up to {pwm_max} (hover {hover_pwm})"
