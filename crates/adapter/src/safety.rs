@@ -90,7 +90,7 @@ impl Event {
             5 => "failsafe: state outside the flight envelope",
             6 => "failsafe: tilt beyond the envelope, motors cut",
             7 => "GCS disarm: landing, then disarm",
-            8 => "GCS kill: motors cut",
+            8 => "GCS kill (or a GCS disarm before flight): motors off until an operator re-arms",
             9 => "operator re-arm: arming sequence again",
             10 => "arm refused by the vehicle: motors off until an operator re-arms",
             11 => "no arm confirmation after safety.arm_max_attempts requests: motors off until an operator re-arms",
