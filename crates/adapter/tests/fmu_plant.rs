@@ -54,6 +54,8 @@ fn plant_fmu() -> PathBuf {
         let status = Command::new(target.join("release/package-fmus"))
             .arg("--target-dir")
             .arg(target.join("release"))
+            // Only what this test flies: the win64 cross build needs mingw-w64.
+            .args(["--platforms", "linux64"])
             .arg("--out")
             .arg(&out)
             .current_dir(&root)
