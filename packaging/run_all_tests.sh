@@ -14,6 +14,8 @@ echo "== cargo clippy"
 cargo clippy --workspace --all-targets -- -D warnings
 build_fmus
 build_windows_importer
+echo "== writing the cross-check bundle"
+bash packaging/build_cross_check.sh
 echo "== cargo test"
 cargo test --workspace
 echo "== pytest"

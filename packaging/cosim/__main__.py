@@ -31,7 +31,30 @@ def _parser():
     r.add_argument("--name", default="paper_experiment", help="base name of the outputs")
     r.add_argument("--no-plots", action="store_true")
     r.add_argument("--profile", action="store_true", help="measure the time spent inside the FMUs")
+    b = sub.add_parser("crosscheck-bundle", help="write the FMI cross-check bundle for importer tests")
+    b.add_argument("--dist", default="dist", help="where the FMUs are (default: %(default)s)")
+    b.add_argument("--out", default="dist/cross-check", help="bundle root (default: %(default)s)")
+    b.add_argument("--native", default="target/release/cosim-native", help="native master (default: %(default)s)")
+    c = sub.add_parser("crosscheck", help="validate an importer's result against a bundle reference")
+    c.add_argument("result", help="the importer's result CSV (time first, one column per variable)")
+    c.add_argument("--reference", required=True, help="a bundle model folder, or a *_ref.csv beside its *_ref.opt")
     return p
+
+
+def _crosscheck(args):
+    from . import crosscheck
+
+    if args.command == "crosscheck-bundle":
+        root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+        for folder in crosscheck.write_bundle(args.dist, args.out, args.native, root):
+            print(f"wrote {folder}")
+        return 0
+    problems = crosscheck.check(args.result, args.reference)
+    for p in problems:
+        print(f"cosim crosscheck: {args.result}: {p}")
+    if not problems:
+        print(f"cosim crosscheck: {args.result}: passed")
+    return 1 if problems else 0
 
 
 def _component_with(models, variable, causality):
@@ -129,6 +152,12 @@ def _run_one(args, mode):
 
 def main(argv=None):
     args = _parser().parse_args(argv)
+    if args.command in ("crosscheck", "crosscheck-bundle"):
+        try:
+            return _crosscheck(args)
+        except UserError as e:
+            print(f"cosim: error: {e}", file=sys.stderr)
+            return 2
     try:
         if not (args.step > 0):
             raise UserError(f"--step must be a positive number of seconds, got {args.step}")

@@ -41,6 +41,29 @@ impl Unit {
         Ok(())
     }
 
+    /// As an importer running one FMU on recorded inputs does it (fmpy's simulate_fmu, the
+    /// cross-check's importers): setupExperiment with the stop time, enter initialisation, the
+    /// inputs at the start time, exit.
+    pub fn initialise_with_inputs(
+        &mut self,
+        start_time: f64,
+        stop_time: f64,
+        vrs: &[u32],
+        values: &[f64],
+    ) -> Result<(), String> {
+        let name = self.name.clone();
+        let i = &mut self.instance;
+        i.setup_experiment(None, start_time, Some(stop_time))
+            .map_err(|e| format!("{name}: setupExperiment: {e:?}"))?;
+        i.enter_initialization_mode()
+            .map_err(|e| format!("{name}: enterInitializationMode: {e:?}"))?;
+        i.set_real(vrs, values)
+            .map_err(|e| format!("{name}: fmi2SetReal of the inputs at {start_time}: {e:?}"))?;
+        i.exit_initialization_mode()
+            .map_err(|e| format!("{name} refused its parameters: {e:?}"))?;
+        Ok(())
+    }
+
     pub fn get_reals(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), String> {
         self.instance
             .get_real(vrs, values)
@@ -360,6 +383,116 @@ pub fn run(system: &System, case: &Case) -> Result<Run, String> {
     }
     Ok(Run {
         columns: column_names(&units, &recorded),
+        data,
+        wall_time,
+    })
+}
+
+/// Recorded Real inputs: a CSV with `time` first, then one column per input, on the
+/// communication grid.
+pub struct InputTable {
+    pub names: Vec<String>,
+    /// (time, values) rows, times increasing.
+    pub rows: Vec<(f64, Vec<f64>)>,
+}
+
+impl InputTable {
+    pub fn read(path: &Path) -> Result<Self, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let err = |line: usize, what: String| format!("{}:{line}: {what}", path.display());
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| !l.trim().is_empty());
+        let (_, header) = lines.next().ok_or_else(|| err(1, "empty file".into()))?;
+        let mut names = header
+            .split(',')
+            .map(|n| n.trim().trim_matches('"').to_string());
+        if names.next().as_deref() != Some("time") {
+            return Err(err(1, "the first column must be 'time'".into()));
+        }
+        let names: Vec<String> = names.collect();
+        let mut rows: Vec<(f64, Vec<f64>)> = Vec::new();
+        for (i, line) in lines {
+            let cells: Result<Vec<f64>, _> = line.split(',').map(|c| c.trim().parse()).collect();
+            let cells = cells.map_err(|_| err(i + 1, format!("not a row of numbers: '{line}'")))?;
+            if cells.len() != names.len() + 1 {
+                return Err(err(
+                    i + 1,
+                    format!("{} values, the header has {}", cells.len(), names.len() + 1),
+                ));
+            }
+            if rows.last().is_some_and(|(t, _)| cells[0] <= *t) {
+                return Err(err(i + 1, format!("time {} does not increase", cells[0])));
+            }
+            rows.push((cells[0], cells[1..].to_vec()));
+        }
+        if rows.is_empty() {
+            return Err(err(2, "no rows".into()));
+        }
+        Ok(InputTable { names, rows })
+    }
+
+    /// The row in force at `t`: the last one at or before it (inputs are held over a step).
+    fn at(&self, t: f64, tolerance: f64) -> &[f64] {
+        let n = self.rows.partition_point(|(rt, _)| *rt <= t + tolerance);
+        &self.rows[n.saturating_sub(1)].1
+    }
+}
+
+/// One FMU on its own, as the FMI cross-check runs it: inputs from `inputs` (held over each
+/// step), outputs recorded after initialisation (row 0, at the start time) and after every
+/// step (row k at t_k = k·h): the rows fmpy's simulate_fmu gives for the same inputs.
+pub fn run_standalone(fmu: &Path, inputs: &InputTable, case: &Case) -> Result<Run, String> {
+    if !(case.step.is_finite() && case.step > 0.0) {
+        return Err(format!(
+            "communication step must be positive, got {}",
+            case.step
+        ));
+    }
+    if !case.overrides.is_empty() {
+        return Err(
+            "parameter overrides are for SSP runs; a standalone run uses start values".into(),
+        );
+    }
+    let h = case.step;
+    let stop = case.stop_time.ok_or("a standalone run needs a stop time")?;
+    let mut unit = load("model", fmu)?;
+    let mut input_vrs = Vec::new();
+    for name in &inputs.names {
+        let v = unit.variable(name)?;
+        if v.causality != Causality::Input || v.var_type() != Some(VarType::Real) {
+            return Err(format!(
+                "input file column '{name}' is not a Real input of the FMU"
+            ));
+        }
+        input_vrs.push(v.value_reference);
+    }
+    let tolerance = 1e-9 * h;
+    unit.initialise_with_inputs(0.0, stop, &input_vrs, inputs.at(0.0, tolerance))?;
+    let outputs = real_outputs(&unit);
+    let out_vrs: Vec<u32> = outputs.iter().map(|v| v.1).collect();
+    let steps = (stop / h).round() as usize;
+    let width = 1 + out_vrs.len();
+    let mut data = vec![0.0; (steps + 1) * width];
+    let started = std::time::Instant::now();
+    let mut rows = data.chunks_mut(width);
+    if let Some(first) = rows.next() {
+        unit.get_reals(&out_vrs, &mut first[1..])?;
+    }
+    for (k, row) in rows.enumerate() {
+        let t = k as f64 * h;
+        unit.set_reals(&input_vrs, inputs.at(t, tolerance))?;
+        unit.do_step(t, h)?;
+        row[0] = (k + 1) as f64 * h;
+        unit.get_reals(&out_vrs, &mut row[1..])?;
+    }
+    let wall_time = started.elapsed().as_secs_f64();
+    let _ = unit.instance.terminate();
+    let mut columns = vec!["time".to_string()];
+    columns.extend(outputs.into_iter().map(|v| v.0));
+    Ok(Run {
+        columns,
         data,
         wall_time,
     })

@@ -1,8 +1,10 @@
 //! `cosim-native [--ssp FILE] [--step H] [--stop-time T] [--set comp.name=value]... [--out FILE.csv]`
 //! runs the SSP's closed loop; `cosim-native --describe [--ssp FILE]` prints the structure read
-//! from its SSD as JSON (the cross-language check of the two SSD readers uses it).
+//! from its SSD as JSON (the cross-language check of the two SSD readers uses it);
+//! `cosim-native --fmu FILE.fmu --inputs IN.csv --stop-time T [--step H] --out FILE.csv` runs one
+//! FMU on recorded inputs, as the FMI cross-check does (its reference results come from this).
 
-use cosim_native::{open_ssp, run, Case};
+use cosim_native::{open_ssp, run, run_standalone, Case, InputTable, Run};
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -23,6 +25,8 @@ fn main_inner() -> Result<(), String> {
     };
     let mut out: Option<PathBuf> = None;
     let mut describe = false;
+    let mut fmu: Option<PathBuf> = None;
+    let mut inputs: Option<PathBuf> = None;
     while let Some(a) = args.next() {
         match a.as_str() {
             "--ssp" => ssp = args.next().ok_or("--ssp needs a file")?.into(),
@@ -37,8 +41,15 @@ fn main_inner() -> Result<(), String> {
             }
             "--out" => out = Some(args.next().ok_or("--out needs a file")?.into()),
             "--describe" => describe = true,
+            "--fmu" => fmu = Some(args.next().ok_or("--fmu needs a file")?.into()),
+            "--inputs" => inputs = Some(args.next().ok_or("--inputs needs a file")?.into()),
             other => return Err(format!("unknown option '{other}'")),
         }
+    }
+    if let Some(fmu) = fmu {
+        let inputs = inputs.ok_or("--fmu needs --inputs IN.csv")?;
+        let r = run_standalone(&fmu, &InputTable::read(&inputs)?, &case)?;
+        return write_run(&r, out);
     }
     let system = open_ssp(&ssp)?;
     if describe {
@@ -56,6 +67,11 @@ fn main_inner() -> Result<(), String> {
         r.wall_time,
         sim / r.wall_time
     );
+    write_run(&r, out)
+}
+
+/// The run as CSV (each value's shortest round-trip form), when a file was asked for.
+fn write_run(r: &Run, out: Option<PathBuf>) -> Result<(), String> {
     if let Some(path) = out {
         let f = std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
         let mut w = BufWriter::new(f);

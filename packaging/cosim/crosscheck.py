@@ -1,0 +1,198 @@
+"""A bundle for importer tests in the FMI cross-check's layout, and a checker with its rules.
+
+`write_bundle` writes fmus/2.0/cs/<platform>/<tool>/<version>/<Model>/ for every platform the
+FMUs ship: the .fmu, <Model>_in.csv (its inputs), <Model>_ref.csv (the native master's run of the
+FMU on those inputs), <Model>_ref.opt (step, start, stop, tolerance) and a ReadMe.md. `check`
+validates any importer's result against such a reference the way the cross-check does: each
+reference signal, resampled on 1000 points, gets a band 10 % of its range high (a constant
+signal: 10 % of its value, or 0.5 around zero) and 21 samples wide; a result with more than
+10 % of its samples outside the band of some signal fails."""
+
+import os
+import shutil
+import subprocess
+import tomllib
+
+import numpy as np
+
+from . import UserError
+
+TOOL = "mixing-adaptive"
+PLATFORMS = ("linux64", "win64")
+STEP = 0.01  # 10 ms: keeps every _ref.csv under the cross-check's 1 MB
+
+
+def _version(root):
+    with open(os.path.join(root, "Cargo.toml"), "rb") as f:
+        return tomllib.load(f)["package"]["version"]
+
+
+def _write_csv(path, names, data):
+    np.savetxt(path, data, delimiter=",", header=",".join(names), comments="", fmt="%.17g")
+
+
+_BOOLEANS = {"true": 1.0, "false": 0.0}
+
+
+def _cell(text, path, line):
+    text = text.strip()
+    try:
+        return _BOOLEANS[text.lower()] if text.lower() in _BOOLEANS else float(text)
+    except ValueError:
+        raise UserError(f"{path}:{line}: '{text}' is not a number")
+
+
+def _read_csv(path):
+    """Header and rows of a result CSV; Boolean cells (as fmpy writes them) become 1 and 0."""
+    with open(path) as f:
+        names = [n.strip().strip('"') for n in f.readline().strip().split(",")]
+        rows = [[_cell(c, path, i) for c in line.split(",")] for i, line in enumerate(f, start=2) if line.strip()]
+    if any(len(r) != len(names) for r in rows):
+        raise UserError(f"{path}: a row's number of values differs from the header's {len(names)}")
+    return names, np.array(rows, dtype=float).reshape(len(rows), len(names))
+
+
+def _plant_inputs(hover):
+    """Hover, a 10 % climb step, a short pitch pulse on rotor 1, hover again: 3 s."""
+    t = np.round(np.arange(0, 3.0 + STEP / 2, STEP), 10)
+    u = np.full((len(t), 4), hover)
+    u[(t >= 1.0) & (t < 2.0)] *= 1.1
+    u[(t >= 2.0) & (t < 2.1), 0] *= 1.02
+    return ["time", "u1", "u2", "u3", "u4"], np.column_stack([t, u])
+
+
+def _controller_inputs(native_bin, ssp, workdir):
+    """The measurements of the paper's closed loop (first leg of the square), sampled every STEP:
+    the controller sees a vehicle flying away from the hover reference it keeps by default."""
+    flight = os.path.join(workdir, "closed_loop.csv")
+    subprocess.run([native_bin, "--ssp", ssp, "--stop-time", "10", "--out", flight], check=True, capture_output=True)
+    names, data = _read_csv(flight)
+    measured = ["x", "y", "z", "vx", "vy", "vz", "theta", "phi", "psi", "theta_dot", "phi_dot", "psi_dot"]
+    every = int(round(STEP / (data[1, 0] - data[0, 0])))
+    rows = data[::every]
+    return ["time"] + measured, np.column_stack([np.round(rows[:, 0], 10)] + [rows[:, names.index(n)] for n in measured])
+
+
+def write_bundle(dist, out, native_bin, root):
+    """Writes the bundle for the FMUs in `dist` into `out`; returns the model folders written."""
+    ssp = os.path.join(dist, "PaperExperiment.ssp")
+    cases = {
+        "QuadrotorPlant": lambda work: _plant_inputs(_hover_pwm(dist)),
+        "MixingAdaptiveController": lambda work: _controller_inputs(native_bin, ssp, work),
+    }
+    version = _version(root)
+    written = []
+    work = os.path.join(out, ".work")
+    os.makedirs(work, exist_ok=True)
+    for model, make_inputs in cases.items():
+        fmu = os.path.join(dist, f"{model}.fmu")
+        if not os.path.isfile(fmu):
+            raise UserError(f"FMU not found: {fmu} (build it with packaging/build_fmus.sh)")
+        names, inputs = make_inputs(work)
+        stop = float(inputs[-1, 0])
+        in_csv = os.path.join(work, f"{model}_in.csv")
+        ref_csv = os.path.join(work, f"{model}_ref.csv")
+        _write_csv(in_csv, names, inputs)
+        p = subprocess.run([native_bin, "--fmu", fmu, "--inputs", in_csv, "--step", repr(STEP),
+                            "--stop-time", repr(stop), "--out", ref_csv], capture_output=True, text=True)
+        if p.returncode != 0:
+            raise UserError(f"the reference run of {model} failed: {p.stderr.strip()}")
+        for platform in PLATFORMS:
+            folder = os.path.join(out, "fmus", "2.0", "cs", platform, TOOL, version, model)
+            os.makedirs(folder, exist_ok=True)
+            shutil.copy(fmu, folder)
+            shutil.copy(in_csv, folder)
+            shutil.copy(ref_csv, folder)
+            with open(os.path.join(folder, f"{model}_ref.opt"), "w") as f:
+                f.write(f"StepSize,{STEP!r}\nStartTime,0.0\nStopTime,{stop!r}\nRelTol,1e-06\n")
+            with open(os.path.join(folder, "ReadMe.md"), "w") as f:
+                f.write(_readme(model, platform, version, stop))
+            written.append(folder)
+    shutil.rmtree(work)
+    return written
+
+
+def _hover_pwm(dist):
+    from fmpy import read_model_description
+
+    md = read_model_description(os.path.join(dist, "QuadrotorPlant.fmu"))
+    return float(next(v.start for v in md.modelVariables if v.name == "u1"))
+
+
+def _readme(model, platform, version, stop):
+    what = {
+        "QuadrotorPlant": "the plant alone under PWM inputs: hover, a 10 % climb step at 1 s, a "
+        "2 % pulse on rotor 1 from 2.0 to 2.1 s, then hover",
+        "MixingAdaptiveController": "the controller alone on the measurements recorded from the "
+        "paper's closed loop (first 10 s), its references at their start values",
+    }[model]
+    return f"""# {model} ({TOOL} {version}, {platform})
+
+FMI 2.0 co-simulation FMU from the {TOOL} project, for importer tests.
+
+- Case: {what}.
+- Simulate from 0 to {stop:g} s with a fixed communication step of {STEP:g} s, inputs from
+  `{model}_in.csv` held over each step, all other variables at their start values.
+- `{model}_ref.csv` was computed by the project's native Rust master (the `fmi` crate) with the
+  linux64 binary; the win64 binary flies the same closed loop to within 1e-6 of each signal's
+  scale (libm differs), far inside the validation band.
+- Validate with `python -m cosim crosscheck RESULT.csv --reference <this folder>` (the
+  cross-check's rules: a band 10 % of each signal's range high and 21 samples wide; more than
+  10 % of the samples outside it fails).
+"""
+
+
+def _band_outliers(t, y, t_ref, y_ref, t_start, t_stop, num=1000, width=21, height=0.1):
+    """Fraction of the result's samples outside the band around the reference."""
+    t_band = np.linspace(t_start, t_stop, num)
+    keep = np.concatenate(([True], np.diff(t_ref) > 0))
+    y_band = np.interp(t_band, t_ref[keep], y_ref[keep])
+    lo, hi = float(np.min(y_band)), float(np.max(y_band))
+    if lo == hi:
+        w = 0.5 if lo == 0 else abs(lo) * height
+    else:
+        w = (hi - lo) * height
+    half = width // 2
+    padded = np.pad(y_band, half, mode="symmetric")
+    windows = np.lib.stride_tricks.sliding_window_view(padded, width)
+    y_min = windows.min(axis=1) - w
+    y_max = windows.max(axis=1) + w
+    inside = (t > t_band[0]) & (t < t_band[-1])
+    out = ((y < np.interp(t, t_band, y_min)) | (y > np.interp(t, t_band, y_max))) & inside
+    return float(np.sum(out)) / len(out)
+
+
+def check(result_csv, reference):
+    """Problems of `result_csv` against a bundle folder (or a _ref.csv beside its _ref.opt): an
+    empty list when it passes."""
+    if os.path.isdir(reference):
+        refs = [f for f in os.listdir(reference) if f.endswith("_ref.csv")]
+        if len(refs) != 1:
+            raise UserError(f"{reference}: expected one *_ref.csv, found {refs or 'none'}")
+        reference = os.path.join(reference, refs[0])
+    opt_path = reference[: -len("_ref.csv")] + "_ref.opt"
+    if not os.path.isfile(reference) or not os.path.isfile(opt_path):
+        raise UserError(f"reference not found: {reference} with {opt_path}")
+    with open(opt_path) as f:
+        opts = {k.strip(): float(v) for k, v in (line.split(",", 1) for line in f if "," in line)}
+    t_start, t_stop = opts["StartTime"], opts["StopTime"]
+    ref_names, ref = _read_csv(reference)
+    if not os.path.isfile(result_csv):
+        raise UserError(f"result not found: {result_csv}")
+    names, res = _read_csv(result_csv)
+    if res.shape[0] < 2:
+        return ["the result must have at least two samples"]
+    t = res[:, 0]
+    if t[0] > t_start:
+        return [f"the result starts at {t[0]:g} s, after the start time {t_start:g} s"]
+    if t[-1] < t_stop:
+        return [f"the result ends at {t[-1]:g} s, before the stop time {t_stop:g} s"]
+    missing = [n for n in ref_names[1:] if n not in names]
+    if missing:
+        return [f"variable '{n}' is missing" for n in missing]
+    problems = []
+    for i, name in enumerate(ref_names[1:], start=1):
+        share = _band_outliers(t, res[:, names.index(name)], ref[:, 0], ref[:, i], t_start, t_stop)
+        if share > 0.1:
+            problems.append(f"'{name}': {share:.0%} of the samples are outside the band (at most 10 %)")
+    return problems
