@@ -141,6 +141,19 @@ fn overflowing_values_are_refused_not_iterated_forever() {
         controller_error(|c| c.sample_period = 1e100).0,
         "sample_period"
     );
-    assert!(!controller_error(|c| c.vehicle.l = 1e308).0.is_empty());
-    assert!(!controller_error(|c| c.subsets[0][1] = 1e308).0.is_empty());
+    // Physically meaningless values are refused by their range, naming the field and the range.
+    assert_eq!(
+        controller_error(|c| c.vehicle.l = 1e308),
+        (
+            "vehicle.l".into(),
+            "1e308 is outside the allowed range [0.001, 10.0]".into()
+        )
+    );
+    assert_eq!(
+        controller_error(|c| c.subsets[0][1] = 1e308),
+        (
+            "subsets[0]".into(),
+            "1e308 is outside the allowed range [0.0, 1000000.0]".into()
+        )
+    );
 }

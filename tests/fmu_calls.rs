@@ -7,7 +7,7 @@ use std::ffi::{c_int, CString};
 use std::ptr;
 
 use fmi2::types::FmuStatePtr;
-use fmi2_description::model::{StartValue, VarType};
+use fmi2_description::model::{Causality, StartValue, VarType};
 use fmu_support::*;
 
 const H: f64 = 1e-3;
@@ -270,9 +270,12 @@ fn zero_length_value_arrays_are_ok() {
 fn reads_before_initialization_return_xml_start_values() {
     for fmu in both() {
         let i = Instance::new(fmu);
-        let mut checked = 0;
         for v in fmu.variables() {
             let vr = v.value_reference;
+            // FMI 2.0: every input and parameter declares a start value, so none is skipped.
+            if matches!(v.causality, Causality::Input | Causality::Parameter) {
+                assert!(v.start().is_some(), "{}: {} has no start", fmu.id, v.name);
+            }
             match v.start() {
                 Some(StartValue::Real(s)) => {
                     assert_eq!(i.get_real(vr), s, "{}: {}", fmu.id, v.name);
@@ -292,9 +295,7 @@ fn reads_before_initialization_return_xml_start_values() {
                 Some(StartValue::String(_)) => panic!("no String variables expected"),
                 None => continue,
             }
-            checked += 1;
         }
-        assert!(checked > 20, "{}: only {checked} start values", fmu.id);
         // Same in initialization mode.
         i.expect(i.setup(0.0, None), OK, "fmi2SetupExperiment");
         i.expect(i.enter(), OK, "fmi2EnterInitializationMode");
@@ -324,7 +325,25 @@ fn every_declared_variable_is_readable_after_init_and_after_each_step() {
                     let x = i.get_real(vr);
                     assert!(x.is_finite(), "{}: {} = {x}", fmu.id, v.name);
                 }
-                VarType::Integer => assert!(i.get_integers(&[vr]).is_ok()),
+                VarType::Integer => {
+                    // The integer variables are parameters: after init and steps they still
+                    // read as set (here: their start values), within their declared range.
+                    let x = i.get_integers(&[vr]).unwrap()[0];
+                    let int = v.integer.as_ref().unwrap();
+                    assert_eq!(Some(x), int.start, "{}: {}", fmu.id, v.name);
+                    assert!(
+                        int.min.is_none_or(|m| x >= m),
+                        "{}: {} = {x}",
+                        fmu.id,
+                        v.name
+                    );
+                    assert!(
+                        int.max.is_none_or(|m| x <= m),
+                        "{}: {} = {x}",
+                        fmu.id,
+                        v.name
+                    );
+                }
                 VarType::Boolean => {
                     let b = i.get_booleans(&[vr]).unwrap()[0];
                     assert!(b == 0 || b == 1, "{}: {} = {b}", fmu.id, v.name);

@@ -51,7 +51,8 @@ pub fn dist_dir() -> PathBuf {
     project_root().join("dist")
 }
 
-/// `dist/<id>.fmu`, or a failure that says how to make it.
+/// `dist/<id>.fmu`, or a failure that says how to make it. Refuses a stale dist/ (see
+/// [`assert_dist_is_fresh`]): these tests are of what the sources build, not of an old package.
 pub fn fmu_path(id: &str) -> PathBuf {
     let p = dist_dir().join(format!("{id}.fmu"));
     assert!(
@@ -61,7 +62,96 @@ pub fn fmu_path(id: &str) -> PathBuf {
         p.display(),
         project_root().display()
     );
+    static FRESH: OnceLock<()> = OnceLock::new();
+    FRESH.get_or_init(assert_dist_is_fresh);
     p
+}
+
+/// Newest modification time of the files under `dir`.
+fn newest_under(dir: &Path) -> std::time::SystemTime {
+    let mut newest = std::time::SystemTime::UNIX_EPOCH;
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return newest;
+    };
+    for entry in entries.flatten() {
+        let path = entry.path();
+        let time = if path.is_dir() {
+            newest_under(&path)
+        } else {
+            entry
+                .metadata()
+                .and_then(|m| m.modified())
+                .unwrap_or(newest)
+        };
+        newest = newest.max(time);
+    }
+    newest
+}
+
+/// dist/ must hold what the sources build now: every model description in dist/ equals its
+/// source, every packaged linux64 binary equals the release build, and that build is newer than
+/// every source it comes from (the core, the fmi2 layer, the bindings, the model descriptions).
+pub fn assert_dist_is_fresh() {
+    let root = project_root();
+    let stale = |why: String| -> ! {
+        panic!("dist/ is stale ({why}): run packaging/build_fmus.sh to rebuild and repackage")
+    };
+    let mut sources = vec![
+        root.join("src"),
+        root.join("crates/fmi2/src"),
+        root.join("modelDescription"),
+    ];
+    for entry in std::fs::read_dir(root.join("crates"))
+        .expect("crates/")
+        .flatten()
+    {
+        let name = entry.file_name();
+        if name.to_string_lossy().starts_with("fmu-") {
+            sources.push(entry.path().join("src"));
+        }
+    }
+    let newest_source = sources.iter().map(|d| newest_under(d)).max().unwrap();
+    for xml in std::fs::read_dir(root.join("modelDescription"))
+        .expect("modelDescription/")
+        .flatten()
+    {
+        let text = std::fs::read_to_string(xml.path()).unwrap();
+        let md = fmi2_description::parse(&text).unwrap();
+        let id = md.co_simulation.as_ref().unwrap().model_identifier.clone();
+        let archive = read_zip(&dist_dir().join(format!("{id}.fmu")));
+        let entry = |name: &str| archive.iter().find(|e| e.name == name).map(|e| &e.data);
+        if entry("modelDescription.xml").map(|d| d.as_slice()) != Some(text.as_bytes()) {
+            stale(format!(
+                "dist/{id}.fmu has another modelDescription.xml than modelDescription/"
+            ));
+        }
+        let mut snake = String::new();
+        for (i, ch) in id.chars().enumerate() {
+            if ch.is_ascii_uppercase() && i > 0 {
+                snake.push('_');
+            }
+            snake.push(ch.to_ascii_lowercase());
+        }
+        let built = root.join(format!("target/release/lib{snake}.so"));
+        let Ok(bytes) = std::fs::read(&built) else {
+            stale(format!("{} is missing", built.display()))
+        };
+        if entry(&format!("binaries/linux64/{id}.so")) != Some(&bytes) {
+            stale(format!(
+                "dist/{id}.fmu holds another binary than {}",
+                built.display()
+            ));
+        }
+        let built_at = std::fs::metadata(&built)
+            .and_then(|m| m.modified())
+            .unwrap();
+        if built_at < newest_source {
+            stale(format!(
+                "a source changed after {} was built",
+                built.display()
+            ));
+        }
+    }
 }
 
 /// One entry of a zip archive, as stored.
