@@ -38,7 +38,7 @@ fn run(cmd: &mut Command) -> String {
 
 #[test]
 fn archive_has_model_description_at_root_and_only_safe_forward_slash_names() {
-    for id in IDS {
+    for &id in ids() {
         let entries = read_zip(&fmu_path(id));
         let names: Vec<&str> = entries.iter().map(|e| e.name.as_str()).collect();
         assert!(
@@ -67,7 +67,7 @@ fn archive_has_model_description_at_root_and_only_safe_forward_slash_names() {
 
 #[test]
 fn archive_entries_are_stored_or_deflated_plain_files() {
-    for id in IDS {
+    for &id in ids() {
         for e in read_zip(&fmu_path(id)) {
             assert!(
                 matches!(
@@ -86,7 +86,7 @@ fn archive_entries_are_stored_or_deflated_plain_files() {
 
 #[test]
 fn archive_has_binary_named_after_model_identifier_without_lib_prefix() {
-    for id in IDS {
+    for &id in ids() {
         let entries = read_zip(&fmu_path(id));
         let binaries: Vec<&str> = entries
             .iter()
@@ -113,7 +113,7 @@ fn archive_has_binary_named_after_model_identifier_without_lib_prefix() {
 
 #[test]
 fn archive_has_documentation_index_and_license() {
-    for id in IDS {
+    for &id in ids() {
         let entries = read_zip(&fmu_path(id));
         let index = entries
             .iter()
@@ -173,7 +173,7 @@ fn exported_symbols(so: &Path) -> BTreeSet<String> {
 fn binary_exports_exactly_the_fmi2_common_and_cs_functions() {
     assert_eq!(FMI2_CS_FUNCTIONS.len(), 34);
     let expected: BTreeSet<String> = FMI2_CS_FUNCTIONS.iter().map(|s| s.to_string()).collect();
-    for id in IDS {
+    for &id in ids() {
         let dir = unzipped(id);
         let got = exported_symbols(&so_in(dir.path(), id));
         let missing: Vec<_> = expected.difference(&got).collect();
@@ -194,7 +194,7 @@ fn binary_needs_only_libc_libm_ld_linux_and_libgcc_s() {
         "ld-linux-x86-64.so.2",
         "libgcc_s.so.1",
     ];
-    for id in IDS {
+    for &id in ids() {
         let dir = unzipped(id);
         let so = so_in(dir.path(), id);
         let needed: Vec<String> = run(Command::new("readelf").arg("-d").arg(&so))
@@ -221,7 +221,7 @@ fn binary_needs_only_libc_libm_ld_linux_and_libgcc_s() {
 
 #[test]
 fn model_description_in_archive_equals_source_xml() {
-    for id in IDS {
+    for &id in ids() {
         let entries = read_zip(&fmu_path(id));
         let inside = &entries
             .iter()
@@ -239,7 +239,7 @@ fn model_description_in_archive_equals_source_xml() {
 
 #[test]
 fn model_description_validates_without_problems() {
-    for fmu in both() {
+    for fmu in all() {
         let problems = fmi2_description::validate(&fmu.md);
         assert!(problems.is_empty(), "{}: {problems:#?}", fmu.id);
         assert_eq!(fmu.md.fmi_version, "2.0");
@@ -248,7 +248,7 @@ fn model_description_validates_without_problems() {
 
 #[test]
 fn model_description_guid_is_the_interface_guid() {
-    for fmu in both() {
+    for fmu in all() {
         assert_eq!(
             fmu.md.guid,
             fmi2_description::interface_guid(&fmu.md),
@@ -260,7 +260,7 @@ fn model_description_guid_is_the_interface_guid() {
 
 #[test]
 fn guid_changes_with_the_interface_and_not_with_documentation() {
-    for fmu in both() {
+    for fmu in all() {
         let guid = fmi2_description::interface_guid(&fmu.md);
         let mut doc = fmu.md.clone();
         doc.description = Some("another description".into());
@@ -279,7 +279,7 @@ fn guid_changes_with_the_interface_and_not_with_documentation() {
 
 #[test]
 fn model_structure_outputs_are_exactly_the_outputs_with_explicit_dependencies() {
-    for fmu in both() {
+    for fmu in all() {
         let vars = fmu.variables();
         let expected: Vec<usize> = vars
             .iter()
@@ -325,7 +325,7 @@ fn model_structure_outputs_are_exactly_the_outputs_with_explicit_dependencies() 
 
 #[test]
 fn inputs_have_start_values_and_no_initial() {
-    for fmu in both() {
+    for fmu in all() {
         for v in fmu.vars_with(Causality::Input) {
             assert!(
                 v.start().is_some(),
@@ -355,7 +355,7 @@ fn inputs_have_start_values_and_no_initial() {
 
 #[test]
 fn capability_flags_are_declared_as_importers_need() {
-    for fmu in both() {
+    for fmu in all() {
         let cs = fmu.md.co_simulation.as_ref().unwrap();
         // Each "true" flag is exercised by tests/fmu_calls.rs (variable steps, FMU state,
         // serialisation) and fmu_resources.rs (several instances per process).

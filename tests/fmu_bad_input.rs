@@ -125,7 +125,7 @@ fn controller_subsets_not_covering_omega_fail_at_exit_initialization_naming_omeg
 
 #[test]
 fn after_refused_calls_and_reset_both_fmus_run_normally() {
-    for fmu in both() {
+    for fmu in all() {
         let i = Instance::new(fmu);
         let input = if fmu.id == CONTROLLER { "theta" } else { "u1" };
         i.expect(i.set_real_named("Jx", -1.0), ERROR, "fmi2SetReal(Jx)");
@@ -145,7 +145,7 @@ fn after_refused_calls_and_reset_both_fmus_run_normally() {
 
 /// Every call path, good and bad, of both FMUs, with debug logging on and off.
 fn noisy_scenario() {
-    for fmu in both() {
+    for fmu in all() {
         for logging_on in [false, true] {
             let opts = || Opts {
                 name: "quiet %s check",

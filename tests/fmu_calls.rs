@@ -26,7 +26,7 @@ fn tweakable_parameter(fmu: &Fmu) -> (&'static str, f64) {
 
 #[test]
 fn export_list_resolves_and_versions_are_fmi_2_0_default() {
-    for fmu in both() {
+    for fmu in all() {
         // Loading resolved every name of FMI2_CS_FUNCTIONS with its C type.
         assert_eq!(FMI2_CS_FUNCTIONS.len(), 34);
         assert_eq!(fmu.version(), "2.0", "{}", fmu.id);
@@ -40,7 +40,7 @@ fn export_list_resolves_and_versions_are_fmi_2_0_default() {
 
 #[test]
 fn instantiate_with_wrong_guid_returns_null_and_logs_why() {
-    for fmu in both() {
+    for fmu in all() {
         let sink = Sink::new();
         // '%' and '#' in user text must arrive literally (the FMU passes "%s", msg).
         let guid = c"{wrong-guid-%d%x%%#}";
@@ -67,7 +67,7 @@ fn instantiate_with_wrong_guid_returns_null_and_logs_why() {
 
 #[test]
 fn instantiate_with_null_or_empty_name_returns_null_and_logs_why() {
-    for fmu in both() {
+    for fmu in all() {
         let guid = CString::new(fmu.guid()).unwrap();
         let sink = Sink::new();
         let c = fmu.instantiate_raw(None, CS, Some(&guid), None, &sink, false);
@@ -82,7 +82,7 @@ fn instantiate_with_null_or_empty_name_returns_null_and_logs_why() {
 
 #[test]
 fn instantiate_model_exchange_or_unknown_type_returns_null() {
-    for fmu in both() {
+    for fmu in all() {
         let guid = CString::new(fmu.guid()).unwrap();
         let sink = Sink::new();
         let c = fmu.instantiate_raw(Some(c"me"), ME, Some(&guid), None, &sink, true);
@@ -100,7 +100,7 @@ fn instantiate_model_exchange_or_unknown_type_returns_null() {
 
 #[test]
 fn instantiate_without_callbacks_or_logger_returns_null() {
-    for fmu in both() {
+    for fmu in all() {
         let guid = CString::new(fmu.guid()).unwrap();
         // SAFETY: NULL callbacks must be refused, not dereferenced.
         let c = unsafe {
@@ -128,7 +128,7 @@ fn instantiate_without_callbacks_or_logger_returns_null() {
 
 #[test]
 fn illegal_call_sequences_return_error_and_log_illegal_call_sequence() {
-    for fmu in both() {
+    for fmu in all() {
         let i = Instance::new(fmu);
         i.expect(i.step(0.0, H), ERROR, "fmi2DoStep before init");
         i.assert_logged(
@@ -166,7 +166,7 @@ fn illegal_call_sequences_return_error_and_log_illegal_call_sequence() {
 
 #[test]
 fn fixed_parameters_cannot_be_set_after_initialization() {
-    for fmu in both() {
+    for fmu in all() {
         let (name, value) = tweakable_parameter(fmu);
         let i = Instance::new(fmu);
         i.init();
@@ -189,7 +189,7 @@ fn fixed_parameters_cannot_be_set_after_initialization() {
 
 #[test]
 fn inputs_and_parameters_set_before_setup_experiment_are_accepted() {
-    for fmu in both() {
+    for fmu in all() {
         for stop in [None, Some(93.0)] {
             let i = Instance::new(fmu);
             let (name, value) = tweakable_parameter(fmu);
@@ -212,7 +212,7 @@ fn inputs_and_parameters_set_before_setup_experiment_are_accepted() {
 
 #[test]
 fn unknown_value_references_give_error() {
-    for fmu in both() {
+    for fmu in all() {
         let i = Instance::new(fmu);
         let bad = fmu.unknown_vr();
         let good = fmu.vrs(VarType::Real)[0];
@@ -240,7 +240,7 @@ fn unknown_value_references_give_error() {
 
 #[test]
 fn zero_length_value_arrays_are_ok() {
-    for fmu in both() {
+    for fmu in all() {
         let i = Instance::new(fmu);
         let api = &fmu.api;
         for phase in 0..2 {
@@ -268,7 +268,7 @@ fn zero_length_value_arrays_are_ok() {
 
 #[test]
 fn reads_before_initialization_return_xml_start_values() {
-    for fmu in both() {
+    for fmu in all() {
         let i = Instance::new(fmu);
         for v in fmu.variables() {
             let vr = v.value_reference;
@@ -309,7 +309,7 @@ fn reads_before_initialization_return_xml_start_values() {
 
 #[test]
 fn every_declared_variable_is_readable_after_init_and_after_each_step() {
-    for fmu in both() {
+    for fmu in all() {
         let i = Instance::new(fmu);
         let n = fmu.variables().len();
         assert_eq!(i.snapshot().len(), n);
@@ -356,7 +356,7 @@ fn every_declared_variable_is_readable_after_init_and_after_each_step() {
 
 #[test]
 fn messages_arrive_literally_with_instance_name_environment_and_declared_category() {
-    for fmu in both() {
+    for fmu in all() {
         let name = "inst %s%d%x%%# ü";
         let a = Instance::with(
             fmu,
@@ -405,7 +405,7 @@ fn messages_arrive_literally_with_instance_name_environment_and_declared_categor
 
 #[test]
 fn errors_are_logged_with_debug_logging_off_and_events_only_when_on() {
-    for fmu in both() {
+    for fmu in all() {
         let quiet = Instance::new(fmu);
         quiet.init();
         assert!(
@@ -455,7 +455,7 @@ fn errors_are_logged_with_debug_logging_off_and_events_only_when_on() {
 
 #[test]
 fn do_step_rejects_non_positive_step_sizes() {
-    for fmu in both() {
+    for fmu in all() {
         let i = Instance::new(fmu);
         i.init();
         for h in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
@@ -470,7 +470,7 @@ fn do_step_rejects_non_positive_step_sizes() {
 
 #[test]
 fn do_step_rejects_a_communication_point_that_does_not_continue() {
-    for fmu in both() {
+    for fmu in all() {
         let i = Instance::new(fmu);
         i.init();
         i.expect(i.step(0.5, H), ERROR, "fmi2DoStep(t = 0.5) at start");
@@ -491,7 +491,7 @@ fn do_step_rejects_a_communication_point_that_does_not_continue() {
 
 #[test]
 fn normal_path_returns_exactly_fmi2_ok() {
-    for fmu in both() {
+    for fmu in all() {
         let i = Instance::with(
             fmu,
             Opts {
@@ -542,7 +542,7 @@ fn scripted_run(i: &Instance) -> Vec<Vec<u64>> {
 
 #[test]
 fn reset_restores_start_values_and_a_second_run_reproduces_the_first_bit_for_bit() {
-    for fmu in both() {
+    for fmu in all() {
         let i = Instance::new(fmu);
         let start = i.snapshot();
         let first = scripted_run(&i);
@@ -567,7 +567,7 @@ fn reset_restores_start_values_and_a_second_run_reproduces_the_first_bit_for_bit
 
 #[test]
 fn fmu_state_get_step_set_step_reproduces() {
-    for fmu in both() {
+    for fmu in all() {
         let i = Instance::new(fmu);
         i.init();
         i.run(0.0, H, 10, 0.0);
@@ -595,7 +595,7 @@ fn fmu_state_get_step_set_step_reproduces() {
 
 #[test]
 fn serialized_state_restored_into_a_fresh_instance_gives_identical_outputs() {
-    for fmu in both() {
+    for fmu in all() {
         let a = Instance::new(fmu);
         a.init();
         a.run(0.0, H, 15, 0.5);
@@ -628,7 +628,7 @@ fn serialized_state_restored_into_a_fresh_instance_gives_identical_outputs() {
 
 #[test]
 fn corrupted_truncated_and_foreign_state_buffers_give_error() {
-    for fmu in both() {
+    for fmu in all() {
         let i = Instance::new(fmu);
         i.init();
         i.run(0.0, H, 3, 0.0);
@@ -690,7 +690,7 @@ fn corrupted_truncated_and_foreign_state_buffers_give_error() {
 
 #[test]
 fn freeing_a_null_state_is_harmless() {
-    for fmu in both() {
+    for fmu in all() {
         let i = Instance::new(fmu);
         let mut s: FmuStatePtr = ptr::null_mut();
         // SAFETY: pointer to a NULL state.
@@ -707,7 +707,7 @@ fn freeing_a_null_state_is_harmless() {
 
 #[test]
 fn unsupported_calls_return_error_or_discard_with_a_message() {
-    for fmu in both() {
+    for fmu in all() {
         let i = Instance::new(fmu);
         i.init();
         i.expect(i.step(0.0, H), OK, "fmi2DoStep");
@@ -773,7 +773,7 @@ fn unsupported_calls_return_error_or_discard_with_a_message() {
 
 #[test]
 fn calls_with_a_null_or_foreign_component_are_refused() {
-    for fmu in both() {
+    for fmu in all() {
         // SAFETY: NULL components must be refused without dereferencing.
         unsafe {
             assert_eq!((fmu.api.do_step)(ptr::null_mut(), 0.0, H, 1), ERROR);
@@ -802,7 +802,7 @@ fn calls_with_a_null_or_foreign_component_are_refused() {
 
 #[test]
 fn do_step_past_a_defined_stop_time_returns_error() {
-    for fmu in both() {
+    for fmu in all() {
         let i = Instance::new(fmu);
         i.expect(
             i.setup(0.0, Some(2.0 * H)),

@@ -74,15 +74,15 @@ fn cycle(fmu: &'static Fmu, k: usize) {
 
 #[test]
 fn two_thousand_instantiate_free_cycles_leak_no_memory_fds_or_threads() {
-    let fmus = both();
+    let fmus = all();
     for k in 0..WARM_UP {
-        for f in fmus {
+        for &f in &fmus {
             cycle(f, k);
         }
     }
     let (rss0, fds0, threads0) = (rss_bytes(), open_fds(), threads());
     for k in 0..CYCLES {
-        for f in fmus {
+        for &f in &fmus {
             cycle(f, k);
         }
     }

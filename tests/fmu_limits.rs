@@ -89,7 +89,7 @@ fn settable_reals(fmu: &Fmu) -> Vec<&fmi2_description::model::ScalarVariable> {
 
 #[test]
 fn declared_min_max_are_the_core_ranges() {
-    for fmu in both() {
+    for fmu in all() {
         for v in settable_reals(fmu) {
             let r = v.real.as_ref().unwrap();
             let want = core_range(fmu.id, &v.name);
@@ -108,7 +108,7 @@ fn declared_min_max_are_the_core_ranges() {
 
 #[test]
 fn each_fmu_accepts_exactly_its_declared_range_at_set_real() {
-    for fmu in both() {
+    for fmu in all() {
         let i = Instance::new(fmu);
         for v in settable_reals(fmu) {
             let r = v.real.as_ref().unwrap();

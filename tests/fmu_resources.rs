@@ -20,7 +20,7 @@ fn reference_run(fmu: &'static Fmu, seed: f64) -> Vec<Vec<u64>> {
 #[test]
 fn concurrent_instances_on_threads_equal_serial_results() {
     let seeds = [0.0, 1.0, 2.5, 4.0];
-    let jobs: Vec<(&'static Fmu, f64)> = both()
+    let jobs: Vec<(&'static Fmu, f64)> = all()
         .into_iter()
         .flat_map(|f| seeds.iter().map(move |&s| (f, s)))
         .collect();
@@ -54,7 +54,7 @@ fn concurrent_instances_on_threads_equal_serial_results() {
 
 #[test]
 fn instantiate_on_one_thread_step_on_another_free_on_a_third() {
-    for fmu in both() {
+    for fmu in all() {
         let expected = reference_run(fmu, 3.0);
         let inst = thread::spawn(move || {
             let i = Instance::new(fmu);
@@ -80,8 +80,8 @@ fn instantiate_on_one_thread_step_on_another_free_on_a_third() {
 }
 
 #[test]
-fn both_fmus_are_loaded_into_one_process_at_once() {
-    let [c, p] = both();
+fn the_controller_and_plant_fmus_are_loaded_into_one_process_at_once() {
+    let (c, p) = (controller(), plant());
     assert_ne!(c.api.do_step as usize, p.api.do_step as usize);
     assert_ne!(c.api.instantiate as usize, p.api.instantiate as usize);
     let alone_c = reference_run(c, 0.0);
@@ -136,7 +136,7 @@ fn resource_location_uris_with_spaces_plus_escapes_and_non_ascii_are_accepted() 
         format!("file://localhost{}", &encoded[7..]), // with host
         format!("{encoded}/"),                        // trailing slash
     ];
-    for fmu in both() {
+    for fmu in all() {
         for uri in &uris {
             let i = instantiate_with_uri(fmu, uri);
             let want = if uri.ends_with('/') {

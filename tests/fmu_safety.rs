@@ -473,7 +473,7 @@ fn item8_initial_unknowns_change_only_with_their_declared_dependencies() {
 
 #[test]
 fn item10_set_real_with_one_bad_value_changes_nothing() {
-    for fmu in both() {
+    for fmu in all() {
         let (good_input, bad_input) = if fmu.id == CONTROLLER {
             ("x", "vx")
         } else {

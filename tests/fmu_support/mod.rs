@@ -29,7 +29,33 @@ pub const CS: c_int = 1;
 
 pub const CONTROLLER: &str = "MixingAdaptiveController";
 pub const PLANT: &str = "QuadrotorPlant";
-pub const IDS: [&str; 2] = [CONTROLLER, PLANT];
+
+/// The model identifier of every model description in modelDescription/, sorted. The suites
+/// run on all of them, so a new FMU is tested without an edit here.
+pub fn ids() -> &'static [&'static str] {
+    static IDS: OnceLock<Vec<&'static str>> = OnceLock::new();
+    IDS.get_or_init(|| {
+        let dir = project_root().join("modelDescription");
+        let mut ids: Vec<&'static str> = std::fs::read_dir(&dir)
+            .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+            .flatten()
+            .filter(|e| e.path().extension().is_some_and(|x| x == "xml"))
+            .map(|e| {
+                let text = std::fs::read_to_string(e.path()).unwrap();
+                let md = fmi2_description::parse(&text)
+                    .unwrap_or_else(|err| panic!("{}: {err}", e.path().display()));
+                let id = md
+                    .co_simulation
+                    .expect("a co-simulation model")
+                    .model_identifier;
+                &*Box::leak(id.into_boxed_str())
+            })
+            .collect();
+        ids.sort_unstable();
+        assert!(ids.len() >= 2, "modelDescription/ has {ids:?}");
+        ids
+    })
+}
 
 pub fn status_name(s: c_int) -> &'static str {
     match s {
@@ -311,14 +337,15 @@ fn load(id: &'static str) -> Fmu {
     }
 }
 
+/// The FMU of `id` (one of [`ids`]), loaded on first use and kept for the process.
 pub fn fmu(id: &str) -> &'static Fmu {
-    static CONTROLLER_FMU: OnceLock<Fmu> = OnceLock::new();
-    static PLANT_FMU: OnceLock<Fmu> = OnceLock::new();
-    match id {
-        CONTROLLER => CONTROLLER_FMU.get_or_init(|| load(CONTROLLER)),
-        PLANT => PLANT_FMU.get_or_init(|| load(PLANT)),
-        _ => panic!("unknown FMU {id}"),
-    }
+    static LOADED: OnceLock<Vec<OnceLock<Fmu>>> = OnceLock::new();
+    let slots = LOADED.get_or_init(|| ids().iter().map(|_| OnceLock::new()).collect());
+    let i = ids()
+        .iter()
+        .position(|known| *known == id)
+        .unwrap_or_else(|| panic!("unknown FMU {id} (modelDescription/ has {:?})", ids()));
+    slots[i].get_or_init(|| load(ids()[i]))
 }
 
 pub fn controller() -> &'static Fmu {
@@ -329,17 +356,17 @@ pub fn plant() -> &'static Fmu {
     fmu(PLANT)
 }
 
-pub fn both() -> [&'static Fmu; 2] {
-    [controller(), plant()]
+/// Every packaged FMU (one per model description).
+pub fn all() -> Vec<&'static Fmu> {
+    ids().iter().map(|id| fmu(id)).collect()
 }
 
 impl Fmu {
+    /// Another FMU of the project (the next one in [`ids`]): for the tests that hand one FMU's
+    /// pointers, GUID or states to another.
     pub fn other(&self) -> &'static Fmu {
-        if self.id == CONTROLLER {
-            plant()
-        } else {
-            controller()
-        }
+        let i = ids().iter().position(|id| *id == self.id).unwrap();
+        fmu(ids()[(i + 1) % ids().len()])
     }
 
     pub fn variables(&self) -> &[ScalarVariable] {

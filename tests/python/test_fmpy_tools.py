@@ -12,8 +12,23 @@ from conftest import CONTROLLER_FMU, PLANT_FMU, ROOT
 HOVER_PWM = 1.4 * 9.81 / (4 * 120)
 
 
-def test_fmpy_validate_finds_no_problem_in_either_fmu():
-    for fmu in (CONTROLLER_FMU, PLANT_FMU):
+def all_fmus():
+    """dist/<id>.fmu for every model description in modelDescription/ (a new FMU is validated
+    without an edit here)."""
+    import glob
+    import os
+    import xml.etree.ElementTree as ET
+
+    ids = sorted(ET.parse(p).getroot().find("CoSimulation").get("modelIdentifier")
+                 for p in glob.glob(os.path.join(ROOT, "modelDescription", "*.xml")))
+    assert len(ids) >= 2, ids
+    return [os.path.join(ROOT, "dist", f"{i}.fmu") for i in ids]
+
+
+def test_fmpy_validate_finds_no_problem_in_any_fmu():
+    fmus = all_fmus()
+    assert CONTROLLER_FMU in fmus and PLANT_FMU in fmus
+    for fmu in fmus:
         assert validate_fmu(fmu) == [], fmu
         cli = subprocess.run([f"{ROOT}/.venv/bin/fmpy", "validate", fmu], capture_output=True, text=True)
         assert cli.returncode == 0 and "No problems found" in cli.stdout, cli.stdout + cli.stderr
