@@ -116,3 +116,18 @@ def test_the_checker_fails_results_that_are_off(bundle, tmp_path):
     near = data.copy()
     near[:, z] += 0.05 * np.ptp(data[:, z])
     assert checker(write("near.csv", near), d).returncode == 0
+
+
+def test_the_bundle_in_dist_is_what_the_writer_makes_now(bundle):
+    """dist/cross-check (written by packaging/build_cross_check.sh in the test command) is
+    current and deterministic: the same files, byte for byte, as a fresh write."""
+    shipped = os.path.join(DIST, "cross-check")
+    assert os.path.isdir(shipped), f"{shipped} is missing: run packaging/build_cross_check.sh"
+
+    def files(root):
+        return sorted(os.path.relpath(os.path.join(d, f), root) for d, _, fs in os.walk(root) for f in fs)
+
+    assert files(shipped) == files(bundle)
+    for rel in files(bundle):
+        with open(os.path.join(shipped, rel), "rb") as a, open(os.path.join(bundle, rel), "rb") as b:
+            assert a.read() == b.read(), rel
