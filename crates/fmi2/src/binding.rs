@@ -2,11 +2,13 @@
 //! maps value references to fields once for both reading and writing.
 
 use crate::model::ModelError;
+use crate::number::Compact;
 
 /// The variables of a model, for naming one in a message (looked up only when there is an error,
 /// so the checks below cost nothing on the normal path).
 pub type Table = &'static [crate::VariableInfo];
 
+/// `shown` is the refused value; doubles come as [`Compact`] so that 1e300 reads as such.
 fn refuse(table: Table, vr: u32, shown: impl std::fmt::Display, rule: &str) -> ModelError {
     ModelError::new(format!("{} = {shown}: {rule}", name_of(table, vr)))
 }
@@ -16,7 +18,7 @@ pub fn finite(table: Table, vr: u32, v: f64) -> Result<f64, ModelError> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(refuse(table, vr, v, "must be a finite number"))
+        Err(refuse(table, vr, Compact(v), "must be a finite number"))
     }
 }
 
@@ -25,7 +27,7 @@ pub fn positive(table: Table, vr: u32, v: f64) -> Result<f64, ModelError> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
-        Err(refuse(table, vr, v, "must be a finite number > 0"))
+        Err(refuse(table, vr, Compact(v), "must be a finite number > 0"))
     }
 }
 
@@ -34,7 +36,7 @@ pub fn non_negative(table: Table, vr: u32, v: f64) -> Result<f64, ModelError> {
     if v.is_finite() && v >= 0.0 {
         Ok(v)
     } else {
-        Err(refuse(table, vr, v, "must be a finite number ≥ 0"))
+        Err(refuse(table, vr, Compact(v), "must be a finite number ≥ 0"))
     }
 }
 

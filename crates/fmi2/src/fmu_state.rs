@@ -13,9 +13,6 @@ use crate::state_machine::Phase;
 
 const MAGIC: &[u8; 8] = b"FMI2RSST";
 pub const FORMAT_VERSION: u16 = 1;
-/// Tag at the start of an in-memory snapshot, to refuse foreign pointers.
-const SNAPSHOT_TAG: u64 = 0x464d_4932_534e_4150; // "FMI2SNAP"
-
 /// What the layer keeps besides the model.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct LayerState {
@@ -37,65 +34,58 @@ impl LayerState {
     }
 }
 
+impl LayerState {
+    /// What every layer state reached through the calls meets: times finite, the stop time (if
+    /// any) finite and not before the start, the clock not before the start, no Fatal phase. A
+    /// restored state that does not is refused, naming the field (a recomputed CRC proves
+    /// nothing: with time = NaN every step would pass the continuity check).
+    pub fn check(&self) -> Result<(), String> {
+        use crate::number::Compact;
+        if self.phase == Phase::Fatal {
+            return Err("phase = Fatal: a state taken after a panic cannot be restored".into());
+        }
+        if !self.start_time.is_finite() {
+            return Err(format!(
+                "startTime = {}: must be finite",
+                Compact(self.start_time)
+            ));
+        }
+        if let Some(stop) = self.stop_time {
+            if !(stop.is_finite() && stop >= self.start_time) {
+                return Err(format!(
+                    "stopTime = {}: must be finite and >= startTime = {}",
+                    Compact(stop),
+                    Compact(self.start_time)
+                ));
+            }
+        }
+        if !(self.time.is_finite() && self.time >= self.start_time) {
+            return Err(format!(
+                "time = {}: must be finite and >= startTime = {}",
+                Compact(self.time),
+                Compact(self.start_time)
+            ));
+        }
+        Ok(())
+    }
+}
+
 impl Default for LayerState {
     fn default() -> Self {
         Self::new()
     }
 }
 
-/// An `fmi2FMUstate` points at one of these (boxed).
-#[repr(C)]
+/// What an `fmi2FMUstate` points at: the layer's and the model's state at one moment. Owned by
+/// the instance that made it ([`crate::owned_states::OwnedStates`]).
 pub struct Snapshot<M> {
-    tag: u64,
-    guid: &'static str,
     pub layer: LayerState,
     pub model: M,
 }
 
 impl<M: FmuModel> Snapshot<M> {
     pub fn new(layer: LayerState, model: M) -> Self {
-        Snapshot {
-            tag: SNAPSHOT_TAG,
-            guid: M::GUID,
-            layer,
-            model,
-        }
-    }
-
-    /// The snapshot behind an `fmi2FMUstate`, if it is one of ours for this model.
-    ///
-    /// # Safety
-    /// `p` is NULL or points to readable memory of at least a tag and a `&str`
-    /// (the importer hands back what fmi2GetFMUstate gave it).
-    pub unsafe fn from_ptr<'a>(p: *mut std::ffi::c_void) -> Option<&'a mut Snapshot<M>> {
-        if p.is_null() {
-            return None;
-        }
-        let s = p.cast::<Snapshot<M>>();
-        // SAFETY: tag and guid are the first fields of a repr(C) struct, shared
-        // by every Snapshot<_>; only after both match is the rest touched.
-        unsafe {
-            if (*s).tag != SNAPSHOT_TAG || (*s).guid != M::GUID {
-                return None;
-            }
-            Some(&mut *s)
-        }
-    }
-
-    pub fn into_ptr(self: Box<Self>) -> *mut std::ffi::c_void {
-        Box::into_raw(self).cast()
-    }
-
-    /// # Safety
-    /// `p` came from `into_ptr` for this `M` and is not used afterwards.
-    pub unsafe fn free(p: *mut std::ffi::c_void) {
-        let s = p.cast::<Snapshot<M>>();
-        // SAFETY: per contract; the tag is cleared first so a second free of the
-        // same pointer is refused by `from_ptr` while the memory is still mapped.
-        unsafe {
-            (*s).tag = 0;
-            drop(Box::from_raw(s));
-        }
+        Snapshot { layer, model }
     }
 }
 

@@ -7,6 +7,8 @@ use std::path::PathBuf;
 use crate::fmu_state::{self, LayerState, Snapshot};
 use crate::logger::{Category, Logger};
 use crate::model::{FmuModel, ModelError};
+use crate::number::{Compact, CompactOption};
+use crate::owned_states::OwnedStates;
 use crate::state_machine::{self as sm, Call, Phase};
 use crate::types::{FmuStatePtr, Status};
 use crate::variables::{self, causality_name, variability_name, VarType};
@@ -23,6 +25,8 @@ pub struct Instance<M: FmuModel> {
     resources: Option<PathBuf>,
     pub(crate) layer: LayerState,
     model: M,
+    /// FMU states handed out and not yet freed; dropped (freed) with the instance.
+    states: OwnedStates<M>,
 }
 
 impl<M: FmuModel> Instance<M> {
@@ -35,6 +39,7 @@ impl<M: FmuModel> Instance<M> {
             resources,
             layer: LayerState::new(),
             model,
+            states: OwnedStates::new(),
         }
     }
 
@@ -73,6 +78,11 @@ impl<M: FmuModel> Instance<M> {
         self.resources.as_deref()
     }
 
+    /// FMU states handed out and not yet freed (fmi2FreeInstance frees them).
+    pub fn live_states(&self) -> usize {
+        self.states.len()
+    }
+
     pub(crate) fn illegal(&self, call: Call) -> Status {
         self.logger.error(format_args!(
             "illegal call sequence: {} in state {}",
@@ -106,13 +116,20 @@ impl<M: FmuModel> Instance<M> {
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Status {
         let call = sm::SETUP_EXPERIMENT;
         if !start.is_finite() {
-            return self.fail_msg(call, &format!("startTime = {start}: must be finite"));
+            return self.fail_msg(
+                call,
+                &format!("startTime = {}: must be finite", Compact(start)),
+            );
         }
         if let Some(stop) = stop {
             if !(stop.is_finite() && stop >= start) {
                 return self.fail_msg(
                     call,
-                    &format!("stopTime = {stop}: must be finite and >= startTime = {start}"),
+                    &format!(
+                        "stopTime = {}: must be finite and >= startTime = {}",
+                        Compact(stop),
+                        Compact(start)
+                    ),
                 );
             }
         }
@@ -120,7 +137,9 @@ impl<M: FmuModel> Instance<M> {
         self.layer.stop_time = stop;
         self.layer.time = start;
         self.event(format_args!(
-            "setup experiment: start {start}, stop {stop:?}"
+            "setup experiment: start {}, stop {}",
+            Compact(start),
+            CompactOption(stop)
         ));
         Status::Ok
     }
@@ -156,7 +175,10 @@ impl<M: FmuModel> Instance<M> {
 
     pub fn terminate(&mut self) -> Status {
         self.layer.phase = Phase::Terminated;
-        self.event(format_args!("terminated at t = {}", self.layer.time));
+        self.event(format_args!(
+            "terminated at t = {}",
+            Compact(self.layer.time)
+        ));
         Status::Ok
     }
 
@@ -298,7 +320,10 @@ impl<M: FmuModel> Instance<M> {
         if !(h.is_finite() && h > 0.0) {
             return self.fail_msg(
                 call,
-                &format!("communicationStepSize = {h}: must be finite and > 0"),
+                &format!(
+                    "communicationStepSize = {}: must be finite and > 0",
+                    Compact(h)
+                ),
             );
         }
         let expected = self.layer.time;
@@ -310,14 +335,29 @@ impl<M: FmuModel> Instance<M> {
                 &format!("currentCommunicationPoint = {t:?} does not continue the last step, which ended at {expected:?}"),
             );
         }
+        if t + h <= t {
+            // (t and h are finite here.)
+            // Below the spacing of doubles at t (1e-3 at t = 1e17), t + h rounds back to t.
+            return self.fail_msg(
+                call,
+                &format!(
+                    "communicationStepSize = {} at currentCommunicationPoint = {}: t + h rounds to t \
+                     (doubles there are {} apart), time cannot advance at that magnitude",
+                    Compact(h),
+                    Compact(t),
+                    Compact(spacing_at(t))
+                ),
+            );
+        }
         if let Some(stop) = self.layer.stop_time {
             // FMI 2.0 (fmi2SetupExperiment): computing past a defined stop time is an error.
             if t + h > stop + 1e-9 * stop.abs().max(1.0) {
                 return self.fail_msg(
                     call,
                     &format!(
-                        "step to {:?} goes past the stopTime {stop:?} set by fmi2SetupExperiment",
-                        t + h
+                        "step to {} goes past the stopTime {} set by fmi2SetupExperiment",
+                        Compact(t + h),
+                        Compact(stop)
                     ),
                 );
             }
@@ -334,87 +374,78 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
-    /// fmi2GetFMUstate: a new snapshot, or overwrite the one `*slot` points to.
-    /// # Safety
-    /// State pointers are NULL or what this FMU handed out (the FMI contract).
-    pub(crate) unsafe fn get_fmu_state(&mut self, slot: &mut FmuStatePtr) -> Status {
-        let snap = Snapshot::new(self.layer, self.model.clone());
+    /// Put `snap` where `*slot` says: a new state for NULL, else over the state it points to.
+    fn store(&mut self, call: Call, snap: Snapshot<M>, slot: &mut FmuStatePtr) -> Status {
         if slot.is_null() {
-            *slot = Box::new(snap).into_ptr();
+            *slot = self.states.hand_out(snap);
             return Status::Ok;
         }
-        // SAFETY: a non-NULL *slot is a state the importer got from us earlier.
-        match unsafe { Snapshot::<M>::from_ptr(*slot) } {
+        match self.states.get_mut(*slot) {
             Some(existing) => {
                 *existing = snap;
                 Status::Ok
             }
             None => self.fail_msg(
-                sm::GET_FMU_STATE,
-                "*FMUstate is not NULL and not an FMU state of this FMU",
+                call,
+                "*FMUstate is not NULL and not an FMU state of this FMU instance",
             ),
         }
     }
 
-    /// # Safety
-    /// State pointers are NULL or what this FMU handed out (the FMI contract).
-    pub(crate) unsafe fn set_fmu_state(&mut self, state: FmuStatePtr) -> Status {
-        // SAFETY: the importer passes a state it got from us (checked by tag).
-        match unsafe { Snapshot::<M>::from_ptr(state) } {
-            Some(s) => {
-                // A snapshot taken from this instance met the invariants then; an in-memory
-                // one can still have been written over by the importer, so check it again.
-                if let Err(e) = s.model.validate_state(s.layer.phase.initialized()) {
-                    return self.fail_msg(
-                        sm::SET_FMU_STATE,
-                        &format!("FMU state refused, nothing changed: {e}"),
-                    );
-                }
-                self.model = s.model.clone();
-                self.layer = s.layer;
-                Status::Ok
-            }
-            None => self.fail_msg(
-                sm::SET_FMU_STATE,
-                "FMUstate is NULL or not an FMU state of this FMU",
-            ),
-        }
+    /// fmi2GetFMUstate: a new snapshot, or overwrite the one `*slot` points to.
+    pub fn get_fmu_state(&mut self, slot: &mut FmuStatePtr) -> Status {
+        let snap = Snapshot::new(self.layer, self.model.clone());
+        self.store(sm::GET_FMU_STATE, snap, slot)
     }
 
-    /// # Safety
-    /// State pointers are NULL or what this FMU handed out (the FMI contract).
-    pub(crate) unsafe fn free_fmu_state(&mut self, slot: &mut FmuStatePtr) -> Status {
+    pub fn set_fmu_state(&mut self, state: FmuStatePtr) -> Status {
+        let call = sm::SET_FMU_STATE;
+        let Some(s) = self.states.get(state) else {
+            return self.fail_msg(
+                call,
+                "FMUstate is NULL or not an FMU state of this FMU instance",
+            );
+        };
+        // A snapshot taken from this instance met the invariants then; an in-memory one can
+        // still have been written over by the importer, so check it again.
+        if let Err(e) = s.layer.check() {
+            return self.fail_msg(call, &format!("FMU state refused, nothing changed: {e}"));
+        }
+        if let Err(e) = s.model.validate_state(s.layer.phase.initialized()) {
+            return self.fail_msg(call, &format!("FMU state refused, nothing changed: {e}"));
+        }
+        self.model = s.model.clone();
+        self.layer = s.layer;
+        Status::Ok
+    }
+
+    /// Freeing a NULL state is harmless; the importer's pointer is cleared.
+    pub fn free_fmu_state(&mut self, slot: &mut FmuStatePtr) -> Status {
         if slot.is_null() {
             return Status::Ok;
         }
-        // SAFETY: as in set_fmu_state.
-        if unsafe { Snapshot::<M>::from_ptr(*slot) }.is_none() {
+        if !self.states.free(*slot) {
             return self.fail_msg(
                 sm::FREE_FMU_STATE,
-                "FMUstate is not an FMU state of this FMU",
+                "FMUstate is not an FMU state of this FMU instance (or was freed already)",
             );
         }
-        // SAFETY: checked above that it is ours; the importer's pointer is cleared.
-        unsafe { Snapshot::<M>::free(*slot) };
         *slot = std::ptr::null_mut();
         Status::Ok
     }
 
-    /// # Safety
-    /// As for the public state calls.
-    unsafe fn encoded(&self, call: Call, state: FmuStatePtr) -> Result<Vec<u8>, Status> {
-        // SAFETY: as in set_fmu_state.
-        let Some(s) = (unsafe { Snapshot::<M>::from_ptr(state) }) else {
-            return Err(self.fail_msg(call, "FMUstate is NULL or not an FMU state of this FMU"));
+    fn encoded(&self, call: Call, state: FmuStatePtr) -> Result<Vec<u8>, Status> {
+        let Some(s) = self.states.get(state) else {
+            return Err(self.fail_msg(
+                call,
+                "FMUstate is NULL or not an FMU state of this FMU instance",
+            ));
         };
         fmu_state::encode(&s.layer, &s.model).map_err(|e| self.fail_msg(call, &e))
     }
 
-    /// # Safety
-    /// State pointers are NULL or what this FMU handed out (the FMI contract).
-    pub(crate) unsafe fn serialized_size(&self, state: FmuStatePtr, size: &mut usize) -> Status {
-        // SAFETY: forwarded contract.
-        match unsafe { self.encoded(sm::SERIALIZED_FMU_STATE_SIZE, state) } {
+    pub fn serialized_size(&self, state: FmuStatePtr, size: &mut usize) -> Status {
+        match self.encoded(sm::SERIALIZED_FMU_STATE_SIZE, state) {
             Ok(bytes) => {
                 *size = bytes.len();
                 Status::Ok
@@ -423,12 +454,9 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
-    /// # Safety
-    /// State pointers are NULL or what this FMU handed out (the FMI contract).
-    pub(crate) unsafe fn serialize(&self, state: FmuStatePtr, out: &mut [u8]) -> Status {
+    pub fn serialize(&self, state: FmuStatePtr, out: &mut [u8]) -> Status {
         let call = sm::SERIALIZE_FMU_STATE;
-        // SAFETY: forwarded contract.
-        match unsafe { self.encoded(call, state) } {
+        match self.encoded(call, state) {
             Ok(bytes) if bytes.len() == out.len() => {
                 out.copy_from_slice(&bytes);
                 Status::Ok
@@ -445,36 +473,19 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
-    /// # Safety
-    /// State pointers are NULL or what this FMU handed out (the FMI contract).
-    pub(crate) unsafe fn deserialize(&mut self, bytes: &[u8], slot: &mut FmuStatePtr) -> Status {
+    pub fn deserialize(&mut self, bytes: &[u8], slot: &mut FmuStatePtr) -> Status {
         let call = sm::DESERIALIZE_FMU_STATE;
         let (layer, model) = match fmu_state::decode::<M>(bytes) {
             Ok(s) => s,
             Err(e) => return self.fail_msg(call, &e),
         };
-        if layer.phase == Phase::Fatal {
-            return self.fail_msg(call, "serialized FMU state was taken in state Fatal");
+        if let Err(e) = layer.check() {
+            return self.fail_msg(call, &format!("serialized FMU state refused: {e}"));
         }
         if let Err(e) = model.validate_state(layer.phase.initialized()) {
             return self.fail_msg(call, &format!("serialized FMU state refused: {e}"));
         }
-        let snap = Snapshot::new(layer, model);
-        if slot.is_null() {
-            *slot = Box::new(snap).into_ptr();
-            return Status::Ok;
-        }
-        // SAFETY: as in get_fmu_state.
-        match unsafe { Snapshot::<M>::from_ptr(*slot) } {
-            Some(existing) => {
-                *existing = snap;
-                Status::Ok
-            }
-            None => self.fail_msg(
-                call,
-                "*FMUstate is not NULL and not an FMU state of this FMU",
-            ),
-        }
+        self.store(call, Snapshot::new(layer, model), slot)
     }
 
     /// Calls this layer does not implement.
@@ -494,4 +505,10 @@ impl<M: FmuModel> Instance<M> {
         );
         Status::Discard
     }
+}
+
+/// Distance from |t| to the next larger double: the smallest step that still moves t.
+fn spacing_at(t: f64) -> f64 {
+    let a = t.abs();
+    f64::from_bits(a.to_bits() + 1) - a
 }

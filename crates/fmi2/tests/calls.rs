@@ -522,3 +522,115 @@ fn thousands_of_instantiate_free_cycles() {
         }
     }
 }
+
+/// A run of `n` or more decimal digits: a double printed in full (1e300 has 301 digits).
+fn has_digit_run(text: &str, n: usize) -> bool {
+    let mut run = 0;
+    text.chars().any(|c| {
+        run = if c.is_ascii_digit() { run + 1 } else { 0 };
+        run >= n
+    })
+}
+
+#[test]
+fn messages_show_doubles_compactly() {
+    let (c, sink) = Fmu::try_new("digits", true, None);
+    let f = Fmu { c, sink };
+    let setup = |start: f64, stop: f64| unsafe {
+        abi::setup_experiment::<Toy>(f.c, 0, 0.0, start, 1, stop)
+    };
+    assert_eq!(setup(1e300, 1e299), Status::Error);
+    f.assert_logged(
+        Status::Error,
+        "stopTime = 1e299: must be finite and >= startTime = 1e300",
+    );
+    assert_eq!(setup(1e17, 2e17), Status::Ok);
+    assert_eq!(f.enter(), Status::Ok);
+    assert_eq!(f.exit(), Status::Ok);
+    assert_eq!(f.step(1e17, -1e300), Status::Error);
+    f.assert_logged(
+        Status::Error,
+        "communicationStepSize = -1e300: must be finite and > 0",
+    );
+    assert_eq!(f.step(1e17, -5e-324), Status::Error);
+    f.assert_logged(Status::Error, "communicationStepSize = -5e-324");
+    assert_eq!(f.step(1e17, 1e300), Status::Error);
+    f.assert_logged(
+        Status::Error,
+        "step to 1e300 goes past the stopTime 2e17 set by fmi2SetupExperiment",
+    );
+    assert_eq!(f.step(1e17, 64.0), Status::Ok);
+    assert_eq!(f.terminate(), Status::Ok);
+    f.assert_logged(Status::Ok, "terminated at t = 1.0000000000000006e17");
+    f.assert_logged(Status::Ok, "setup experiment: start 1e17, stop 2e17");
+    // The value checks the bindings use.
+    use fmi2::binding::{finite, non_negative, positive};
+    let message = |r: Result<f64, fmi2::ModelError>| r.unwrap_err().0;
+    assert_eq!(
+        message(non_negative(VARIABLES, VR_RATE, -1e300)),
+        "rate = -1e300: must be a finite number ≥ 0"
+    );
+    assert_eq!(
+        message(positive(VARIABLES, VR_GAIN, -2.5e-310)),
+        "gain = -2.5e-310: must be a finite number > 0"
+    );
+    assert_eq!(
+        message(finite(VARIABLES, VR_U, f64::NEG_INFINITY)),
+        "u = -inf: must be a finite number"
+    );
+    let log = f.log();
+    assert!(log.len() >= 8, "{log:#?}");
+    for e in log {
+        assert!(!has_digit_run(&e.message, 20), "{:?}", e.message);
+    }
+}
+
+#[test]
+fn do_step_refuses_a_step_that_cannot_advance_time() {
+    let f = Fmu::new("huge t");
+    f.init(1e17);
+    // Doubles near 1e17 are 16 apart: 1e17 + 1e-3 == 1e17.
+    assert_eq!(1e17 + 1e-3, 1e17);
+    assert_eq!(f.step(1e17, 1e-3), Status::Error);
+    f.assert_logged(
+        Status::Error,
+        "fmi2DoStep: communicationStepSize = 0.001 at currentCommunicationPoint = 1e17: t + h \
+         rounds to t (doubles there are 16 apart), time cannot advance at that magnitude",
+    );
+    assert_eq!(
+        f.step(1e17, 8.0),
+        Status::Error,
+        "half the spacing rounds back"
+    );
+    assert_eq!(f.get_integer(VR_COUNT), Ok(0), "the model did not step");
+    // A refusal, not an Error state: a step that does move time is taken.
+    assert_eq!(f.step(1e17, 64.0), Status::Ok);
+    assert_eq!(f.get_integer(VR_COUNT), Ok(1));
+    assert_eq!(f.step(1e17 + 64.0, 1e-3), Status::Error);
+}
+
+#[test]
+fn set_real_with_several_values_is_all_or_nothing() {
+    let f = Fmu::new("all or nothing");
+    let before = (f.get_real(VR_U), f.get_real(VR_RATE));
+    let set = |vrs: &[u32], vals: &[f64]| unsafe {
+        abi::set_real::<Toy>(f.c, vrs.as_ptr(), vrs.len(), vals.as_ptr())
+    };
+    // Good values first, then a refused one: nothing is applied.
+    assert_eq!(
+        set(&[VR_U, VR_RATE, VR_GAIN], &[0.9, 0.7, f64::NAN]),
+        Status::Error
+    );
+    f.assert_logged(Status::Error, "gain = NaN: must be finite");
+    assert_eq!(set(&[VR_U, VR_RATE, 99], &[0.9, 0.7, 1.0]), Status::Error);
+    f.assert_logged(Status::Error, "unknown value reference 99");
+    assert_eq!(set(&[VR_U, VR_Y], &[0.9, 1.0]), Status::Error);
+    f.assert_logged(
+        Status::Error,
+        "variable 'y' (continuous output) cannot be set",
+    );
+    assert_eq!((f.get_real(VR_U), f.get_real(VR_RATE)), before);
+    // All good: all applied.
+    assert_eq!(set(&[VR_U, VR_RATE], &[0.9, 0.7]), Status::Ok);
+    assert_eq!((f.get_real(VR_U), f.get_real(VR_RATE)), (0.9, 0.7));
+}

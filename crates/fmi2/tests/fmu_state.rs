@@ -244,3 +244,53 @@ fn bad_buffers_are_refused_precisely() {
     let s = g.deserialize(&good).unwrap();
     g.free_state(s);
 }
+
+#[test]
+fn a_resealed_layer_state_must_meet_the_fresh_invariants() {
+    let f = started();
+    let s = f.get_state();
+    let good = f.serialize(s);
+    f.free_state(s);
+    // The payload starts with the layer state: phase (1 byte), startTime, stopTime (tag 0:
+    // none), time.
+    let p = 8 + 2 + 2 + GUID.len() + 8;
+    assert_eq!(good[p + 9], 0, "no stop time in this state");
+    let time_at = p + 10;
+    let edit = |at: usize, v: f64| {
+        let mut b = good.clone();
+        b[at..at + 8].copy_from_slice(&v.to_le_bytes());
+        reseal(&mut b);
+        b
+    };
+    let cases = [
+        (edit(time_at, f64::NAN), "time = NaN: must be finite"),
+        (
+            edit(time_at, -1.0),
+            "time = -1: must be finite and >= startTime = 0",
+        ),
+        (
+            edit(p + 1, f64::INFINITY),
+            "startTime = inf: must be finite",
+        ),
+        (
+            {
+                let mut b = good.clone();
+                b[p] = 5; // Fatal
+                reseal(&mut b);
+                b
+            },
+            "phase = Fatal",
+        ),
+    ];
+    for (bytes, needle) in cases {
+        let g = Fmu::new("tampered layer");
+        assert_eq!(g.deserialize(&bytes), Err(Status::Error), "{needle}");
+        g.assert_logged(Status::Error, needle);
+    }
+    // The same edit with a legal value is taken.
+    let g = Fmu::new("legal edit");
+    let s = g.deserialize(&edit(time_at, 0.5)).unwrap();
+    assert_eq!(g.set_state(s), Status::Ok);
+    assert_eq!(g.step(0.5, 0.01), Status::Ok);
+    g.free_state(s);
+}

@@ -74,6 +74,16 @@ impl FmuModel for Toy {
         Ok(())
     }
 
+    /// The same judgement as `set_real`, so that a multi-value fmi2SetReal is all or nothing.
+    fn check_real(&self, vr: u32, v: f64) -> Result<(), ModelError> {
+        match vr {
+            VR_GAIN => finite("gain", v).map(drop),
+            VR_RATE => finite("rate", v).map(drop),
+            VR_U => finite("u", v).map(drop),
+            _ => Err(ModelError::unknown_vr(vr)),
+        }
+    }
+
     fn get_integer(&self, vr: u32) -> Result<i32, ModelError> {
         match vr {
             VR_COUNT => Ok(self.count),
