@@ -1,0 +1,62 @@
+//! Every call must return in bounded time (FMI checklist 26). A call that takes longer than
+//! the soft limit fails its case like any other finding (and is shrunk); one that has not
+//! returned after the hard limit cannot be interrupted, so a watchdog thread prints the seed,
+//! the sequence and the call, then ends the process.
+
+use std::io::Write;
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::{Mutex, OnceLock};
+use std::time::{Duration, Instant};
+
+static BASE: OnceLock<Instant> = OnceLock::new();
+/// Nanoseconds since BASE when the running call started, 0 when none runs.
+static STARTED: AtomicU64 = AtomicU64::new(0);
+static OP: AtomicUsize = AtomicUsize::new(0);
+static CONTEXT: Mutex<String> = Mutex::new(String::new());
+
+fn now_ns() -> u64 {
+    BASE.get_or_init(Instant::now).elapsed().as_nanos() as u64 + 1
+}
+
+/// Start the watchdog (once per process).
+pub fn start(hard_limit: Duration) {
+    static STARTED_ONCE: OnceLock<()> = OnceLock::new();
+    STARTED_ONCE.get_or_init(|| {
+        now_ns();
+        std::thread::spawn(move || loop {
+            std::thread::sleep(Duration::from_millis(100));
+            let started = STARTED.load(Ordering::Relaxed);
+            if started != 0 && now_ns().saturating_sub(started) > hard_limit.as_nanos() as u64 {
+                let context = CONTEXT.lock().map(|c| c.clone()).unwrap_or_default();
+                // Straight to the file descriptor: the test harness captures `eprintln!`.
+                let _ = writeln!(
+                    std::io::stderr(),
+                    "\nFMU call-sequence fuzzer: a call has not returned after {hard_limit:?} \
+                     (op #{} of the case below); stopping the process.\n{context}",
+                    OP.load(Ordering::Relaxed)
+                );
+                std::process::exit(2);
+            }
+        });
+    });
+}
+
+/// What to print if a call hangs: the seed and the case being run.
+pub fn set_context(text: String) {
+    if let Ok(mut c) = CONTEXT.lock() {
+        *c = text;
+    }
+}
+
+pub fn set_op(index: usize) {
+    OP.store(index, Ordering::Relaxed);
+}
+
+/// Run one call, returning its result and how long it took.
+pub fn timed<R>(f: impl FnOnce() -> R) -> (R, Duration) {
+    let t0 = Instant::now();
+    STARTED.store(now_ns(), Ordering::Relaxed);
+    let r = f();
+    STARTED.store(0, Ordering::Relaxed);
+    (r, t0.elapsed())
+}
