@@ -72,6 +72,10 @@ fn random_call_sequences_keep_the_standard_and_the_invariants() {
             .run(&case)
             .map_err(proptest::test_runner::TestCaseError::fail)
     });
+    println!(
+        "calls made (name in phase -> status):\n{}",
+        watchdog::tally_report()
+    );
     match result {
         Ok(()) => {}
         Err(TestError::Fail(why, case)) => panic!(

@@ -1,10 +1,12 @@
 //! Thousands of instantiate/free cycles leak no memory, file descriptors or threads
-//! (checklist item 22). Alone in its own test binary so that no other test's allocations or
-//! files disturb the process-wide measurements.
+//! (checklist item 22), and fmi2FreeInstance frees the FMU states the importer never freed
+//! (checklist item 29, issue 8 item 9). In their own test binary so that no other test's
+//! allocations or files disturb the process-wide measurements; they take turns.
 
 mod fmu_support;
 
 use std::ffi::CString;
+use std::sync::Mutex;
 
 use fmu_support::*;
 
@@ -13,6 +15,9 @@ const WARM_UP: usize = 200;
 /// Allowed RSS growth over CYCLES cycles of both FMUs. One leaked instance or FMU state per
 /// cycle would be at least a few hundred bytes × 4000, i.e. well above this.
 const RSS_TOLERANCE: u64 = 1 << 20;
+
+/// Each test measures the whole process: one at a time.
+static MEASURING: Mutex<()> = Mutex::new(());
 
 fn rss_bytes() -> u64 {
     let statm = std::fs::read_to_string("/proc/self/statm").unwrap();
@@ -74,6 +79,7 @@ fn cycle(fmu: &'static Fmu, k: usize) {
 
 #[test]
 fn two_thousand_instantiate_free_cycles_leak_no_memory_fds_or_threads() {
+    let _turn = MEASURING.lock().unwrap_or_else(|e| e.into_inner());
     let fmus = both();
     for k in 0..WARM_UP {
         for f in fmus {
@@ -94,4 +100,51 @@ fn two_thousand_instantiate_free_cycles_leak_no_memory_fds_or_threads() {
     );
     assert_eq!(fds1, fds0, "open file descriptors changed");
     assert_eq!(threads1, threads0, "thread count changed");
+}
+
+const STATES: usize = 2000;
+
+/// Bytes the C allocator has handed out and not had back, over all threads (the FMUs allocate
+/// through it).
+fn heap_in_use() -> usize {
+    // SAFETY: mallinfo2 has no preconditions.
+    unsafe { libc::mallinfo2() }.uordblks
+}
+
+/// An instance that hands out STATES FMU states (GetFMUstate and DeSerializeFMUstate) and is
+/// freed with every one of them still out.
+fn instance_freed_with_its_states_out(fmu: &'static Fmu) {
+    let i = Instance::new(fmu);
+    i.init();
+    i.run(0.0, 1e-3, 3, 0.0);
+    let first = i.get_state();
+    let bytes = i.serialize(first);
+    let mut states = vec![first];
+    for k in 1..STATES {
+        states.push(if k % 2 == 0 {
+            i.get_state()
+        } else {
+            i.deserialize(&bytes).unwrap()
+        });
+    }
+    drop(i); // fmi2FreeInstance; the importer never calls fmi2FreeFMUstate
+}
+
+#[test]
+fn free_instance_frees_the_fmu_states_the_importer_never_freed() {
+    let _turn = MEASURING.lock().unwrap_or_else(|e| e.into_inner());
+    for fmu in both() {
+        instance_freed_with_its_states_out(fmu); // one-time allocations happen here
+        let before = heap_in_use();
+        instance_freed_with_its_states_out(fmu);
+        let after = heap_in_use();
+        // A leaked state holds at least the model (hundreds of bytes): 2000 of them are MBs.
+        let growth = after.saturating_sub(before);
+        assert!(
+            growth < 256 << 10,
+            "{}: {growth} bytes still allocated after fmi2FreeInstance of an instance with \
+             {STATES} FMU states out ({before} -> {after})",
+            fmu.id
+        );
+    }
 }

@@ -240,7 +240,7 @@ impl<'a> Run<'a> {
         f: impl FnOnce() -> c_int,
     ) -> Result<c_int, String> {
         self.trace.push(format!("{what} [{:?}]", self.known.phase));
-        let (status, took) = watchdog::timed(f);
+        let (status, took) = watchdog::timed(what, f);
         if took > SOFT_LIMIT {
             return Err(self.fail(what, &format!("took {took:?}, more than {SOFT_LIMIT:?}")));
         }
@@ -250,6 +250,12 @@ impl<'a> Run<'a> {
         if logged {
             self.check_log(what, status)?;
         }
+        let name = what.split('(').next().unwrap_or(what);
+        watchdog::tally(format!(
+            "{name} in {:?} -> {}",
+            self.known.phase,
+            status_name(status)
+        ));
         if let Some(t) = self.trace.last_mut() {
             t.push_str(&format!(" -> {}", status_name(status)));
         }
@@ -444,7 +450,7 @@ impl<'a> Run<'a> {
         };
         let what = format!("fmi2Instantiate({how:?})");
         self.trace.push(what.clone());
-        let (c, _) = watchdog::timed(|| match how {
+        let (c, _) = watchdog::timed(&what, || match how {
             // SAFETY: valid strings; NULL callbacks, which the FMU must refuse.
             Instantiation::NullCallbacks => unsafe {
                 (fmu.api.instantiate)(
@@ -1268,6 +1274,13 @@ impl<'a> Run<'a> {
     }
 
     fn deserialize(&mut self, k: u8, edit: Edit, slot: Slot) -> Outcome {
+        if self.buffers.is_empty() && legal(Call::GetFmuState, self.known.phase) {
+            // Something to tamper with: the current state, serialised (each call checked).
+            self.get_state(Slot::New)?;
+            let last = (self.handles.len() - 1) as u8;
+            self.serialize(Handle::Made(last), SizePick::Right)?;
+            self.free_state(Handle::Made(last), false)?;
+        }
         let (good, rec, known_reals) =
             match self.buffers.get(k as usize % self.buffers.len().max(1)) {
                 Some(b) => {

@@ -3,6 +3,7 @@
 //! returned after the hard limit cannot be interrupted, so a watchdog thread prints the seed,
 //! the sequence and the call, then ends the process.
 
+use std::collections::BTreeMap;
 use std::io::Write;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Mutex, OnceLock};
@@ -12,6 +13,7 @@ static BASE: OnceLock<Instant> = OnceLock::new();
 /// Nanoseconds since BASE when the running call started, 0 when none runs.
 static STARTED: AtomicU64 = AtomicU64::new(0);
 static OP: AtomicUsize = AtomicUsize::new(0);
+static CALL: Mutex<String> = Mutex::new(String::new());
 static CONTEXT: Mutex<String> = Mutex::new(String::new());
 
 fn now_ns() -> u64 {
@@ -28,10 +30,11 @@ pub fn start(hard_limit: Duration) {
             let started = STARTED.load(Ordering::Relaxed);
             if started != 0 && now_ns().saturating_sub(started) > hard_limit.as_nanos() as u64 {
                 let context = CONTEXT.lock().map(|c| c.clone()).unwrap_or_default();
+                let call = CALL.lock().map(|c| c.clone()).unwrap_or_default();
                 // Straight to the file descriptor: the test harness captures `eprintln!`.
                 let _ = writeln!(
                     std::io::stderr(),
-                    "\nFMU call-sequence fuzzer: a call has not returned after {hard_limit:?} \
+                    "\nFMU call-sequence fuzzer: {call} has not returned after {hard_limit:?} \
                      (op #{} of the case below); stopping the process.\n{context}",
                     OP.load(Ordering::Relaxed)
                 );
@@ -52,11 +55,29 @@ pub fn set_op(index: usize) {
     OP.store(index, Ordering::Relaxed);
 }
 
-/// Run one call, returning its result and how long it took.
-pub fn timed<R>(f: impl FnOnce() -> R) -> (R, Duration) {
+/// Run one call, `what`, returning its result and how long it took.
+pub fn timed<R>(what: &str, f: impl FnOnce() -> R) -> (R, Duration) {
+    if let Ok(mut c) = CALL.lock() {
+        c.clear();
+        c.push_str(what);
+    }
     let t0 = Instant::now();
     STARTED.store(now_ns(), Ordering::Relaxed);
     let r = f();
     STARTED.store(0, Ordering::Relaxed);
     (r, t0.elapsed())
+}
+
+/// How often each (call, phase, status) came up: printed at the end, to see what a run reached.
+static TALLY: Mutex<BTreeMap<String, u64>> = Mutex::new(BTreeMap::new());
+
+pub fn tally(key: String) {
+    if let Ok(mut t) = TALLY.lock() {
+        *t.entry(key).or_default() += 1;
+    }
+}
+
+pub fn tally_report() -> String {
+    let t = TALLY.lock().map(|t| t.clone()).unwrap_or_default();
+    t.iter().map(|(k, n)| format!("{n:>8}  {k}\n")).collect()
 }
