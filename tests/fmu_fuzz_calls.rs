@@ -8,7 +8,7 @@
 //!
 //! Bounded run in `cargo test` (about a minute in a debug build). Environment:
 //! - `FUZZ_SEED=<u64>`: replay a run (every failure prints its seed); random otherwise.
-//! - `FUZZ_CASES=<n>`: number of sequences (default 400); `FUZZ_MAX_LEN=<n>`: calls per
+//! - `FUZZ_CASES=<n>`: number of sequences (default 4000); `FUZZ_MAX_LEN=<n>`: calls per
 //!   sequence (default 48).
 //!
 //! Long runs: `packaging/fuzz_fmus.sh --minutes N`.
@@ -46,7 +46,7 @@ fn random_seed() -> u64 {
 #[test]
 fn random_call_sequences_keep_the_standard_and_the_invariants() {
     let seed: u64 = env("FUZZ_SEED", random_seed());
-    let cases: u32 = env("FUZZ_CASES", 400);
+    let cases: u32 = env("FUZZ_CASES", 4000);
     let max_len: usize = env("FUZZ_MAX_LEN", 48);
     let replay = format!(
         "replay: FUZZ_SEED={seed} FUZZ_CASES={cases} FUZZ_MAX_LEN={max_len} \

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Long run of the call-sequence fuzzer of the packaged FMUs (tests/fmu_fuzz_calls.rs): batch
+# after batch of random fmi2 call sequences, each batch with a fresh seed, for N minutes. The
+# first finding stops the run and prints the command that replays it (same seed, same cases).
+#
+#   packaging/fuzz_fmus.sh --minutes N [--cases K] [--max-len L] [--debug] [--no-build]
+#
+#   --cases K     sequences per batch (default 20000)
+#   --max-len L   calls per sequence (default 64)
+#   --debug       run the test binary in the debug profile (no release build of the test)
+#   --no-build    use dist/ as it is (default: rebuild it with packaging/build_fmus.sh)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+minutes=""
+cases=20000
+max_len=64
+profile=(--release)
+build=1
+while [ $# -gt 0 ]; do
+    case "$1" in
+        --minutes) minutes="$2"; shift 2 ;;
+        --cases) cases="$2"; shift 2 ;;
+        --max-len) max_len="$2"; shift 2 ;;
+        --debug) profile=(); shift ;;
+        --no-build) build=0; shift ;;
+        -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
+        *) echo "unknown option $1 (see --help)" >&2; exit 2 ;;
+    esac
+done
+if ! [[ "$minutes" =~ ^[0-9]+$ ]] || [ "$minutes" -eq 0 ]; then
+    echo "usage: $0 --minutes N [--cases K] [--max-len L] [--debug] [--no-build]" >&2
+    exit 2
+fi
+
+if [ "$build" -eq 1 ]; then
+    bash packaging/build_fmus.sh
+fi
+cargo test "${profile[@]}" --no-run --test fmu_fuzz_calls
+
+end=$(( $(date +%s) + 60 * minutes ))
+batch=0
+while [ "$(date +%s)" -lt "$end" ]; do
+    seed=$(od -An -N8 -tu8 /dev/urandom | tr -d ' ')
+    batch=$((batch + 1))
+    echo "== batch $batch: FUZZ_SEED=$seed, $cases sequences of up to $max_len calls"
+    if ! FUZZ_SEED="$seed" FUZZ_CASES="$cases" FUZZ_MAX_LEN="$max_len" \
+        cargo test "${profile[@]}" -q --test fmu_fuzz_calls; then
+        echo
+        echo "FINDING in batch $batch. Replay it (prints the minimal sequence) with:"
+        echo "  FUZZ_SEED=$seed FUZZ_CASES=$cases FUZZ_MAX_LEN=$max_len cargo test ${profile[*]} --test fmu_fuzz_calls"
+        exit 1
+    fi
+done
+echo "no finding: $batch batches of $cases sequences in $minutes minutes"
