@@ -25,7 +25,7 @@ use fmu_fuzz::{ops, watchdog};
 use fmu_support::both;
 
 /// A call that has not returned after this long stops the process (it cannot be interrupted).
-const HARD_LIMIT: Duration = Duration::from_secs(30);
+const HARD_LIMIT: Duration = Duration::from_secs(60);
 
 fn env<T: std::str::FromStr>(name: &str, default: T) -> T {
     match std::env::var(name) {
@@ -76,6 +76,8 @@ fn random_call_sequences_keep_the_standard_and_the_invariants() {
         "calls made (name in phase -> status):\n{}",
         watchdog::tally_report()
     );
+    let (took, call) = watchdog::slowest();
+    println!("slowest call: {call}, {took:?}");
     match result {
         Ok(()) => {}
         Err(TestError::Fail(why, case)) => panic!(

@@ -65,7 +65,20 @@ pub fn timed<R>(what: &str, f: impl FnOnce() -> R) -> (R, Duration) {
     STARTED.store(now_ns(), Ordering::Relaxed);
     let r = f();
     STARTED.store(0, Ordering::Relaxed);
-    (r, t0.elapsed())
+    let took = t0.elapsed();
+    if let Ok(mut slowest) = SLOWEST.lock() {
+        if took > slowest.0 {
+            *slowest = (took, what.to_string());
+        }
+    }
+    (r, took)
+}
+
+/// The slowest call so far and how long it took.
+static SLOWEST: Mutex<(Duration, String)> = Mutex::new((Duration::ZERO, String::new()));
+
+pub fn slowest() -> (Duration, String) {
+    SLOWEST.lock().map(|s| s.clone()).unwrap_or_default()
 }
 
 /// How often each (call, phase, status) came up: printed at the end, to see what a run reached.
