@@ -36,7 +36,7 @@ impl LayerState {
 
 impl LayerState {
     /// What every layer state reached through the calls meets: times finite, the stop time (if
-    /// any) finite and not before the start, the clock not before the start, no Fatal phase. A
+    /// any) finite and not before the start, no Fatal phase. A
     /// restored state that does not is refused, naming the field (a recomputed CRC proves
     /// nothing: with time = NaN every step would pass the continuity check).
     pub fn check(&self) -> Result<(), String> {
@@ -59,12 +59,10 @@ impl LayerState {
                 ));
             }
         }
-        if !(self.time.is_finite() && self.time >= self.start_time) {
-            return Err(format!(
-                "time = {}: must be finite and >= startTime = {}",
-                Compact(self.time),
-                Compact(self.start_time)
-            ));
+        // Not `time >= startTime`: the continuity check lets an importer's round-off carry the
+        // clock slightly below it.
+        if !self.time.is_finite() {
+            return Err(format!("time = {}: must be finite", Compact(self.time)));
         }
         Ok(())
     }

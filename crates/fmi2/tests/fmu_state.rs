@@ -264,10 +264,7 @@ fn a_resealed_layer_state_must_meet_the_fresh_invariants() {
     };
     let cases = [
         (edit(time_at, f64::NAN), "time = NaN: must be finite"),
-        (
-            edit(time_at, -1.0),
-            "time = -1: must be finite and >= startTime = 0",
-        ),
+        (edit(time_at, f64::INFINITY), "time = inf: must be finite"),
         (
             edit(p + 1, f64::INFINITY),
             "startTime = inf: must be finite",
@@ -287,6 +284,16 @@ fn a_resealed_layer_state_must_meet_the_fresh_invariants() {
         assert_eq!(g.deserialize(&bytes), Err(Status::Error), "{needle}");
         g.assert_logged(Status::Error, needle);
     }
+    // Round-off may carry the clock below startTime (the fuzzer found it): still restorable.
+    let h = Fmu::new("clock below start");
+    h.init(1.0);
+    assert_eq!(h.step(1.0 - 5e-10, 1e-12), Status::Ok);
+    let s = h.get_state();
+    let bytes = h.serialize(s);
+    h.free_state(s);
+    let s = h.deserialize(&bytes).expect("a reachable state restores");
+    assert_eq!(h.set_state(s), Status::Ok);
+    h.free_state(s);
     // The same edit with a legal value is taken.
     let g = Fmu::new("legal edit");
     let s = g.deserialize(&edit(time_at, 0.5)).unwrap();

@@ -234,7 +234,6 @@ impl Run<'_> {
                     Some((l, phase))
                         if l.start.is_finite()
                             && l.time.is_finite()
-                            && l.time >= l.start
                             && l.stop.is_none_or(|s| s.is_finite() && s >= l.start) =>
                     {
                         let known = Known {
