@@ -213,6 +213,37 @@ impl ControllerFmu {
         }
     }
 
+    /// Names the first parameter whose value differs from the configuration the controller
+    /// was built from (the error path of `validate_state`).
+    fn differing_parameter(&self) -> ModelError {
+        let built = ControllerFmu {
+            config: self.controller.config().clone(),
+            ..self.clone()
+        };
+        if built.validate_values().is_err() {
+            return ModelError::new(
+                "the controller was built from a configuration of another shape (Omega_min/Omega_max, k_*)",
+            );
+        }
+        let differs = |v: &fmi2::VariableInfo| match v.ty {
+            fmi2::VarType::Real => {
+                let bits = |m: &Self| m.get_real(v.vr).ok().map(f64::to_bits);
+                bits(self) != bits(&built)
+            }
+            fmi2::VarType::Integer => self.get_integer(v.vr).ok() != built.get_integer(v.vr).ok(),
+            fmi2::VarType::Boolean => self.get_boolean(v.vr).ok() != built.get_boolean(v.vr).ok(),
+            _ => false,
+        };
+        let name = VARIABLES
+            .iter()
+            .filter(|v| v.causality == fmi2::Causality::Parameter)
+            .find(|v| differs(v))
+            .map_or("a parameter", |v| v.name);
+        ModelError::new(format!(
+            "{name}: differs from the value the controller was built from"
+        ))
+    }
+
     /// In Initialization Mode: rebuild the preview from the parameters set so far.
     fn refresh_preview(&mut self) {
         if self.initialized {
@@ -406,18 +437,17 @@ impl FmuModel for ControllerFmu {
     /// One validation: the values pass the fmi2Set* checks, and the controller meets the
     /// invariants of a fresh one (`Controller::validate`: the configuration, the design it
     /// gives, every dynamic state finite and in bounds). After initialisation the controller
-    /// must also be the one built from these parameters.
+    /// must also be the one built from these parameters (the differing one is named).
     fn validate_state(&self, initialized: bool) -> Result<(), ModelError> {
         self.validate_values()?;
-        if initialized != self.initialized {
+        // (A state taken in the Error phase may be from before or after initialisation.)
+        if initialized && !self.initialized {
             return Err(ModelError::new(
                 "the model's initialisation flag disagrees with the FMU phase",
             ));
         }
-        if initialized && self.config != *self.controller.config() {
-            return Err(ModelError::new(
-                "the parameters differ from the configuration the controller was built from",
-            ));
+        if self.initialized && self.config != *self.controller.config() {
+            return Err(self.differing_parameter());
         }
         self.controller.validate().map_err(|e| config_error(&e))?;
         let a = &self.active;
@@ -509,6 +539,31 @@ mod tests {
     }
 
     #[test]
+    fn preview_follows_parameters_until_initialisation_then_stays() {
+        let mut c = ControllerFmu::instantiate(None);
+        c.set_real(VR_M, 1.6).unwrap();
+        let hover = 1.6 * 9.81 / 480.0;
+        assert!((c.get_real(VR_U1).unwrap() - hover).abs() < 1e-15);
+        // An invalid combination keeps the last valid preview.
+        c.set_real(VR_OMEGA_MAX_7, 45.0).unwrap();
+        assert!((c.get_real(VR_U1).unwrap() - hover).abs() < 1e-15);
+        c.set_real(VR_OMEGA_MAX_7, 50.0).unwrap();
+        c.exit_initialization().unwrap();
+        c.validate_state(true).unwrap();
+        // A snapshot taken in the Error phase (initialized = false) after initialisation.
+        c.validate_state(false).unwrap();
+        let mut edited = c.clone();
+        edited.config.sample_period = 4e-4;
+        let e = edited.validate_state(true).unwrap_err();
+        assert!(e.0.starts_with("sample_period: differs"), "{e}");
+        c.set_real(VR_X_REF, 0.25).unwrap();
+        // After initialisation *_ref_active is what the last sample used.
+        assert_eq!(c.get_real(VR_X_REF_ACTIVE).unwrap(), -0.5);
+        c.do_step(0.0, 1e-3).unwrap();
+        assert_eq!(c.get_real(VR_X_REF_ACTIVE).unwrap(), 0.25);
+    }
+
+    #[test]
     fn samples_stay_on_the_grid_whatever_the_step() {
         let mut c = ControllerFmu::instantiate(None);
         c.exit_initialization().unwrap();
@@ -545,6 +600,20 @@ mod interface_tests {
                 let expected = format!("{base}[{}]", i + 1);
                 assert_eq!(name(vr), Some(expected.as_str()), "VR {vr}");
             }
+        }
+        // The range table matches these two interleaved groups as ranges too.
+        for vr in VR_OMEGA_MIN_1..=VR_OMEGA_MAX_7 {
+            assert!(
+                name(vr).is_some_and(|n| n.starts_with("Omega_m")),
+                "VR {vr}"
+            );
+        }
+        for vr in VR_K_INT_1..=VR_K_V_7 {
+            let n = name(vr).unwrap_or("");
+            let gain = ["k_int[", "k_err[", "k_rate[", "k_v["]
+                .iter()
+                .any(|p| n.starts_with(p));
+            assert!(gain, "VR {vr} is {n}");
         }
     }
 }
