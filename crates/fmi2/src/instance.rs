@@ -411,7 +411,7 @@ impl<M: FmuModel> Instance<M> {
         if let Err(e) = s.layer.check() {
             return self.fail_msg(call, &format!("FMU state refused, nothing changed: {e}"));
         }
-        if let Err(e) = s.model.validate_state(s.layer.phase.initialized()) {
+        if let Err(e) = s.model.validate_restored(s.layer.phase) {
             return self.fail_msg(call, &format!("FMU state refused, nothing changed: {e}"));
         }
         self.model = s.model.clone();
@@ -482,7 +482,7 @@ impl<M: FmuModel> Instance<M> {
         if let Err(e) = layer.check() {
             return self.fail_msg(call, &format!("serialized FMU state refused: {e}"));
         }
-        if let Err(e) = model.validate_state(layer.phase.initialized()) {
+        if let Err(e) = model.validate_restored(layer.phase) {
             return self.fail_msg(call, &format!("serialized FMU state refused: {e}"));
         }
         self.store(call, Snapshot::new(layer, model), slot)

@@ -91,6 +91,15 @@ pub trait FmuModel:
         Ok(())
     }
 
+    /// As [`FmuModel::validate_state`], told the exact phase the restored state claims:
+    /// InitializationMode and Error both have `initialized == false`, yet only the first can
+    /// come from fmi2GetFMUstate (the layer takes no snapshot in Error), so a model can hold an
+    /// InitializationMode state to the InitializationMode invariants. The layer calls this one;
+    /// the default defers to `validate_state`.
+    fn validate_restored(&self, phase: crate::Phase) -> Result<(), ModelError> {
+        self.validate_state(phase.initialized())
+    }
+
     fn enter_initialization(&mut self, _start_time: f64) -> Result<(), ModelError> {
         Ok(())
     }

@@ -301,3 +301,27 @@ fn a_resealed_layer_state_must_meet_the_fresh_invariants() {
     assert_eq!(g.step(0.5, 0.01), Status::Ok);
     g.free_state(s);
 }
+
+#[test]
+fn the_model_judges_a_restored_state_by_its_exact_phase() {
+    let f = started(); // stepped 50 times
+    let s = f.get_state();
+    let good = f.serialize(s);
+    f.free_state(s);
+    let p = 8 + 2 + 2 + GUID.len() + 8;
+    let with_phase = |phase: u8| {
+        let mut b = good.clone();
+        b[p] = phase;
+        reseal(&mut b);
+        b
+    };
+    let g = Fmu::new("phase edited");
+    assert_eq!(g.deserialize(&with_phase(1)), Err(Status::Error));
+    g.assert_logged(
+        Status::Error,
+        "serialized FMU state refused: count = 50: a state in InitializationMode has not stepped",
+    );
+    // The same buffer claiming Error (also `initialized == false`) passes the toy's rule.
+    let s = g.deserialize(&with_phase(4)).expect("an Error-phase state");
+    g.free_state(s);
+}

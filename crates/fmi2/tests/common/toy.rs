@@ -84,6 +84,18 @@ impl FmuModel for Toy {
         }
     }
 
+    /// A toy that has stepped is past Initialization Mode: a restored state saying otherwise
+    /// was tampered with.
+    fn validate_restored(&self, phase: fmi2::Phase) -> Result<(), ModelError> {
+        if phase == fmi2::Phase::InitializationMode && self.count > 0 {
+            return Err(ModelError::new(format!(
+                "count = {}: a state in InitializationMode has not stepped",
+                self.count
+            )));
+        }
+        Ok(())
+    }
+
     fn get_integer(&self, vr: u32) -> Result<i32, ModelError> {
         match vr {
             VR_COUNT => Ok(self.count),
