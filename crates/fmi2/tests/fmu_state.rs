@@ -244,3 +244,84 @@ fn bad_buffers_are_refused_precisely() {
     let s = g.deserialize(&good).unwrap();
     g.free_state(s);
 }
+
+#[test]
+fn a_resealed_layer_state_must_meet_the_fresh_invariants() {
+    let f = started();
+    let s = f.get_state();
+    let good = f.serialize(s);
+    f.free_state(s);
+    // The payload starts with the layer state: phase (1 byte), startTime, stopTime (tag 0:
+    // none), time.
+    let p = 8 + 2 + 2 + GUID.len() + 8;
+    assert_eq!(good[p + 9], 0, "no stop time in this state");
+    let time_at = p + 10;
+    let edit = |at: usize, v: f64| {
+        let mut b = good.clone();
+        b[at..at + 8].copy_from_slice(&v.to_le_bytes());
+        reseal(&mut b);
+        b
+    };
+    let cases = [
+        (edit(time_at, f64::NAN), "time = NaN: must be finite"),
+        (edit(time_at, f64::INFINITY), "time = inf: must be finite"),
+        (
+            edit(p + 1, f64::INFINITY),
+            "startTime = inf: must be finite",
+        ),
+        (
+            {
+                let mut b = good.clone();
+                b[p] = 5; // Fatal
+                reseal(&mut b);
+                b
+            },
+            "phase = Fatal",
+        ),
+    ];
+    for (bytes, needle) in cases {
+        let g = Fmu::new("tampered layer");
+        assert_eq!(g.deserialize(&bytes), Err(Status::Error), "{needle}");
+        g.assert_logged(Status::Error, needle);
+    }
+    // Round-off may carry the clock below startTime (the fuzzer found it): still restorable.
+    let h = Fmu::new("clock below start");
+    h.init(1.0);
+    assert_eq!(h.step(1.0 - 5e-10, 1e-12), Status::Ok);
+    let s = h.get_state();
+    let bytes = h.serialize(s);
+    h.free_state(s);
+    let s = h.deserialize(&bytes).expect("a reachable state restores");
+    assert_eq!(h.set_state(s), Status::Ok);
+    h.free_state(s);
+    // The same edit with a legal value is taken.
+    let g = Fmu::new("legal edit");
+    let s = g.deserialize(&edit(time_at, 0.5)).unwrap();
+    assert_eq!(g.set_state(s), Status::Ok);
+    assert_eq!(g.step(0.5, 0.01), Status::Ok);
+    g.free_state(s);
+}
+
+#[test]
+fn the_model_judges_a_restored_state_by_its_exact_phase() {
+    let f = started(); // stepped 50 times
+    let s = f.get_state();
+    let good = f.serialize(s);
+    f.free_state(s);
+    let p = 8 + 2 + 2 + GUID.len() + 8;
+    let with_phase = |phase: u8| {
+        let mut b = good.clone();
+        b[p] = phase;
+        reseal(&mut b);
+        b
+    };
+    let g = Fmu::new("phase edited");
+    assert_eq!(g.deserialize(&with_phase(1)), Err(Status::Error));
+    g.assert_logged(
+        Status::Error,
+        "serialized FMU state refused: count = 50: a state in InitializationMode has not stepped",
+    );
+    // The same buffer claiming Error (also `initialized == false`) passes the toy's rule.
+    let s = g.deserialize(&with_phase(4)).expect("an Error-phase state");
+    g.free_state(s);
+}
