@@ -46,14 +46,14 @@ impl ClosedLoopConfig {
         if !(h.is_finite() && h > 0.0) {
             return Err(ConfigError {
                 field: "communication_step".into(),
-                message: format!("{h} must be > 0"),
+                message: format!("{h:?} must be > 0"),
             });
         }
         let n = (h / ts).round();
         if n < 1.0 || (n * ts - h).abs() > 1e-9 * h {
             return Err(ConfigError {
                 field: "communication_step".into(),
-                message: format!("{h} s is not a whole multiple of the sample period {ts} s"),
+                message: format!("{h:?} s is not a whole multiple of the sample period {ts:?} s"),
             });
         }
         Ok(n as usize)

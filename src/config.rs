@@ -283,7 +283,10 @@ impl ControllerConfig {
         if e.alpha_max <= e.alpha_min {
             return err(
                 "estimator.alpha_max",
-                format!("{} must exceed alpha_min = {}", e.alpha_max, e.alpha_min),
+                format!(
+                    "{:?} must exceed alpha_min = {:?}",
+                    e.alpha_max, e.alpha_min
+                ),
             );
         }
         limits::ALPHA.check("estimator.alpha_hat0", e.alpha_hat0)?;
@@ -291,7 +294,7 @@ impl ControllerConfig {
             return err(
                 "estimator.alpha_hat0",
                 format!(
-                    "{} is outside Ω = [{}, {}]",
+                    "{:?} is outside Ω = [{:?}, {:?}]",
                     e.alpha_hat0, e.alpha_min, e.alpha_max
                 ),
             );
@@ -315,7 +318,7 @@ impl ControllerConfig {
             limits::ALPHA.check(&field, *lo)?;
             limits::ALPHA.check(&field, *hi)?;
             if hi <= lo {
-                return err(field, format!("[{lo}, {hi}] is empty"));
+                return err(field, format!("[{lo:?}, {hi:?}] is empty"));
             }
             if j > 0 {
                 let [plo, phi] = s[j - 1];
@@ -325,7 +328,7 @@ impl ControllerConfig {
                 if *lo >= phi {
                     return err(
                         field,
-                        format!("[{lo}, {hi}] does not overlap the previous subset [{plo}, {phi}]"),
+                        format!("[{lo:?}, {hi:?}] does not overlap the previous subset [{plo:?}, {phi:?}]"),
                     );
                 }
             }
@@ -336,7 +339,7 @@ impl ControllerConfig {
             return err(
                 "subsets",
                 format!(
-                    "their union [{first}, {last}] does not cover Ω = [{}, {}]",
+                    "their union [{first:?}, {last:?}] does not cover Ω = [{:?}, {:?}]",
                     e.alpha_min, e.alpha_max
                 ),
             );
@@ -398,7 +401,10 @@ impl ControllerConfig {
         if self.pwm_max <= self.pwm_min {
             return err(
                 "pwm_max",
-                format!("{} must exceed pwm_min = {}", self.pwm_max, self.pwm_min),
+                format!(
+                    "{:?} must exceed pwm_min = {:?}",
+                    self.pwm_max, self.pwm_min
+                ),
             );
         }
         let hover = self.vehicle.hover_pwm();
@@ -430,7 +436,7 @@ impl ControllerConfig {
             } else {
                 err(
                     "sample_period",
-                    format!("{name} loop is unstable when sampled at Ts = {ts} s (spectral radius {rho:.4} ≥ 1)"),
+                    format!("{name} loop is unstable when sampled at Ts = {ts:?} s (spectral radius {rho:.4} ≥ 1)"),
                 )
             }
         };

@@ -125,7 +125,7 @@ impl SquareTrajectory {
             self.leg_duration,
         )?;
         if !(self.duration.is_finite() && self.duration > 0.0) {
-            return bad("duration", format!("{} must be > 0", self.duration));
+            return bad("duration", format!("{:?} must be > 0", self.duration));
         }
         for i in 0..4 {
             let t0 = self.leg_starts[i];

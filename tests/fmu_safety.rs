@@ -515,3 +515,19 @@ fn item10_set_real_with_one_bad_value_changes_nothing() {
         );
     }
 }
+
+/// Found by the call-sequence fuzzer (seed 13654627670598779594): a StepComplete state
+/// relabelled InitializationMode (phase byte edited, checksum resealed) was accepted, and a
+/// later parameter set left the controller built from other parameters than the ones shown.
+#[test]
+fn saved_state_relabelled_to_initialization_mode_is_refused() {
+    let (i, bytes) = saved_controller("Jx", 0.0312);
+    let bytes = tampered(&bytes, |p| {
+        // The payload starts with the layer state, whose first field is the phase (postcard:
+        // the variant index; 2 = StepComplete, 1 = InitializationMode).
+        assert_eq!(p[0], 2, "a StepComplete state");
+        p[0] = 1;
+    });
+    let what = "StepComplete state relabelled InitializationMode".to_string();
+    assert_refused_and_usable(i, bytes, "initialisation flag", what);
+}

@@ -78,7 +78,7 @@ pub fn lqr<const N: usize>(
 
 fn check_weights<const N: usize>(q: &SMatrix<f64, N, N>, r: f64) -> Result<(), LqrError> {
     if !(r.is_finite() && r > 0.0) {
-        return Err(LqrError::InvalidWeights(format!("R = {r} must be > 0")));
+        return Err(LqrError::InvalidWeights(format!("R = {r:?} must be > 0")));
     }
     if q.iter().any(|v| !v.is_finite()) || (q - q.transpose()).norm() > 1e-12 * q.norm() {
         return Err(LqrError::InvalidWeights(
@@ -90,7 +90,7 @@ fn check_weights<const N: usize>(q: &SMatrix<f64, N, N>, r: f64) -> Result<(), L
         .min();
     if min_eig < -1e-12 * q.norm().max(1.0) {
         return Err(LqrError::InvalidWeights(format!(
-            "Q must be positive semi-definite (smallest eigenvalue {min_eig})"
+            "Q must be positive semi-definite (smallest eigenvalue {min_eig:?})"
         )));
     }
     Ok(())

@@ -162,7 +162,7 @@ impl Plant {
         let feasible = dt.is_finite() && dt > 0.0 && n <= MAX_SUBSTEPS as f64;
         if !feasible {
             return Err(format!(
-                "a step of {dt} s with max_substep = {} s needs {n:e} RK4 sub-steps (at most {MAX_SUBSTEPS})",
+                "a step of {dt:?} s with max_substep = {:?} s needs {n:e} RK4 sub-steps (at most {MAX_SUBSTEPS})",
                 self.config.max_substep
             ));
         }
@@ -170,14 +170,14 @@ impl Plant {
         let measured_finite = self.measured.first_non_finite().is_none();
         if let Some(i) = self.state.iter().position(|v| !v.is_finite()) {
             return Err(format!(
-                "the plant state became non-finite at t = {} s (state index {i}): the integration \
+                "the plant state became non-finite at t = {:?} s (state index {i}): the integration \
                  diverged; reduce max_substep or check stiff parameters (w, drag)",
                 self.time
             ));
         }
         if !measured_finite {
             return Err(format!(
-                "the measurement became non-finite at t = {} s",
+                "the measurement became non-finite at t = {:?} s",
                 self.time
             ));
         }

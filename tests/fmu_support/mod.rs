@@ -114,29 +114,32 @@ fn newest_under(dir: &Path) -> std::time::SystemTime {
     newest
 }
 
+/// The crate under crates/ whose `[lib] name` is `lib_name` (the binding of one FMU).
+fn binding_crate(lib_name: &str) -> Option<PathBuf> {
+    let crates = project_root().join("crates");
+    std::fs::read_dir(crates).ok()?.flatten().find_map(|e| {
+        let manifest = std::fs::read_to_string(e.path().join("Cargo.toml")).ok()?;
+        manifest
+            .contains(&format!("name = \"{lib_name}\""))
+            .then(|| e.path())
+    })
+}
+
 /// dist/ must hold what the sources build now: every model description in dist/ equals its
 /// source, every packaged linux64 binary equals the release build, and that build is newer than
-/// every source it comes from (the core, the fmi2 layer, the bindings, the model descriptions).
+/// every source it comes from (the core, the fmi2 layer, the shared binding helpers, its own
+/// binding crate and its model description).
 pub fn assert_dist_is_fresh() {
     let root = project_root();
     let stale = |why: String| -> ! {
         panic!("dist/ is stale ({why}): run packaging/build_fmus.sh to rebuild and repackage")
     };
-    let mut sources = vec![
+    let shared = [
         root.join("src"),
         root.join("crates/fmi2/src"),
-        root.join("modelDescription"),
+        root.join("crates/fmu-common/src"),
     ];
-    for entry in std::fs::read_dir(root.join("crates"))
-        .expect("crates/")
-        .flatten()
-    {
-        let name = entry.file_name();
-        if name.to_string_lossy().starts_with("fmu-") {
-            sources.push(entry.path().join("src"));
-        }
-    }
-    let newest_source = sources.iter().map(|d| newest_under(d)).max().unwrap();
+    let newest_shared = shared.iter().map(|d| newest_under(d)).max().unwrap();
     for xml in std::fs::read_dir(root.join("modelDescription"))
         .expect("modelDescription/")
         .flatten()
@@ -168,6 +171,12 @@ pub fn assert_dist_is_fresh() {
                 built.display()
             ));
         }
+        let own = binding_crate(&snake).unwrap_or_else(|| panic!("no crate builds lib {snake}"));
+        let newest_source = newest_shared.max(newest_under(&own.join("src"))).max(
+            std::fs::metadata(xml.path())
+                .and_then(|m| m.modified())
+                .unwrap(),
+        );
         let built_at = std::fs::metadata(&built)
             .and_then(|m| m.modified())
             .unwrap();

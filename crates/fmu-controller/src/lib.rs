@@ -458,6 +458,24 @@ impl FmuModel for ControllerFmu {
         Ok(())
     }
 
+    /// A state that claims to be from before exitInitializationMode (Instantiated or
+    /// InitializationMode) must hold an uninitialised model: there, parameter sets rebuild only
+    /// the preview, so an initialised model would drift from its parameters (found by the
+    /// call-sequence fuzzer: a resealed StepComplete state relabelled InitializationMode).
+    fn validate_restored(&self, phase: fmi2::Phase) -> Result<(), ModelError> {
+        let before_initialisation = matches!(
+            phase,
+            fmi2::Phase::Instantiated | fmi2::Phase::InitializationMode
+        );
+        if before_initialisation && self.initialized {
+            return Err(ModelError::new(format!(
+                "the model's initialisation flag disagrees with the FMU phase {}",
+                phase.name()
+            )));
+        }
+        self.validate_state(phase.initialized())
+    }
+
     fn enter_initialization(&mut self, start_time: f64) -> Result<(), ModelError> {
         self.start_time = start_time;
         self.controller.set_time(start_time);
