@@ -15,7 +15,7 @@ pub mod reference;
 pub mod signals;
 
 pub use config::{ConfigError, ControllerConfig};
-pub use control::controller::Controller;
+pub use control::controller::{Conditioning, Controller};
 pub use params::VehicleParams;
 pub use plant::{Plant, PlantConfig};
 pub use reference::{References, SquareTrajectory};

@@ -95,11 +95,27 @@ fn item3_controller_with_forgetting_10_keeps_finite_estimates_in_a_100_s_hover()
         "fmi2SetReal(forgetting)",
     );
     i.init();
-    // Hover at the start corner (the input start values): no excitation for 100 s.
+    // Hover at the start corner (the input start values): no excitation for 100 s. The
+    // covariance grows by (1 + forgetting·Ts) per sample until it reaches p_max (1e12), after
+    // ln(1000)/ln(1.005) ≈ 1385 samples (0.69 s): that step is accepted with one logged
+    // warning (fmi2Warning), every other step is fmi2OK.
     let h = 0.1;
-    for k in 0..1000 {
-        i.expect(i.step(k as f64 * h, h), OK, "fmi2DoStep");
-    }
+    let statuses: Vec<i32> = (0..1000).map(|k| i.step(k as f64 * h, h)).collect();
+    let warned: Vec<usize> = (0..statuses.len())
+        .filter(|&k| statuses[k] == WARNING)
+        .collect();
+    assert_eq!(warned, [6], "statuses: {statuses:?}");
+    assert!(statuses.iter().all(|&s| s == OK || s == WARNING));
+    let warnings: Vec<_> = i
+        .log()
+        .into_iter()
+        .filter(|e| e.status == WARNING)
+        .collect();
+    assert_eq!(warnings.len(), 1, "{warnings:#?}");
+    assert!(
+        warnings[0].message.contains("covariance reached p_max"),
+        "{warnings:#?}"
+    );
     let names = ["alpha_hat_pitch", "alpha_hat_roll", "u1", "u2", "u3", "u4"];
     for (name, v) in names.iter().zip(reals(&i, &names)) {
         assert!(v.is_finite(), "{name} = {v} after 100 s");

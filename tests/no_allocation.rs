@@ -7,16 +7,40 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    /// Only the measured thread counts: the test harness's own threads allocate as they like
+    /// (that made this test fail now and then). Const-initialised, no destructor: safe to read
+    /// inside the allocator.
+    static COUNTING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+fn counting() -> bool {
+    COUNTING.try_with(|c| c.get()).unwrap_or(false)
+}
+
+/// Counts the allocations `f` makes on this thread.
+fn allocations_in(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    COUNTING.with(|c| c.set(true));
+    f();
+    COUNTING.with(|c| c.set(false));
+    ALLOCATIONS.load(Ordering::SeqCst) - before
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        if counting() {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        if counting() {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -36,23 +60,17 @@ fn controller_and_plant_steps_do_not_allocate() {
     plant_cfg.noise.position_std = 1e-3;
     let mut plant = Plant::new(&plant_cfg).unwrap();
     let refs = References::default();
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
     let mut steps = 0u32;
-    for _ in 0..20_000 {
-        let m: Measurements = *plant.measurements();
-        let u = controller.step(&m, &refs).pwm;
-        plant.step(&u, 5e-4);
-        steps += 1;
-    }
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let allocations = allocations_in(|| {
+        for _ in 0..20_000 {
+            let m: Measurements = *plant.measurements();
+            let u = controller.step(&m, &refs).pwm;
+            plant.step(&u, 5e-4);
+            steps += 1;
+        }
+    });
     assert_eq!(steps, 20_000);
-    assert_eq!(
-        after - before,
-        0,
-        "{} allocations in the step path",
-        after - before
-    );
+    assert_eq!(allocations, 0, "{allocations} allocations in the step path");
     // The counter works: an allocation outside the step path is seen.
-    let v = vec![1u8; 16];
-    assert!(ALLOCATIONS.load(Ordering::SeqCst) > after, "{v:?}");
+    assert_eq!(allocations_in(|| drop(vec![1u8; 16])), 1);
 }

@@ -61,6 +61,57 @@ pub struct Controller {
     output: ControllerOutput,
     /// The reference the last sample used (hosts report it without computing it again).
     reference_used: References,
+    /// What the samples since the last [`Controller::take_conditioning`] had to condition.
+    conditioned: Conditioning,
+}
+
+/// The conditions the controller applied to keep its invariants (README, "Safety invariants"):
+/// accepted and conditioned, so hosts can warn. A set of flags; cheap to keep in the step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Conditioning(u8);
+
+impl Conditioning {
+    /// A measurement or reference outside the signal envelope (or NaN) was clamped into it.
+    pub const INPUT_CLAMPED: Conditioning = Conditioning(1);
+    /// An estimator's covariance reached p_max and is held there.
+    pub const COVARIANCE_AT_BOUND: Conditioning = Conditioning(2);
+    /// An integrator reached its bound and is held there.
+    pub const INTEGRATOR_AT_BOUND: Conditioning = Conditioning(4);
+
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+
+    pub fn contains(self, other: Conditioning) -> bool {
+        self.0 & other.0 == other.0
+    }
+
+    /// The flags of `self` that are not in `other`.
+    pub fn without(self, other: Conditioning) -> Conditioning {
+        Conditioning(self.0 & !other.0)
+    }
+
+    pub fn union(self, other: Conditioning) -> Conditioning {
+        Conditioning(self.0 | other.0)
+    }
+
+    /// One line per flag, for a host's warning.
+    pub fn describe(self) -> String {
+        let mut parts = Vec::new();
+        if self.contains(Self::INPUT_CLAMPED) {
+            parts.push("an input outside the signal envelope was clamped into it");
+        }
+        if self.contains(Self::COVARIANCE_AT_BOUND) {
+            parts.push(
+                "the estimator covariance reached p_max and is held there (forgetting without \
+                 excitation)",
+            );
+        }
+        if self.contains(Self::INTEGRATOR_AT_BOUND) {
+            parts.push("an integrator reached its bound and is held there");
+        }
+        parts.join("; ")
+    }
 }
 
 impl Controller {
@@ -80,6 +131,7 @@ impl Controller {
             v_hat: [0.0; 4],
             output: ControllerOutput::default(),
             reference_used: References::default(),
+            conditioned: Conditioning::default(),
         };
         c.reset();
         Ok(c)
@@ -92,6 +144,7 @@ impl Controller {
         let hover = d.config.vehicle.hover_pwm();
         self.time = 0.0;
         self.reference_used = References::default();
+        self.conditioned = Conditioning::default();
         self.v_hat = [hover; 4];
         let k = &d.altitude_gain;
         let preset = limits::INTEGRAL.condition(-(1.0 + k[3]) * hover / k[0], 0.0);
@@ -156,7 +209,12 @@ impl Controller {
     /// should refuse values outside it and report which, as the FMU does.
     pub fn step(&mut self, measured: &Measurements, given: &References) -> &ControllerOutput {
         let m = &conditioned_measurements(measured);
-        let r = conditioned_references(&self.reference(given));
+        let wanted = self.reference(given);
+        let r = conditioned_references(&wanted);
+        if *m != *measured || r != wanted {
+            // (A NaN input differs from its conditioned value too.)
+            self.conditioned = self.conditioned.union(Conditioning::INPUT_CLAMPED);
+        }
         let d = &self.design;
         let cfg = &d.config;
         let ts = cfg.sample_period;
@@ -169,6 +227,11 @@ impl Controller {
         if cfg.adaptive {
             out.alpha_hat_pitch = self.pitch_estimator.update(m.theta_dot, v_theta);
             out.alpha_hat_roll = self.roll_estimator.update(m.phi_dot, v_phi);
+            if self.pitch_estimator.covariance_at_bound()
+                || self.roll_estimator.covariance_at_bound()
+            {
+                self.conditioned = self.conditioned.union(Conditioning::COVARIANCE_AT_BOUND);
+            }
             d.candidates
                 .weights(out.alpha_hat_pitch, &mut out.beta_pitch);
             d.candidates.weights(out.alpha_hat_roll, &mut out.beta_roll);
@@ -207,7 +270,11 @@ impl Controller {
         // Conditional integration: while a rotor is saturated the integrators hold (anti-windup).
         if !out.saturated {
             for (acc, err) in self.integral.iter_mut().zip(e) {
-                *acc = limits::INTEGRAL.condition(*acc + ts * err, *acc);
+                let next = *acc + ts * err;
+                *acc = limits::INTEGRAL.condition(next, *acc);
+                if *acc != next {
+                    self.conditioned = self.conditioned.union(Conditioning::INTEGRATOR_AT_BOUND);
+                }
             }
         }
         self.time += ts;
@@ -225,6 +292,11 @@ impl Controller {
 
     pub fn actuator_model(&self) -> &[f64; 4] {
         &self.v_hat
+    }
+
+    /// What the samples since the last call had to condition; clears it.
+    pub fn take_conditioning(&mut self) -> Conditioning {
+        std::mem::take(&mut self.conditioned)
     }
 
     /// The (pitch, roll) estimators.
@@ -367,6 +439,53 @@ mod tests {
         assert!((wrap_angle(-2.0 * PI + 0.1) - 0.1).abs() < 1e-12);
         assert_eq!(wrap_angle(PI), PI);
         assert_eq!(wrap_angle(-PI), PI);
+    }
+
+    #[test]
+    fn conditioning_is_reported_once_per_take_and_only_when_it_happens() {
+        let hover_corner = Measurements {
+            x: -0.5,
+            y: -0.5,
+            z: 0.45,
+            ..Default::default()
+        };
+        let r = References {
+            x: -0.5,
+            y: -0.5,
+            z: 0.45,
+            ..Default::default()
+        };
+        let mut c = Controller::new(&ControllerConfig::default()).unwrap();
+        for _ in 0..2000 {
+            c.step(&hover_corner, &r);
+        }
+        assert!(
+            c.take_conditioning().is_empty(),
+            "nothing to condition in hover"
+        );
+        // Forgetting without excitation: p grows by 1.005 per sample from 1e9 to p_max = 1e12.
+        let mut cfg = ControllerConfig::default();
+        cfg.estimator.forgetting = 10.0;
+        let mut c = Controller::new(&cfg).unwrap();
+        for _ in 0..1300 {
+            c.step(&hover_corner, &r);
+        }
+        assert!(c.take_conditioning().is_empty(), "p is still below p_max");
+        for _ in 0..200 {
+            c.step(&hover_corner, &r);
+        }
+        assert_eq!(c.take_conditioning(), Conditioning::COVARIANCE_AT_BOUND);
+        assert!(c.take_conditioning().is_empty(), "taking clears it");
+        // A measurement outside the envelope (and a NaN) is clamped, and said so.
+        let far = Measurements {
+            x: 1e308,
+            vy: f64::NAN,
+            ..hover_corner
+        };
+        c.step(&far, &r);
+        let taken = c.take_conditioning();
+        assert!(taken.contains(Conditioning::INPUT_CLAMPED), "{taken:?}");
+        assert!(taken.describe().contains("clamped"));
     }
 
     #[test]

@@ -94,6 +94,11 @@ impl LeastSquaresEstimator {
         self.p
     }
 
+    /// The covariance is held at p_max (conditioned, see `update`).
+    pub fn covariance_at_bound(&self) -> bool {
+        self.p >= self.params.p_max
+    }
+
     pub fn regressor(&self) -> f64 {
         self.mu
     }

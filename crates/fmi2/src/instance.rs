@@ -365,7 +365,17 @@ impl<M: FmuModel> Instance<M> {
         match self.model.do_step(t, h) {
             Ok(()) => {
                 self.layer.time = t + h;
-                Status::Ok
+                match self.model.take_warning() {
+                    None => Status::Ok,
+                    Some(w) => {
+                        self.logger.log(
+                            Status::Warning,
+                            Category::StatusWarning,
+                            format_args!("{}: {w}", call.name),
+                        );
+                        Status::Warning
+                    }
+                }
             }
             Err(e) => {
                 self.layer.phase = Phase::Error;

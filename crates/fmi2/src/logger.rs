@@ -105,8 +105,12 @@ impl Logger {
         Ok(())
     }
 
+    /// Discards and worse always go out. So do warnings, unless the importer chose categories
+    /// that leave logStatusWarning out: a call that returns fmi2Warning has logged its reason
+    /// (FMI 2.0), also with debug logging off. The rest follows fmi2SetDebugLogging.
     pub fn is_enabled(&self, status: Status, category: Category) -> bool {
-        status >= Status::Discard || (self.logging_on && self.enabled & category.bit() != 0)
+        let chosen = self.logging_on && self.enabled & category.bit() != 0;
+        status >= Status::Discard || chosen || (status == Status::Warning && !self.logging_on)
     }
 
     /// Format and send, unless filtered out (then nothing is formatted or allocated).
@@ -178,7 +182,9 @@ mod tests {
         assert!(!l.is_enabled(Status::Ok, Category::Events));
         assert!(l.is_enabled(Status::Warning, Category::StatusWarning));
         l.set_debug_logging(false, &[]).unwrap();
-        assert!(!l.is_enabled(Status::Warning, Category::StatusWarning));
+        // Debug logging off: warnings still reach the importer (the call returns fmi2Warning).
+        assert!(l.is_enabled(Status::Warning, Category::StatusWarning));
+        assert!(!l.is_enabled(Status::Ok, Category::Events));
         l.set_debug_logging(true, &[c"logAll"]).unwrap();
         assert!(l.is_enabled(Status::Ok, Category::Events));
         assert!(l

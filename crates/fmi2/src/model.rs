@@ -100,6 +100,14 @@ pub trait FmuModel:
         self.validate_state(phase.initialized())
     }
 
+    /// What the model accepted but had to condition during the last successful fmi2DoStep
+    /// (a state held at a bound, say), as one message. The layer logs it as a warning and
+    /// returns fmi2Warning, as FMI 2.0 asks when a warning was logged. Polled after every
+    /// successful step, so it must be cheap when there is nothing to say; the default never has.
+    fn take_warning(&mut self) -> Option<String> {
+        None
+    }
+
     fn enter_initialization(&mut self, _start_time: f64) -> Result<(), ModelError> {
         Ok(())
     }

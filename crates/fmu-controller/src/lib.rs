@@ -24,7 +24,7 @@ use fmu_common::config_error;
 use interface::*;
 use mixing_adaptive::config::{CandidateDesign, ReferenceSource};
 use mixing_adaptive::limits::{self, Range};
-use mixing_adaptive::{Controller, ControllerConfig, Measurements, References};
+use mixing_adaptive::{Conditioning, Controller, ControllerConfig, Measurements, References};
 use serde::{Deserialize, Serialize};
 
 /// Most controller samples one fmi2DoStep may run (the plant bounds its RK4 sub-steps alike):
@@ -51,6 +51,9 @@ pub struct ControllerFmu {
     samples_done: u64,
     /// exitInitializationMode succeeded: the controller is built from `config`.
     initialized: bool,
+    /// The kinds of conditioning already reported as a warning (each is reported once, so a
+    /// bound that holds for a long time does not flood the importer's log).
+    warned: Conditioning,
 }
 
 fmi2::field_table!(fn param / fn param_mut for ControllerFmu: f64 { s =>
@@ -337,6 +340,7 @@ impl FmuModel for ControllerFmu {
             start_time: 0.0,
             samples_done: 0,
             initialized: false,
+            warned: Conditioning::default(),
         };
         // Start values of the inputs, from the XML table (one source of truth).
         for v in VARIABLES {
@@ -489,7 +493,19 @@ impl FmuModel for ControllerFmu {
         self.samples_done = 0;
         self.active = self.controller.reference(&self.given);
         self.initialized = true;
+        self.warned = Conditioning::default();
         Ok(())
+    }
+
+    /// The controller accepts and conditions some things (README, "Safety invariants"); each
+    /// kind is reported once, as a warning, when it first happens.
+    fn take_warning(&mut self) -> Option<String> {
+        let new = self.controller.take_conditioning().without(self.warned);
+        if new.is_empty() {
+            return None;
+        }
+        self.warned = self.warned.union(new);
+        Some(format!("accepted and conditioned: {}", new.describe()))
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError> {
