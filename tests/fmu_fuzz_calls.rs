@@ -7,7 +7,9 @@
 //! invariants"): outputs finite, u1..u4 within [pwm_min, pwm_max]. See tests/fmu_fuzz/.
 //!
 //! Bounded run in `cargo test` (about a minute in a debug build). Environment:
-//! - `FUZZ_SEED=<u64>`: replay a run (every failure prints its seed); random otherwise.
+//! - `FUZZ_SEED=<u64>`: the seed (every failure prints it, so a run replays). The default is
+//!   fixed, so the test command is reproducible anywhere; `FUZZ_SEED=random` draws a fresh one,
+//!   as the long runs do.
 //! - `FUZZ_CASES=<n>`: number of sequences (default 4000); `FUZZ_MAX_LEN=<n>`: calls per
 //!   sequence (default 48).
 //!
@@ -36,6 +38,9 @@ fn env<T: std::str::FromStr>(name: &str, default: T) -> T {
     }
 }
 
+/// The test command's seed: fixed, so its result depends only on the code.
+const DEFAULT_SEED: u64 = 0x6675_7a7a_5f66_6d75; // "fuzz_fmu"
+
 fn random_seed() -> u64 {
     let t = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
@@ -45,7 +50,10 @@ fn random_seed() -> u64 {
 
 #[test]
 fn random_call_sequences_keep_the_standard_and_the_invariants() {
-    let seed: u64 = env("FUZZ_SEED", random_seed());
+    let seed: u64 = match std::env::var("FUZZ_SEED").as_deref() {
+        Ok("random") => random_seed(),
+        _ => env("FUZZ_SEED", DEFAULT_SEED),
+    };
     let cases: u32 = env("FUZZ_CASES", 4000);
     let max_len: usize = env("FUZZ_MAX_LEN", 48);
     let replay = format!(
