@@ -13,6 +13,7 @@ pub mod params;
 pub mod plant;
 pub mod reference;
 pub mod signals;
+pub mod wind;
 
 pub use config::{ConfigError, ControllerConfig};
 pub use control::controller::Controller;

@@ -133,6 +133,15 @@ pub const NOISE_RATE_STD: Range = Range::new(0.0, 10.0);
 /// Initial rotor thrusts, N.
 pub const THRUST: Range = Range::new(-1e6, 1e6);
 
+// --- Wind parameters. ---
+
+/// Steady wind components and gust amplitudes, m/s (a hurricane is ~70 m/s).
+pub const WIND_SPEED: Range = Range::new(-100.0, 100.0);
+/// Wind speed at 6 m that sets the Dryden intensities, m/s.
+pub const W20: Range = Range::new(0.0, 100.0);
+/// Duration of a 1−cos gust, s.
+pub const GUST_DURATION: Range = Range::new(1e-3, 1e6);
+
 #[cfg(test)]
 mod tests {
     use super::*;
