@@ -1,0 +1,5 @@
+fn main() {
+    fmi2_description::build_script(std::path::Path::new(
+        "../../modelDescription/WindDisturbance.xml",
+    ));
+}
