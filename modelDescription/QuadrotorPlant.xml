@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorPlant" guid="{1e7abd9b-099e-599e-8aa7-1d1628df59fb}"
+<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorPlant" guid="{e9b3ea21-c959-5e0a-a9fe-4ce6afdf2219}"
   description="Nonlinear Qball-X4 quadrotor (eq. 2; eq. 1's coupling and drag terms as options) with first-order actuators (eq. 3), integrated by RK4 sub-steps of at most max_substep. Inputs u1..u4 (PWM) are held over each communication step. Optional seeded measurement noise."
   generationTool="mixing-adaptive (hand-maintained; GUID checked by crates/fmi2-description)"
   variableNamingConvention="flat" numberOfEventIndicators="0">
@@ -204,6 +204,15 @@
     </ScalarVariable>
     <!-- 59 --><ScalarVariable name="noise_rate_std" valueReference="59" description="standard deviation of the rate measurement noise" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="10" unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- 60 --><ScalarVariable name="wind_x" valueReference="60" description="air velocity along x (world frame); the translational drag acts on the airspeed (v - wind)" causality="input" variability="continuous">
+      <Real min="-1000" max="1000" unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- 61 --><ScalarVariable name="wind_y" valueReference="61" description="air velocity along y (world frame); the translational drag acts on the airspeed (v - wind)" causality="input" variability="continuous">
+      <Real min="-1000" max="1000" unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- 62 --><ScalarVariable name="wind_z" valueReference="62" description="air velocity along z (world frame); the translational drag acts on the airspeed (v - wind)" causality="input" variability="continuous">
+      <Real min="-1000" max="1000" unit="m/s" start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -58,9 +58,17 @@ impl Coefficients {
     }
 }
 
-/// ṡ for PWM inputs `u` (eq. 1/2 and eq. 3).
+/// ṡ for PWM inputs `u` (eq. 1/2 and eq. 3) in still air.
 #[inline]
 pub fn derivative(k: &Coefficients, s: &State, u: &[f64; 4]) -> State {
+    derivative_in_wind(k, s, u, &[0.0; 3])
+}
+
+/// ṡ with the air moving at `wind` (world frame, m/s): the translational drag acts on the
+/// airspeed v − w. With zero wind, v − 0.0 is v exactly, so still air flies bit for bit as
+/// [`derivative`] always did.
+#[inline]
+pub fn derivative_in_wind(k: &Coefficients, s: &State, u: &[f64; 4], wind: &[f64; 3]) -> State {
     let (theta, phi, psi) = (s[6], s[7], s[8]);
     let (dtheta, dphi, dpsi) = (s[9], s[10], s[11]);
     let (t1, t2, t3, t4) = (s[12], s[13], s[14], s[15]);
@@ -74,9 +82,9 @@ pub fn derivative(k: &Coefficients, s: &State, u: &[f64; 4]) -> State {
     ds[0] = s[3];
     ds[1] = s[4];
     ds[2] = s[5];
-    ds[3] = thrust_per_mass * (sps * sph + cph * sth * cps) - d[3] * s[3];
-    ds[4] = thrust_per_mass * (-sph * cps + cph * sth * sps) - d[4] * s[4];
-    ds[5] = thrust_per_mass * cph * cth - k.g - d[5] * s[5];
+    ds[3] = thrust_per_mass * (sps * sph + cph * sth * cps) - d[3] * (s[3] - wind[0]);
+    ds[4] = thrust_per_mass * (-sph * cps + cph * sth * sps) - d[4] * (s[4] - wind[1]);
+    ds[5] = thrust_per_mass * cph * cth - k.g - d[5] * (s[5] - wind[2]);
     ds[6] = dtheta;
     ds[7] = dphi;
     ds[8] = dpsi;
@@ -98,13 +106,14 @@ fn axpy(s: &State, h: f64, k: &State) -> State {
     out
 }
 
-/// One classical fourth-order Runge–Kutta step of length `h` with `u` held.
+/// One classical fourth-order Runge–Kutta step of length `h` with `u` and `wind` held.
 #[inline]
-pub fn rk4(c: &Coefficients, s: &State, u: &[f64; 4], h: f64) -> State {
-    let k1 = derivative(c, s, u);
-    let k2 = derivative(c, &axpy(s, 0.5 * h, &k1), u);
-    let k3 = derivative(c, &axpy(s, 0.5 * h, &k2), u);
-    let k4 = derivative(c, &axpy(s, h, &k3), u);
+pub fn rk4(c: &Coefficients, s: &State, u: &[f64; 4], wind: &[f64; 3], h: f64) -> State {
+    let f = |s: &State| derivative_in_wind(c, s, u, wind);
+    let k1 = f(s);
+    let k2 = f(&axpy(s, 0.5 * h, &k1));
+    let k3 = f(&axpy(s, 0.5 * h, &k2));
+    let k4 = f(&axpy(s, h, &k3));
     let mut out = *s;
     for i in 0..STATE_LEN {
         out[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
@@ -180,6 +189,30 @@ mod tests {
     }
 
     #[test]
+    fn steady_wind_drags_a_hovering_vehicle_to_the_wind_speed() {
+        // Hover thrust, translational drag d, wind w along x: vx(t) = w (1 − e^{−d t}).
+        let (d, w) = (0.3, 2.0);
+        let cfg = PlantConfig {
+            options: crate::plant::ModelOptions {
+                inertial_coupling: false,
+                drag: [0.0, 0.0, 0.0, d, d, d],
+            },
+            ..Default::default()
+        };
+        let mut p = Plant::new(&cfg).unwrap();
+        p.set_wind([w, 0.0, 0.0]).unwrap();
+        let u = [cfg.vehicle.hover_pwm(); 4];
+        for _ in 0..4000 {
+            p.step(&u, 5e-4);
+        }
+        let m = p.true_measurements();
+        let expected = w * (1.0 - (-d * 2.0f64).exp());
+        assert!((m.vx - expected).abs() < 1e-9, "{} vs {expected}", m.vx);
+        assert!(m.vy.abs() < 1e-12 && m.vz.abs() < 1e-12);
+        assert_eq!(p.set_wind([0.0, 1e4, 0.0]).unwrap_err().field, "wind[1]");
+    }
+
+    #[test]
     fn rk4_is_fourth_order() {
         // Halving the step must shrink the error ~16×; reference from a very fine run.
         let cfg = PlantConfig {
@@ -199,7 +232,7 @@ mod tests {
         let run = |h: f64| {
             let mut s = initial_state(&cfg);
             for _ in 0..(1.0 / h).round() as usize {
-                s = rk4(&coefficients, &s, &u, h);
+                s = rk4(&coefficients, &s, &u, &[0.0; 3], h);
             }
             s
         };

@@ -4,7 +4,7 @@
 mod dynamics;
 mod noise;
 
-pub use dynamics::{derivative, Coefficients, State, STATE_LEN};
+pub use dynamics::{derivative, derivative_in_wind, Coefficients, State, STATE_LEN};
 pub use noise::{MeasurementNoise, NoiseConfig};
 
 use crate::config::ConfigError;
@@ -113,6 +113,9 @@ pub struct Plant {
     time: f64,
     noise: MeasurementNoise,
     measured: Measurements,
+    /// Air velocity (world frame, m/s) held over each step; drag acts on v − wind.
+    #[serde(default)]
+    wind: [f64; 3],
 }
 
 impl Plant {
@@ -125,6 +128,7 @@ impl Plant {
             time: 0.0,
             noise: MeasurementNoise::new(&config.noise),
             measured: Measurements::default(),
+            wind: [0.0; 3],
         };
         p.measured = p.noise.apply(&dynamics::true_measurements(&p.state));
         Ok(p)
@@ -148,7 +152,7 @@ impl Plant {
         let n = (dt / self.config.max_substep).ceil().max(1.0);
         let h = dt / n;
         for _ in 0..n as usize {
-            self.state = dynamics::rk4(&self.coefficients, &self.state, u, h);
+            self.state = dynamics::rk4(&self.coefficients, &self.state, u, &self.wind, h);
         }
         self.time += dt;
         self.measured = self.noise.apply(&dynamics::true_measurements(&self.state));
@@ -208,6 +212,9 @@ impl Plant {
         if !self.time.is_finite() {
             return fail("time", "must be finite");
         }
+        for (i, w) in self.wind.iter().enumerate() {
+            crate::limits::VELOCITY.check(&format!("wind[{i}]"), *w)?;
+        }
         if let Some(i) = self.measured.first_non_finite() {
             return fail(
                 &format!("measured.{}", Measurements::NAMES[i]),
@@ -215,6 +222,21 @@ impl Plant {
             );
         }
         Ok(())
+    }
+
+    /// Sets the air velocity (world frame, m/s) held over the next steps; each component must
+    /// lie in `limits::VELOCITY`. Wind acts through the translational drag `options.drag[3..6]`
+    /// only, so with those at 0 it has no effect.
+    pub fn set_wind(&mut self, wind: [f64; 3]) -> Result<(), ConfigError> {
+        for (i, w) in wind.iter().enumerate() {
+            crate::limits::VELOCITY.check(&format!("wind[{i}]"), *w)?;
+        }
+        self.wind = wind;
+        Ok(())
+    }
+
+    pub fn wind(&self) -> [f64; 3] {
+        self.wind
     }
 
     /// Measurement taken at the end of the last step (with noise if configured).

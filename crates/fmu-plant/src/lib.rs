@@ -18,6 +18,9 @@ pub struct PlantFmu {
     config: PlantConfig,
     /// Held PWM inputs u1..u4.
     u: [f64; 4],
+    /// Held air velocity inputs wind_x, wind_y, wind_z (m/s, world frame).
+    #[serde(default)]
+    wind: [f64; 3],
     /// Scratch for the noise seed as the importer sees it (an fmi2Integer).
     noise_seed: i32,
     start_in_hover: bool,
@@ -57,6 +60,7 @@ impl PlantFmu {
         use limits::*;
         Some(match vr {
             VR_U1 | VR_U2 | VR_U3 | VR_U4 => PWM,
+            VR_WIND_X | VR_WIND_Y | VR_WIND_Z => VELOCITY,
             VR_JX | VR_JY | VR_JZ => INERTIA,
             VR_K => THRUST_GAIN,
             VR_K_PSI => YAW_GAIN,
@@ -132,6 +136,16 @@ fn input_index(vr: u32) -> Option<usize> {
     }
 }
 
+/// Index of input wind_x, wind_y, wind_z.
+fn wind_index(vr: u32) -> Option<usize> {
+    match vr {
+        VR_WIND_X => Some(0),
+        VR_WIND_Y => Some(1),
+        VR_WIND_Z => Some(2),
+        _ => None,
+    }
+}
+
 impl FmuModel for PlantFmu {
     fmi2::generated_interface!();
 
@@ -142,6 +156,7 @@ impl FmuModel for PlantFmu {
         let mut fmu = PlantFmu {
             config,
             u: [hover_pwm; 4],
+            wind: [0.0; 3],
             noise_seed: 0,
             start_in_hover: true,
             initial_thrust: [hover_thrust; 4],
@@ -154,6 +169,7 @@ impl FmuModel for PlantFmu {
     fn get_real(&self, vr: u32) -> Result<f64, ModelError> {
         input_index(vr)
             .map(|i| self.u[i])
+            .or_else(|| wind_index(vr).map(|i| self.wind[i]))
             .or_else(|| self.output(vr))
             .or_else(|| self.param(vr).copied())
             .ok_or_else(|| ModelError::unknown_vr(vr))
@@ -168,6 +184,10 @@ impl FmuModel for PlantFmu {
         let v = Self::checked_real(vr, v)?;
         if let Some(i) = input_index(vr) {
             self.u[i] = v;
+            return Ok(());
+        }
+        if let Some(i) = wind_index(vr) {
+            self.wind[i] = v;
             return Ok(());
         }
         *self
@@ -234,6 +254,7 @@ impl FmuModel for PlantFmu {
         for v in VARIABLES {
             let value = input_index(v.vr)
                 .map(|i| self.u[i])
+                .or_else(|| wind_index(v.vr).map(|i| self.wind[i]))
                 .or_else(|| self.param(v.vr).copied());
             if let Some(value) = value {
                 Self::checked_real(v.vr, value)?;
@@ -266,6 +287,7 @@ impl FmuModel for PlantFmu {
             .plant
             .as_mut()
             .ok_or_else(|| ModelError::new("plant not initialised"))?;
+        plant.set_wind(self.wind).map_err(|e| config_error(&e))?;
         plant.try_step(&self.u, h).map_err(ModelError::new)
     }
 }
