@@ -8,12 +8,18 @@ import sys
 
 from . import UserError
 
+# The WindDisturbance FMU's turbulence_level for each preset.
+WIND_LEVELS = {"light": 1, "moderate": 2, "severe": 3}
+
 
 def _parser():
     p = argparse.ArgumentParser(prog="cosim", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="run the closed loop of the paper's experiment")
-    r.add_argument("--ssp", default="dist/PaperExperiment.ssp", help="system description (default: %(default)s)")
+    r.add_argument("--ssp", default=None,
+                   help="system description (default: dist/PaperExperiment.ssp, with --wind dist/PaperExperimentWind.ssp)")
+    r.add_argument("--wind", choices=list(WIND_LEVELS), default=None,
+                   help="Dryden turbulence preset (W20 = 15/30/45 kn): sets the wind component's turbulence_level")
     r.add_argument("--controller-fmu", help="use this controller FMU instead of the SSP's")
     r.add_argument("--plant-fmu", help="use this plant FMU instead of the SSP's")
     r.add_argument("--master", choices=["fmpy", "libcosim"], default="fmpy")
@@ -66,6 +72,10 @@ def _component_with(models, variable, causality):
     return found[0]
 
 
+def _wind(models):
+    return _component_with(models, "turbulence_level", "parameter")
+
+
 def _plant(models):
     return _component_with(models, "theta", "output")
 
@@ -113,9 +123,12 @@ def _models(system, args):
 def _run_one(args, mode):
     from . import csv_out, metrics, plots, ssp
 
-    system = ssp.load(args.ssp)
+    ssp_path = args.ssp or ("dist/PaperExperimentWind.ssp" if args.wind else "dist/PaperExperiment.ssp")
+    system = ssp.load(ssp_path)
     paths, models = _models(system, args)
     overrides = list(args.set)
+    if args.wind:
+        overrides = [f"{_wind(models)}.turbulence_level={WIND_LEVELS[args.wind]}"] + overrides
     if args.inverse_inertia is not None:
         if not args.inverse_inertia > 0:
             raise UserError(f"--inverse-inertia must be positive, got {args.inverse_inertia}")
@@ -136,7 +149,7 @@ def _run_one(args, mode):
 
         if overrides != list(args.set) or args.set or paths != system.fmu_paths:
             raise UserError("the libcosim master runs the SSP as it is: use the fmpy master for overrides")
-        result = libcosim_master.run(args.ssp, args.step, args.stop_time)
+        result = libcosim_master.run(ssp_path, args.step, args.stop_time)
     jx, jy = _true_inertias(models, overrides)
     suffix = "" if mode == "adaptive" else "_fixed"
     name = f"{args.name}{suffix}"
