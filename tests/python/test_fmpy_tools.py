@@ -1,19 +1,27 @@
 """fmpy's own checks on each FMU alone: `fmpy validate` and `fmpy simulate` with default start
 values (the checklist's importer runs)."""
 
+import glob
+import os
 import subprocess
 
 import numpy as np
+import pytest
 from fmpy import simulate_fmu
 from fmpy.validation import validate_fmu
 
-from conftest import CONTROLLER_FMU, PLANT_FMU, ROOT
+from conftest import CONTROLLER_FMU, DIST, PLANT_FMU, ROOT
+
+# Every model in modelDescription/ ships as dist/<model>.fmu.
+ALL_FMUS = [os.path.join(DIST, os.path.basename(x)[: -len(".xml")] + ".fmu")
+            for x in sorted(glob.glob(os.path.join(ROOT, "modelDescription", "*.xml")))]
 
 HOVER_PWM = 1.4 * 9.81 / (4 * 120)
 
 
-def test_fmpy_validate_finds_no_problem_in_either_fmu():
-    for fmu in (CONTROLLER_FMU, PLANT_FMU):
+def test_fmpy_validate_finds_no_problem_in_any_fmu():
+    assert len(ALL_FMUS) >= 3
+    for fmu in ALL_FMUS:
         assert validate_fmu(fmu) == [], fmu
         cli = subprocess.run([f"{ROOT}/.venv/bin/fmpy", "validate", fmu], capture_output=True, text=True)
         assert cli.returncode == 0 and "No problems found" in cli.stdout, cli.stdout + cli.stderr
@@ -37,3 +45,16 @@ def test_controller_alone_with_default_start_values_commands_hover():
     assert np.all(r["alpha_hat_pitch"] == 25.0)  # no excitation, no adaptation
     weights = sum(r[f"beta_pitch[{j}]"] for j in range(1, 8))
     assert np.allclose(weights, 1.0, atol=1e-12)
+
+
+def test_wind_alone_is_calm_by_default_and_blows_with_its_parameters():
+    fmu = os.path.join(DIST, "WindDisturbance.fmu")
+    r = simulate_fmu(fmu, stop_time=5.0, output_interval=0.01)
+    assert len(r) == 501 and not np.any(r["wind_x"]) and not np.any(r["wind_z"])
+    start = {"steady_x": 2.0, "gust_z_amplitude": 1.5, "gust_z_start": 1.0, "gust_z_duration": 2.0}
+    r = simulate_fmu(fmu, stop_time=5.0, output_interval=0.01, start_values=start)
+    assert np.all(r["wind_x"] == 2.0)
+    # The 1-cos gust peaks at 1.5 m/s at t = 2 s and is over by t = 3 s.
+    t = r["time"]
+    assert r["wind_z"][np.argmin(np.abs(t - 2.0))] == pytest.approx(1.5, abs=1e-12)
+    assert not np.any(r["wind_z"][t > 3.0 + 1e-9])
