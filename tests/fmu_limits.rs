@@ -60,9 +60,22 @@ fn core_range(fmu: &str, name: &str) -> Range {
             _ if indexed("leg_start[") => TRAJECTORY_TIME,
             _ => panic!("{fmu}: no core range for {name}"),
         }
+    } else if fmu == "WindDisturbance" {
+        match name {
+            "z" => POSITION,
+            "steady_x" | "steady_y" | "steady_z" => WIND_SPEED,
+            "gust_x_amplitude" | "gust_y_amplitude" | "gust_z_amplitude" => WIND_SPEED,
+            "gust_x_duration" | "gust_y_duration" | "gust_z_duration" => GUST_DURATION,
+            "gust_x_start" | "gust_y_start" | "gust_z_start" => TRAJECTORY_TIME,
+            "w20" => W20,
+            "heading" => ANGLE,
+            "sample_period" => SAMPLE_PERIOD,
+            _ => panic!("{fmu}: no core range for {name}"),
+        }
     } else {
         match name {
             "u1" | "u2" | "u3" | "u4" => PWM,
+            "wind_x" | "wind_y" | "wind_z" => VELOCITY,
             "x0" | "y0" | "z0" => POSITION,
             "vx0" | "vy0" | "vz0" => VELOCITY,
             "theta0" | "phi0" | "psi0" => ANGLE,
