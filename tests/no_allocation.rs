@@ -1,4 +1,5 @@
-//! The controller step and the plant step never touch the heap (counting global allocator).
+//! The controller step, the plant step and the wind samples never touch the heap (counting
+//! global allocator).
 
 use mixing_adaptive::{Controller, ControllerConfig, Measurements, Plant, PlantConfig, References};
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -55,4 +56,32 @@ fn controller_and_plant_steps_do_not_allocate() {
     // The counter works: an allocation outside the step path is seen.
     let v = vec![1u8; 16];
     assert!(ALLOCATIONS.load(Ordering::SeqCst) > after, "{v:?}");
+    // In the same test: the counter is global, so a parallel test would count here.
+    wind_samples_and_a_plant_in_wind_do_not_allocate();
+}
+
+fn wind_samples_and_a_plant_in_wind_do_not_allocate() {
+    use mixing_adaptive::wind::{Wind, WindConfig};
+    let mut cfg = WindConfig {
+        turbulence_level: 3,
+        seed: 5,
+        ..Default::default()
+    };
+    cfg.gusts[0].amplitude = 2.0;
+    let mut wind = Wind::new(&cfg, 0.45).unwrap();
+    let mut plant_cfg = PlantConfig::default();
+    plant_cfg.options.drag = [0.0, 0.0, 0.0, 0.3, 0.3, 0.3];
+    let mut plant = Plant::new(&plant_cfg).unwrap();
+    let u = [plant_cfg.vehicle.hover_pwm(); 4];
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    for k in 1..=20_000u32 {
+        // A climbing altitude: the Dryden scales (and the cached transition) change each sample.
+        let z = 3.0 + f64::from(k) * 1e-3;
+        wind.try_advance_to(f64::from(k) * 1e-3, z).unwrap();
+        plant.set_wind(wind.velocity()).unwrap();
+        plant.step(&u, 1e-3);
+    }
+    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    assert_ne!(wind.velocity(), [0.0; 3]);
+    assert_eq!(after - before, 0, "{} allocations", after - before);
 }

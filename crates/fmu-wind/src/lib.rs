@@ -47,12 +47,15 @@ fmi2::field_table!(fn param / fn param_mut for WindFmu: f64 { s =>
 /// The FMU variable a core field path (as named in a `ConfigError`) corresponds to.
 fn variable_for_field(field: &str) -> String {
     const AXES: [&str; 3] = ["x", "y", "z"];
-    let axis = |i: u8| AXES.get((i - b'0') as usize).copied().unwrap_or("?");
+    let axis = |i: u8| {
+        let index = i.checked_sub(b'0').map_or(usize::MAX, usize::from);
+        AXES.get(index).copied().unwrap_or("?")
+    };
     let b = field.as_bytes();
     match field {
         f if f.starts_with("steady[") && b.len() > 7 => format!("steady_{}", axis(b[7])),
         f if f.starts_with("gusts[") && b.len() > 9 => {
-            format!("gust_{}_{}", axis(b[6]), &field[9..])
+            format!("gust_{}_{}", axis(b[6]), field.get(9..).unwrap_or(""))
         }
         other => other.to_string(),
     }
