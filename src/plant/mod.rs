@@ -228,8 +228,11 @@ impl Plant {
     /// lie in `limits::VELOCITY`. Wind acts through the translational drag `options.drag[3..6]`
     /// only, so with those at 0 it has no effect.
     pub fn set_wind(&mut self, wind: [f64; 3]) -> Result<(), ConfigError> {
+        // Formats the field name only on refusal: a host sets the wind every step.
         for (i, w) in wind.iter().enumerate() {
-            crate::limits::VELOCITY.check(&format!("wind[{i}]"), *w)?;
+            if !crate::limits::VELOCITY.contains(*w) {
+                crate::limits::VELOCITY.check(&format!("wind[{i}]"), *w)?;
+            }
         }
         self.wind = wind;
         Ok(())
