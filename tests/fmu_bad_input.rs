@@ -127,8 +127,9 @@ fn controller_subsets_not_covering_omega_fail_at_exit_initialization_naming_omeg
 fn after_refused_calls_and_reset_both_fmus_run_normally() {
     for fmu in all() {
         let i = Instance::new(fmu);
-        let input = if fmu.id == CONTROLLER { "theta" } else { "u1" };
-        i.expect(i.set_real_named("Jx", -1.0), ERROR, "fmi2SetReal(Jx)");
+        let input = fmu.real_inputs()[0];
+        let param = fmu.positive_parameter();
+        i.expect(i.set_real_named(param, -1.0), ERROR, "fmi2SetReal(-1)");
         i.expect(i.set_real_named(input, f64::NAN), ERROR, "fmi2SetReal(NaN)");
         i.init();
         i.expect(i.step(0.0, 0.0), ERROR, "fmi2DoStep(h = 0)");
@@ -157,9 +158,8 @@ fn noisy_scenario() {
             i.set_debug_logging(true, &[c"logNope"]);
             i.step(0.0, H);
             i.get_reals(&[fmu.unknown_vr()]).ok();
-            let input = if fmu.id == CONTROLLER { "theta" } else { "u1" };
-            i.set_real_named(input, f64::NAN);
-            i.set_real_named("Jx", 0.0);
+            i.set_real_named(fmu.real_inputs()[0], f64::NAN);
+            i.set_real_named(fmu.positive_parameter(), 0.0);
             i.init();
             i.step(0.0, -1.0);
             i.step(5.0, H);

@@ -13,14 +13,16 @@ use fmu_support::*;
 const H: f64 = 1e-3;
 
 /// A parameter each FMU accepts being changed (for "set before SetupExperiment").
-fn tweakable_parameter(fmu: &Fmu) -> (&'static str, f64) {
-    if fmu.id == CONTROLLER {
-        match fmu.var("kp").start() {
-            Some(StartValue::Real(kp)) => ("kp", 1.05 * kp),
-            other => panic!("kp start {other:?}"),
-        }
-    } else {
-        ("d_x", 0.1)
+fn tweakable_parameter(fmu: &Fmu) -> (&str, f64) {
+    let name = match fmu.id {
+        CONTROLLER => "kp",
+        PLANT => return ("d_x", 0.1),
+        // Any other FMU: a parameter with min > 0, raised by 1 %.
+        _ => fmu.positive_parameter(),
+    };
+    match fmu.var(name).start() {
+        Some(StartValue::Real(s)) => (name, 1.01 * s),
+        other => panic!("{}: {name} start {other:?}", fmu.id),
     }
 }
 

@@ -490,24 +490,27 @@ fn item8_initial_unknowns_change_only_with_their_declared_dependencies() {
 #[test]
 fn item10_set_real_with_one_bad_value_changes_nothing() {
     for fmu in all() {
-        let (good_input, bad_input) = if fmu.id == CONTROLLER {
-            ("x", "vx")
-        } else {
-            ("u1", "u2")
+        // Two inputs (the wind FMU has one: then it is both) and a parameter with min > 0.
+        let inputs = fmu.real_inputs();
+        let (good_input, bad_input) = (inputs[0], inputs[inputs.len().min(2) - 1]);
+        let param = fmu.positive_parameter();
+        let good_param = match fmu.var(param).start() {
+            Some(StartValue::Real(s)) => s * 1.01,
+            other => panic!("{}: {param} start {other:?}", fmu.id),
         };
         let i = Instance::new(fmu);
         let before = i.snapshot();
-        let vrs = [fmu.vr(good_input), fmu.vr(bad_input), fmu.vr("Jx")];
+        let vrs = [fmu.vr(good_input), fmu.vr(bad_input), fmu.vr(param)];
         i.expect(
-            i.set_reals(&vrs, &[0.1, f64::NAN, 0.05]),
+            i.set_reals(&vrs, &[0.1, f64::NAN, good_param]),
             ERROR,
             "fmi2SetReal(good, NaN, good)",
         );
-        let vrs = [fmu.vr("Jx"), fmu.vr("Jy"), fmu.vr(good_input)];
+        let vrs = [fmu.vr(good_input), fmu.vr(param), fmu.vr(good_input)];
         i.expect(
-            i.set_reals(&vrs, &[0.05, -1.0, 0.1]),
+            i.set_reals(&vrs, &[0.1, -1.0, 0.1]),
             ERROR,
-            "fmi2SetReal(good, Jy = -1, good)",
+            "fmi2SetReal(good, -1 where min > 0, good)",
         );
         assert_eq!(
             i.snapshot(),

@@ -393,6 +393,30 @@ impl Fmu {
         self.var(name).value_reference
     }
 
+    /// The names of the Real inputs, in XML order (every FMU of the project has one).
+    pub fn real_inputs(&self) -> Vec<&str> {
+        let inputs: Vec<&str> = self
+            .variables()
+            .iter()
+            .filter(|v| v.causality == Causality::Input && v.var_type() == Some(VarType::Real))
+            .map(|v| v.name.as_str())
+            .collect();
+        assert!(!inputs.is_empty(), "{} has no Real input", self.id);
+        inputs
+    }
+
+    /// A Real parameter whose declared minimum is > 0, so 0 and negative values are refused.
+    pub fn positive_parameter(&self) -> &str {
+        self.variables()
+            .iter()
+            .find(|v| {
+                v.causality == Causality::Parameter
+                    && v.real.as_ref().and_then(|r| r.min).is_some_and(|m| m > 0.0)
+            })
+            .map(|v| v.name.as_str())
+            .unwrap_or_else(|| panic!("{} has no parameter with min > 0", self.id))
+    }
+
     /// Value references of every variable of type `ty`, in XML order.
     pub fn vrs(&self, ty: VarType) -> Vec<u32> {
         self.variables()

@@ -3,6 +3,7 @@ Windows, runs the paper's closed loop from the SSP on the win64 DLLs under wine,
 the linux64 binaries fly. Also: every FMU ships both platforms, and the DLLs import only DLLs that
 every Windows has (libgcc and libwinpthread are linked in, not imported)."""
 
+import glob
 import os
 import shutil
 import subprocess
@@ -11,7 +12,7 @@ import zipfile
 import numpy as np
 import pytest
 
-from conftest import CONTROLLER_FMU, NATIVE_BIN, PLANT_FMU, ROOT, SSP
+from conftest import CONTROLLER_FMU, DIST, NATIVE_BIN, PLANT_FMU, ROOT, SSP
 
 WINDOWS_MASTER = os.path.join(ROOT, "target", "x86_64-pc-windows-gnu", "release", "cosim-native.exe")
 STUB_SOURCE = os.path.join(ROOT, "tests", "windows", "bcryptprimitives_stub.c")
@@ -26,7 +27,15 @@ def imported_dlls(dll):
     return {line.split("DLL Name:")[1].strip().lower() for line in out.splitlines() if "DLL Name:" in line}
 
 
-@pytest.mark.parametrize("fmu", [CONTROLLER_FMU, PLANT_FMU])
+ALL_FMUS = sorted(os.path.join(DIST, os.path.basename(x)[: -len(".xml")] + ".fmu")
+                  for x in glob.glob(os.path.join(ROOT, "modelDescription", "*.xml")))
+
+
+def test_every_model_is_covered():
+    assert CONTROLLER_FMU in ALL_FMUS and PLANT_FMU in ALL_FMUS
+
+
+@pytest.mark.parametrize("fmu", ALL_FMUS)
 def test_every_fmu_ships_linux64_and_win64_and_the_dll_needs_only_system_dlls(fmu, tmp_path):
     identifier = os.path.basename(fmu)[: -len(".fmu")]
     with zipfile.ZipFile(fmu) as z:
