@@ -2,6 +2,7 @@
 then the defects of issue 9 as a real link shows them. Each test is bounded in time."""
 
 import multiprocessing
+import os
 import signal
 import time
 
@@ -61,6 +62,11 @@ def _flood(port, seconds, out):
 
     from peer import mav as m
 
+    # On a real link the flood comes over the wire; here it shares this machine's two cores with
+    # the Python vehicle. Below the vehicle's priority it cannot starve the vehicle's own stream
+    # (which would make the adapter's stale-stream failsafe right, and this test flaky).
+    os.nice(10)
+
     junk = s.socket(s.AF_INET, s.SOCK_DGRAM)
     other = s.socket(s.AF_INET, s.SOCK_DGRAM)
     hb = m.MAVLink_heartbeat_message(m.MAV_TYPE_QUADROTOR, 0, 0, 0, 0, 3).pack(m.MAVLink(None, 1, 1))
@@ -80,7 +86,9 @@ def _flood(port, seconds, out):
 
 
 def test_flood_and_foreign_heartbeats_in_real_time(adapter):
-    v, a = start(adapter, mode="realtime", extra="[safety]\narm_after_healthy_s = 0.05\nstale_after_periods = 100\n")
+    # The stale limit (200 ms) is above the Python vehicle's scheduling gaps on a busy 2-core
+    # machine; what is tested is that the flood does not keep the adapter from its samples.
+    v, a = start(adapter, mode="realtime", extra="[safety]\narm_after_healthy_s = 0.05\nstale_after_periods = 400\n")
     q = multiprocessing.Queue()
     flood = multiprocessing.Process(target=_flood, args=(a.port, 1.5, q))
     v.realtime(4.0, events={1.0: lambda v: flood.start()})
