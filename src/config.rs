@@ -412,7 +412,7 @@ impl ControllerConfig {
             return err(
                 "pwm_max",
                 format!(
-                    "hover needs PWM {hover:.4}, outside [{}, {}]",
+                    "hover needs PWM {hover:.4}, outside [{:?}, {:?}]",
                     self.pwm_min, self.pwm_max
                 ),
             );

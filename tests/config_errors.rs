@@ -157,3 +157,15 @@ fn overflowing_values_are_refused_not_iterated_forever() {
         )
     );
 }
+
+/// Found by the FMU call-sequence fuzzer (seed 3785378940542091091): a tiny pwm_max was named
+/// in a 60-digit decimal.
+#[test]
+fn messages_print_doubles_compactly() {
+    let (field, message) = controller_error(|c| c.pwm_max = 3.077933546026189e-47);
+    assert_eq!(field, "pwm_max");
+    assert_eq!(
+        message,
+        "hover needs PWM 0.0286, outside [0.0, 3.077933546026189e-47]"
+    );
+}
