@@ -131,22 +131,6 @@ fn item3_controller_with_forgetting_10_keeps_finite_estimates_in_a_100_s_hover()
 
 // --- Items 4 and 5: tampered saved states. ---
 
-/// CRC-32 (IEEE), as the state format uses (independent of the FMU's implementation).
-fn crc32(bytes: &[u8]) -> u32 {
-    let mut crc = !0u32;
-    for &b in bytes {
-        crc ^= b as u32;
-        for _ in 0..8 {
-            crc = if crc & 1 != 0 {
-                (crc >> 1) ^ 0xEDB8_8320
-            } else {
-                crc >> 1
-            };
-        }
-    }
-    !crc
-}
-
 /// Edits the postcard payload of a serialized state (format in crates/fmi2/src/fmu_state.rs:
 /// magic, version u16, GUID length u16, GUID, payload length u64, payload, CRC32), then fixes
 /// the payload length and the checksum.

@@ -4,6 +4,7 @@
 //! which phase and clock a tampered buffer claims, and edits doubles in the model part.
 
 use super::ops::{Edit, Resealed};
+use crate::fmu_support::crc32;
 
 /// The layer part of a buffer, with where each field sits.
 #[derive(Debug, Clone, Copy)]
@@ -56,22 +57,6 @@ pub fn reseal(b: &mut [u8]) {
     let n = b.len() - 4;
     let crc = crc32(&b[..n]);
     b[n..].copy_from_slice(&crc.to_le_bytes());
-}
-
-/// CRC-32 (IEEE), bitwise: the harness must not share the FMU's implementation.
-fn crc32(data: &[u8]) -> u32 {
-    let mut crc = !0u32;
-    for &byte in data {
-        crc ^= byte as u32;
-        for _ in 0..8 {
-            crc = if crc & 1 != 0 {
-                (crc >> 1) ^ 0xEDB8_8320
-            } else {
-                crc >> 1
-            };
-        }
-    }
-    !crc
 }
 
 /// Offsets in the model part where one of `known` (the state's Real values) is stored: real

@@ -856,3 +856,20 @@ pub fn file_uri(path: &Path, triple_slash: bool) -> String {
 pub fn close(a: f64, b: f64, tol: f64) -> bool {
     a == b || (a - b).abs() <= tol * a.abs().max(b.abs())
 }
+
+/// CRC-32 (IEEE) as the FMU-state format uses it, written here bitwise so the tests that reseal
+/// tampered states do not share the FMU's implementation.
+pub fn crc32(data: &[u8]) -> u32 {
+    let mut crc = !0u32;
+    for &byte in data {
+        crc ^= byte as u32;
+        for _ in 0..8 {
+            crc = if crc & 1 != 0 {
+                (crc >> 1) ^ 0xEDB8_8320
+            } else {
+                crc >> 1
+            };
+        }
+    }
+    !crc
+}
