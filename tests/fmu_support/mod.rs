@@ -36,18 +36,11 @@ pub fn ids() -> &'static [&'static str] {
     static IDS: OnceLock<Vec<&'static str>> = OnceLock::new();
     IDS.get_or_init(|| {
         let dir = project_root().join("modelDescription");
-        let mut ids: Vec<&'static str> = std::fs::read_dir(&dir)
-            .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-            .flatten()
-            .filter(|e| e.path().extension().is_some_and(|x| x == "xml"))
-            .map(|e| {
-                let text = std::fs::read_to_string(e.path()).unwrap();
-                let md = fmi2_description::parse(&text)
-                    .unwrap_or_else(|err| panic!("{}: {err}", e.path().display()));
-                let id = md
-                    .co_simulation
-                    .expect("a co-simulation model")
-                    .model_identifier;
+        let xmls = packager::model_descriptions_in(&dir).unwrap_or_else(|e| panic!("{e}"));
+        let mut ids: Vec<&'static str> = xmls
+            .iter()
+            .map(|xml| {
+                let id = packager::model_identifier(xml).unwrap_or_else(|e| panic!("{e}"));
                 &*Box::leak(id.into_boxed_str())
             })
             .collect();
@@ -140,13 +133,11 @@ pub fn assert_dist_is_fresh() {
         root.join("crates/fmu-common/src"),
     ];
     let newest_shared = shared.iter().map(|d| newest_under(d)).max().unwrap();
-    for xml in std::fs::read_dir(root.join("modelDescription"))
-        .expect("modelDescription/")
-        .flatten()
-    {
-        let text = std::fs::read_to_string(xml.path()).unwrap();
-        let md = fmi2_description::parse(&text).unwrap();
-        let id = md.co_simulation.as_ref().unwrap().model_identifier.clone();
+    let xmls = packager::model_descriptions_in(&root.join("modelDescription"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    for xml in xmls {
+        let text = std::fs::read_to_string(&xml).unwrap();
+        let id = packager::model_identifier(&xml).unwrap_or_else(|e| panic!("{e}"));
         let archive = read_zip(&dist_dir().join(format!("{id}.fmu")));
         let entry = |name: &str| archive.iter().find(|e| e.name == name).map(|e| &e.data);
         if entry("modelDescription.xml").map(|d| d.as_slice()) != Some(text.as_bytes()) {
@@ -154,14 +145,10 @@ pub fn assert_dist_is_fresh() {
                 "dist/{id}.fmu has another modelDescription.xml than modelDescription/"
             ));
         }
-        let mut snake = String::new();
-        for (i, ch) in id.chars().enumerate() {
-            if ch.is_ascii_uppercase() && i > 0 {
-                snake.push('_');
-            }
-            snake.push(ch.to_ascii_lowercase());
-        }
-        let built = root.join(format!("target/release/lib{snake}.so"));
+        // The packager's own rule for which library holds the model (`lib<crate lib name>.so`).
+        let library = packager::library_file_name(&id, packager::Platform::Linux64);
+        let lib_name = &library["lib".len()..library.len() - ".so".len()];
+        let built = root.join("target/release").join(&library);
         let Ok(bytes) = std::fs::read(&built) else {
             stale(format!("{} is missing", built.display()))
         };
@@ -171,12 +158,11 @@ pub fn assert_dist_is_fresh() {
                 built.display()
             ));
         }
-        let own = binding_crate(&snake).unwrap_or_else(|| panic!("no crate builds lib {snake}"));
-        let newest_source = newest_shared.max(newest_under(&own.join("src"))).max(
-            std::fs::metadata(xml.path())
-                .and_then(|m| m.modified())
-                .unwrap(),
-        );
+        let own =
+            binding_crate(lib_name).unwrap_or_else(|| panic!("no crate builds lib {lib_name}"));
+        let newest_source = newest_shared
+            .max(newest_under(&own.join("src")))
+            .max(std::fs::metadata(&xml).and_then(|m| m.modified()).unwrap());
         let built_at = std::fs::metadata(&built)
             .and_then(|m| m.modified())
             .unwrap();

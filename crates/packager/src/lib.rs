@@ -107,18 +107,24 @@ pub fn library_file_name(model_identifier: &str, platform: Platform) -> String {
 /// Every `*.xml` in `dir`, sorted by file name (so packaging order does not depend on the
 /// filesystem).
 pub fn model_descriptions_in(dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let found = files_with_extension(dir, "xml")?;
+    if found.is_empty() {
+        return Err(format!("{}: no model descriptions (*.xml)", dir.display()));
+    }
+    Ok(found)
+}
+
+/// Every `*.<extension>` file in `dir`, sorted by name.
+pub fn files_with_extension(dir: &Path, extension: &str) -> Result<Vec<PathBuf>, String> {
     let entries = std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let mut found = Vec::new();
     for entry in entries {
         let path = entry.map_err(|e| format!("{}: {e}", dir.display()))?.path();
-        if path.extension().is_some_and(|x| x == "xml") {
+        if path.extension().is_some_and(|x| x == extension) {
             found.push(path);
         }
     }
     found.sort();
-    if found.is_empty() {
-        return Err(format!("{}: no model descriptions (*.xml)", dir.display()));
-    }
     Ok(found)
 }
 

@@ -79,16 +79,7 @@ impl SystemSpec {
 
 /// Every `*.toml` in `dir`, sorted by file name.
 pub fn system_files_in(dir: &Path) -> Result<Vec<PathBuf>, String> {
-    let entries = std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let mut found = Vec::new();
-    for entry in entries {
-        let path = entry.map_err(|e| format!("{}: {e}", dir.display()))?.path();
-        if path.extension().is_some_and(|x| x == "toml") {
-            found.push(path);
-        }
-    }
-    found.sort();
-    Ok(found)
+    crate::files_with_extension(dir, "toml")
 }
 
 #[cfg(test)]
