@@ -2,6 +2,7 @@
 done once per session and shared by the tests that check it)."""
 
 import functools
+import glob
 import os
 import subprocess
 import sys
@@ -17,6 +18,9 @@ DIST = os.path.join(ROOT, "dist")
 SSP = os.path.join(DIST, "PaperExperiment.ssp")
 CONTROLLER_FMU = os.path.join(DIST, "MixingAdaptiveController.fmu")
 PLANT_FMU = os.path.join(DIST, "QuadrotorPlant.fmu")
+# Every model in modelDescription/ ships as dist/<model>.fmu (the XML file is named after it).
+ALL_FMUS = sorted(os.path.join(DIST, os.path.basename(x)[: -len(".xml")] + ".fmu")
+                  for x in glob.glob(os.path.join(ROOT, "modelDescription", "*.xml")))
 CLOSED_LOOP_BIN = os.path.join(ROOT, "target", "release", "closed-loop")
 NATIVE_BIN = os.path.join(ROOT, "target", "release", "cosim-native")
 

@@ -1,7 +1,6 @@
 """fmpy's own checks on each FMU alone: `fmpy validate` and `fmpy simulate` with default start
 values (the checklist's importer runs)."""
 
-import glob
 import os
 import subprocess
 
@@ -10,11 +9,8 @@ import pytest
 from fmpy import simulate_fmu
 from fmpy.validation import validate_fmu
 
-from conftest import CONTROLLER_FMU, DIST, PLANT_FMU, ROOT
+from conftest import ALL_FMUS, CONTROLLER_FMU, DIST, PLANT_FMU, ROOT
 
-# Every model in modelDescription/ ships as dist/<model>.fmu.
-ALL_FMUS = [os.path.join(DIST, os.path.basename(x)[: -len(".xml")] + ".fmu")
-            for x in sorted(glob.glob(os.path.join(ROOT, "modelDescription", "*.xml")))]
 
 HOVER_PWM = 1.4 * 9.81 / (4 * 120)
 

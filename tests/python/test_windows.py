@@ -3,7 +3,6 @@ Windows, runs the paper's closed loop from the SSP on the win64 DLLs under wine,
 the linux64 binaries fly. Also: every FMU ships both platforms, and the DLLs import only DLLs that
 every Windows has (libgcc and libwinpthread are linked in, not imported)."""
 
-import glob
 import os
 import shutil
 import subprocess
@@ -12,7 +11,7 @@ import zipfile
 import numpy as np
 import pytest
 
-from conftest import CONTROLLER_FMU, DIST, NATIVE_BIN, PLANT_FMU, ROOT, SSP
+from conftest import ALL_FMUS, CONTROLLER_FMU, NATIVE_BIN, PLANT_FMU, ROOT, SSP
 
 WINDOWS_MASTER = os.path.join(ROOT, "target", "x86_64-pc-windows-gnu", "release", "cosim-native.exe")
 STUB_SOURCE = os.path.join(ROOT, "tests", "windows", "bcryptprimitives_stub.c")
@@ -25,10 +24,6 @@ SYSTEM_DLLS = {"kernel32.dll", "ntdll.dll", "msvcrt.dll", "userenv.dll", "ws2_32
 def imported_dlls(dll):
     out = subprocess.run(["x86_64-w64-mingw32-objdump", "-p", dll], capture_output=True, text=True, check=True).stdout
     return {line.split("DLL Name:")[1].strip().lower() for line in out.splitlines() if "DLL Name:" in line}
-
-
-ALL_FMUS = sorted(os.path.join(DIST, os.path.basename(x)[: -len(".xml")] + ".fmu")
-                  for x in glob.glob(os.path.join(ROOT, "modelDescription", "*.xml")))
 
 
 def test_every_model_is_covered():
