@@ -441,9 +441,9 @@ mod tests {
         assert_eq!(wrap_angle(-PI), PI);
     }
 
-    #[test]
-    fn conditioning_is_reported_once_per_take_and_only_when_it_happens() {
-        let hover_corner = Measurements {
+    /// At rest at the start corner of the square, with the reference there too.
+    fn hover_at_the_corner() -> (Measurements, References) {
+        let m = Measurements {
             x: -0.5,
             y: -0.5,
             z: 0.45,
@@ -455,6 +455,12 @@ mod tests {
             z: 0.45,
             ..Default::default()
         };
+        (m, r)
+    }
+
+    #[test]
+    fn conditioning_is_reported_once_per_take_and_only_when_it_happens() {
+        let (hover_corner, r) = hover_at_the_corner();
         let mut c = Controller::new(&ControllerConfig::default()).unwrap();
         for _ in 0..2000 {
             c.step(&hover_corner, &r);
@@ -492,18 +498,7 @@ mod tests {
     fn hover_start_is_bumpless() {
         let cfg = ControllerConfig::default();
         let mut c = Controller::new(&cfg).unwrap();
-        let m = Measurements {
-            x: -0.5,
-            y: -0.5,
-            z: 0.45,
-            ..Default::default()
-        };
-        let r = References {
-            x: -0.5,
-            y: -0.5,
-            z: 0.45,
-            ..Default::default()
-        };
+        let (m, r) = hover_at_the_corner();
         let hover = cfg.vehicle.hover_pwm();
         let out = *c.step(&m, &r);
         for p in out.pwm {
