@@ -229,6 +229,9 @@ pub fn unzip_fmu(id: &str, dir: &Path) {
     }
 }
 
+// The importer's own transcription of fmi2FunctionTypes.h, kept apart from the exporter's list
+// (`fmi2::for_each_fmi2_function!`) on purpose: statuses are read as plain ints, so any value
+// an FMU returns is seen, and a slip in the exporter's list cannot hide behind the same slip here.
 macro_rules! api {
     ($($field:ident = $sym:literal: fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
         /// Every FMI 2.0 common and co-simulation function, as resolved from the library.

@@ -96,11 +96,11 @@ fn null_arg<M: FmuModel>(inst: &Instance<M>, call: Call) -> Status {
     Status::Error
 }
 
-pub fn get_types_platform() -> *const c_char {
+pub fn get_types_platform<M: FmuModel>() -> *const c_char {
     c"default".as_ptr()
 }
 
-pub fn get_version() -> *const c_char {
+pub fn get_version<M: FmuModel>() -> *const c_char {
     c"2.0".as_ptr()
 }
 

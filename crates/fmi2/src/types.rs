@@ -96,80 +96,70 @@ pub struct CallbackFunctions {
     pub component_environment: ComponentEnvironment,
 }
 
-/// Signatures of `fmi2FunctionTypes.h` (the `fmi2XxxTYPE` typedefs).
-pub mod fn_types {
-    use super::*;
-    use std::ffi::c_int;
+/// Every FMI 2.0 common and co-simulation function, written once, as `fmi2FunctionTypes.h`
+/// declares it: exported name, `fmi2XxxTYPE` name (without the prefix), the generic
+/// implementation in [`crate::abi`], the parameters and the return type. Passes the list to
+/// `$callback!`, which makes of it what it needs: [`fn_types`] (the typedefs) and
+/// [`export_fmu!`](crate::export_fmu) (the `#[no_mangle]` exports). The compiler checks each
+/// export against its implementation in `abi`; the importer tests (the `fmi` crate, whose
+/// bindings bindgen generates from the standard's header) check them against the header.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! for_each_fmi2_function {
+    ($callback:ident $(, $extra:tt)*) => {
+        $crate::$callback! { $($extra)* ;
+            fmi2GetTypesPlatform: GetTypesPlatform => get_types_platform() -> *const ::std::ffi::c_char;
+            fmi2GetVersion: GetVersion => get_version() -> *const ::std::ffi::c_char;
+            fmi2SetDebugLogging: SetDebugLogging => set_debug_logging(c: $crate::types::Component, on: $crate::types::Boolean, n: usize, categories: *const $crate::types::FmiString) -> $crate::types::Status;
+            fmi2Instantiate: Instantiate => instantiate(name: $crate::types::FmiString, ty: ::std::ffi::c_int, guid: $crate::types::FmiString, resources: $crate::types::FmiString, functions: *const $crate::types::CallbackFunctions, visible: $crate::types::Boolean, logging_on: $crate::types::Boolean) -> $crate::types::Component;
+            fmi2FreeInstance: FreeInstance => free_instance(c: $crate::types::Component) -> ();
+            fmi2SetupExperiment: SetupExperiment => setup_experiment(c: $crate::types::Component, tol_def: $crate::types::Boolean, tol: $crate::types::Real, start: $crate::types::Real, stop_def: $crate::types::Boolean, stop: $crate::types::Real) -> $crate::types::Status;
+            fmi2EnterInitializationMode: EnterInitializationMode => enter_initialization_mode(c: $crate::types::Component) -> $crate::types::Status;
+            fmi2ExitInitializationMode: ExitInitializationMode => exit_initialization_mode(c: $crate::types::Component) -> $crate::types::Status;
+            fmi2Terminate: Terminate => terminate(c: $crate::types::Component) -> $crate::types::Status;
+            fmi2Reset: Reset => reset(c: $crate::types::Component) -> $crate::types::Status;
+            fmi2GetReal: GetReal => get_real(c: $crate::types::Component, vr: *const $crate::types::ValueReference, n: usize, v: *mut $crate::types::Real) -> $crate::types::Status;
+            fmi2GetInteger: GetInteger => get_integer(c: $crate::types::Component, vr: *const $crate::types::ValueReference, n: usize, v: *mut $crate::types::Integer) -> $crate::types::Status;
+            fmi2GetBoolean: GetBoolean => get_boolean(c: $crate::types::Component, vr: *const $crate::types::ValueReference, n: usize, v: *mut $crate::types::Boolean) -> $crate::types::Status;
+            fmi2GetString: GetString => get_string(c: $crate::types::Component, vr: *const $crate::types::ValueReference, n: usize, v: *mut $crate::types::FmiString) -> $crate::types::Status;
+            fmi2SetReal: SetReal => set_real(c: $crate::types::Component, vr: *const $crate::types::ValueReference, n: usize, v: *const $crate::types::Real) -> $crate::types::Status;
+            fmi2SetInteger: SetInteger => set_integer(c: $crate::types::Component, vr: *const $crate::types::ValueReference, n: usize, v: *const $crate::types::Integer) -> $crate::types::Status;
+            fmi2SetBoolean: SetBoolean => set_boolean(c: $crate::types::Component, vr: *const $crate::types::ValueReference, n: usize, v: *const $crate::types::Boolean) -> $crate::types::Status;
+            fmi2SetString: SetString => set_string(c: $crate::types::Component, vr: *const $crate::types::ValueReference, n: usize, v: *const $crate::types::FmiString) -> $crate::types::Status;
+            fmi2GetFMUstate: GetFmuState => get_fmu_state(c: $crate::types::Component, s: *mut $crate::types::FmuStatePtr) -> $crate::types::Status;
+            fmi2SetFMUstate: SetFmuState => set_fmu_state(c: $crate::types::Component, s: $crate::types::FmuStatePtr) -> $crate::types::Status;
+            fmi2FreeFMUstate: FreeFmuState => free_fmu_state(c: $crate::types::Component, s: *mut $crate::types::FmuStatePtr) -> $crate::types::Status;
+            fmi2SerializedFMUstateSize: SerializedFmuStateSize => serialized_fmu_state_size(c: $crate::types::Component, s: $crate::types::FmuStatePtr, size: *mut usize) -> $crate::types::Status;
+            fmi2SerializeFMUstate: SerializeFmuState => serialize_fmu_state(c: $crate::types::Component, s: $crate::types::FmuStatePtr, bytes: *mut $crate::types::Byte, size: usize) -> $crate::types::Status;
+            fmi2DeSerializeFMUstate: DeSerializeFmuState => deserialize_fmu_state(c: $crate::types::Component, bytes: *const $crate::types::Byte, size: usize, s: *mut $crate::types::FmuStatePtr) -> $crate::types::Status;
+            fmi2GetDirectionalDerivative: GetDirectionalDerivative => get_directional_derivative(c: $crate::types::Component, unknowns: *const $crate::types::ValueReference, n_unknowns: usize, knowns: *const $crate::types::ValueReference, n_knowns: usize, dv_known: *const $crate::types::Real, dv_unknown: *mut $crate::types::Real) -> $crate::types::Status;
+            fmi2SetRealInputDerivatives: SetRealInputDerivatives => set_real_input_derivatives(c: $crate::types::Component, vr: *const $crate::types::ValueReference, n: usize, order: *const $crate::types::Integer, v: *const $crate::types::Real) -> $crate::types::Status;
+            fmi2GetRealOutputDerivatives: GetRealOutputDerivatives => get_real_output_derivatives(c: $crate::types::Component, vr: *const $crate::types::ValueReference, n: usize, order: *const $crate::types::Integer, v: *mut $crate::types::Real) -> $crate::types::Status;
+            fmi2DoStep: DoStep => do_step(c: $crate::types::Component, t: $crate::types::Real, h: $crate::types::Real, no_prior: $crate::types::Boolean) -> $crate::types::Status;
+            fmi2CancelStep: CancelStep => cancel_step(c: $crate::types::Component) -> $crate::types::Status;
+            fmi2GetStatus: GetStatus => get_status(c: $crate::types::Component, kind: ::std::ffi::c_int, v: *mut $crate::types::Status) -> $crate::types::Status;
+            fmi2GetRealStatus: GetRealStatus => get_real_status(c: $crate::types::Component, kind: ::std::ffi::c_int, v: *mut $crate::types::Real) -> $crate::types::Status;
+            fmi2GetIntegerStatus: GetIntegerStatus => get_integer_status(c: $crate::types::Component, kind: ::std::ffi::c_int, v: *mut $crate::types::Integer) -> $crate::types::Status;
+            fmi2GetBooleanStatus: GetBooleanStatus => get_boolean_status(c: $crate::types::Component, kind: ::std::ffi::c_int, v: *mut $crate::types::Boolean) -> $crate::types::Status;
+            fmi2GetStringStatus: GetStringStatus => get_string_status(c: $crate::types::Component, kind: ::std::ffi::c_int, v: *mut $crate::types::FmiString) -> $crate::types::Status;
+        }
+    };
+}
 
-    pub type GetTypesPlatform = unsafe extern "C" fn() -> *const c_char;
-    pub type GetVersion = unsafe extern "C" fn() -> *const c_char;
-    pub type SetDebugLogging =
-        unsafe extern "C" fn(Component, Boolean, usize, *const FmiString) -> Status;
-    pub type Instantiate = unsafe extern "C" fn(
-        FmiString,
-        c_int,
-        FmiString,
-        FmiString,
-        *const CallbackFunctions,
-        Boolean,
-        Boolean,
-    ) -> Component;
-    pub type FreeInstance = unsafe extern "C" fn(Component);
-    pub type SetupExperiment =
-        unsafe extern "C" fn(Component, Boolean, Real, Real, Boolean, Real) -> Status;
-    pub type Simple = unsafe extern "C" fn(Component) -> Status;
-    pub type GetReal =
-        unsafe extern "C" fn(Component, *const ValueReference, usize, *mut Real) -> Status;
-    pub type GetInteger =
-        unsafe extern "C" fn(Component, *const ValueReference, usize, *mut Integer) -> Status;
-    pub type GetBoolean =
-        unsafe extern "C" fn(Component, *const ValueReference, usize, *mut Boolean) -> Status;
-    pub type GetString =
-        unsafe extern "C" fn(Component, *const ValueReference, usize, *mut FmiString) -> Status;
-    pub type SetReal =
-        unsafe extern "C" fn(Component, *const ValueReference, usize, *const Real) -> Status;
-    pub type SetInteger =
-        unsafe extern "C" fn(Component, *const ValueReference, usize, *const Integer) -> Status;
-    pub type SetBoolean =
-        unsafe extern "C" fn(Component, *const ValueReference, usize, *const Boolean) -> Status;
-    pub type SetString =
-        unsafe extern "C" fn(Component, *const ValueReference, usize, *const FmiString) -> Status;
-    pub type GetFmuState = unsafe extern "C" fn(Component, *mut FmuStatePtr) -> Status;
-    pub type SetFmuState = unsafe extern "C" fn(Component, FmuStatePtr) -> Status;
-    pub type FreeFmuState = unsafe extern "C" fn(Component, *mut FmuStatePtr) -> Status;
-    pub type SerializedFmuStateSize =
-        unsafe extern "C" fn(Component, FmuStatePtr, *mut usize) -> Status;
-    pub type SerializeFmuState =
-        unsafe extern "C" fn(Component, FmuStatePtr, *mut Byte, usize) -> Status;
-    pub type DeSerializeFmuState =
-        unsafe extern "C" fn(Component, *const Byte, usize, *mut FmuStatePtr) -> Status;
-    pub type GetDirectionalDerivative = unsafe extern "C" fn(
-        Component,
-        *const ValueReference,
-        usize,
-        *const ValueReference,
-        usize,
-        *const Real,
-        *mut Real,
-    ) -> Status;
-    pub type SetRealInputDerivatives = unsafe extern "C" fn(
-        Component,
-        *const ValueReference,
-        usize,
-        *const Integer,
-        *const Real,
-    ) -> Status;
-    pub type GetRealOutputDerivatives = unsafe extern "C" fn(
-        Component,
-        *const ValueReference,
-        usize,
-        *const Integer,
-        *mut Real,
-    ) -> Status;
-    pub type DoStep = unsafe extern "C" fn(Component, Real, Real, Boolean) -> Status;
-    pub type GetStatus = unsafe extern "C" fn(Component, c_int, *mut Status) -> Status;
-    pub type GetRealStatus = unsafe extern "C" fn(Component, c_int, *mut Real) -> Status;
-    pub type GetIntegerStatus = unsafe extern "C" fn(Component, c_int, *mut Integer) -> Status;
-    pub type GetBooleanStatus = unsafe extern "C" fn(Component, c_int, *mut Boolean) -> Status;
-    pub type GetStringStatus = unsafe extern "C" fn(Component, c_int, *mut FmiString) -> Status;
+/// Implementation detail of [`fn_types`]: one typedef per listed function.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi2_typedefs {
+    (; $($export:ident: $typedef:ident => $generic:ident($($arg:ident: $ty:ty),*) -> $ret:ty;)*) => {
+        $(
+            #[doc = concat!("`", stringify!($export), "TYPE` of `fmi2FunctionTypes.h`.")]
+            pub type $typedef = unsafe extern "C" fn($($ty),*) -> $ret;
+        )*
+    };
+}
+
+/// Signatures of `fmi2FunctionTypes.h` (the `fmi2XxxTYPE` typedefs), for importers written in
+/// Rust (the tests) that call an FMU through function pointers.
+pub mod fn_types {
+    crate::for_each_fmi2_function!(__fmi2_typedefs);
 }

@@ -506,9 +506,9 @@ fn panic_in_model_is_fatal_not_abort() {
 
 #[test]
 fn exported_version_strings() {
-    let v = unsafe { std::ffi::CStr::from_ptr(abi::get_version()) };
+    let v = unsafe { std::ffi::CStr::from_ptr(abi::get_version::<Toy>()) };
     assert_eq!(v.to_str().unwrap(), "2.0");
-    let p = unsafe { std::ffi::CStr::from_ptr(abi::get_types_platform()) };
+    let p = unsafe { std::ffi::CStr::from_ptr(abi::get_types_platform::<Toy>()) };
     assert_eq!(p.to_str().unwrap(), "default");
 }
 
