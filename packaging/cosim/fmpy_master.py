@@ -26,7 +26,7 @@ from fmpy.fmi2 import (
 from fmpy.fmi1 import FMICallException
 import fmpy
 
-from . import UserError, ssp
+from . import UserError, overrides as override_text, ssp
 
 
 @dataclass
@@ -85,15 +85,17 @@ class _Fmu:
 
     def set_by_name(self, name, text, what):
         v = self.vars.get(name)
-        if v is None or v.causality not in ("parameter", "input"):
-            raise UserError(f"unknown parameter '{what}' ({self.md.modelName} has no parameter or input '{name}')")
+        if v is None:
+            raise UserError(f"{what.partition('.')[0]} has no variable '{name}'")
+        if v.causality not in ("parameter", "input"):
+            raise UserError(f"'{what}' is not a parameter or input")
         try:
             if v.type == "Real":
                 self.slave.setReal([v.valueReference], [float(text)])
             elif v.type == "Integer":
                 self.slave.setInteger([v.valueReference], [int(text)])
             elif v.type == "Boolean":
-                flag = {"true": True, "1": True, "false": False, "0": False}.get(str(text).lower())
+                flag = {"true": True, "1": True, "false": False, "0": False}.get(str(text).lower())  # as the native master
                 if flag is None:
                     raise ValueError
                 self.slave.setBoolean([v.valueReference], [flag])
@@ -110,21 +112,6 @@ class _Fmu:
         except FMICallException:
             pass
         self.slave.freeInstance()
-
-
-def parse_overrides(overrides, components):
-    """["plant.Jx=0.05", ...] -> {"plant": {"Jx": "0.05"}, ...} for the given component names."""
-    out = {name: {} for name in components}
-    for item in overrides or []:
-        if "=" not in item:
-            raise UserError(f"parameter override '{item}' is not of the form component.name=value")
-        key, value = item.split("=", 1)
-        comp, _, name = key.partition(".")
-        if comp not in out or not name:
-            known = ", ".join(f"'{c}.'" for c in out)
-            raise UserError(f"parameter override '{item}': the name must start with one of {known}")
-        out[comp][name] = value
-    return out
 
 
 ALGORITHMS = ("gauss-seidel", "jacobi")
@@ -149,7 +136,7 @@ def run(system, step=0.001, stop_time=None, overrides=None, fmu_paths=None, prof
         if name not in paths:
             raise UserError(f"no component '{name}' in {system.name} to take the FMU {path}")
         paths[name] = path
-    sets = parse_overrides(overrides, list(system.components))
+    sets = override_text.group(overrides, list(system.components))
     fmus = {}
     try:
         for name in system.components:

@@ -7,6 +7,9 @@ def summary(result, true_jx, true_jy, settle=1.0):
     """Dict of RMS errors (after `settle` s), final estimates and timing."""
     t = result.column("time")
     keep = t >= settle
+    if not keep.any():
+        # A flight shorter than the settling time: measured over all of it.
+        keep = np.ones_like(keep)
     ex = result.column("x") - result.column("x_ref_active")
     ey = result.column("y") - result.column("y_ref_active")
     ez = result.column("z") - result.column("z_ref_active")

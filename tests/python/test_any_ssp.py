@@ -38,5 +38,5 @@ def test_overrides_name_any_component(tmp_path):
     r = fmpy_master.run(ssp.load(path), 0.001, 7.0, ["twin.Jx=0.05"])
     # A softer twin (larger Jx) on the same commands now pitches differently from the plant.
     assert not np.array_equal(r.column("plant.theta"), r.column("twin.theta"))
-    with pytest.raises(UserError, match="must start with one of 'controller.', 'plant.', 'twin.'"):
+    with pytest.raises(UserError, match=r"no component 'wind' \(the system has controller, plant, twin\)"):
         fmpy_master.run(ssp.load(path), 0.001, 2.0, ["wind.speed=3"])

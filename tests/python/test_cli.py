@@ -43,14 +43,10 @@ def test_both_modes_write_csv_with_the_columns_and_non_trivial_figures(tmp_path)
     "args, expected",
     [
         (["--controller-fmu", "/nonexistent/Controller.fmu"], "FMU not found"),
-        (["--set", "plant.Jxx=0.05"], "unknown parameter 'plant.Jxx'"),
-        (["--set", "plant.Jx=abc"], "'abc' is not a valid Real value"),
-        (["--set", "plant.Jx=-1"], "refused by QuadrotorPlant: fmi2SetReal: Jx = -1"),
         (["--step", "0"], "--step must be a positive number"),
         (["--step", "-0.001"], "--step must be a positive number"),
         (["--step", "abc"], "invalid float value"),
         (["--ssp", "/nonexistent.ssp"], "system description not found"),
-        (["--set", "Jx=0.05"], "must start with one of 'controller.', 'plant.'"),
     ],
 )
 def test_bad_input_gives_a_one_line_error_and_exit_status_2(args, expected, tmp_path):
@@ -60,6 +56,36 @@ def test_bad_input_gives_a_one_line_error_and_exit_status_2(args, expected, tmp_
     assert "Traceback" not in p.stderr
     # One error line (argparse also prints its usage above it).
     assert len([line for line in p.stderr.splitlines() if "error:" in line]) == 1, p.stderr
+
+
+def _override_cases():
+    import json
+
+    with open(os.path.join(ROOT, "tests", "data", "override_cases.json")) as f:
+        return [(c["set"], c["error"]) for c in json.load(f)["cases"]]
+
+
+@pytest.mark.parametrize("master", ["fmpy", "native"])
+@pytest.mark.parametrize("setting, expected", _override_cases())
+def test_both_masters_answer_every_override_alike(master, setting, expected, tmp_path):
+    """One table (tests/data/override_cases.json; its grammar cases are also the native
+    master's unit test): the same --set gets the same answer from both command lines."""
+    from conftest import NATIVE_BIN, SSP
+
+    if master == "fmpy":
+        p = cosim("--set", setting, "--stop-time", "0.01", "--no-plots", "--out", str(tmp_path))
+        errors = [line for line in p.stderr.splitlines() if "error:" in line]
+    else:
+        p = subprocess.run(
+            [NATIVE_BIN, "--ssp", SSP, "--set", setting, "--stop-time", "0.01"], capture_output=True, text=True
+        )
+        errors = p.stderr.strip().splitlines()
+    if not expected:
+        assert p.returncode == 0, p.stderr
+        return
+    assert p.returncode == 2, (p.returncode, p.stdout, p.stderr)
+    assert len(errors) == 1, p.stderr
+    assert errors[0].split("error: ", 1)[1].startswith(expected), p.stderr
 
 
 def test_controller_fmu_override_is_used(tmp_path):
@@ -85,8 +111,6 @@ def test_controller_fmu_override_is_used(tmp_path):
     "args, expected",
     [
         (["--ssp", "/nonexistent.ssp"], "/nonexistent.ssp"),
-        (["--set", "plant.Jxx=0.05"], "has no variable 'Jxx'"),
-        (["--set", "plant.Jx=abc"], "'abc' is not a valid Real value"),
         (["--step", "0"], "communication step must be positive"),
         (["--step", "abc"], "'abc' is not a number"),
         (["--bogus"], "unknown option '--bogus'"),

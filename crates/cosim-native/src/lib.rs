@@ -9,6 +9,42 @@ use packager::ssp::{read_system_structure, SystemDescription};
 use std::io::Read;
 use std::path::Path;
 
+mod fmu_log;
+
+/// One parameter override, `component.variable=value`, as every master's `--set` takes it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Override {
+    pub component: String,
+    pub variable: String,
+    pub value: String,
+}
+
+impl std::str::FromStr for Override {
+    type Err = String;
+
+    /// The grammar and the messages are the Python master's too (packaging/cosim/overrides.py);
+    /// tests/data/override_cases.json holds the cases both must answer alike.
+    fn from_str(text: &str) -> Result<Self, String> {
+        let malformed = || format!("override '{text}' is not of the form component.variable=value");
+        let (key, value) = text.split_once('=').ok_or_else(malformed)?;
+        let (component, variable) = key.split_once('.').ok_or_else(malformed)?;
+        if component.is_empty() || variable.is_empty() {
+            return Err(malformed());
+        }
+        Ok(Override {
+            component: component.into(),
+            variable: variable.into(),
+            value: value.into(),
+        })
+    }
+}
+
+impl std::fmt::Display for Override {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}.{}={}", self.component, self.variable, self.value)
+    }
+}
+
 /// A loaded FMU instance with its model description (for names → value references).
 pub struct Unit {
     pub name: String,
@@ -110,7 +146,8 @@ impl Unit {
                 self.instance.set_integer(&vr, &[x])
             }
             Some(VarType::Boolean) => {
-                let x = match text {
+                // Case-insensitive, as the Python master (which also gets Python's True/False).
+                let x = match text.to_ascii_lowercase().as_str() {
                     "true" | "1" => 1,
                     "false" | "0" => 0,
                     _ => return Err(bad("Boolean")),
@@ -124,9 +161,13 @@ impl Unit {
                 ))
             }
         };
-        status
-            .map(|_| ())
-            .map_err(|e| format!("'{}.{name}' = {text} refused: {e:?}", self.name))
+        status.map(|_| ()).map_err(|e| {
+            let why = fmu_log::take_last(&self.name).unwrap_or_else(|| format!("{e:?}"));
+            format!(
+                "'{}.{name}' = {text} refused by {}: {why}",
+                self.name, self.md.model_name
+            )
+        })
     }
 }
 
@@ -172,6 +213,7 @@ pub fn open_ssp(path: &Path) -> Result<System, String> {
 /// Loads an FMU through the `fmi` crate and instantiates it for co-simulation as `name`.
 pub fn load(name: &str, path: &Path) -> Result<Unit, String> {
     let err = |e: &dyn std::fmt::Debug| format!("{}: {e:?}", path.display());
+    fmu_log::install();
     let import: Fmi2Import = fmi::import::from_path(path).map_err(|e| err(&e))?;
     let file = std::fs::File::open(path).map_err(|e| err(&e))?;
     let mut zip = zip::ZipArchive::new(file).map_err(|e| err(&e))?;
@@ -192,12 +234,12 @@ pub fn load(name: &str, path: &Path) -> Result<Unit, String> {
     })
 }
 
-/// What to run: step, stop time, parameter overrides ("plant.Jx", "0.05").
+/// What to run: step, stop time, parameter overrides.
 pub struct Case {
     pub step: f64,
     /// `None`: the SSD's DefaultExperiment stop time.
     pub stop_time: Option<f64>,
-    pub overrides: Vec<(String, String)>,
+    pub overrides: Vec<Override>,
 }
 
 /// The recorded run: columns ("time", then every Real output of every component, in the SSD's
@@ -301,12 +343,19 @@ pub fn run(system: &System, case: &Case) -> Result<Run, String> {
             comp.set_by_name(&p.name, &p.value)?;
         }
     }
-    for (key, value) in &case.overrides {
-        let (comp, name) = key
-            .split_once('.')
-            .ok_or_else(|| format!("override '{key}' must be component.name"))?;
-        let i = index(&units, comp)?;
-        units[i].set_by_name(name, value)?;
+    for o in &case.overrides {
+        let i = units
+            .iter()
+            .position(|u| u.name == o.component)
+            .ok_or_else(|| {
+                let names: Vec<_> = units.iter().map(|u| u.name.as_str()).collect();
+                format!(
+                    "override '{o}': no component '{}' (the system has {})",
+                    o.component,
+                    names.join(", ")
+                )
+            })?;
+        units[i].set_by_name(&o.variable, &o.value)?;
     }
     for u in units.iter_mut() {
         u.initialise(0.0)?;
@@ -496,4 +545,30 @@ pub fn run_standalone(fmu: &Path, inputs: &InputTable, case: &Case) -> Result<Ru
         data,
         wall_time,
     })
+}
+
+#[cfg(test)]
+mod override_grammar {
+    use super::Override;
+
+    /// The grammar cases of the table both masters' tests share (tests/python/test_cli.py runs
+    /// every case, grammar and system alike, through both command lines).
+    #[test]
+    fn parse_cases_of_the_shared_table() {
+        let text = include_str!("../../../tests/data/override_cases.json");
+        let table: serde_json::Value = serde_json::from_str(text).unwrap();
+        let mut checked = 0;
+        for case in table["cases"].as_array().unwrap() {
+            let set = case["set"].as_str().unwrap();
+            let parsed = set.parse::<Override>();
+            if case["stage"] == "parse" {
+                assert_eq!(parsed.unwrap_err(), case["error"].as_str().unwrap());
+                checked += 1;
+            } else {
+                let o = parsed.unwrap();
+                assert_eq!(o.to_string(), set, "round trip");
+            }
+        }
+        assert_eq!(checked, 4);
+    }
 }

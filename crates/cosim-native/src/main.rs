@@ -33,11 +33,8 @@ fn main_inner() -> Result<(), String> {
             "--step" => case.step = number(&a, args.next())?,
             "--stop-time" => case.stop_time = Some(number(&a, args.next())?),
             "--set" => {
-                let s = args.next().ok_or("--set needs component.name=value")?;
-                let (k, v) = s
-                    .split_once('=')
-                    .ok_or_else(|| format!("--set '{s}' is not component.name=value"))?;
-                case.overrides.push((k.to_string(), v.to_string()));
+                let s = args.next().ok_or("--set needs component.variable=value")?;
+                case.overrides.push(s.parse()?);
             }
             "--out" => out = Some(args.next().ok_or("--out needs a file")?.into()),
             "--describe" => describe = true,
