@@ -3,7 +3,7 @@
 
 use std::fmt::Write;
 
-use crate::model::{Causality, ModelDescription, StartValue, VarType, Variability};
+use crate::model::{Causality, ModelDescription, VarType, Variability};
 
 /// `beta_pitch[1]` -> `BETA_PITCH_1`; `der(x)` -> `DER_X`; leading digit gets `_`.
 pub fn const_name(name: &str) -> String {
@@ -44,29 +44,6 @@ fn variability_path(v: Variability) -> &'static str {
     }
 }
 
-fn f64_literal(x: f64) -> String {
-    if x.is_nan() {
-        "f64::NAN".into()
-    } else if x == f64::INFINITY {
-        "f64::INFINITY".into()
-    } else if x == f64::NEG_INFINITY {
-        "f64::NEG_INFINITY".into()
-    } else {
-        // `{:?}` round-trips exactly and always contains '.', 'e' or is an integer+".0".
-        format!("{x:?}")
-    }
-}
-
-fn start_literal(s: Option<StartValue>) -> String {
-    match s {
-        None => "::fmi2::Start::None".into(),
-        Some(StartValue::Real(x)) => format!("::fmi2::Start::Real({})", f64_literal(x)),
-        Some(StartValue::Integer(i)) => format!("::fmi2::Start::Integer({i})"),
-        Some(StartValue::Boolean(b)) => format!("::fmi2::Start::Boolean({b})"),
-        Some(StartValue::String(s)) => format!("::fmi2::Start::String({s:?})"),
-    }
-}
-
 /// Generated module body. Variables without a supported type are skipped
 /// (`validate` reports them).
 pub fn generate_rust(md: &ModelDescription) -> String {
@@ -97,13 +74,12 @@ pub fn generate_rust(md: &ModelDescription) -> String {
             v.value_reference
         );
         let row = format!(
-            "    ::fmi2::VariableInfo {{ name: {:?}, vr: {}, ty: ::fmi2::VarType::{}, causality: ::fmi2::Causality::{}, variability: ::fmi2::Variability::{}, start: {} }},",
+            "    ::fmi2::VariableInfo {{ name: {:?}, vr: {}, ty: ::fmi2::VarType::{}, causality: ::fmi2::Causality::{}, variability: ::fmi2::Variability::{} }},",
             v.name,
             v.value_reference,
             ty.as_str(),
             causality_path(v.causality),
             variability_path(v.variability),
-            start_literal(v.start()),
         );
         table.push((ty, v.value_reference, row));
     }
@@ -150,13 +126,5 @@ mod tests {
         assert_eq!(const_name("Jx"), "JX");
         assert_eq!(const_name("1st"), "_1ST");
         assert_eq!(const_name("x__y"), "X_Y");
-    }
-
-    #[test]
-    fn float_literals_round_trip() {
-        for x in [1.0, -2.5, 1e-5, 6.02e23, 0.1, f64::MIN_POSITIVE] {
-            assert_eq!(f64_literal(x).parse::<f64>().unwrap(), x);
-        }
-        assert_eq!(f64_literal(f64::NAN), "f64::NAN");
     }
 }

@@ -8,7 +8,7 @@ use std::fmt::Write;
 use uuid::Uuid;
 
 use crate::model::ModelDescription;
-use crate::rules::{causality_str, initial_str, variability_str};
+use crate::rules::initial_str;
 
 /// Namespace of our interface GUIDs (itself a v5 UUID of a fixed name).
 fn namespace() -> Uuid {
@@ -35,8 +35,8 @@ pub fn canonical_interface(md: &ModelDescription) -> String {
             v.name,
             v.value_reference,
             ty,
-            causality_str(v.causality),
-            variability_str(v.variability),
+            v.causality.as_str(),
+            v.variability.as_str(),
             initial_str(v.effective_initial())
         );
     }

@@ -1,6 +1,6 @@
-//! FMI 2.0 `modelDescription.xml` handling for build scripts and tools:
-//! parse the subset we use, validate it against the standard's rules, derive
-//! the interface GUID, and generate the Rust constants a binding crate includes.
+//! FMI 2.0 `modelDescription.xml` handling for tools and tests: write it from a model's
+//! declarations (`fmi2::declare!`), parse the subset we use, validate it against the
+//! standard's rules, and derive the interface GUID.
 
 mod build;
 mod codegen;
@@ -8,22 +8,17 @@ mod guid;
 pub mod model;
 pub mod rules;
 mod validate;
+mod write;
 
 pub use build::{build_script, check_and_generate};
 pub use codegen::{const_name, generate_rust};
 pub use guid::{canonical_interface, interface_guid, set_guid_in_xml};
 pub use model::*;
 pub use validate::validate;
+pub use write::{check_committed, model_description, WRITE_COMMAND, WRITE_ENV};
 
-/// The log categories every FMU built on crate `fmi2` declares and uses.
-pub const REQUIRED_LOG_CATEGORIES: &[&str] = &[
-    "logEvents",
-    "logStatusWarning",
-    "logStatusDiscard",
-    "logStatusError",
-    "logStatusFatal",
-    "logAll",
-];
+/// The log categories every FMU built on crate `fmi2` declares and uses (defined there).
+pub use fmi2::REQUIRED_LOG_CATEGORIES;
 
 /// Parse failure, with quick-xml's explanation.
 #[derive(Debug)]

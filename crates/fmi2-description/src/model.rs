@@ -140,56 +140,9 @@ pub struct ModelVariables {
     pub variables: Vec<ScalarVariable>,
 }
 
-#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq, Hash, Default)]
-#[serde(rename_all = "camelCase")]
-pub enum Causality {
-    Parameter,
-    CalculatedParameter,
-    Input,
-    Output,
-    #[default]
-    Local,
-    Independent,
-}
-
-#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq, Hash, Default)]
-#[serde(rename_all = "camelCase")]
-pub enum Variability {
-    Constant,
-    Fixed,
-    Tunable,
-    Discrete,
-    #[default]
-    Continuous,
-}
-
-#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq, Hash)]
-#[serde(rename_all = "camelCase")]
-pub enum Initial {
-    Exact,
-    Approx,
-    Calculated,
-}
-
-/// Value type of a variable; the order is the sort order of the generated table.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum VarType {
-    Real,
-    Integer,
-    Boolean,
-    String,
-}
-
-impl VarType {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            VarType::Real => "Real",
-            VarType::Integer => "Integer",
-            VarType::Boolean => "Boolean",
-            VarType::String => "String",
-        }
-    }
-}
+/// The attribute enums are the export layer's own (one definition for reading, writing and
+/// running an FMU).
+pub use fmi2::{Causality, Initial, VarType, Variability};
 
 #[derive(Debug, Clone, Deserialize, PartialEq)]
 pub struct ScalarVariable {

@@ -36,34 +36,9 @@ pub fn default_initial(c: Causality, v: Variability) -> Option<Initial> {
     allowed_initials(c, v).first().copied()
 }
 
-pub fn causality_str(c: Causality) -> &'static str {
-    match c {
-        C::Parameter => "parameter",
-        C::CalculatedParameter => "calculatedParameter",
-        C::Input => "input",
-        C::Output => "output",
-        C::Local => "local",
-        C::Independent => "independent",
-    }
-}
-
-pub fn variability_str(v: Variability) -> &'static str {
-    match v {
-        V::Constant => "constant",
-        V::Fixed => "fixed",
-        V::Tunable => "tunable",
-        V::Discrete => "discrete",
-        V::Continuous => "continuous",
-    }
-}
-
+/// `initial` in the canonical interface and in messages; `none` where there is none.
 pub fn initial_str(i: Option<Initial>) -> &'static str {
-    match i {
-        Some(Initial::Exact) => "exact",
-        Some(Initial::Approx) => "approx",
-        Some(Initial::Calculated) => "calculated",
-        None => "none",
-    }
+    i.map_or("none", Initial::as_str)
 }
 
 #[cfg(test)]

@@ -5,9 +5,7 @@ use std::collections::{BTreeSet, HashMap, HashSet};
 
 use crate::codegen::const_name;
 use crate::model::{Causality, Initial, ModelDescription, ScalarVariable, Variability};
-use crate::rules::{
-    allowed_initials, causality_str, combination_allowed, initial_str, variability_str,
-};
+use crate::rules::{allowed_initials, combination_allowed, initial_str};
 use crate::REQUIRED_LOG_CATEGORIES;
 
 /// All problems found; empty means the description is usable with crate `fmi2`.
@@ -107,7 +105,7 @@ fn check_variables(md: &ModelDescription, p: &mut Vec<String>) {
 
 fn check_combination(v: &ScalarVariable, p: &mut Vec<String>) {
     let (c, var) = (v.causality, v.variability);
-    let combo = format!("{}/{}", causality_str(c), variability_str(var));
+    let combo = format!("{}/{}", c.as_str(), var.as_str());
     if !combination_allowed(c, var) {
         p.push(format!(
             "variable '{}': {combo} is not a legal combination",

@@ -280,9 +280,6 @@ fn generated_rust_lists_constants_and_sorted_table() {
     assert!(src.contains("pub const VR_BETA_PITCH_1: u32 = 3;"));
     assert!(src.contains("pub const VR_GAIN: u32 = 0;"));
     assert!(src.contains("pub const VR_ENABLED: u32 = 0;"));
-    assert!(src.contains("start: ::fmi2::Start::Boolean(true)"));
-    assert!(src.contains("start: ::fmi2::Start::Real(2.0)"));
-    assert!(src.contains("start: ::fmi2::Start::None"));
     // Table order: all Reals by VR, then Integer, then Boolean.
     let pos = |s: &str| src.find(s).unwrap_or_else(|| panic!("{s} missing"));
     let order = [

@@ -11,7 +11,7 @@ use crate::number::{Compact, CompactOption};
 use crate::owned_states::OwnedStates;
 use crate::state_machine::{self as sm, Call, Phase};
 use crate::types::{FmuStatePtr, Status};
-use crate::variables::{self, causality_name, variability_name, VarType};
+use crate::variables::{self, VarType};
 
 const INSTANCE_TAG: u64 = 0x464d_4932_494e_5354; // "FMI2INST"
 
@@ -235,8 +235,8 @@ impl<M: FmuModel> Instance<M> {
                     &format!(
                         "variable '{}' ({} {}) cannot be set in state {}",
                         info.name,
-                        variability_name(info.variability),
-                        causality_name(info.causality),
+                        info.variability.as_str(),
+                        info.causality.as_str(),
                         phase.name()
                     ),
                 );

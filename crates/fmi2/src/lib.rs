@@ -10,6 +10,7 @@
 
 pub mod abi;
 pub mod binding;
+pub mod declare;
 pub mod fmu_state;
 pub mod instance;
 pub mod logger;
@@ -22,13 +23,13 @@ pub mod types;
 pub mod uri;
 pub mod variables;
 
-pub use fmi2_description::REQUIRED_LOG_CATEGORIES;
 pub use instance::Instance;
+pub use logger::REQUIRED_LOG_CATEGORIES;
 pub use model::{FmuModel, ModelError};
 pub use number::Compact;
 pub use state_machine::Phase;
 pub use types::Status;
-pub use variables::{Causality, Start, VarType, Variability, VariableInfo};
+pub use variables::{Causality, Initial, VarType, Variability, VariableInfo};
 
 /// Export every FMI 2.0 common and co-simulation function for `$model`.
 ///

@@ -9,6 +9,17 @@ use std::fmt;
 
 use crate::types::{CallbackFunctions, Status};
 
+/// The log categories every FMU built on this layer declares and uses (the model description
+/// lists them, with [`Category::description`]).
+pub const REQUIRED_LOG_CATEGORIES: &[&str] = &[
+    "logEvents",
+    "logStatusWarning",
+    "logStatusDiscard",
+    "logStatusError",
+    "logStatusFatal",
+    "logAll",
+];
+
 /// The categories of `REQUIRED_LOG_CATEGORIES`, in the same order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Category {
@@ -38,6 +49,18 @@ impl Category {
             Category::StatusError => c"logStatusError",
             Category::StatusFatal => c"logStatusFatal",
             Category::All => c"logAll",
+        }
+    }
+
+    /// The `description` of the category in a model description.
+    pub fn description(self) -> &'static str {
+        match self {
+            Category::Events => "Events: initialisation, resets, state restores",
+            Category::StatusWarning => "Warnings",
+            Category::StatusDiscard => "Discarded calls: unsupported status queries",
+            Category::StatusError => "Errors: rejected values and calls",
+            Category::StatusFatal => "Fatal errors: internal faults contained at the C boundary",
+            Category::All => "Everything, including per-call debug messages",
         }
     }
 
@@ -154,7 +177,7 @@ mod tests {
             .iter()
             .map(|c| c.name().to_str().unwrap())
             .collect();
-        assert_eq!(names, fmi2_description::REQUIRED_LOG_CATEGORIES);
+        assert_eq!(names, REQUIRED_LOG_CATEGORIES);
     }
 
     fn no_callbacks() -> CallbackFunctions {

@@ -1,8 +1,10 @@
-//! The static variable table a model declares (generated from its XML by
-//! `fmi2-description`), and the lookups and setting rules the layer applies.
+//! The static variable table a model declares (with [`crate::declare!`]), the FMI 2.0
+//! attribute enums (one definition, also used by `fmi2-description` to read and write model
+//! descriptions), and the lookups and setting rules the layer applies.
 
 use crate::state_machine::Phase;
 
+/// Value type of a variable; the order is the sort order of a model's variable table.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum VarType {
     Real,
@@ -11,34 +13,91 @@ pub enum VarType {
     String,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+impl VarType {
+    /// The element name in a model description (`Real`, ...).
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            VarType::Real => "Real",
+            VarType::Integer => "Integer",
+            VarType::Boolean => "Boolean",
+            VarType::String => "String",
+        }
+    }
+}
+
+/// FMI 2.0 causality; `Deserialize` reads the model description's attribute value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Deserialize)]
+#[serde(rename_all = "camelCase")]
 pub enum Causality {
     Parameter,
     CalculatedParameter,
     Input,
     Output,
+    /// The default when a description leaves the attribute out.
+    #[default]
     Local,
     Independent,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+impl Causality {
+    /// The attribute value in a model description (`calculatedParameter`, ...).
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::CalculatedParameter => "calculatedParameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+            Causality::Local => "local",
+            Causality::Independent => "independent",
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Deserialize)]
+#[serde(rename_all = "camelCase")]
 pub enum Variability {
     Constant,
     Fixed,
     Tunable,
     Discrete,
+    /// The default when a description leaves the attribute out.
+    #[default]
     Continuous,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Start {
-    None,
-    Real(f64),
-    Integer(i32),
-    Boolean(bool),
-    String(&'static str),
+impl Variability {
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Variability::Constant => "constant",
+            Variability::Fixed => "fixed",
+            Variability::Tunable => "tunable",
+            Variability::Discrete => "discrete",
+            Variability::Continuous => "continuous",
+        }
+    }
 }
 
+/// FMI 2.0 `initial`: how the start value of a variable is obtained.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub enum Initial {
+    Exact,
+    Approx,
+    Calculated,
+}
+
+impl Initial {
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Initial::Exact => "exact",
+            Initial::Approx => "approx",
+            Initial::Calculated => "calculated",
+        }
+    }
+}
+
+/// What the layer needs to know of a variable to check a call (its declaration, see
+/// [`crate::declare`], holds the rest).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VariableInfo {
     pub name: &'static str,
@@ -46,7 +105,6 @@ pub struct VariableInfo {
     pub ty: VarType,
     pub causality: Causality,
     pub variability: Variability,
-    pub start: Start,
 }
 
 /// Binary search; the table must be sorted by (type, vr) (checked at instantiation).
@@ -83,27 +141,6 @@ pub fn settable(v: &VariableInfo, phase: Phase) -> bool {
     }
 }
 
-pub fn causality_name(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::CalculatedParameter => "calculatedParameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-        Causality::Local => "local",
-        Causality::Independent => "independent",
-    }
-}
-
-pub fn variability_name(v: Variability) -> &'static str {
-    match v {
-        Variability::Constant => "constant",
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -115,7 +152,6 @@ mod tests {
             ty: VarType::Real,
             causality,
             variability,
-            start: Start::None,
         }
     }
 
@@ -146,7 +182,6 @@ mod tests {
                 ty: VarType::Real,
                 causality: Causality::Input,
                 variability: Variability::Continuous,
-                start: Start::Real(0.0),
             },
             VariableInfo {
                 name: "b",
@@ -154,7 +189,6 @@ mod tests {
                 ty: VarType::Real,
                 causality: Causality::Output,
                 variability: Variability::Continuous,
-                start: Start::None,
             },
             VariableInfo {
                 name: "c",
@@ -162,7 +196,6 @@ mod tests {
                 ty: VarType::Integer,
                 causality: Causality::Output,
                 variability: Variability::Discrete,
-                start: Start::None,
             },
         ];
         assert!(check_sorted(T).is_ok());

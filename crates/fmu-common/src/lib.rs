@@ -20,8 +20,18 @@ pub fn in_range(table: Table, vr: u32, v: f64, range: Range) -> Result<f64, Mode
     }
 }
 
-/// A core configuration error as the FMU reports it: the variable's name, then the message.
-pub fn config_error(e: &mixing_adaptive::ConfigError) -> ModelError {
+/// A core configuration error as the FMU reports it: the variable's name (from the model's
+/// declarations), then the message.
+pub fn config_error<M: fmi2::declare::Declared>(e: &mixing_adaptive::ConfigError) -> ModelError {
+    ModelError::new(format!(
+        "{}: {}",
+        fmi2::declare::variable_for_field::<M>(&e.field),
+        e.message
+    ))
+}
+
+/// As [`config_error`], for a binding whose variables are not declared yet.
+pub fn legacy_config_error(e: &mixing_adaptive::ConfigError) -> ModelError {
     ModelError::new(format!("{}: {}", variable_for_field(&e.field), e.message))
 }
 

@@ -20,7 +20,7 @@ mod interface {
 
 use fmi2::binding::in_range;
 use fmi2::{FmuModel, ModelError};
-use fmu_common::config_error;
+use fmu_common::legacy_config_error as config_error;
 use interface::*;
 use mixing_adaptive::config::{CandidateDesign, ReferenceSource};
 use mixing_adaptive::limits::{self, Range};
@@ -342,14 +342,11 @@ impl FmuModel for ControllerFmu {
             initialized: false,
             warned: Conditioning::default(),
         };
-        // Start values of the inputs, from the XML table (one source of truth).
-        for v in VARIABLES {
-            if let (fmi2::Causality::Input, fmi2::Start::Real(start)) = (v.causality, v.start) {
-                if let Some(slot) = fmu.input_mut(v.vr) {
-                    *slot = start;
-                }
-            }
-        }
+        // The inputs start at the first corner of the square, hovering.
+        let sq = &fmu.config.square;
+        let (x, y, z) = (sq.start[0], sq.start[1], sq.altitude);
+        (fmu.measured.x, fmu.measured.y, fmu.measured.z) = (x, y, z);
+        (fmu.given.x, fmu.given.y, fmu.given.z) = (x, y, z);
         fmu.active = fmu.controller.reference(&fmu.given);
         fmu
     }

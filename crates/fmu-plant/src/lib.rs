@@ -7,7 +7,7 @@ mod interface {
 }
 
 use fmi2::{FmuModel, ModelError};
-use fmu_common::config_error;
+use fmu_common::legacy_config_error as config_error;
 use interface::*;
 use mixing_adaptive::limits::{self, Range};
 use mixing_adaptive::{Plant, PlantConfig};

@@ -6,7 +6,29 @@ use fmi2::{FmuModel, ModelError, VariableInfo};
 use serde::{Deserialize, Serialize};
 
 pub mod iface {
-    include!("../toy/interface.rs");
+    use super::Toy;
+
+    /// A fixed GUID: the toy has no model description file.
+    pub const GUID: &str = "{b075ea88-2adb-51c3-aaae-05634bdf5d97}";
+
+    // Value references overlap across types on purpose (FMI allows it).
+    fmi2::declare! {
+        /// Test model of crate fmi2: a first-order system with one integer counter.
+        model Toy("toy") as s, config s.config, experiment(0.0, 1.0, 0.01);
+
+        /// must be > 0
+        VR_GAIN = 0 "gain": Real parameter fixed => s.gain;
+        VR_RATE = 1 "rate": Real parameter tunable ["1/s"] => s.rate;
+        VR_U = 2 "u": Real input continuous => s.u;
+        VR_Y = 3 "y": Real output continuous after[VR_GAIN, VR_U] => s.x;
+        VR_TWICE_GAIN = 4 "twice_gain": Real calculatedParameter fixed after[VR_GAIN]
+            => s.twice_gain;
+        VR_COUNT = 0 "count": Integer output discrete initial(exact) => s.count;
+        /// do_step panics at this count
+        VR_PANIC_AT = 1 "panic_at": Integer parameter tunable => s.panic_at;
+        VR_ENABLED = 0 "enabled": Boolean parameter fixed => s.enabled;
+        VR_LABEL = 0 "label": String parameter fixed;
+    }
 }
 pub use iface::*;
 

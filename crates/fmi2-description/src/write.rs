@@ -1,0 +1,360 @@
+//! `modelDescription.xml` written from a model's declarations ([`fmi2::declare`]): the
+//! variables in declaration order, start values read from a freshly instantiated model (so
+//! they are the core's defaults), min/max from the declared ranges, the units the variables
+//! use, the layer's log categories, and a ModelStructure derived from causality and the
+//! declared InitialUnknowns dependencies. The GUID is the interface hash of the result.
+
+use std::fmt::Write;
+use std::path::Path;
+
+use fmi2::declare::{self, Bounds, Declaration, Declared, Value};
+use fmi2::logger::Category;
+use fmi2::{Causality, Initial};
+
+use crate::{interface_guid, parse, set_guid_in_xml, validate};
+
+/// Set to rewrite the committed descriptions instead of comparing them (see
+/// [`check_committed`]).
+pub const WRITE_ENV: &str = "WRITE_MODEL_DESCRIPTIONS";
+
+/// The command that rewrites every committed model description.
+pub const WRITE_COMMAND: &str = "WRITE_MODEL_DESCRIPTIONS=1 cargo test -p fmu-wind -p fmu-plant \
+                                 -p fmu-controller committed_model_description";
+
+/// Base units of the units a variable may declare (FMI 2.0 `BaseUnit` exponents).
+const UNITS: &[(&str, &[(&str, i32)])] = &[
+    ("m", &[("m", 1)]),
+    ("m/s", &[("m", 1), ("s", -1)]),
+    ("m/s2", &[("m", 1), ("s", -2)]),
+    ("rad", &[("rad", 1)]),
+    ("rad/s", &[("rad", 1), ("s", -1)]),
+    ("s", &[("s", 1)]),
+    ("kg", &[("kg", 1)]),
+    ("kg.m2", &[("kg", 1), ("m", 2)]),
+    ("N", &[("kg", 1), ("m", 1), ("s", -2)]),
+    ("m/N", &[("kg", -1), ("s", 2)]),
+    ("1/s", &[("s", -1)]),
+    ("1/kg.m2", &[("kg", -1), ("m", -2)]),
+];
+
+const PLACEHOLDER_GUID: &str = "{00000000-0000-0000-0000-000000000000}";
+
+/// The model description of `M`, validated, with its interface GUID.
+pub fn model_description<M: Declared>() -> Result<String, String> {
+    let decls = M::declarations();
+    let fresh = M::instantiate(None);
+    let model = M::MODEL;
+    let mut s = String::new();
+    // Writing to a String cannot fail: the `let _ =` below discard `Ok(())`.
+    let _ = writeln!(s, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        s,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{PLACEHOLDER_GUID}""#,
+        model.identifier
+    );
+    let _ = writeln!(s, r#"  description="{}""#, escape(&model.description()));
+    let _ = writeln!(
+        s,
+        r#"  generationTool="mixing-adaptive (written by crates/fmi2-description from the declarations of the FMU crate; do not edit)""#
+    );
+    let _ = writeln!(
+        s,
+        r#"  variableNamingConvention="flat" numberOfEventIndicators="0">"#
+    );
+    let _ = writeln!(
+        s,
+        r#"  <CoSimulation modelIdentifier="{}" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>"#,
+        model.identifier
+    );
+    write_units(&mut s, decls)?;
+    let _ = writeln!(s, "  <LogCategories>");
+    for c in Category::ALL {
+        let _ = writeln!(
+            s,
+            r#"    <Category name="{}" description="{}"/>"#,
+            c.name().to_string_lossy(),
+            escape(c.description())
+        );
+    }
+    let _ = writeln!(s, "  </LogCategories>");
+    let [start, stop, step] = model.default_experiment;
+    let _ = writeln!(
+        s,
+        r#"  <DefaultExperiment startTime="{}" stopTime="{}" stepSize="{}"/>"#,
+        bound(start),
+        bound(stop),
+        bound(step)
+    );
+    let _ = writeln!(s, "  <ModelVariables>");
+    for (i, d) in decls.iter().enumerate() {
+        write_variable(&mut s, i + 1, d, &fresh)?;
+    }
+    let _ = writeln!(s, "  </ModelVariables>");
+    write_structure(&mut s, decls)?;
+    let _ = writeln!(s, "</fmiModelDescription>");
+
+    let md = parse(&s).map_err(|e| format!("{}: {e}", model.identifier))?;
+    let problems = validate(&md);
+    if !problems.is_empty() {
+        return Err(format!(
+            "{}: the declarations give {} problem(s):\n  - {}",
+            model.identifier,
+            problems.len(),
+            problems.join("\n  - ")
+        ));
+    }
+    set_guid_in_xml(&s, &interface_guid(&md))
+}
+
+/// The committed description at `path` must be what `M` declares; with [`WRITE_ENV`] set it
+/// is rewritten instead. `Err` says what differs and how to rewrite it.
+pub fn check_committed<M: Declared>(path: &Path) -> Result<(), String> {
+    let fresh = model_description::<M>()?;
+    if std::env::var_os(WRITE_ENV).is_some() {
+        return std::fs::write(path, &fresh).map_err(|e| format!("{}: {e}", path.display()));
+    }
+    let committed = std::fs::read_to_string(path).unwrap_or_default();
+    if committed == fresh {
+        return Ok(());
+    }
+    let first = committed
+        .lines()
+        .zip(fresh.lines())
+        .position(|(a, b)| a != b)
+        .unwrap_or(committed.lines().count().min(fresh.lines().count()));
+    Err(format!(
+        "{} is not what the declarations of {} generate (first difference at line {}:\n  \
+         committed: {}\n  generated: {})\nrewrite it with: {WRITE_COMMAND}",
+        path.display(),
+        M::MODEL.identifier,
+        first + 1,
+        committed.lines().nth(first).unwrap_or("(end of file)"),
+        fresh.lines().nth(first).unwrap_or("(end of file)"),
+    ))
+}
+
+fn write_units(s: &mut String, decls: &[Declaration]) -> Result<(), String> {
+    if let Some(d) = decls
+        .iter()
+        .find(|d| d.unit.is_some_and(|u| UNITS.iter().all(|(n, _)| *n != u)))
+    {
+        return Err(format!(
+            "variable '{}': unit '{}' is not in the unit table of fmi2-description (write.rs)",
+            d.info.name,
+            d.unit.unwrap_or("")
+        ));
+    }
+    let used: Vec<_> = UNITS
+        .iter()
+        .filter(|(n, _)| decls.iter().any(|d| d.unit == Some(*n)))
+        .collect();
+    if used.is_empty() {
+        return Ok(());
+    }
+    let _ = writeln!(s, "  <UnitDefinitions>");
+    for (name, base) in used {
+        let exps: Vec<String> = base.iter().map(|(b, e)| format!(r#"{b}="{e}""#)).collect();
+        let _ = writeln!(
+            s,
+            r#"    <Unit name="{}"><BaseUnit {}/></Unit>"#,
+            escape(name),
+            exps.join(" ")
+        );
+    }
+    let _ = writeln!(s, "  </UnitDefinitions>");
+    Ok(())
+}
+
+fn write_variable<M: Declared>(
+    s: &mut String,
+    index: usize,
+    d: &Declaration,
+    fresh: &M,
+) -> Result<(), String> {
+    let v = &d.info;
+    let mut head = format!(
+        r#"    <!-- {index} --><ScalarVariable name="{}" valueReference="{}""#,
+        escape(v.name),
+        v.vr
+    );
+    let description = d.description();
+    if !description.is_empty() {
+        let _ = write!(head, r#" description="{}""#, escape(&description));
+    }
+    let _ = write!(
+        head,
+        r#" causality="{}" variability="{}""#,
+        v.causality.as_str(),
+        v.variability.as_str()
+    );
+    if let Some(i) = d.initial {
+        let _ = write!(head, r#" initial="{}""#, i.as_str());
+    }
+    let _ = writeln!(s, "{head}>");
+    let mut attrs = String::new();
+    match d.bounds {
+        Bounds::None => {}
+        Bounds::Real { min, max } => {
+            let _ = write!(attrs, r#" min="{}" max="{}""#, bound(min), bound(max));
+        }
+        Bounds::Integer { min, max } => {
+            let _ = write!(attrs, r#" min="{min}" max="{max}""#);
+        }
+    }
+    if let Some(u) = d.unit {
+        let _ = write!(attrs, r#" unit="{}""#, escape(u));
+    }
+    let has_start = v.causality == Causality::Input
+        || matches!(d.initial, Some(Initial::Exact | Initial::Approx));
+    if has_start {
+        let start = declare::value_of(fresh, d)
+            .map_err(|e| format!("variable '{}': no start value: {e}", v.name))?;
+        let text = match start {
+            Value::Real(x) => repr(x),
+            other => other.to_string(),
+        };
+        let _ = write!(attrs, r#" start="{text}""#);
+    }
+    let _ = writeln!(s, "      <{}{attrs}/>", v.ty.as_str());
+    let _ = writeln!(s, "    </ScalarVariable>");
+    Ok(())
+}
+
+fn write_structure(s: &mut String, decls: &[Declaration]) -> Result<(), String> {
+    let indices = |f: &dyn Fn(&Declaration) -> bool| -> Vec<usize> {
+        (1..=decls.len()).filter(|&i| f(&decls[i - 1])).collect()
+    };
+    let outputs = indices(&|d| d.info.causality == Causality::Output);
+    let initial = indices(&|d| match d.info.causality {
+        Causality::Output => matches!(d.initial, Some(Initial::Approx | Initial::Calculated)),
+        Causality::CalculatedParameter => true,
+        _ => false,
+    });
+    let _ = writeln!(s, "  <ModelStructure>");
+    if !outputs.is_empty() {
+        // The outputs after a step are computed from the state: no input feeds through.
+        let _ = writeln!(s, "    <Outputs>");
+        for i in outputs {
+            let _ = writeln!(s, r#"      <Unknown index="{i}" dependencies=""/>"#);
+        }
+        let _ = writeln!(s, "    </Outputs>");
+    }
+    if !initial.is_empty() {
+        let _ = writeln!(s, "    <InitialUnknowns>");
+        for i in initial {
+            let d = &decls[i - 1];
+            match d.initial_dependencies {
+                None => {
+                    let _ = writeln!(s, r#"      <Unknown index="{i}"/>"#);
+                }
+                Some(vrs) => {
+                    let mut deps = vrs
+                        .iter()
+                        .map(|&vr| known_index(decls, vr, d.info.name))
+                        .collect::<Result<Vec<_>, _>>()?;
+                    deps.sort_unstable();
+                    deps.dedup();
+                    let deps: Vec<String> = deps.iter().map(usize::to_string).collect();
+                    let _ = writeln!(
+                        s,
+                        r#"      <Unknown index="{i}" dependencies="{}"/>"#,
+                        deps.join(" ")
+                    );
+                }
+            }
+        }
+        let _ = writeln!(s, "    </InitialUnknowns>");
+    }
+    let _ = writeln!(s, "  </ModelStructure>");
+    Ok(())
+}
+
+/// The index of the input or parameter with value reference `vr` (the dependency of `of`).
+fn known_index(decls: &[Declaration], vr: u32, of: &str) -> Result<usize, String> {
+    let found: Vec<usize> = (1..=decls.len())
+        .filter(|&i| decls[i - 1].is_known() && decls[i - 1].info.vr == vr)
+        .collect();
+    match found.as_slice() {
+        [i] => Ok(*i),
+        [] => Err(format!(
+            "'{of}' depends on value reference {vr}, which is no input or parameter"
+        )),
+        _ => Err(format!(
+            "'{of}' depends on value reference {vr}, which several inputs or parameters share"
+        )),
+    }
+}
+
+fn escape(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('"', "&quot;")
+}
+
+/// A start value: the shortest text that reads back as `x`, in Python's `repr` style
+/// (`0.0`, `1000000000.0`, `1e-05`), as the descriptions have always been written.
+fn repr(x: f64) -> String {
+    if x == 0.0 || (1e-4..1e16).contains(&x.abs()) {
+        let t = format!("{x}");
+        if t.contains('.') {
+            t
+        } else {
+            format!("{t}.0")
+        }
+    } else if x.is_finite() {
+        let t = format!("{x:e}");
+        let (mantissa, exp) = t.split_once('e').unwrap_or((&t, "0"));
+        let exp: i32 = exp.parse().unwrap_or(0);
+        let sign = if exp < 0 { '-' } else { '+' };
+        format!("{mantissa}e{sign}{:02}", exp.abs())
+    } else {
+        format!("{x}")
+    }
+}
+
+/// A min, max or experiment time: integral values without a fraction (`-10000`), others as
+/// [`repr`].
+fn bound(x: f64) -> String {
+    if x.is_finite() && x == x.trunc() && x.abs() < 1e17 {
+        format!("{}", x as i64)
+    } else {
+        repr(x)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_are_written_as_before() {
+        for (x, want) in [
+            (0.0, "0.0"),
+            (0.0286125, "0.0286125"),
+            (1e9, "1000000000.0"),
+            (1e-5, "1e-05"),
+            (0.0005, "0.0005"),
+            (-0.5, "-0.5"),
+            (1e16, "1e+16"),
+            (2200.0, "2200.0"),
+        ] {
+            assert_eq!(repr(x), want);
+            assert_eq!(repr(x).parse::<f64>().unwrap(), x);
+        }
+        for (x, want) in [
+            (-1e4, "-10000"),
+            (1e12, "1000000000000"),
+            (1e-6, "1e-06"),
+            (1e-9, "1e-09"),
+            (0.001, "0.001"),
+            (93.0, "93"),
+        ] {
+            assert_eq!(bound(x), want);
+        }
+    }
+
+    #[test]
+    fn attribute_text_is_escaped() {
+        assert_eq!(escape(r#"a < b & "c""#), "a &lt; b &amp; &quot;c&quot;");
+    }
+}
