@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="QuadrotorPlant" guid="{e9b3ea21-c959-5e0a-a9fe-4ce6afdf2219}"
   description="Nonlinear Qball-X4 quadrotor (eq. 2; eq. 1's coupling and drag terms as options) with first-order actuators (eq. 3), integrated by RK4 sub-steps of at most max_substep. Inputs u1..u4 (PWM) are held over each communication step. Optional seeded measurement noise."
-  generationTool="mixing-adaptive (hand-maintained; GUID checked by crates/fmi2-description)"
+  generationTool="mixing-adaptive (written by crates/fmi2-description from the declarations of the FMU crate; do not edit)"
   variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QuadrotorPlant" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
@@ -14,9 +14,7 @@
     <Unit name="kg"><BaseUnit kg="1"/></Unit>
     <Unit name="kg.m2"><BaseUnit kg="1" m="2"/></Unit>
     <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
-    <Unit name="m/N"><BaseUnit kg="-1" s="2"/></Unit>
     <Unit name="1/s"><BaseUnit s="-1"/></Unit>
-    <Unit name="1/kg.m2"><BaseUnit kg="-1" m="-2"/></Unit>
   </UnitDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Events: initialisation, resets, state restores"/>

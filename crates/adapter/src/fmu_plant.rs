@@ -29,63 +29,12 @@ fn err(message: String) -> ConfigError {
     }
 }
 
-/// The plant FMU's parameters for a core plant configuration (FMU variable names of
-/// modelDescription/QuadrotorPlant.xml).
+/// The plant FMU's parameters for a core plant configuration (from the FMU's declarations).
 fn parameters(c: &PlantConfig) -> Vec<(String, String)> {
-    let v = &c.vehicle;
-    let i = &c.initial;
-    let mut p: Vec<(String, String)> = vec![
-        ("Jx".into(), v.jx.to_string()),
-        ("Jy".into(), v.jy.to_string()),
-        ("Jz".into(), v.jz.to_string()),
-        ("K".into(), v.k_thrust.to_string()),
-        ("K_psi".into(), v.k_yaw.to_string()),
-        ("w".into(), v.w.to_string()),
-        ("l".into(), v.l.to_string()),
-        ("m".into(), v.m.to_string()),
-        ("g".into(), v.g.to_string()),
-        (
-            "inertial_coupling".into(),
-            c.options.inertial_coupling.to_string(),
-        ),
-        ("max_substep".into(), c.max_substep.to_string()),
-        (
-            "noise_seed".into(),
-            (c.noise.seed as u32 as i32).to_string(),
-        ),
-        (
-            "noise_position_std".into(),
-            c.noise.position_std.to_string(),
-        ),
-        (
-            "noise_velocity_std".into(),
-            c.noise.velocity_std.to_string(),
-        ),
-        ("noise_angle_std".into(), c.noise.angle_std.to_string()),
-        ("noise_rate_std".into(), c.noise.rate_std.to_string()),
-        ("start_in_hover".into(), i.thrust.is_none().to_string()),
-    ];
-    for (name, d) in ["d_theta", "d_phi", "d_psi", "d_x", "d_y", "d_z"]
-        .iter()
-        .zip(c.options.drag)
-    {
-        p.push((name.to_string(), d.to_string()));
-    }
-    let initial = i
-        .position
-        .iter()
-        .chain(&i.velocity)
-        .chain(&i.attitude)
-        .chain(&i.rates);
-    for (name, x) in OUTPUTS.iter().zip(initial) {
-        p.push((format!("{name}0"), x.to_string()));
-    }
-    if let Some(thrust) = i.thrust {
-        for (k, t) in thrust.iter().enumerate() {
-            p.push((format!("T{}_0", k + 1), t.to_string()));
-        }
-    }
-    p
+    quadrotor_plant::parameters(c)
+        .into_iter()
+        .map(|(name, value)| (name.to_string(), value.to_string()))
+        .collect()
 }
 
 impl FmuPlant {

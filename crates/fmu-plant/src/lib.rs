@@ -1,17 +1,17 @@
 //! `QuadrotorPlant`: the nonlinear Qball-X4 model of `mixing-adaptive` as an FMI 2.0
 //! co-simulation FMU. Each communication step is integrated with RK4 sub-steps no longer than
-//! `max_substep`, inputs u1..u4 held. The interface is `modelDescription/QuadrotorPlant.xml`.
+//! `max_substep`, inputs u1..u4 held. The interface is declared once, in `interface.rs`;
+//! `modelDescription/QuadrotorPlant.xml` is written from it.
 
-mod interface {
-    include!(concat!(env!("OUT_DIR"), "/interface.rs"));
-}
+mod interface;
 
+use fmi2::declare::Value;
 use fmi2::{FmuModel, ModelError};
-use fmu_common::legacy_config_error as config_error;
 use interface::*;
-use mixing_adaptive::limits::{self, Range};
-use mixing_adaptive::{Plant, PlantConfig};
+use mixing_adaptive::{Measurements, Plant, PlantConfig};
 use serde::{Deserialize, Serialize};
+
+pub use interface::DECLARATIONS;
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct PlantFmu {
@@ -29,90 +29,41 @@ pub struct PlantFmu {
     plant: Option<Plant>,
 }
 
-fmi2::field_table!(fn param / fn param_mut for PlantFmu: f64 { s =>
-    VR_JX => s.config.vehicle.jx, VR_JY => s.config.vehicle.jy, VR_JZ => s.config.vehicle.jz,
-    VR_K => s.config.vehicle.k_thrust, VR_K_PSI => s.config.vehicle.k_yaw,
-    VR_W => s.config.vehicle.w, VR_L => s.config.vehicle.l, VR_M => s.config.vehicle.m,
-    VR_G => s.config.vehicle.g,
-    VR_D_THETA => s.config.options.drag[0], VR_D_PHI => s.config.options.drag[1],
-    VR_D_PSI => s.config.options.drag[2], VR_D_X => s.config.options.drag[3],
-    VR_D_Y => s.config.options.drag[4], VR_D_Z => s.config.options.drag[5],
-    VR_X0 => s.config.initial.position[0], VR_Y0 => s.config.initial.position[1],
-    VR_Z0 => s.config.initial.position[2],
-    VR_VX0 => s.config.initial.velocity[0], VR_VY0 => s.config.initial.velocity[1],
-    VR_VZ0 => s.config.initial.velocity[2],
-    VR_THETA0 => s.config.initial.attitude[0], VR_PHI0 => s.config.initial.attitude[1],
-    VR_PSI0 => s.config.initial.attitude[2],
-    VR_THETA_DOT0 => s.config.initial.rates[0], VR_PHI_DOT0 => s.config.initial.rates[1],
-    VR_PSI_DOT0 => s.config.initial.rates[2],
-    VR_T1_0 => s.initial_thrust[0], VR_T2_0 => s.initial_thrust[1],
-    VR_T3_0 => s.initial_thrust[2], VR_T4_0 => s.initial_thrust[3],
-    VR_MAX_SUBSTEP => s.config.max_substep,
-    VR_NOISE_POSITION_STD => s.config.noise.position_std,
-    VR_NOISE_VELOCITY_STD => s.config.noise.velocity_std,
-    VR_NOISE_ANGLE_STD => s.config.noise.angle_std,
-    VR_NOISE_RATE_STD => s.config.noise.rate_std,
-});
+fn config_error(e: &mixing_adaptive::ConfigError) -> ModelError {
+    fmu_common::config_error::<PlantFmu>(e)
+}
 
 impl PlantFmu {
-    /// The range of a Real input or parameter (the XML declares the same as min/max).
-    fn range(vr: u32) -> Option<Range> {
-        use limits::*;
-        Some(match vr {
-            VR_U1 | VR_U2 | VR_U3 | VR_U4 => PWM,
-            VR_WIND_X | VR_WIND_Y | VR_WIND_Z => VELOCITY,
-            VR_JX | VR_JY | VR_JZ => INERTIA,
-            VR_K => THRUST_GAIN,
-            VR_K_PSI => YAW_GAIN,
-            VR_W => BANDWIDTH,
-            VR_L => ARM_LENGTH,
-            VR_M => MASS,
-            VR_G => GRAVITY,
-            VR_D_THETA | VR_D_PHI | VR_D_PSI | VR_D_X | VR_D_Y | VR_D_Z => DRAG,
-            VR_X0 | VR_Y0 | VR_Z0 => POSITION,
-            VR_VX0 | VR_VY0 | VR_VZ0 => VELOCITY,
-            VR_THETA0 | VR_PHI0 | VR_PSI0 => ANGLE,
-            VR_THETA_DOT0 | VR_PHI_DOT0 | VR_PSI_DOT0 => RATE,
-            VR_T1_0 | VR_T2_0 | VR_T3_0 | VR_T4_0 => THRUST,
-            VR_MAX_SUBSTEP => MAX_SUBSTEP,
-            VR_NOISE_POSITION_STD => NOISE_POSITION_STD,
-            VR_NOISE_VELOCITY_STD => NOISE_VELOCITY_STD,
-            VR_NOISE_ANGLE_STD => NOISE_ANGLE_STD,
-            VR_NOISE_RATE_STD => NOISE_RATE_STD,
-            _ => return None,
+    /// An instance with the parameters of `config` (and the inputs of a hover).
+    fn with_config(config: &PlantConfig) -> Self {
+        let hover_pwm = config.vehicle.hover_pwm();
+        let hover_thrust = config.vehicle.m * config.vehicle.g / 4.0;
+        let mut fmu = PlantFmu {
+            config: config.clone(),
+            u: [hover_pwm; 4],
+            wind: [0.0; 3],
+            noise_seed: config.noise.seed as u32 as i32,
+            start_in_hover: config.initial.thrust.is_none(),
+            initial_thrust: config.initial.thrust.unwrap_or([hover_thrust; 4]),
+            plant: None,
+        };
+        fmu.plant = fmu.build().ok();
+        fmu
+    }
+
+    /// The plant (before initialisation: the preview), for the outputs.
+    fn built(&self) -> Result<&Plant, ModelError> {
+        self.plant.as_ref().ok_or_else(|| {
+            ModelError::new("plant: not built (the parameters set so far are invalid)")
         })
     }
 
-    /// The check a Real input or parameter must pass on its own, at the fmi2SetReal that sets
-    /// it (`check_real` and `set_real` share it, so a passing check means the set succeeds).
-    fn checked_real(vr: u32, v: f64) -> Result<f64, ModelError> {
-        let range = Self::range(vr).ok_or_else(|| ModelError::unknown_vr(vr))?;
-        fmu_common::in_range(VARIABLES, vr, v, range)
+    fn measured(&self) -> Result<Measurements, ModelError> {
+        Ok(*self.built()?.measurements())
     }
 
-    fn output(&self, vr: u32) -> Option<f64> {
-        let plant = self.plant.as_ref()?;
-        let m = plant.measurements();
-        let t = plant.thrusts();
-        Some(match vr {
-            VR_X => m.x,
-            VR_Y => m.y,
-            VR_Z => m.z,
-            VR_VX => m.vx,
-            VR_VY => m.vy,
-            VR_VZ => m.vz,
-            VR_THETA => m.theta,
-            VR_PHI => m.phi,
-            VR_PSI => m.psi,
-            VR_THETA_DOT => m.theta_dot,
-            VR_PHI_DOT => m.phi_dot,
-            VR_PSI_DOT => m.psi_dot,
-            VR_T1 => t[0],
-            VR_T2 => t[1],
-            VR_T3 => t[2],
-            VR_T4 => t[3],
-            _ => return None,
-        })
+    fn thrusts(&self) -> Result<[f64; 4], ModelError> {
+        Ok(self.built()?.thrusts())
     }
 
     /// The plant as the parameters describe it (before initialisation: a preview, so outputs
@@ -123,127 +74,74 @@ impl PlantFmu {
         cfg.initial.thrust = (!self.start_in_hover).then_some(self.initial_thrust);
         Plant::new(&cfg).map_err(|e| config_error(&e))
     }
-}
 
-/// Index of input u1..u4.
-fn input_index(vr: u32) -> Option<usize> {
-    match vr {
-        VR_U1 => Some(0),
-        VR_U2 => Some(1),
-        VR_U3 => Some(2),
-        VR_U4 => Some(3),
-        _ => None,
+    /// Is `vr` an input (whose value the plant is not built from)?
+    fn is_input(vr: u32) -> bool {
+        fmi2::variables::lookup::<Self>(fmi2::VarType::Real, vr)
+            .is_some_and(|v| v.causality == fmi2::Causality::Input)
     }
 }
 
-/// Index of input wind_x, wind_y, wind_z.
-fn wind_index(vr: u32) -> Option<usize> {
-    match vr {
-        VR_WIND_X => Some(0),
-        VR_WIND_Y => Some(1),
-        VR_WIND_Z => Some(2),
-        _ => None,
-    }
+/// Every parameter of the FMU, by name, for the plant configuration `config`: what a tool sets
+/// to simulate `config` with this FMU (`noise.seed` must fit 32 bits).
+pub fn parameters(config: &PlantConfig) -> Vec<(&'static str, Value)> {
+    fmi2::declare::parameter_values(&PlantFmu::with_config(config))
 }
 
 impl FmuModel for PlantFmu {
     fmi2::generated_interface!();
 
     fn instantiate(_resources: Option<&std::path::Path>) -> Self {
-        let config = PlantConfig::default();
-        let hover_pwm = config.vehicle.hover_pwm();
-        let hover_thrust = config.vehicle.m * config.vehicle.g / 4.0;
-        let mut fmu = PlantFmu {
-            config,
-            u: [hover_pwm; 4],
-            wind: [0.0; 3],
-            noise_seed: 0,
-            start_in_hover: true,
-            initial_thrust: [hover_thrust; 4],
-            plant: None,
-        };
-        fmu.plant = fmu.build().ok();
-        fmu
+        PlantFmu::with_config(&PlantConfig::default())
     }
 
     fn get_real(&self, vr: u32) -> Result<f64, ModelError> {
-        input_index(vr)
-            .map(|i| self.u[i])
-            .or_else(|| wind_index(vr).map(|i| self.wind[i]))
-            .or_else(|| self.output(vr))
-            .or_else(|| self.param(vr).copied())
-            .ok_or_else(|| ModelError::unknown_vr(vr))
+        self.declared_get_real(vr)
     }
 
     fn check_real(&self, vr: u32, v: f64) -> Result<(), ModelError> {
-        Self::checked_real(vr, v).map(|_| ())
+        Self::declared_check_real(vr, v)
     }
 
     fn set_real(&mut self, vr: u32, v: f64) -> Result<(), ModelError> {
         // A refused value changes nothing: the last good value is kept.
-        let v = Self::checked_real(vr, v)?;
-        if let Some(i) = input_index(vr) {
-            self.u[i] = v;
-            return Ok(());
+        Self::declared_check_real(vr, v)?;
+        self.declared_set_real(vr, v)?;
+        if !Self::is_input(vr) {
+            // Keep the pre-initialisation preview of the outputs current.
+            self.plant = self.build().ok();
         }
-        if let Some(i) = wind_index(vr) {
-            self.wind[i] = v;
-            return Ok(());
-        }
-        *self
-            .param_mut(vr)
-            .ok_or_else(|| ModelError::unknown_vr(vr))? = v;
-        // Keep the pre-initialisation preview of the outputs current.
-        self.plant = self.build().ok();
         Ok(())
     }
 
     fn get_integer(&self, vr: u32) -> Result<i32, ModelError> {
-        match vr {
-            VR_NOISE_SEED => Ok(self.noise_seed),
-            _ => Err(ModelError::unknown_vr(vr)),
-        }
+        self.declared_get_integer(vr)
+    }
+
+    fn check_integer(&self, vr: u32, v: i32) -> Result<(), ModelError> {
+        Self::declared_check_integer(vr, v)
     }
 
     fn set_integer(&mut self, vr: u32, v: i32) -> Result<(), ModelError> {
-        match vr {
-            VR_NOISE_SEED => self.noise_seed = v,
-            _ => return Err(ModelError::unknown_vr(vr)),
-        }
+        Self::declared_check_integer(vr, v)?;
+        self.declared_set_integer(vr, v)?;
         self.plant = self.build().ok();
         Ok(())
     }
 
     fn get_boolean(&self, vr: u32) -> Result<bool, ModelError> {
-        match vr {
-            VR_INERTIAL_COUPLING => Ok(self.config.options.inertial_coupling),
-            VR_START_IN_HOVER => Ok(self.start_in_hover),
-            _ => Err(ModelError::unknown_vr(vr)),
-        }
+        self.declared_get_boolean(vr)
+    }
+
+    fn check_boolean(&self, vr: u32, v: bool) -> Result<(), ModelError> {
+        Self::declared_check_boolean(vr, v)
     }
 
     fn set_boolean(&mut self, vr: u32, v: bool) -> Result<(), ModelError> {
-        match vr {
-            VR_INERTIAL_COUPLING => self.config.options.inertial_coupling = v,
-            VR_START_IN_HOVER => self.start_in_hover = v,
-            _ => return Err(ModelError::unknown_vr(vr)),
-        }
+        Self::declared_check_boolean(vr, v)?;
+        self.declared_set_boolean(vr, v)?;
         self.plant = self.build().ok();
         Ok(())
-    }
-
-    fn check_integer(&self, vr: u32, _v: i32) -> Result<(), ModelError> {
-        match vr {
-            VR_NOISE_SEED => Ok(()),
-            _ => Err(ModelError::unknown_vr(vr)),
-        }
-    }
-
-    fn check_boolean(&self, vr: u32, _v: bool) -> Result<(), ModelError> {
-        match vr {
-            VR_INERTIAL_COUPLING | VR_START_IN_HOVER => Ok(()),
-            _ => Err(ModelError::unknown_vr(vr)),
-        }
     }
 
     /// One validation: every stored value passes its fmi2SetReal check, and the plant (the
@@ -251,15 +149,7 @@ impl FmuModel for PlantFmu {
     /// (`Plant::validate`) and is the one these parameters build; after initialisation it must
     /// exist.
     fn validate_state(&self, initialized: bool) -> Result<(), ModelError> {
-        for v in VARIABLES {
-            let value = input_index(v.vr)
-                .map(|i| self.u[i])
-                .or_else(|| wind_index(v.vr).map(|i| self.wind[i]))
-                .or_else(|| self.param(v.vr).copied());
-            if let Some(value) = value {
-                Self::checked_real(v.vr, value)?;
-            }
-        }
+        self.declared_check_stored()?;
         match &self.plant {
             Some(plant) => {
                 plant.validate().map_err(|e| config_error(&e))?;
@@ -308,6 +198,47 @@ mod tests {
         assert!(e.0.starts_with("u3 = NaN"), "{e}");
         let e = p.set_real(VR_D_Z, -1.0).unwrap_err();
         assert!(e.0.starts_with("d_z"), "{e}");
+    }
+
+    #[test]
+    fn core_field_names_map_to_variables() {
+        let v = fmi2::declare::variable_for_field::<PlantFmu>;
+        assert_eq!(v("vehicle.jx"), "Jx");
+        assert_eq!(v("vehicle.k_yaw"), "K_psi");
+        assert_eq!(v("options.drag[5]"), "d_z");
+        assert_eq!(v("initial.velocity[2]"), "vz0");
+        assert_eq!(v("initial.rates[0]"), "theta_dot0");
+        assert_eq!(v("initial.thrust[3]"), "T4_0");
+        assert_eq!(v("initial.thrust"), "T1_0/T2_0/T3_0/T4_0");
+        assert_eq!(v("noise.rate_std"), "noise_rate_std");
+    }
+
+    #[test]
+    fn parameters_of_a_configuration_are_every_parameter_by_name() {
+        let mut config = PlantConfig::default();
+        config.vehicle.jx = 0.05;
+        config.options.drag[3] = 0.25;
+        config.noise.seed = u32::MAX as u64;
+        config.initial.thrust = Some([1.0, 2.0, 3.0, 4.0]);
+        let p = parameters(&config);
+        let get = |n: &str| p.iter().find(|(name, _)| *name == n).map(|(_, v)| *v);
+        assert_eq!(get("Jx"), Some(Value::Real(0.05)));
+        assert_eq!(get("d_x"), Some(Value::Real(0.25)));
+        assert_eq!(get("noise_seed"), Some(Value::Integer(-1)));
+        assert_eq!(get("start_in_hover"), Some(Value::Boolean(false)));
+        assert_eq!(get("T3_0"), Some(Value::Real(3.0)));
+        assert_eq!(get("u1"), None, "inputs are not parameters");
+        assert_eq!(p.len(), 39);
+    }
+
+    #[test]
+    fn committed_model_description_is_current() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../modelDescription/QuadrotorPlant.xml"
+        );
+        fmi2_description::check_committed::<PlantFmu>(path.as_ref())
+            .unwrap_or_else(|e| panic!("{e}"));
     }
 
     #[test]
