@@ -2,7 +2,6 @@
 //! declarations (`fmi2::declare!`), parse the subset we use, validate it against the
 //! standard's rules, and derive the interface GUID.
 
-mod build;
 mod codegen;
 mod guid;
 pub mod model;
@@ -10,8 +9,7 @@ pub mod rules;
 mod validate;
 mod write;
 
-pub use build::{build_script, check_and_generate};
-pub use codegen::{const_name, generate_rust};
+pub use codegen::const_name;
 pub use guid::{canonical_interface, interface_guid, set_guid_in_xml};
 pub use model::*;
 pub use validate::validate;

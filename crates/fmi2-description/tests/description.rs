@@ -1,4 +1,4 @@
-//! Parsing, validation, GUID and code generation on a small but complete description.
+//! Parsing, validation and GUID on a small but complete description.
 
 use fmi2_description::*;
 
@@ -270,60 +270,4 @@ fn set_guid_rewrites_only_the_attribute() {
         "<fmiModelDescription xguid=\"a\"\n guid = 'N' fmiVersion=\"2.0\">"
     );
     assert!(set_guid_in_xml("<fmiModelDescription fmiVersion=\"2.0\">", "N").is_err());
-}
-
-#[test]
-fn generated_rust_lists_constants_and_sorted_table() {
-    let src = generate_rust(&good());
-    assert!(src.contains(&format!("pub const GUID: &str = \"{}\";", good().guid)));
-    assert!(src.contains("pub const MODEL_IDENTIFIER: &str = \"toy\";"));
-    assert!(src.contains("pub const VR_BETA_PITCH_1: u32 = 3;"));
-    assert!(src.contains("pub const VR_GAIN: u32 = 0;"));
-    assert!(src.contains("pub const VR_ENABLED: u32 = 0;"));
-    // Table order: all Reals by VR, then Integer, then Boolean.
-    let pos = |s: &str| src.find(s).unwrap_or_else(|| panic!("{s} missing"));
-    let order = [
-        "name: \"gain\"",
-        "name: \"u\"",
-        "name: \"y\"",
-        "name: \"beta_pitch[1]\"",
-        "name: \"twice_gain\"",
-        "name: \"count\"",
-        "name: \"enabled\"",
-    ];
-    for w in order.windows(2) {
-        assert!(
-            pos(w[0]) < pos(w[1]),
-            "{} should come before {}",
-            w[0],
-            w[1]
-        );
-    }
-}
-
-#[test]
-fn check_and_generate_reports_wrong_guid_with_fix() {
-    let dir = std::env::temp_dir().join(format!("fmi2-desc-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("modelDescription.xml");
-    std::fs::write(&path, GOOD).unwrap();
-    assert!(check_and_generate(&path).is_ok());
-
-    let wrong = GOOD.replace(&good().guid, "{00000000-0000-0000-0000-000000000000}");
-    std::fs::write(&path, &wrong).unwrap();
-    let err = check_and_generate(&path).unwrap_err();
-    assert!(
-        err.contains(&format!("set guid=\"{}\"", good().guid)),
-        "{err}"
-    );
-    assert!(err.contains("fmi2-guid"), "{err}");
-
-    let bad = GOOD.replacen("name=\"u\"", "name=\"gain\"", 1);
-    std::fs::write(&path, bad).unwrap();
-    let err = check_and_generate(&path).unwrap_err();
-    assert!(
-        err.contains("problem(s)") && err.contains("duplicate variable name"),
-        "{err}"
-    );
-    std::fs::remove_dir_all(&dir).unwrap();
 }

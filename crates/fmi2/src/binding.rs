@@ -1,5 +1,6 @@
-//! Small helpers for binding crates: value checks that name the variable, and a table macro that
-//! maps value references to fields once for both reading and writing.
+//! Small helpers for binding crates that check values by hand: value checks that name the
+//! variable (bindings that declare their variables with [`crate::declare!`] get theirs from the
+//! declarations).
 
 use crate::model::ModelError;
 use crate::number::Compact;
@@ -56,31 +57,4 @@ pub fn name_of(table: Table, vr: u32) -> &'static str {
         .find(|v| v.vr == vr)
         .map(|v| v.name)
         .unwrap_or("?")
-}
-
-/// `field_table!(fn get / fn get_mut for Type: f64 { s => VR_A => s.a, VR_B => s.b[0] })` defines
-/// `get(&self, vr) -> Option<&f64>` and `get_mut(&mut self, vr) -> Option<&mut f64>` from one list,
-/// so reading and writing can never disagree about which field a value reference means.
-#[macro_export]
-macro_rules! field_table {
-    (fn $get:ident / fn $get_mut:ident for $ty:ty : $val:ty { $s:ident => $($vr:path => $place:expr),* $(,)? }) => {
-        impl $ty {
-            #[allow(dead_code)]
-            fn $get(&self, vr: u32) -> Option<&$val> {
-                let $s = self;
-                match vr {
-                    $($vr => Some(&$place),)*
-                    _ => None,
-                }
-            }
-            #[allow(dead_code)]
-            fn $get_mut(&mut self, vr: u32) -> Option<&mut $val> {
-                let $s = self;
-                match vr {
-                    $($vr => Some(&mut $place),)*
-                    _ => None,
-                }
-            }
-        }
-    };
 }

@@ -1,5 +1,0 @@
-fn main() {
-    fmi2_description::build_script(std::path::Path::new(
-        "../../modelDescription/MixingAdaptiveController.xml",
-    ));
-}
