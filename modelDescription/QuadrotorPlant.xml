@@ -233,22 +233,22 @@
       <Unknown index="20" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="5"/>
-      <Unknown index="6"/>
-      <Unknown index="7"/>
-      <Unknown index="8"/>
-      <Unknown index="9"/>
-      <Unknown index="10"/>
-      <Unknown index="11"/>
-      <Unknown index="12"/>
-      <Unknown index="13"/>
-      <Unknown index="14"/>
-      <Unknown index="15"/>
-      <Unknown index="16"/>
-      <Unknown index="17"/>
-      <Unknown index="18"/>
-      <Unknown index="19"/>
-      <Unknown index="20"/>
+      <Unknown index="5" dependencies="37 55 56 57 58 59"/>
+      <Unknown index="6" dependencies="38 55 56 57 58 59"/>
+      <Unknown index="7" dependencies="39 55 56 57 58 59"/>
+      <Unknown index="8" dependencies="40 55 56 57 58 59"/>
+      <Unknown index="9" dependencies="41 55 56 57 58 59"/>
+      <Unknown index="10" dependencies="42 55 56 57 58 59"/>
+      <Unknown index="11" dependencies="43 55 56 57 58 59"/>
+      <Unknown index="12" dependencies="44 55 56 57 58 59"/>
+      <Unknown index="13" dependencies="45 55 56 57 58 59"/>
+      <Unknown index="14" dependencies="46 55 56 57 58 59"/>
+      <Unknown index="15" dependencies="47 55 56 57 58 59"/>
+      <Unknown index="16" dependencies="48 55 56 57 58 59"/>
+      <Unknown index="17" dependencies="28 29 49 50"/>
+      <Unknown index="18" dependencies="28 29 49 51"/>
+      <Unknown index="19" dependencies="28 29 49 52"/>
+      <Unknown index="20" dependencies="28 29 49 53"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -91,9 +91,9 @@
       <Unknown index="4" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="2"/>
-      <Unknown index="3"/>
-      <Unknown index="4"/>
+      <Unknown index="2" dependencies="1 5 8 9 10 11 12 13 14 15"/>
+      <Unknown index="3" dependencies="1 6 8 9 10 11 12 16 17 18"/>
+      <Unknown index="4" dependencies="1 7 8 9 10 11 12 19 20 21"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -411,9 +411,15 @@ fn perturb(i: &Instance, var: &fmi2_description::model::ScalarVariable) -> bool 
     }
 }
 
+/// Every FMU's InitialUnknowns dependencies are generated from its declarations: probe them all.
 #[test]
 fn item8_initial_unknowns_change_only_with_their_declared_dependencies() {
-    let fmu = controller();
+    for fmu in all() {
+        initial_unknowns_change_only_with_their_declared_dependencies(fmu);
+    }
+}
+
+fn initial_unknowns_change_only_with_their_declared_dependencies(fmu: &Fmu) {
     let md = &fmu.md;
     let vars = &md.model_variables.variables;
     let declared: Vec<(String, Vec<usize>)> = md
@@ -455,18 +461,27 @@ fn item8_initial_unknowns_change_only_with_their_declared_dependencies() {
             if base.to_bits() != now.to_bits() {
                 assert!(
                     deps.contains(&(k + 1)),
-                    "{name} changed ({base} -> {now}) with {}, which it does not declare as a dependency",
+                    "{}: {name} changed ({base} -> {now}) with {}, which it does not declare as a dependency",
+                    fmu.id,
                     var.name
                 );
             }
         }
         assert_eq!(
             in_init, after,
-            "{}: Initialization Mode showed other values",
-            var.name
+            "{}: {}: Initialization Mode showed other values",
+            fmu.id, var.name
         );
     }
-    assert!(perturbed > 80, "only {perturbed} knowns could be perturbed");
+    let knowns = vars
+        .iter()
+        .filter(|v| matches!(v.causality, Causality::Input | Causality::Parameter))
+        .count();
+    assert!(
+        perturbed * 3 > knowns * 2,
+        "{}: only {perturbed} of {knowns} knowns could be perturbed",
+        fmu.id
+    );
 }
 
 // --- Item 10: fmi2SetReal is all or nothing. ---

@@ -55,7 +55,8 @@ pub fn model_description<M: Declared>() -> Result<String, String> {
     let _ = writeln!(s, r#"  description="{}""#, escape(&model.description()));
     let _ = writeln!(
         s,
-        r#"  generationTool="mixing-adaptive (written by crates/fmi2-description from the declarations of the FMU crate; do not edit)""#
+        "  generationTool=\"mixing-adaptive (written by crates/fmi2-description from the \
+         declarations of the FMU crate; do not edit)\""
     );
     let _ = writeln!(
         s,
@@ -63,7 +64,13 @@ pub fn model_description<M: Declared>() -> Result<String, String> {
     );
     let _ = writeln!(
         s,
-        r#"  <CoSimulation modelIdentifier="{}" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>"#,
+        concat!(
+            r#"  <CoSimulation modelIdentifier="{}" canHandleVariableCommunicationStepSize="true""#,
+            r#" canGetAndSetFMUstate="true" canSerializeFMUstate="true""#,
+            r#" canNotUseMemoryManagementFunctions="true" needsExecutionTool="false""#,
+            r#" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false""#,
+            r#" providesDirectionalDerivative="false"/>"#
+        ),
         model.identifier
     );
     write_units(&mut s, decls)?;

@@ -330,7 +330,8 @@ macro_rules! declare {
             experiment($start:literal, $stop:literal, $step:literal);
         $(
             $(#[doc = $doc:literal])*
-            $vr_const:ident = $vr:literal $name:literal: $ty:ident $causality:ident $variability:ident
+            $vr_const:ident = $vr:literal $name:literal:
+                $ty:ident $causality:ident $variability:ident
             $(initial($initial:ident))?
             $([$unit:literal])?
             $(in($($range:tt)+))?
@@ -350,7 +351,8 @@ macro_rules! declare {
             pub const $vr_const: u32 = $vr;
         )*
 
-        const __FMI2_TABLE: [$crate::VariableInfo; [$($vr),*].len()] = $crate::declare::sorted([$(
+        const __FMI2_TABLE: [$crate::VariableInfo; [$($vr),*].len()] =
+            $crate::declare::sorted([$(
             $crate::VariableInfo {
                 name: $name,
                 vr: $vr,
@@ -400,48 +402,84 @@ macro_rules! declare {
             /// The Real variable `vr` (declared accessor).
             pub(crate) fn declared_get_real(&self, vr: u32) -> Result<f64, $crate::ModelError> {
                 let $s = self;
-                $( $crate::__fmi2_get!(Real $ty; vr == $vr; $(via $get)? $(=> $place)?); )*
+                $(
+                    $crate::__fmi2_get!(Real $ty; vr == $vr; $(via $get)? $(=> $place)?);
+                )*
                 Err($crate::ModelError::unknown_vr(vr))
             }
             pub(crate) fn declared_get_integer(&self, vr: u32) -> Result<i32, $crate::ModelError> {
                 let $s = self;
-                $( $crate::__fmi2_get!(Integer $ty; vr == $vr; $(via $get)? $(=> $place)?); )*
+                $(
+                    $crate::__fmi2_get!(Integer $ty; vr == $vr; $(via $get)? $(=> $place)?);
+                )*
                 Err($crate::ModelError::unknown_vr(vr))
             }
             pub(crate) fn declared_get_boolean(&self, vr: u32) -> Result<bool, $crate::ModelError> {
                 let $s = self;
-                $( $crate::__fmi2_get!(Boolean $ty; vr == $vr; $(via $get)? $(=> $place)?); )*
+                $(
+                    $crate::__fmi2_get!(Boolean $ty; vr == $vr; $(via $get)? $(=> $place)?);
+                )*
                 Err($crate::ModelError::unknown_vr(vr))
             }
             /// Stores `value` in the Real input or parameter `vr` (no check: see
             /// `declared_check_real`).
-            pub(crate) fn declared_set_real(&mut self, vr: u32, value: f64) -> Result<(), $crate::ModelError> {
+            pub(crate) fn declared_set_real(
+                &mut self,
+                vr: u32,
+                value: f64,
+            ) -> Result<(), $crate::ModelError> {
                 let $s = self;
-                $( $crate::__fmi2_set!(Real $ty $causality; vr == $vr; value; $(via $v $set)? $(=> $place)?); )*
+                $(
+                    $crate::__fmi2_set!(Real $ty $causality; vr == $vr; value;
+                        $(via $v $set)? $(=> $place)?);
+                )*
                 Err($crate::ModelError::unknown_vr(vr))
             }
-            pub(crate) fn declared_set_integer(&mut self, vr: u32, value: i32) -> Result<(), $crate::ModelError> {
+            pub(crate) fn declared_set_integer(
+                &mut self,
+                vr: u32,
+                value: i32,
+            ) -> Result<(), $crate::ModelError> {
                 let $s = self;
-                $( $crate::__fmi2_set!(Integer $ty $causality; vr == $vr; value; $(via $v $set)? $(=> $place)?); )*
+                $(
+                    $crate::__fmi2_set!(Integer $ty $causality; vr == $vr; value;
+                        $(via $v $set)? $(=> $place)?);
+                )*
                 Err($crate::ModelError::unknown_vr(vr))
             }
-            pub(crate) fn declared_set_boolean(&mut self, vr: u32, value: bool) -> Result<(), $crate::ModelError> {
+            pub(crate) fn declared_set_boolean(
+                &mut self,
+                vr: u32,
+                value: bool,
+            ) -> Result<(), $crate::ModelError> {
                 let $s = self;
-                $( $crate::__fmi2_set!(Boolean $ty $causality; vr == $vr; value; $(via $v $set)? $(=> $place)?); )*
+                $(
+                    $crate::__fmi2_set!(Boolean $ty $causality; vr == $vr; value;
+                        $(via $v $set)? $(=> $place)?);
+                )*
                 Err($crate::ModelError::unknown_vr(vr))
             }
             /// The declared range check of the Real input or parameter `vr`.
-            pub(crate) fn declared_check_real(vr: u32, value: f64) -> Result<(), $crate::ModelError> {
+            pub(crate) fn declared_check_real(
+                vr: u32,
+                value: f64,
+            ) -> Result<(), $crate::ModelError> {
                 $( $crate::__fmi2_check!(Real $ty $causality; vr == $vr; $name; value;
                     $crate::__fmi2_bounds!($ty $(; $($range)+)?)); )*
                 Err($crate::ModelError::unknown_vr(vr))
             }
-            pub(crate) fn declared_check_integer(vr: u32, value: i32) -> Result<(), $crate::ModelError> {
+            pub(crate) fn declared_check_integer(
+                vr: u32,
+                value: i32,
+            ) -> Result<(), $crate::ModelError> {
                 $( $crate::__fmi2_check!(Integer $ty $causality; vr == $vr; $name; value;
                     $crate::__fmi2_bounds!($ty $(; $($range)+)?)); )*
                 Err($crate::ModelError::unknown_vr(vr))
             }
-            pub(crate) fn declared_check_boolean(vr: u32, value: bool) -> Result<(), $crate::ModelError> {
+            pub(crate) fn declared_check_boolean(
+                vr: u32,
+                value: bool,
+            ) -> Result<(), $crate::ModelError> {
                 $( $crate::__fmi2_check!(Boolean $ty $causality; vr == $vr; $name; value;
                     $crate::declare::Bounds::None); )*
                 Err($crate::ModelError::unknown_vr(vr))
@@ -675,7 +713,8 @@ mod tests {
 
     #[test]
     fn the_guid_is_read_from_the_root_element() {
-        let xml = br#"<fmiModelDescription fmiVersion="2.0" guid="{bf1a968c-2e92-5da5-b75c-704d30a9825e}" x="1">"#;
+        let xml = br#"<fmiModelDescription fmiVersion="2.0"
+            guid="{bf1a968c-2e92-5da5-b75c-704d30a9825e}" x="1">"#;
         assert_eq!(&guid_in(xml), b"{bf1a968c-2e92-5da5-b75c-704d30a9825e}");
     }
 

@@ -328,7 +328,8 @@ fmi2::declare! {
         field("candidate_design")
         via get { (s.config.candidate_design == CandidateDesign::Lqr) as i32 }
         set |v| {
-            s.config.candidate_design = if v == 0 { CandidateDesign::Table } else { CandidateDesign::Lqr }
+            s.config.candidate_design =
+                if v == 0 { CandidateDesign::Table } else { CandidateDesign::Lqr }
         };
     /// candidate 1 gain on the integral state (Table I, state order)
     VR_K_INT_1 = 77 "k_int[1]": Real parameter fixed in(GAIN)

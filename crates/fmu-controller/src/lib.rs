@@ -10,9 +10,9 @@
 //! [`MAX_SAMPLES_PER_STEP`] samples, so it ends in bounded time.
 //!
 //! Every Real input and parameter is checked against its range (`mixing_adaptive::limits`,
-//! declared with the variable, and written as min/max into the XML) at fmi2SetReal; the whole configuration is checked by the
-//! core at exitInitializationMode, and again, with every dynamic state, when a saved state is
-//! restored ([`FmuModel::validate_state`]). In Initialization Mode the outputs are those of a
+//! declared with the variable and written as min/max into the XML) at fmi2SetReal; the whole
+//! configuration is checked by the core at exitInitializationMode, and again, with every
+//! dynamic state, when a saved state is restored ([`FmuModel::validate_state`]). In Initialization Mode the outputs are those of a
 //! preview controller built from the parameters set so far.
 
 mod interface;

@@ -31,51 +31,91 @@ fmi2::declare! {
         => s.u[3];
     /// x position (world, z up)
     VR_X = 5 "x": Real output continuous ["m"]
+        after[VR_X0,
+            VR_NOISE_SEED, VR_NOISE_POSITION_STD, VR_NOISE_VELOCITY_STD, VR_NOISE_ANGLE_STD,
+            VR_NOISE_RATE_STD]
         => s.measured()?.x;
     /// y position
     VR_Y = 6 "y": Real output continuous ["m"]
+        after[VR_Y0,
+            VR_NOISE_SEED, VR_NOISE_POSITION_STD, VR_NOISE_VELOCITY_STD, VR_NOISE_ANGLE_STD,
+            VR_NOISE_RATE_STD]
         => s.measured()?.y;
     /// altitude
     VR_Z = 7 "z": Real output continuous ["m"]
+        after[VR_Z0,
+            VR_NOISE_SEED, VR_NOISE_POSITION_STD, VR_NOISE_VELOCITY_STD, VR_NOISE_ANGLE_STD,
+            VR_NOISE_RATE_STD]
         => s.measured()?.z;
     /// x velocity
     VR_VX = 8 "vx": Real output continuous ["m/s"]
+        after[VR_VX0,
+            VR_NOISE_SEED, VR_NOISE_POSITION_STD, VR_NOISE_VELOCITY_STD, VR_NOISE_ANGLE_STD,
+            VR_NOISE_RATE_STD]
         => s.measured()?.vx;
     /// y velocity
     VR_VY = 9 "vy": Real output continuous ["m/s"]
+        after[VR_VY0,
+            VR_NOISE_SEED, VR_NOISE_POSITION_STD, VR_NOISE_VELOCITY_STD, VR_NOISE_ANGLE_STD,
+            VR_NOISE_RATE_STD]
         => s.measured()?.vy;
     /// z velocity
     VR_VZ = 10 "vz": Real output continuous ["m/s"]
+        after[VR_VZ0,
+            VR_NOISE_SEED, VR_NOISE_POSITION_STD, VR_NOISE_VELOCITY_STD, VR_NOISE_ANGLE_STD,
+            VR_NOISE_RATE_STD]
         => s.measured()?.vz;
     /// pitch angle
     VR_THETA = 11 "theta": Real output continuous ["rad"]
+        after[VR_THETA0,
+            VR_NOISE_SEED, VR_NOISE_POSITION_STD, VR_NOISE_VELOCITY_STD, VR_NOISE_ANGLE_STD,
+            VR_NOISE_RATE_STD]
         => s.measured()?.theta;
     /// roll angle
     VR_PHI = 12 "phi": Real output continuous ["rad"]
+        after[VR_PHI0,
+            VR_NOISE_SEED, VR_NOISE_POSITION_STD, VR_NOISE_VELOCITY_STD, VR_NOISE_ANGLE_STD,
+            VR_NOISE_RATE_STD]
         => s.measured()?.phi;
     /// yaw angle
     VR_PSI = 13 "psi": Real output continuous ["rad"]
+        after[VR_PSI0,
+            VR_NOISE_SEED, VR_NOISE_POSITION_STD, VR_NOISE_VELOCITY_STD, VR_NOISE_ANGLE_STD,
+            VR_NOISE_RATE_STD]
         => s.measured()?.psi;
     /// pitch rate
     VR_THETA_DOT = 14 "theta_dot": Real output continuous ["rad/s"]
+        after[VR_THETA_DOT0,
+            VR_NOISE_SEED, VR_NOISE_POSITION_STD, VR_NOISE_VELOCITY_STD, VR_NOISE_ANGLE_STD,
+            VR_NOISE_RATE_STD]
         => s.measured()?.theta_dot;
     /// roll rate
     VR_PHI_DOT = 15 "phi_dot": Real output continuous ["rad/s"]
+        after[VR_PHI_DOT0,
+            VR_NOISE_SEED, VR_NOISE_POSITION_STD, VR_NOISE_VELOCITY_STD, VR_NOISE_ANGLE_STD,
+            VR_NOISE_RATE_STD]
         => s.measured()?.phi_dot;
     /// yaw rate
     VR_PSI_DOT = 16 "psi_dot": Real output continuous ["rad/s"]
+        after[VR_PSI_DOT0,
+            VR_NOISE_SEED, VR_NOISE_POSITION_STD, VR_NOISE_VELOCITY_STD, VR_NOISE_ANGLE_STD,
+            VR_NOISE_RATE_STD]
         => s.measured()?.psi_dot;
     /// thrust of rotor 1
     VR_T1 = 17 "T1": Real output continuous ["N"]
+        after[VR_START_IN_HOVER, VR_T1_0, VR_M, VR_G]
         => s.thrusts()?[0];
     /// thrust of rotor 2
     VR_T2 = 18 "T2": Real output continuous ["N"]
+        after[VR_START_IN_HOVER, VR_T2_0, VR_M, VR_G]
         => s.thrusts()?[1];
     /// thrust of rotor 3
     VR_T3 = 19 "T3": Real output continuous ["N"]
+        after[VR_START_IN_HOVER, VR_T3_0, VR_M, VR_G]
         => s.thrusts()?[2];
     /// thrust of rotor 4
     VR_T4 = 20 "T4": Real output continuous ["N"]
+        after[VR_START_IN_HOVER, VR_T4_0, VR_M, VR_G]
         => s.thrusts()?[3];
     /// true pitch inertia
     VR_JX = 21 "Jx": Real parameter fixed ["kg.m2"] in(INERTIA)
@@ -187,10 +227,12 @@ fmi2::declare! {
     VR_NOISE_SEED = 55 "noise_seed": Integer parameter fixed
         => s.noise_seed;
     /// standard deviation of the position measurement noise
-    VR_NOISE_POSITION_STD = 56 "noise_position_std": Real parameter fixed ["m"] in(NOISE_POSITION_STD)
+    VR_NOISE_POSITION_STD = 56 "noise_position_std": Real parameter fixed ["m"]
+        in(NOISE_POSITION_STD)
         => s.config.noise.position_std;
     /// standard deviation of the velocity measurement noise
-    VR_NOISE_VELOCITY_STD = 57 "noise_velocity_std": Real parameter fixed ["m/s"] in(NOISE_VELOCITY_STD)
+    VR_NOISE_VELOCITY_STD = 57 "noise_velocity_std": Real parameter fixed ["m/s"]
+        in(NOISE_VELOCITY_STD)
         => s.config.noise.velocity_std;
     /// standard deviation of the angle measurement noise
     VR_NOISE_ANGLE_STD = 58 "noise_angle_std": Real parameter fixed ["rad"] in(NOISE_ANGLE_STD)

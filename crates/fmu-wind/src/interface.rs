@@ -24,11 +24,20 @@ fmi2::declare! {
     /// [10, 1000] ft
     VR_Z = 1 "z": Real input continuous ["m"] in(POSITION) => s.z;
     /// air velocity along x (world frame)
-    VR_WIND_X = 2 "wind_x": Real output continuous ["m/s"] => s.velocity()?[0];
+    VR_WIND_X = 2 "wind_x": Real output continuous ["m/s"]
+        after[VR_Z, VR_STEADY_X, VR_TURBULENCE_LEVEL, VR_W20, VR_HEADING, VR_SEED,
+            VR_SAMPLE_PERIOD, VR_GUST_X_AMPLITUDE, VR_GUST_X_DURATION, VR_GUST_X_START]
+        => s.velocity()?[0];
     /// air velocity along y (world frame)
-    VR_WIND_Y = 3 "wind_y": Real output continuous ["m/s"] => s.velocity()?[1];
+    VR_WIND_Y = 3 "wind_y": Real output continuous ["m/s"]
+        after[VR_Z, VR_STEADY_Y, VR_TURBULENCE_LEVEL, VR_W20, VR_HEADING, VR_SEED,
+            VR_SAMPLE_PERIOD, VR_GUST_Y_AMPLITUDE, VR_GUST_Y_DURATION, VR_GUST_Y_START]
+        => s.velocity()?[1];
     /// air velocity along z (world frame)
-    VR_WIND_Z = 4 "wind_z": Real output continuous ["m/s"] => s.velocity()?[2];
+    VR_WIND_Z = 4 "wind_z": Real output continuous ["m/s"]
+        after[VR_Z, VR_STEADY_Z, VR_TURBULENCE_LEVEL, VR_W20, VR_HEADING, VR_SEED,
+            VR_SAMPLE_PERIOD, VR_GUST_Z_AMPLITUDE, VR_GUST_Z_DURATION, VR_GUST_Z_START]
+        => s.velocity()?[2];
     /// steady wind along x
     VR_STEADY_X = 5 "steady_x": Real parameter fixed ["m/s"] in(WIND_SPEED)
         => s.config.steady[0];
