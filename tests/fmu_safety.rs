@@ -419,7 +419,7 @@ fn item8_initial_unknowns_change_only_with_their_declared_dependencies() {
     }
 }
 
-fn initial_unknowns_change_only_with_their_declared_dependencies(fmu: &Fmu) {
+fn initial_unknowns_change_only_with_their_declared_dependencies(fmu: &'static Fmu) {
     let md = &fmu.md;
     let vars = &md.model_variables.variables;
     let declared: Vec<(String, Vec<usize>)> = md

@@ -295,8 +295,8 @@ macro_rules! description_guid {
     }};
 }
 
-/// Declare a model's variables once (see the module documentation and the README, "Model
-/// descriptions"). In the module that includes it, this defines `MODEL_IDENTIFIER`, one
+/// Declare a model's variables once (see the module documentation and the README, "One
+/// declaration per variable"). In the module that includes it, this defines `MODEL_IDENTIFIER`, one
 /// `VR_*` constant per variable, `VARIABLES`, `variable_index`, `DECLARATIONS`, the
 /// `declared_*` methods of the model type and its [`Declared`] impl. `VR_*` and `VARIABLES`
 /// are what `fmi2::generated_interface!()` needs, with a `GUID` (see [`description_guid!`]).

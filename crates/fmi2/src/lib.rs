@@ -168,7 +168,8 @@ macro_rules! __export_fmu_fns {
 }
 
 /// Inside `impl FmuModel for ...`: the identity and variable table items, taken from the
-/// generated interface (`GUID`, `MODEL_IDENTIFIER`, `VARIABLES`, `variable_index` in scope).
+/// declarations ([`declare!`] gives `MODEL_IDENTIFIER`, `VARIABLES` and `variable_index`;
+/// `GUID` comes from [`description_guid!`]), all in scope.
 #[macro_export]
 macro_rules! generated_interface {
     () => {

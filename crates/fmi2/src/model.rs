@@ -35,15 +35,16 @@ impl std::error::Error for ModelError {}
 pub trait FmuModel:
     Clone + Send + serde::Serialize + serde::de::DeserializeOwned + 'static
 {
-    /// Interface GUID (generated `GUID`); fmi2Instantiate checks it.
+    /// Interface GUID (the committed description's, [`crate::description_guid!`]);
+    /// fmi2Instantiate checks it.
     const GUID: &'static str;
     const MODEL_IDENTIFIER: &'static str;
 
-    /// All variables, sorted by (type, vr) (generated `VARIABLES`).
+    /// All variables, sorted by (type, vr) (`VARIABLES` of [`crate::declare!`]).
     fn variables() -> &'static [VariableInfo];
 
     /// Position of (type, vr) in [`FmuModel::variables`]. The default is a binary search;
-    /// bindings return the generated `variable_index`, a jump table.
+    /// bindings return the declared `variable_index`, a jump table.
     fn variable_index(ty: crate::VarType, vr: u32) -> Option<usize> {
         crate::variables::position(Self::variables(), ty, vr)
     }
