@@ -9,6 +9,7 @@ use crate::plant::{Plant, PlantConfig};
 use crate::reference::References;
 use crate::signals::{ControllerOutput, Measurements};
 use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -79,8 +80,16 @@ pub fn run(cfg: &ClosedLoopConfig) -> Result<Vec<Record>, ConfigError> {
 }
 
 /// Runs the loop and hands each record to `sink` (nothing is stored: for long runs and benches).
-pub fn run_with(cfg: &ClosedLoopConfig, mut sink: impl FnMut(&Record)) -> Result<(), ConfigError> {
-    let mut controller = Controller::new(&cfg.controller)?;
+pub fn run_with(cfg: &ClosedLoopConfig, sink: impl FnMut(&Record)) -> Result<(), ConfigError> {
+    fly(cfg, Controller::new(&cfg.controller)?, sink)
+}
+
+/// The loop of [`run_with`] with a given controller (tests fly refused designs through it).
+pub(crate) fn fly(
+    cfg: &ClosedLoopConfig,
+    mut controller: Controller,
+    mut sink: impl FnMut(&Record),
+) -> Result<(), ConfigError> {
     let mut plant = Plant::new(&cfg.plant)?;
     let n = cfg.samples_per_step()?;
     let h = cfg.step();
@@ -111,29 +120,116 @@ pub fn run_with(cfg: &ClosedLoopConfig, mut sink: impl FnMut(&Record)) -> Result
 pub struct Summary {
     pub xy_rms: f64,
     pub z_max_error: f64,
+    pub z_rms: f64,
+    /// Largest angle between the body and world z axes, rad: acos(cos θ cos φ).
+    pub max_tilt: f64,
     pub final_alpha_hat_pitch: f64,
     pub final_alpha_hat_roll: f64,
     pub saturated_samples: usize,
+    /// Saturated records over all records considered (records are communication points).
+    pub saturated_fraction: f64,
 }
 
 pub fn summarise(records: &[Record], from: f64) -> Summary {
     let mut sum_sq = 0.0;
+    let mut z_sum_sq = 0.0;
     let mut count = 0usize;
     let mut z_max: f64 = 0.0;
+    let mut max_tilt: f64 = 0.0;
     let mut saturated = 0;
     for r in records.iter().filter(|r| r.time >= from) {
-        let (ex, ey) = (r.measured.x - r.reference.x, r.measured.y - r.reference.y);
+        let m = &r.measured;
+        let (ex, ey) = (m.x - r.reference.x, m.y - r.reference.y);
+        let ez = m.z - r.reference.z;
         sum_sq += ex * ex + ey * ey;
+        z_sum_sq += ez * ez;
         count += 1;
-        z_max = z_max.max((r.measured.z - r.reference.z).abs());
+        z_max = z_max.max(ez.abs());
+        // NaN-proof: a NaN attitude (a diverged flight) counts as a full tumble.
+        let tilt = (m.theta.cos() * m.phi.cos()).clamp(-1.0, 1.0).acos();
+        max_tilt = max_tilt.max(if tilt.is_nan() { PI } else { tilt });
         saturated += r.output.saturated as usize;
     }
     let last = records.last().map(|r| r.output).unwrap_or_default();
+    let n = count.max(1) as f64;
     Summary {
-        xy_rms: (sum_sq / count.max(1) as f64).sqrt(),
+        xy_rms: (sum_sq / n).sqrt(),
         z_max_error: z_max,
+        z_rms: (z_sum_sq / n).sqrt(),
+        max_tilt,
         final_alpha_hat_pitch: last.alpha_hat_pitch,
         final_alpha_hat_roll: last.alpha_hat_roll,
         saturated_samples: saturated,
+        saturated_fraction: saturated as f64 / n,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The refusal of `design = "paper"` is not arbitrary: flown anyway, through the design
+    //! step without its sampled-stability check, those gains lose the vehicle.
+    use super::*;
+    use crate::config::GainDesign;
+
+    /// 2 s from hover with a 0.01 rad yaw offset to excite the yaw loop; `checked = false`
+    /// flies the design even where validation refuses it.
+    fn two_seconds(design: GainDesign, ts: f64, checked: bool) -> (Summary, Measurements) {
+        let mut cfg = ClosedLoopConfig::default();
+        cfg.controller.design = design;
+        cfg.controller.sample_period = ts;
+        cfg.plant.initial.attitude[2] = 0.01;
+        cfg.duration = Some(2.0);
+        let designed = if checked {
+            cfg.controller.validated()
+        } else {
+            cfg.controller.designed_unchecked()
+        };
+        let mut records = Vec::new();
+        fly(&cfg, Controller::from_design(designed.unwrap()), |r| {
+            records.push(*r)
+        })
+        .unwrap();
+        let last = records.last().unwrap().measured;
+        (summarise(&records, 0.0), last)
+    }
+
+    #[test]
+    fn paper_gains_really_diverge_at_500_250_and_100_hz() {
+        for ts in [2e-3, 4e-3, 1e-2] {
+            let refused = ControllerConfig {
+                sample_period: ts,
+                ..Default::default()
+            };
+            assert!(refused.validated().is_err(), "Ts = {ts} must be refused");
+            let (paper, _) = two_seconds(GainDesign::Paper, ts, false);
+            // The yaw loop saturates the rotors, and the vehicle leaves its altitude.
+            assert!(paper.saturated_fraction > 0.9, "Ts = {ts}: {paper:?}");
+            assert!(paper.z_max_error > 1.0, "Ts = {ts}: {paper:?}");
+            // The discrete design at the same rate settles the same offset without saturating.
+            let (discrete, last) = two_seconds(GainDesign::Discrete, ts, true);
+            assert_eq!(discrete.saturated_samples, 0, "Ts = {ts}");
+            assert!(discrete.z_max_error < 1e-3, "Ts = {ts}: {discrete:?}");
+            assert!(last.psi.abs() < 0.2 * 0.01, "Ts = {ts}: ψ = {}", last.psi);
+        }
+    }
+
+    #[test]
+    fn paper_gains_at_1_khz_are_a_few_percent_from_a_limit_cycle() {
+        // Refused at 1 ms as barely stable; 5 % slower the same gains hold the rotors in
+        // saturation nearly all the time, while at 1 ms itself they (just) settle.
+        let at_1khz = ControllerConfig {
+            sample_period: 1e-3,
+            ..Default::default()
+        };
+        assert!(at_1khz.validated().is_err());
+        let (at_1ms, _) = two_seconds(GainDesign::Paper, 1e-3, false);
+        assert!(at_1ms.saturated_fraction < 0.01, "{at_1ms:?}");
+        let (slower, _) = two_seconds(GainDesign::Paper, 1.05e-3, false);
+        assert!(slower.saturated_fraction > 0.9, "{slower:?}");
+        for ts in [1e-3, 1.05e-3] {
+            let (discrete, last) = two_seconds(GainDesign::Discrete, ts, true);
+            assert_eq!(discrete.saturated_samples, 0, "Ts = {ts}");
+            assert!(last.psi.abs() < 0.2 * 0.01, "Ts = {ts}: ψ = {}", last.psi);
+        }
     }
 }

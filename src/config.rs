@@ -1,9 +1,11 @@
 //! The controller configuration: every tunable of the paper in one serde struct, with the
 //! paper's values as defaults, and its validation into a ready-to-run [`Design`].
 
-use crate::control::axis_model::{design_axis_gain, sampled_spectral_radius, Gain};
+use crate::control::axis_model::{design_axis_gain, Gain};
 use crate::control::estimator::EstimatorParams;
 use crate::control::mixing::{CandidateSet, MAX_CANDIDATES};
+use crate::control::sampled_design::design_axis_sampled_gain;
+use crate::control::sampled_stability::check_sampled_loop;
 use crate::limits;
 use crate::params::VehicleParams;
 use crate::reference::SquareTrajectory;
@@ -53,6 +55,22 @@ pub enum CandidateDesign {
     /// Synthesise each candidate by LQR at the centre a_j of its subset with
     /// `candidate_q`, `candidate_r`.
     Lqr,
+}
+
+/// How the loop gains are designed for the sample period (issue 13).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GainDesign {
+    /// The paper's continuous-time gains (Table I, continuous LQR), run sampled at Ts.
+    /// Refused at a Ts where a sampled loop is unstable or barely stable (NOTES.md: the yaw
+    /// loop needs Ts ≤ ~1 ms).
+    #[default]
+    Paper,
+    /// Every fixed loop and candidate synthesised by discrete LQR (DARE) on its axis model
+    /// sampled at Ts, with the same Q and R (the exact ZOH integral of the continuous cost).
+    /// Candidates always come from `candidate_q`, `candidate_r` at the subset centres: their
+    /// defaults are the weights that reproduce Table I, which prints no weights of its own.
+    Discrete,
 }
 
 /// Diagonal LQR weights for one fixed loop.
@@ -131,8 +149,11 @@ pub enum ReferenceSource {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ControllerConfig {
-    /// Control sample period Ts in s (0.5 ms: the yaw loop needs ≥ ~2 kHz, see NOTES.md).
+    /// Control sample period Ts in s (0.5 ms: with `design = paper` the yaw loop needs
+    /// ≥ ~1 kHz, see NOTES.md).
     pub sample_period: f64,
+    /// How the loop gains are designed for `sample_period`.
+    pub design: GainDesign,
     /// Nominal vehicle parameters the controller is designed with.
     pub vehicle: VehicleParams,
     /// Subsets Ω_j = [min, max] of α = 1/J, one per candidate, ordered and overlapping.
@@ -161,6 +182,7 @@ impl Default for ControllerConfig {
     fn default() -> Self {
         ControllerConfig {
             sample_period: 5e-4,
+            design: GainDesign::Paper,
             vehicle: VehicleParams::default(),
             subsets: PAPER_SUBSETS.to_vec(),
             candidate_design: CandidateDesign::Table,
@@ -223,6 +245,14 @@ pub struct Design {
 impl ControllerConfig {
     /// Checks every field and designs the loops; the first problem found is returned.
     pub fn validated(&self) -> Result<Design, ConfigError> {
+        let design = self.designed_unchecked()?;
+        self.check_sampled_stability(&design)?;
+        Ok(design)
+    }
+
+    /// Everything [`ControllerConfig::validated`] does except refusing a sample period at
+    /// which a sampled loop is unstable. Only for tests that show that the refusal is real.
+    pub(crate) fn designed_unchecked(&self) -> Result<Design, ConfigError> {
         limits::SAMPLE_PERIOD.check("sample_period", self.sample_period)?;
         self.vehicle.validate("vehicle")?;
         self.check_estimator()?;
@@ -230,8 +260,8 @@ impl ControllerConfig {
         let gains = self.candidate_gains_checked()?;
         let candidates = CandidateSet::new(&self.subsets, &gains);
         let v = &self.vehicle;
-        let altitude_gain = fixed_loop_gain("altitude", v.sigma_altitude(), v.w, &self.altitude)?;
-        let yaw_gain = fixed_loop_gain("yaw", v.sigma_yaw(), v.w, &self.yaw)?;
+        let altitude_gain = self.fixed_loop_gain("altitude", v.sigma_altitude(), &self.altitude)?;
+        let yaw_gain = self.fixed_loop_gain("yaw", v.sigma_yaw(), &self.yaw)?;
         self.check_outer_and_pwm()?;
         if self.fixed_candidate == 0 || self.fixed_candidate > candidates.len() {
             return err(
@@ -244,7 +274,6 @@ impl ControllerConfig {
             );
         }
         self.square.validate("square")?;
-        self.check_sampled_stability(&candidates, &altitude_gain, &yaw_gain)?;
         let e = &self.estimator;
         let estimator = |input_gain| EstimatorParams {
             lambda: e.lambda,
@@ -348,8 +377,8 @@ impl ControllerConfig {
     }
 
     fn candidate_gains_checked(&self) -> Result<Vec<Gain>, ConfigError> {
-        match self.candidate_design {
-            CandidateDesign::Table => {
+        match (self.design, self.candidate_design) {
+            (GainDesign::Paper, CandidateDesign::Table) => {
                 if self.candidate_gains.len() != self.subsets.len() {
                     return err(
                         "candidate_gains",
@@ -367,7 +396,18 @@ impl ControllerConfig {
                 }
                 Ok(self.candidate_gains.clone())
             }
-            CandidateDesign::Lqr => {
+            (GainDesign::Discrete, CandidateDesign::Table) if self.candidate_gains != TABLE_I => {
+                // Given gains carry no weights to redesign them with; ignoring them silently
+                // would fly something else than the user wrote.
+                err(
+                    "candidate_gains",
+                    "design = \"discrete\" synthesises every candidate from candidate_q and \
+                     candidate_r (whose defaults reproduce Table I); gains other than Table I \
+                     cannot be redesigned: use design = \"paper\" to fly them, or \
+                     candidate_design = \"lqr\" with your weights",
+                )
+            }
+            (_, CandidateDesign::Lqr) | (GainDesign::Discrete, CandidateDesign::Table) => {
                 let weights = LoopWeights {
                     q: self.candidate_q,
                     r: self.candidate_r,
@@ -378,10 +418,9 @@ impl ControllerConfig {
                     .map(|(j, [lo, hi])| {
                         let centre = 0.5 * (lo + hi);
                         let sigma = self.vehicle.sigma_per_alpha() * centre;
-                        design_weights(
+                        self.design_weights(
                             &format!("candidate {}", j + 1),
                             sigma,
-                            self.vehicle.w,
                             &weights,
                             "candidate_q",
                             "candidate_r",
@@ -420,28 +459,26 @@ impl ControllerConfig {
         Ok(())
     }
 
-    /// Refuses a sample period at which any loop of the sampled-data controller is unstable.
-    fn check_sampled_stability(
-        &self,
-        candidates: &CandidateSet,
-        altitude: &Gain,
-        yaw: &Gain,
-    ) -> Result<(), ConfigError> {
+    /// Refuses a sample period at which any loop of the sampled-data controller is unstable or
+    /// barely stable (`control::sampled_stability`), naming the loop and the design.
+    fn check_sampled_stability(&self, design: &Design) -> Result<(), ConfigError> {
         let v = &self.vehicle;
         let ts = self.sample_period;
         let check = |name: String, sigma: f64, k: &Gain| {
-            let rho = sampled_spectral_radius(sigma, v.w, k, ts);
-            if rho < 1.0 {
-                Ok(())
-            } else {
+            check_sampled_loop(sigma, v.w, k, ts).or_else(|e| {
                 err(
                     "sample_period",
-                    format!("{name} loop is unstable when sampled at Ts = {ts:?} s (spectral radius {rho:.4} ≥ 1)"),
+                    format!(
+                        "{name} loop (design = {}) {}",
+                        self.design.name(),
+                        e.describe(ts)
+                    ) + self.remedy(),
                 )
-            }
+            })
         };
-        check("altitude".into(), v.sigma_altitude(), altitude)?;
-        check("yaw".into(), v.sigma_yaw(), yaw)?;
+        check("altitude".into(), v.sigma_altitude(), &design.altitude_gain)?;
+        check("yaw".into(), v.sigma_yaw(), &design.yaw_gain)?;
+        let candidates = &design.candidates;
         for j in 0..candidates.len() {
             let sigma = v.sigma_per_alpha() * candidates.centre(j);
             check(
@@ -452,47 +489,75 @@ impl ControllerConfig {
         }
         Ok(())
     }
-}
 
-fn fixed_loop_gain(
-    name: &str,
-    sigma: f64,
-    w: f64,
-    weights: &LoopWeights,
-) -> Result<Gain, ConfigError> {
-    design_weights(
-        name,
-        sigma,
-        w,
-        weights,
-        &format!("{name}.q"),
-        &format!("{name}.r"),
-    )
-}
-
-fn design_weights(
-    name: &str,
-    sigma: f64,
-    w: f64,
-    weights: &LoopWeights,
-    q_field: &str,
-    r_field: &str,
-) -> Result<Gain, ConfigError> {
-    for (i, q) in weights.q.iter().enumerate() {
-        limits::LQR_Q.check(&format!("{q_field}[{i}]"), *q)?;
+    fn remedy(&self) -> &'static str {
+        match self.design {
+            GainDesign::Paper => {
+                "; design = \"discrete\" synthesises the loops for this \
+                                  sample period, or shorten sample_period"
+            }
+            GainDesign::Discrete => "; change the weights or the sample period",
+        }
     }
-    limits::LQR_R.check(r_field, weights.r)?;
-    let gain = design_axis_gain(sigma, w, &weights.q, weights.r)
+
+    /// One fixed loop's gain, by the configured design.
+    fn fixed_loop_gain(
+        &self,
+        name: &str,
+        sigma: f64,
+        weights: &LoopWeights,
+    ) -> Result<Gain, ConfigError> {
+        self.design_weights(
+            name,
+            sigma,
+            weights,
+            &format!("{name}.q"),
+            &format!("{name}.r"),
+        )
+    }
+
+    /// LQR gain for diagonal `weights` on the axis with gain σ: continuous (`design = paper`)
+    /// or discrete at the sample period (`design = discrete`).
+    fn design_weights(
+        &self,
+        name: &str,
+        sigma: f64,
+        weights: &LoopWeights,
+        q_field: &str,
+        r_field: &str,
+    ) -> Result<Gain, ConfigError> {
+        for (i, q) in weights.q.iter().enumerate() {
+            limits::LQR_Q.check(&format!("{q_field}[{i}]"), *q)?;
+        }
+        limits::LQR_R.check(r_field, weights.r)?;
+        let w = self.vehicle.w;
+        let gain = match self.design {
+            GainDesign::Paper => design_axis_gain(sigma, w, &weights.q, weights.r),
+            GainDesign::Discrete => {
+                design_axis_sampled_gain(sigma, w, &weights.q, weights.r, self.sample_period)
+            }
+        }
         .or_else(|e| err(q_field, format!("{name} loop: {e}")))?;
-    // A designed gain outside the envelope would make the step's products overflow.
-    if let Some(k) = gain.iter().find(|k| !limits::GAIN.contains(**k)) {
-        return err(
-            q_field,
-            format!(
-                "{name} loop: the design gives gain {k:?}, outside {}; change the weights",
-                limits::GAIN
-            ),
-        );
+        // A designed gain outside the envelope would make the step's products overflow.
+        if let Some(k) = gain.iter().find(|k| !limits::GAIN.contains(**k)) {
+            return err(
+                q_field,
+                format!(
+                    "{name} loop: the design gives gain {k:?}, outside {}; change the weights",
+                    limits::GAIN
+                ),
+            );
+        }
+        Ok(gain)
     }
-    Ok(gain)
+}
+
+impl GainDesign {
+    /// The name a configuration file uses.
+    pub fn name(self) -> &'static str {
+        match self {
+            GainDesign::Paper => "\"paper\"",
+            GainDesign::Discrete => "\"discrete\"",
+        }
+    }
 }

@@ -119,7 +119,13 @@ impl Controller {
     /// sample period) and starts in hover: rotor model at hover thrust, altitude integrator
     /// preset so the first command is the hover command (bumpless take-over).
     pub fn new(config: &ControllerConfig) -> Result<Self, ConfigError> {
-        let design = config.validated()?;
+        Ok(Self::from_design(config.validated()?))
+    }
+
+    /// A controller flying `design` as it is: [`Controller::new`] validates it first; tests
+    /// that show why a refused design is refused build it unchecked.
+    pub(crate) fn from_design(design: Design) -> Self {
+        let config = &design.config;
         let ts = config.sample_period;
         let mut c = Controller {
             pitch_estimator: LeastSquaresEstimator::new(design.pitch_estimator, ts),
@@ -134,7 +140,7 @@ impl Controller {
             conditioned: Conditioning::default(),
         };
         c.reset();
-        Ok(c)
+        c
     }
 
     /// Back to the hover start state with the same design.

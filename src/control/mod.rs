@@ -2,8 +2,11 @@
 
 pub mod axis_model;
 pub mod controller;
+pub mod dlqr;
 pub mod estimator;
 pub mod lqr;
 pub mod mixing;
 pub mod outer_loop;
 pub mod pwm;
+pub mod sampled_design;
+pub mod sampled_stability;
