@@ -1,0 +1,78 @@
+//! `rate-table`: the paper's 93 s square flown in one process (core + plant, no FMI) with the
+//! controller sampling at 100, 250, 500, 1000 and 2000 Hz, for `design = "paper"` and
+//! `design = "discrete"`. Prints the README's tracking table (Markdown) and why each refused
+//! configuration is refused. The plant integrates at its own step (≤ 0.5 ms RK4 sub-steps);
+//! the controller's PWM is held between its samples (zero-order hold).
+//!
+//! Usage: rate-table [--duration SECONDS]
+
+use mixing_adaptive::closed_loop::{run, summarise, ClosedLoopConfig};
+use mixing_adaptive::config::GainDesign;
+use std::process::ExitCode;
+
+const RATES_HZ: [f64; 5] = [100.0, 250.0, 500.0, 1000.0, 2000.0];
+const DESIGNS: [GainDesign; 2] = [GainDesign::Discrete, GainDesign::Paper];
+
+fn parse_duration() -> Result<Option<f64>, String> {
+    let mut args = std::env::args().skip(1);
+    let mut duration = None;
+    while let Some(flag) = args.next() {
+        match flag.as_str() {
+            "--duration" => {
+                let v = args.next().ok_or("--duration needs a value")?;
+                let d: f64 = v
+                    .parse()
+                    .map_err(|_| format!("--duration: '{v}' is not a number"))?;
+                if !(d.is_finite() && d > 0.0) {
+                    return Err(format!("--duration: {d} must be > 0"));
+                }
+                duration = Some(d);
+            }
+            "-h" | "--help" => return Err("usage: rate-table [--duration SECONDS]".into()),
+            other => return Err(format!("unknown option '{other}' (see --help)")),
+        }
+    }
+    Ok(duration)
+}
+
+fn main() -> ExitCode {
+    let duration = match parse_duration() {
+        Ok(d) => d,
+        Err(e) => {
+            eprintln!("rate-table: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let mut refusals = Vec::new();
+    println!("| state rate | design | x-y RMS (m) | z RMS (m) | max tilt (deg) | saturated |");
+    println!("|---:|---|---:|---:|---:|---:|");
+    for rate in RATES_HZ {
+        for design in DESIGNS {
+            let mut cfg = ClosedLoopConfig::default();
+            cfg.controller.sample_period = 1.0 / rate;
+            cfg.controller.design = design;
+            cfg.duration = duration;
+            let name = design.name().trim_matches('"');
+            match run(&cfg) {
+                Ok(records) => {
+                    let s = summarise(&records, 0.0);
+                    println!(
+                        "| {rate:.0} Hz | {name} | {:.4} | {:.4} | {:.2} | {:.1} % |",
+                        s.xy_rms,
+                        s.z_rms,
+                        s.max_tilt.to_degrees(),
+                        100.0 * s.saturated_fraction
+                    );
+                }
+                Err(e) => {
+                    println!("| {rate:.0} Hz | {name} | refused | | | |");
+                    refusals.push(format!("- {rate:.0} Hz, {name}: {e}"));
+                }
+            }
+        }
+    }
+    if !refusals.is_empty() {
+        println!("\nRefused:\n{}", refusals.join("\n"));
+    }
+    ExitCode::SUCCESS
+}
