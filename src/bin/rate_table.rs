@@ -44,7 +44,7 @@ fn main() -> ExitCode {
         }
     };
     let mut refusals = Vec::new();
-    println!("| state rate | design | x-y RMS (m) | z RMS (m) | max tilt (deg) | saturated |");
+    println!("| state rate | design | x-y RMS (mm) | z RMS (mm) | max tilt (deg) | saturated |");
     println!("|---:|---|---:|---:|---:|---:|");
     for rate in RATES_HZ {
         for design in DESIGNS {
@@ -57,9 +57,9 @@ fn main() -> ExitCode {
                 Ok(records) => {
                     let s = summarise(&records, 0.0);
                     println!(
-                        "| {rate:.0} Hz | {name} | {:.4} | {:.4} | {:.2} | {:.1} % |",
-                        s.xy_rms,
-                        s.z_rms,
+                        "| {rate:.0} Hz | {name} | {:.2} | {:.3} | {:.2} | {:.1} % |",
+                        1e3 * s.xy_rms,
+                        1e3 * s.z_rms,
                         s.max_tilt.to_degrees(),
                         100.0 * s.saturated_fraction
                     );

@@ -14,7 +14,7 @@ use std::f64::consts::PI;
 
 /// Least damping ratio of any sampled pole. A pole with ζ = 0.05 still loses 27 % of its
 /// amplitude per oscillation; below it the loop is barely stable. The paper's yaw loop crosses
-/// it at Ts ≈ 0.98 ms (ζ = 0.017 at 1 ms, with a pole at z = −0.95 ringing at 500 Hz, unstable
+/// it at Ts = 0.976 ms (ζ = 0.017 at 1 ms, with a pole at z = −0.95 ringing at 500 Hz, unstable
 /// from Ts ≈ 1.02 ms: a 2 % longer period, or a fraction of a sample of delay). Every designed
 /// loop at the default 0.5 ms has ζ ≥ 0.44, and every discrete design up to 10 ms ζ ≥ 0.26.
 pub const MIN_DAMPING: f64 = 0.05;
