@@ -149,8 +149,8 @@ pub enum ReferenceSource {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ControllerConfig {
-    /// Control sample period Ts in s (0.5 ms: with `design = paper` the yaw loop needs
-    /// ≥ ~1 kHz, see NOTES.md).
+    /// Control sample period Ts in s (0.5 ms; with `design = paper` the yaw loop needs
+    /// Ts ≤ 0.976 ms, see README "Rate-aware design").
     pub sample_period: f64,
     /// How the loop gains are designed for `sample_period`.
     pub design: GainDesign,
