@@ -2,7 +2,7 @@
 //! `modelDescription/MixingAdaptiveController.xml` is written from these declarations
 //! (`fmi2-description`, checked by the test `committed_model_description_is_current`).
 
-use mixing_adaptive::config::{CandidateDesign, ReferenceSource};
+use mixing_adaptive::config::{CandidateDesign, GainDesign, ReferenceSource};
 use mixing_adaptive::limits::*;
 
 use super::ControllerFmu;
@@ -539,5 +539,13 @@ fmi2::declare! {
     /// duration of each minimum-jerk leg
     VR_LEG_DURATION = 143 "leg_duration": Real parameter fixed ["s"] in(LEG_DURATION)
         => s.config.square.leg_duration;
-
+    /// 0 (paper): the paper's continuous-time gains run sampled at sample_period, refused
+    /// where a sampled loop is unstable or barely stable (Ts > ~1 ms); 1 (discrete): every
+    /// fixed loop and candidate by discrete LQR on its axis sampled at sample_period
+    VR_DESIGN = 144 "design": Integer parameter fixed in(0..=1)
+        field("design")
+        via get { (s.config.design == GainDesign::Discrete) as i32 }
+        set |v| {
+            s.config.design = if v == 0 { GainDesign::Paper } else { GainDesign::Discrete }
+        };
 }

@@ -332,6 +332,25 @@ mod tests {
     }
 
     #[test]
+    fn design_parameter_selects_the_rate_aware_gains() {
+        // 250 Hz: the paper's gains are refused (the yaw loop is unstable sampled that slowly),
+        // the discrete design is accepted and flies a sample.
+        let mut c = ControllerFmu::instantiate(None);
+        assert_eq!(c.get_integer(VR_DESIGN).unwrap(), 0);
+        c.set_real(VR_SAMPLE_PERIOD, 0.004).unwrap();
+        let e = c.exit_initialization().unwrap_err();
+        assert!(e.0.starts_with("sample_period"), "{e}");
+        assert!(e.0.contains("discrete"), "{e}");
+        let mut c = ControllerFmu::instantiate(None);
+        c.set_real(VR_SAMPLE_PERIOD, 0.004).unwrap();
+        c.set_integer(VR_DESIGN, 1).unwrap();
+        c.exit_initialization().unwrap();
+        c.do_step(0.0, 0.004).unwrap();
+        assert!(c.get_real(VR_U1).unwrap().is_finite());
+        assert!(c.set_integer(VR_DESIGN, 2).is_err());
+    }
+
+    #[test]
     fn subset_gap_is_reported_at_initialisation_naming_the_variable() {
         let mut c = ControllerFmu::instantiate(None);
         c.set_real(VR_OMEGA_MIN_4, 24.5).unwrap();
