@@ -64,6 +64,13 @@ impl Unit {
         Ok(())
     }
 
+    pub fn get_booleans(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), String> {
+        self.instance
+            .get_boolean(vrs, values)
+            .map(|_| ())
+            .map_err(|e| format!("{}: fmi2GetBoolean: {e:?}", self.name))
+    }
+
     pub fn get_reals(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), String> {
         self.instance
             .get_real(vrs, values)
@@ -192,21 +199,27 @@ pub fn load(name: &str, path: &Path) -> Result<Unit, String> {
     })
 }
 
-/// What to run: step, stop time, parameter overrides ("plant.Jx", "0.05").
+/// What to run: step, stop time, parameter overrides ("plant.Jx", "0.05") and what to record.
 pub struct Case {
     pub step: f64,
     /// `None`: the SSD's DefaultExperiment stop time.
     pub stop_time: Option<f64>,
     pub overrides: Vec<(String, String)>,
+    /// Outputs to record, by name or `component.name`, Real or Boolean (as 0.0/1.0); empty:
+    /// every Real output. A sweep records only what its metrics read, at every step.
+    pub record: Vec<String>,
 }
 
 /// The recorded run: columns ("time", then every Real output of every component, in the SSD's
-/// component order) and rows.
+/// component order, or the outputs the case selected) and rows.
 pub struct Run {
     pub columns: Vec<String>,
     /// Row-major, `columns.len()` values per row (one flat allocation for the whole run).
     pub data: Vec<f64>,
     pub wall_time: f64,
+    /// Why the run ended before the stop time: the refused step's error, with its time. The
+    /// rows before that step are kept (a sweep records when a flight diverged).
+    pub stopped: Option<String>,
 }
 
 impl Run {
@@ -265,6 +278,112 @@ fn column_names(units: &[Unit], recorded: &[Vec<(String, u32)>]) -> Vec<String> 
         }
     }
     columns
+}
+
+/// The recorded outputs of one component: Real and Boolean value references, the row
+/// columns they go to, and scratch buffers (allocated once, before the loop).
+struct Recording {
+    real_vrs: Vec<u32>,
+    real_cols: Vec<usize>,
+    reals: Vec<f64>,
+    bool_vrs: Vec<u32>,
+    bool_cols: Vec<usize>,
+    bools: Vec<i32>,
+}
+
+impl Recording {
+    fn new() -> Self {
+        Recording {
+            real_vrs: Vec::new(),
+            real_cols: Vec::new(),
+            reals: Vec::new(),
+            bool_vrs: Vec::new(),
+            bool_cols: Vec::new(),
+            bools: Vec::new(),
+        }
+    }
+
+    fn add(&mut self, vr: u32, column: usize, boolean: bool) {
+        if boolean {
+            self.bool_vrs.push(vr);
+            self.bool_cols.push(column);
+            self.bools.push(0);
+        } else {
+            self.real_vrs.push(vr);
+            self.real_cols.push(column);
+            self.reals.push(0.0);
+        }
+    }
+
+    fn record(&mut self, unit: &mut Unit, row: &mut [f64]) -> Result<(), String> {
+        if !self.real_vrs.is_empty() {
+            unit.get_reals(&self.real_vrs, &mut self.reals)?;
+            for (c, v) in self.real_cols.iter().zip(&self.reals) {
+                row[*c] = *v;
+            }
+        }
+        if !self.bool_vrs.is_empty() {
+            unit.get_booleans(&self.bool_vrs, &mut self.bools)?;
+            for (c, b) in self.bool_cols.iter().zip(&self.bools) {
+                row[*c] = if *b != 0 { 1.0 } else { 0.0 };
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The output `name` (bare, or `component.name`) as (component, value reference, Boolean?).
+fn find_output(units: &[Unit], name: &str) -> Result<(usize, u32, bool), String> {
+    let qualified = name
+        .split_once('.')
+        .and_then(|(c, n)| units.iter().position(|u| u.name == c).map(|i| (i, n)));
+    let candidates: Vec<(usize, &str)> = match qualified {
+        Some(found) => vec![found],
+        None => (0..units.len()).map(|i| (i, name)).collect(),
+    };
+    let mut found = Vec::new();
+    for (i, n) in candidates {
+        let v = units[i].md.model_variables.variables.iter().find(|v| {
+            v.name == n
+                && v.causality == Causality::Output
+                && matches!(v.var_type(), Some(VarType::Real | VarType::Boolean))
+        });
+        if let Some(v) = v {
+            found.push((i, v.value_reference, v.var_type() == Some(VarType::Boolean)));
+        }
+    }
+    match found.as_slice() {
+        [one] => Ok(*one),
+        [] => Err(format!(
+            "--record '{name}': no component has a Real or Boolean output of that name"
+        )),
+        _ => Err(format!(
+            "--record '{name}': several components output it; name it as component.{name}"
+        )),
+    }
+}
+
+/// Column names and one [`Recording`] per component: every Real output, or the selection.
+fn recordings(units: &[Unit], select: &[String]) -> Result<(Vec<String>, Vec<Recording>), String> {
+    let mut plans: Vec<Recording> = units.iter().map(|_| Recording::new()).collect();
+    if select.is_empty() {
+        let recorded: Vec<Vec<(String, u32)>> = units.iter().map(real_outputs).collect();
+        let mut column = 1;
+        for (plan, outs) in plans.iter_mut().zip(&recorded) {
+            for (_, vr) in outs {
+                plan.add(*vr, column, false);
+                column += 1;
+            }
+        }
+        return Ok((column_names(units, &recorded), plans));
+    }
+    let mut columns = vec!["time".to_string()];
+    for name in select {
+        let (i, vr, boolean) = find_output(units, name)?;
+        plans[i].add(vr, columns.len(), boolean);
+        columns.push(name.clone());
+    }
+    Ok((columns, plans))
 }
 
 /// Runs any SSP: every component of the SSD, Gauss–Seidel in the SSD's component order. At
@@ -343,49 +462,66 @@ pub fn run(system: &System, case: &Case) -> Result<Run, String> {
     let read_later: Vec<bool> = (0..units.len())
         .map(|i| feeds[i + 1..].iter().flatten().any(|f| f.from == i))
         .collect();
-    let recorded: Vec<Vec<(String, u32)>> = units.iter().map(real_outputs).collect();
-    let record_vrs: Vec<Vec<u32>> = recorded
-        .iter()
-        .map(|o| o.iter().map(|v| v.1).collect())
-        .collect();
-    let mut offsets = vec![1usize];
-    for r in &record_vrs {
-        offsets.push(offsets.last().copied().unwrap_or(1) + r.len());
-    }
-    let width = offsets.last().copied().unwrap_or(1);
+    let (columns, mut plans) = recordings(&units, &case.record)?;
+    let width = columns.len();
     let steps = (stop / h).round() as usize;
     let mut data = vec![0.0; steps * width];
+    let mut stopped = None;
     let started = std::time::Instant::now();
     for (k, row) in data.chunks_mut(width).enumerate() {
         let t = k as f64 * h;
         row[0] = t;
-        for i in 0..units.len() {
-            for f in feeds[i].iter_mut() {
-                units[f.from].get_reals(&f.from_vrs, &mut f.buffer)?;
-            }
-            let u = &mut units[i];
-            for f in &feeds[i] {
-                u.set_reals(&f.to_vrs, &f.buffer)?;
-            }
-            let slot = &mut row[offsets[i]..offsets[i + 1]];
-            if read_later[i] {
-                u.do_step(t, h)?;
-                u.get_reals(&record_vrs[i], slot)?;
-            } else {
-                u.get_reals(&record_vrs[i], slot)?;
-                u.do_step(t, h)?;
-            }
+        if let Err(e) =
+            exchange_and_step(&mut units, &mut feeds, &mut plans, &read_later, row, t, h)
+        {
+            stopped = Some((k, format!("{e} at t = {t}")));
+            break;
         }
     }
     let wall_time = started.elapsed().as_secs_f64();
     for u in units.iter_mut() {
         let _ = u.instance.terminate();
     }
+    let stopped = stopped.map(|(k, e)| {
+        data.truncate(k * width);
+        e
+    });
     Ok(Run {
-        columns: column_names(&units, &recorded),
+        columns,
         data,
         wall_time,
+        stopped,
     })
+}
+
+/// One Gauss–Seidel round at t: each component in order takes its inputs, then steps and
+/// records its outputs into `row` (after the step when a later component reads them).
+fn exchange_and_step(
+    units: &mut [Unit],
+    feeds: &mut [Vec<Feed>],
+    plans: &mut [Recording],
+    read_later: &[bool],
+    row: &mut [f64],
+    t: f64,
+    h: f64,
+) -> Result<(), String> {
+    for i in 0..units.len() {
+        for f in feeds[i].iter_mut() {
+            units[f.from].get_reals(&f.from_vrs, &mut f.buffer)?;
+        }
+        let u = &mut units[i];
+        for f in &feeds[i] {
+            u.set_reals(&f.to_vrs, &f.buffer)?;
+        }
+        if read_later[i] {
+            u.do_step(t, h)?;
+            plans[i].record(u, row)?;
+        } else {
+            plans[i].record(u, row)?;
+            u.do_step(t, h)?;
+        }
+    }
+    Ok(())
 }
 
 /// Recorded Real inputs: a CSV with `time` first, then one column per input, on the
@@ -455,6 +591,9 @@ pub fn run_standalone(fmu: &Path, inputs: &InputTable, case: &Case) -> Result<Ru
             "parameter overrides are for SSP runs; a standalone run uses start values".into(),
         );
     }
+    if !case.record.is_empty() {
+        return Err("--record is for SSP runs; a standalone run records every Real output".into());
+    }
     let h = case.step;
     let stop = case.stop_time.ok_or("a standalone run needs a stop time")?;
     let mut unit = load("model", fmu)?;
@@ -495,5 +634,6 @@ pub fn run_standalone(fmu: &Path, inputs: &InputTable, case: &Case) -> Result<Ru
         columns,
         data,
         wall_time,
+        stopped: None,
     })
 }

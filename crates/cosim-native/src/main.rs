@@ -1,5 +1,7 @@
 //! `cosim-native [--ssp FILE] [--step H] [--stop-time T] [--set comp.name=value]... [--out FILE.csv]`
-//! runs the SSP's closed loop; `cosim-native --describe [--ssp FILE]` prints the structure read
+//! runs the SSP's closed loop; `--record a,b,...` records only those outputs (Real or Boolean,
+//! by name or `component.name`) and `--format binary` writes the header line then the rows as
+//! little-endian f64 (`--out -`: to standard output, for a sweep reading every step over a pipe); `cosim-native --describe [--ssp FILE]` prints the structure read
 //! from its SSD as JSON (the cross-language check of the two SSD readers uses it);
 //! `cosim-native --fmu FILE.fmu --inputs IN.csv --stop-time T [--step H] --out FILE.csv` runs one
 //! FMU on recorded inputs, as the FMI cross-check does (its reference results come from this).
@@ -22,7 +24,9 @@ fn main_inner() -> Result<(), String> {
         step: 0.001,
         stop_time: None,
         overrides: Vec::new(),
+        record: Vec::new(),
     };
+    let mut binary = false;
     let mut out: Option<PathBuf> = None;
     let mut describe = false;
     let mut fmu: Option<PathBuf> = None;
@@ -39,6 +43,23 @@ fn main_inner() -> Result<(), String> {
                     .ok_or_else(|| format!("--set '{s}' is not component.name=value"))?;
                 case.overrides.push((k.to_string(), v.to_string()));
             }
+            "--record" => {
+                let names = args.next().ok_or("--record needs output names")?;
+                case.record
+                    .extend(names.split(',').map(|n| n.trim().to_string()));
+            }
+            "--format" => {
+                binary = match args.next().as_deref() {
+                    Some("csv") => false,
+                    Some("binary") => true,
+                    other => {
+                        return Err(format!(
+                            "--format: '{}' is not csv or binary",
+                            other.unwrap_or("")
+                        ))
+                    }
+                }
+            }
             "--out" => out = Some(args.next().ok_or("--out needs a file")?.into()),
             "--describe" => describe = true,
             "--fmu" => fmu = Some(args.next().ok_or("--fmu needs a file")?.into()),
@@ -49,7 +70,7 @@ fn main_inner() -> Result<(), String> {
     if let Some(fmu) = fmu {
         let inputs = inputs.ok_or("--fmu needs --inputs IN.csv")?;
         let r = run_standalone(&fmu, &InputTable::read(&inputs)?, &case)?;
-        return write_run(&r, out);
+        return write_run(&r, out, binary);
     }
     let system = open_ssp(&ssp)?;
     if describe {
@@ -59,31 +80,52 @@ fn main_inner() -> Result<(), String> {
         return Ok(());
     }
     let r = run(&system, &case)?;
-    let sim = r.len() as f64 * case.step;
-    println!(
+    let to_stdout = out.as_deref() == Some(std::path::Path::new("-"));
+    if let Some(e) = &r.stopped {
+        // A binary reader (a sweep) gets the rows before the refused step, then the error.
+        if binary {
+            write_run(&r, out, binary)?;
+        }
+        return Err(e.clone());
+    }
+    let summary = format!(
         "cosim-native: {} steps of {} s in {:.3} s ({:.0}x real time)",
         r.len(),
         case.step,
         r.wall_time,
-        sim / r.wall_time
+        r.len() as f64 * case.step / r.wall_time
     );
-    write_run(&r, out)
+    if to_stdout {
+        eprintln!("{summary}");
+    } else {
+        println!("{summary}");
+    }
+    write_run(&r, out, binary)
 }
 
-/// The run as CSV (each value's shortest round-trip form), when a file was asked for.
-fn write_run(r: &Run, out: Option<PathBuf>) -> Result<(), String> {
-    if let Some(path) = out {
-        let f = std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let mut w = BufWriter::new(f);
-        let io = |e: std::io::Error| format!("{}: {e}", path.display());
-        writeln!(w, "{}", r.columns.join(",")).map_err(io)?;
+/// The run, when an output was asked for (`-`: standard output): as CSV (each value's shortest
+/// round-trip form), or binary (the CSV header line, then the rows as little-endian f64).
+fn write_run(r: &Run, out: Option<PathBuf>, binary: bool) -> Result<(), String> {
+    let Some(path) = out else { return Ok(()) };
+    let io = |e: std::io::Error| format!("{}: {e}", path.display());
+    let sink: Box<dyn Write> = if path.as_os_str() == "-" {
+        Box::new(std::io::stdout().lock())
+    } else {
+        Box::new(std::fs::File::create(&path).map_err(io)?)
+    };
+    let mut w = BufWriter::new(sink);
+    writeln!(w, "{}", r.columns.join(",")).map_err(io)?;
+    if binary {
+        for v in &r.data {
+            w.write_all(&v.to_le_bytes()).map_err(io)?;
+        }
+    } else {
         for row in r.rows() {
             let line: Vec<String> = row.iter().map(|v| format!("{v:?}")).collect();
             writeln!(w, "{}", line.join(",")).map_err(io)?;
         }
-        w.flush().map_err(io)?;
     }
-    Ok(())
+    w.flush().map_err(io)
 }
 
 fn main() -> ExitCode {
