@@ -11,6 +11,7 @@ otherwise (for the paper's system: the plant's state at t_k and the controller's
 
 import ctypes
 import os
+import shutil
 import time
 from dataclasses import dataclass
 
@@ -110,6 +111,17 @@ class _Fmu:
         except FMICallException:
             pass
         self.slave.freeInstance()
+        shutil.rmtree(self.unzipdir, ignore_errors=True)  # a sweep runs many flights per process
+
+
+class StepRefused(UserError):
+    """A component refused a step (or an exchange around it): the message names it and the time;
+    `result` holds the rows before that step (a sweep records when the flight diverged)."""
+
+    def __init__(self, message, time, result):
+        super().__init__(message)
+        self.time = time
+        self.result = result
 
 
 def parse_overrides(overrides, components):
@@ -130,11 +142,13 @@ def parse_overrides(overrides, components):
 ALGORITHMS = ("gauss-seidel", "jacobi")
 
 
-def run(system, step=0.001, stop_time=None, overrides=None, fmu_paths=None, profile=False, algorithm="gauss-seidel"):
+def run(system, step=0.001, stop_time=None, overrides=None, fmu_paths=None, profile=False, algorithm="gauss-seidel",
+        booleans=()):
     """Runs the closed loop of `system` (an ssp.System). `overrides`: ["plant.Jx=0.05", ...];
     `fmu_paths`: {"controller": path, ...} to use other FMU files for some components.
     `algorithm`: "gauss-seidel" (in the SSD's component order) or "jacobi" (all step on the
-    outputs of t_k, as libcosim does)."""
+    outputs of t_k, as libcosim does). `booleans`: Boolean outputs to record too, as
+    "component.name" columns of 0.0/1.0 after the Real ones. A refused step raises StepRefused."""
     if algorithm not in ALGORITHMS:
         raise UserError(f"unknown algorithm '{algorithm}' (choose {' or '.join(ALGORITHMS)})")
     if not (isinstance(step, (int, float)) and step > 0 and np.isfinite(step)):
@@ -167,7 +181,14 @@ def run(system, step=0.001, stop_time=None, overrides=None, fmu_paths=None, prof
                 fmu.slave.exitInitializationMode()
             except FMICallException:
                 raise UserError(f"{name} refused its parameters: {fmu.last_error()}")
-        result = _step_loop(system, fmus, step, stop_time, profile, sets, algorithm == "jacobi")
+        extra = []
+        for item in booleans:
+            comp, _, name = item.partition(".")
+            v = fmus[comp].vars.get(name) if comp in fmus else None
+            if v is None or v.causality != "output" or v.type != "Boolean":
+                raise UserError(f"'{item}' is not a Boolean output of a component")
+            extra.append((comp, name))
+        result = _step_loop(system, fmus, step, stop_time, profile, sets, algorithm == "jacobi", extra)
         result.case["fmus"] = paths  # which FMU file each component ran
         return result
     finally:
@@ -196,7 +217,7 @@ class _Feed:
         self.buffer = (ctypes.c_double * self.n)()
 
 
-def _step_loop(system, fmus, h, stop_time, profile, sets, jacobi):
+def _step_loop(system, fmus, h, stop_time, profile, sets, jacobi, booleans=()):
     order = list(system.components)
     slaves = [fmus[n].slave for n in order]
     # Wiring from the SSP: per component, one feed per source component.
@@ -213,8 +234,26 @@ def _step_loop(system, fmus, h, stop_time, profile, sets, jacobi):
     rec_bufs = [(ctypes.c_double * len(names))() for _, names in recorded]
     rec_np = [np.frombuffer(b, dtype=np.float64) for b in rec_bufs]
     offsets = np.cumsum([1] + [len(names) for _, names in recorded])
+    # Boolean outputs asked for: per component (VRs, fmi2Boolean buffer, columns), or None.
+    bool_plan = [None] * len(order)
+    column = int(offsets[-1])
+    for comp, name in booleans:
+        i = order.index(comp)
+        if bool_plan[i] is None:
+            bool_plan[i] = ([], [])
+        bool_plan[i][0].append(name)
+        bool_plan[i][1].append(column)
+        column += 1
+    bool_bufs = []  # (buffer, its columns) per component that records Booleans
+    bool_get = [None] * len(order)
+    for i, plan_i in enumerate(bool_plan):
+        if plan_i is not None:
+            names, cols = plan_i
+            buf = (ctypes.c_int * len(names))()
+            bool_get[i] = (slaves[i].fmi2GetBoolean, fmus[order[i]].vrs(names), len(names), buf)
+            bool_bufs.append((buf, cols))
     n_steps = int(round(stop_time / h))
-    data = np.empty((n_steps, offsets[-1]))
+    data = np.empty((n_steps, column))
     comps = [s.component for s in slaves]
     get = [s.fmi2GetReal for s in slaves]
     put = [s.fmi2SetReal for s in slaves]
@@ -224,40 +263,66 @@ def _step_loop(system, fmus, h, stop_time, profile, sets, jacobi):
     plan = []
     for i in range(len(order)):
         sources = [(get[src], comps[src], f) for src, f in feeds[i]]
-        plan.append((comps[i], get[i], put[i], step[i], sources, rec_vrs[i], len(recorded[i][1]), rec_bufs[i], read_later[i]))
+        g = get[i] if bool_get[i] is None else _also_booleans(get[i], *bool_get[i])
+        plan.append((comps[i], g, put[i], step[i], sources, rec_vrs[i], len(recorded[i][1]), rec_bufs[i], read_later[i]))
     fmu_time = 0.0
     clock = time.perf_counter
     started = clock()
-    for k in range(n_steps):
-        t = k * h
-        if profile:
-            t0 = clock()
-        if jacobi:
-            for comp, g, _, _, sources, rvr, nr, rbuf, _ in plan:
-                for sg, sc, f in sources:
-                    sg(sc, f.from_vrs, f.n, f.buffer)
-                g(comp, rvr, nr, rbuf)
-            for comp, _, p, s, sources, _, _, _, _ in plan:
-                for _, _, f in sources:
-                    p(comp, f.to_vrs, f.n, f.buffer)
-                s(comp, t, h, 1)
-        else:
-            for comp, g, p, s, sources, rvr, nr, rbuf, after in plan:
-                for sg, sc, f in sources:
-                    sg(sc, f.from_vrs, f.n, f.buffer)
-                    p(comp, f.to_vrs, f.n, f.buffer)
-                if after:
-                    s(comp, t, h, 1)
+    k, t = 0, 0.0
+    try:
+        for k in range(n_steps):
+            t = k * h
+            if profile:
+                t0 = clock()
+            if jacobi:
+                for comp, g, _, _, sources, rvr, nr, rbuf, _ in plan:
+                    for sg, sc, f in sources:
+                        sg(sc, f.from_vrs, f.n, f.buffer)
                     g(comp, rvr, nr, rbuf)
-                else:
-                    g(comp, rvr, nr, rbuf)
+                for comp, _, p, s, sources, _, _, _, _ in plan:
+                    for _, _, f in sources:
+                        p(comp, f.to_vrs, f.n, f.buffer)
                     s(comp, t, h, 1)
-        if profile:
-            fmu_time += clock() - t0
-        row = data[k]
-        row[0] = t
-        for i, values in enumerate(rec_np):
-            row[offsets[i] : offsets[i + 1]] = values
+            else:
+                for comp, g, p, s, sources, rvr, nr, rbuf, after in plan:
+                    for sg, sc, f in sources:
+                        sg(sc, f.from_vrs, f.n, f.buffer)
+                        p(comp, f.to_vrs, f.n, f.buffer)
+                    if after:
+                        s(comp, t, h, 1)
+                        g(comp, rvr, nr, rbuf)
+                    else:
+                        g(comp, rvr, nr, rbuf)
+                        s(comp, t, h, 1)
+            if profile:
+                fmu_time += clock() - t0
+            row = data[k]
+            row[0] = t
+            for i, values in enumerate(rec_np):
+                row[offsets[i] : offsets[i + 1]] = values
+            for buf, cols in bool_bufs:
+                row[cols] = [1.0 if v else 0.0 for v in buf]
+    except FMICallException as e:
+        refused = "; ".join(f"{n}: {fmus[n].last_error()}" for n in order if fmus[n].messages) or "no message logged"
+        partial = Result(names_of(recorded, booleans), data[:k], clock() - started, None, _case(h, stop_time, sets, jacobi))
+        raise StepRefused(f"{e} at t = {t} ({refused})", t, partial)
     wall = clock() - started
-    case = {"step": h, "stop_time": stop_time, "overrides": sets, "algorithm": "jacobi" if jacobi else "gauss-seidel"}
-    return Result(column_names(recorded), data, wall, fmu_time if profile else None, case)
+    return Result(names_of(recorded, booleans), data, wall, fmu_time if profile else None, _case(h, stop_time, sets, jacobi))
+
+
+def names_of(recorded, booleans):
+    return column_names(recorded) + [f"{c}.{n}" for c, n in booleans]
+
+
+def _case(h, stop_time, sets, jacobi):
+    return {"step": h, "stop_time": stop_time, "overrides": sets, "algorithm": "jacobi" if jacobi else "gauss-seidel"}
+
+
+def _also_booleans(get_real, get_boolean, vrs, n, buf):
+    """A component's record call that also reads its recorded Boolean outputs, at the same moment."""
+
+    def record(comp, rvr, nr, rbuf):
+        get_real(comp, rvr, nr, rbuf)
+        get_boolean(comp, vrs, n, buf)
+
+    return record
