@@ -37,6 +37,7 @@ def _parser():
     r.add_argument("--name", default="paper_experiment", help="base name of the outputs")
     r.add_argument("--no-plots", action="store_true")
     r.add_argument("--profile", action="store_true", help="measure the time spent inside the FMUs")
+    _sweep_parsers(sub)
     b = sub.add_parser("crosscheck-bundle", help="write the FMI cross-check bundle for importer tests")
     b.add_argument("--dist", default="dist", help="where the FMUs are (default: %(default)s)")
     b.add_argument("--out", default="dist/cross-check", help="bundle root (default: %(default)s)")
@@ -45,6 +46,90 @@ def _parser():
     c.add_argument("result", help="the importer's result CSV (time first, one column per variable)")
     c.add_argument("--reference", required=True, help="a bundle model folder, or a *_ref.csv beside its *_ref.opt")
     return p
+
+
+def _sweep_parsers(sub):
+    s = sub.add_parser("sweep", help="run many flights on dask: grids, random and quasi-random samples, seeds",
+                       description="Each run is (SSP, overrides, seed); one Parquet row per run with its metrics.")
+    _sweep_common(s)
+    s.add_argument("--grid", action="append", default=[], metavar="NAME[,NAME]=VALUES",
+                   help="grid axis: a,b,c or lo:hi:n[:log]; several names get the same value (repeatable)")
+    for method in ("random", "sobol", "lhs"):
+        s.add_argument(f"--{method}", action="append", default=[], metavar="NAME[,NAME]=LO:HI",
+                       help=f"{'uniform random' if method == 'random' else method.upper()} samples over [LO, HI] (repeatable)")
+    s.add_argument("--samples", type=int, default=0, help="number of random or quasi-random points")
+    s.add_argument("--sample-seed", type=int, default=0, help="seed of the random and quasi-random samples")
+    s.add_argument("--seeds", default=None, help="run seeds (plant.noise_seed, wind.seed): a,b,c or lo:hi")
+    s.add_argument("--out", default="out/sweep.parquet", help="Parquet dataset directory (default: %(default)s)")
+    m = sub.add_parser("robustness-map", help="the paper's square over 1/J in [1, 50] x {adaptive, fixed 1..7} x seeds")
+    _sweep_common(m)
+    m.add_argument("--wind", choices=list(WIND_LEVELS), default=None, help="fly in Dryden turbulence (the wind SSP)")
+    m.add_argument("--points", type=int, default=50, help="values of 1/J, evenly spaced in [1, 50] (default: %(default)s)")
+    m.add_argument("--seeds", default="1:3", help="noise seeds (default: %(default)s)")
+    m.add_argument("--out", default=None, help="Parquet dataset (default: out/robustness_map[_WIND].parquet)")
+    m.add_argument("--figure", default=None, help="figure (default: out/robustness_map[_WIND].png)")
+
+
+def _sweep_common(p):
+    p.add_argument("--ssp", default=None, help="system description (default: dist/PaperExperiment.ssp)")
+    p.add_argument("--master", choices=["native", "fmpy"], default="native",
+                   help="native Rust master (fast) or fmpy (the reference) (default: %(default)s)")
+    p.add_argument("--native", default="target/release/cosim-native", help="native master binary (default: %(default)s)")
+    p.add_argument("--step", type=float, default=0.001, help="communication step in s (default: %(default)s)")
+    p.add_argument("--stop-time", type=float, default=None, help="default: the SSP's stop time")
+    p.add_argument("--set", action="append", default=[], metavar="COMPONENT.NAME=VALUE", help="fixed override (repeatable)")
+    p.add_argument("--scheduler", default=None, help="address of an existing dask scheduler (default: a LocalCluster)")
+    p.add_argument("--workers", type=int, default=None, help="LocalCluster worker processes (default: one per core)")
+    p.add_argument("--resume", action="store_true", help="skip the runs already in --out")
+    p.add_argument("--no-progress", action="store_true")
+
+
+def _sweep(args):
+    from . import sweep, sweep_spec as sp
+
+    ssp_path = args.ssp or ("dist/PaperExperimentWind.ssp" if getattr(args, "wind", None) else "dist/PaperExperiment.ssp")
+    fixed = list(args.set)
+    if getattr(args, "wind", None):
+        fixed = [f"wind.turbulence_level={WIND_LEVELS[args.wind]}"] + fixed
+    base = sweep.describe_base(ssp_path, args.master, args.step, args.stop_time, fixed)
+    if args.command == "sweep":
+        axes = [sp.parse_axis(g) for g in args.grid]
+        sampled = [(m, sp.parse_bounds(b, f"--{m}")) for m in ("random", "sobol", "lhs") for b in getattr(args, m)]
+        if len({m for m, _ in sampled}) > 1:
+            raise UserError("use one of --random, --sobol, --lhs per sweep (their points are joint samples)")
+        method = sampled[0][0] if sampled else "random"
+        seeds = sp.parse_seeds(args.seeds) if args.seeds else (None,)
+        runs = sp.expand(base, axes, [b for _, b in sampled], method, args.samples, args.sample_seed, seeds)
+        sweep.check_names(ssp_path, runs)
+        out = args.out
+    else:
+        import numpy as np
+
+        from . import flight, robustness
+
+        roles = flight.Roles(ssp_path)
+        grid = np.linspace(1.0, 50.0, args.points)
+        runs = robustness.runs(base, grid, sp.parse_seeds(args.seeds), roles.plant, roles.controller)
+        suffix = f"_{args.wind}" if args.wind else ""
+        out = args.out or f"out/robustness_map{suffix}.parquet"
+    print(f"cosim sweep: {len(runs)} runs of {os.path.basename(ssp_path)} through {args.master} -> {out}")
+    done, skipped = sweep.run_sweep(ssp_path, runs, out, args.scheduler, args.workers, args.native, args.resume,
+                                    not args.no_progress)
+    rows = sweep.read_results(out).to_pylist()
+    mine = {r.run_id for r in runs}
+    rows = [r for r in rows if r["run_id"] in mine]
+    print(f"cosim sweep: ran {done}, skipped {skipped} already done; by status {sweep.summarize(rows)}")
+    if args.command == "robustness-map":
+        from . import robustness
+
+        summary = robustness.table(rows, roles.plant, roles.controller)
+        figure = args.figure or f"out/robustness_map{suffix}.png"
+        what = f"{args.wind} turbulence" if args.wind else "no wind"
+        title = f"Robustness map: paper's square, {what}, {len(sp.parse_seeds(args.seeds))} noise seeds, {args.master} master"
+        robustness.figure(summary, figure, title)
+        print(f"  wrote {figure}")
+        print(robustness.format_table(robustness.wins_ties_losses(summary)))
+    return 0
 
 
 def _crosscheck(args):
@@ -165,6 +250,12 @@ def _run_one(args, mode):
 
 def main(argv=None):
     args = _parser().parse_args(argv)
+    if args.command in ("sweep", "robustness-map"):
+        try:
+            return _sweep(args)
+        except UserError as e:
+            print(f"cosim: error: {e}", file=sys.stderr)
+            return 2
     if args.command in ("crosscheck", "crosscheck-bundle"):
         try:
             return _crosscheck(args)

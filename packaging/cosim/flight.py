@@ -1,0 +1,182 @@
+"""One flight of a sweep, as a worker runs it: the SSP (and the native master) arrive as bytes,
+are cached on the worker by content hash, and the flight's metrics come back as one row. Nothing
+here assumes a shared filesystem, and nothing raises: a run that fails is a row with its error."""
+
+import os
+import socket
+import subprocess
+import tempfile
+import time
+
+import numpy as np
+
+from . import UserError, metrics
+from .sweep_spec import SEED_PARAMETERS
+
+# What the metrics read (see metrics.flight_metrics), by master column name.
+SIGNALS = {
+    "x": "x", "y": "y", "z": "z", "x_ref": "x_ref_active", "y_ref": "y_ref_active", "z_ref": "z_ref_active",
+    "theta": "theta", "phi": "phi", "alpha_hat_pitch": "alpha_hat_pitch", "alpha_hat_roll": "alpha_hat_roll",
+}
+
+
+def cached(data, digest, suffix, executable=False):
+    """Path of `data` in this machine's cache, written once (atomically) per content hash."""
+    root = os.path.join(tempfile.gettempdir(), "cosim-sweep-cache")
+    os.makedirs(root, exist_ok=True)
+    path = os.path.join(root, digest + suffix)
+    if not os.path.exists(path):
+        fd, tmp = tempfile.mkstemp(dir=root)
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+        if executable:
+            os.chmod(tmp, 0o755)
+        os.replace(tmp, path)
+    return path
+
+
+class Roles:
+    """Which component is the controller, which the plant, and the seed parameters, read from
+    the system's model descriptions by their variables (any SSP with these FMUs)."""
+
+    def __init__(self, ssp_path):
+        from fmpy import read_model_description
+
+        from . import ssp
+
+        system = ssp.load(ssp_path)
+        models = {n: read_model_description(p) for n, p in system.fmu_paths.items()}
+        self.system = system
+
+        def with_var(name, causality):
+            found = [n for n, md in models.items() if any(v.name == name and v.causality == causality for v in md.modelVariables)]
+            if len(found) != 1:
+                raise UserError(f"a sweep needs exactly one component with {causality} '{name}', found {found or 'none'}")
+            return found[0]
+
+        self.plant = with_var("theta", "output")
+        self.controller = with_var("saturated", "output")
+        self.seeds = [f"{n}.{v.name}" for n, md in models.items() for v in md.modelVariables
+                      if v.causality == "parameter" and v.type == "Integer" and v.name in SEED_PARAMETERS]
+        self.start = {f"{n}.{v.name}": v.start for n, md in models.items() for v in md.modelVariables if v.causality == "parameter"}
+        self.types = {f"{n}.{v.name}": v.type for n, md in models.items() for v in md.modelVariables
+                      if v.causality in ("parameter", "input")}
+        # The SSP's own bindings override the FMUs' start values.
+        for n, comp in system.components.items():
+            for pname, (_, value) in comp.parameters.items():
+                self.start[f"{n}.{pname}"] = value
+
+
+def effective(roles, overrides):
+    """The value of every parameter as the run sets it: start, SSP binding, then the overrides."""
+    values = dict(roles.start)
+    for item in overrides:
+        key, _, value = item.partition("=")
+        values[key] = value
+    return values
+
+
+def all_overrides(roles, desc):
+    """The seed's settings, then the description's overrides (later ones win)."""
+    seeded = [] if desc.seed is None else [f"{p}={desc.seed}" for p in roles.seeds]
+    return seeded + list(desc.overrides)
+
+
+def _flag(text):
+    return str(text).lower() in ("true", "1")
+
+
+def run_flight(desc, ssp_bytes, native_bytes=None, native_digest=None):
+    """Runs one description and returns its row (description, metrics, status)."""
+    started = time.perf_counter()
+    row = {"run_id": desc.run_id, "ssp": desc.ssp_name, "ssp_sha256": desc.ssp_sha256,
+           "overrides": "\n".join(desc.overrides), "seed": desc.seed, "master": desc.master,
+           "master_version": None, "step": desc.step, "stop_time": desc.stop_time,
+           "status": "failed", "error": None, "worker": f"{socket.gethostname()}:{os.getpid()}"}
+    row.update(metrics.flight_metrics({"time": np.empty(0)}, desc.step, 0.0, 0.0, False))
+    try:
+        ssp_path = cached(ssp_bytes, desc.ssp_sha256, ".ssp")
+        roles = _roles(ssp_path, desc.ssp_sha256)
+        overrides = all_overrides(roles, desc)
+        values = effective(roles, overrides)
+        alpha_pitch = 1.0 / float(values[f"{roles.plant}.Jx"])
+        alpha_roll = 1.0 / float(values[f"{roles.plant}.Jy"])
+        estimating = _flag(values[f"{roles.controller}.adaptive"])
+        if desc.master == "native":
+            if native_bytes is None:
+                raise UserError("the native master was not shipped to the worker")
+            binary = cached(native_bytes, native_digest, "-cosim-native", executable=True)
+            row["master_version"] = f"cosim-native sha256:{native_digest[:16]}"
+            signals, stopped, error = _native(binary, ssp_path, desc, overrides, roles)
+        elif desc.master == "fmpy":
+            import fmpy
+
+            row["master_version"] = f"fmpy {fmpy.__version__}"
+            signals, stopped, error = _fmpy(ssp_path, desc, overrides, roles)
+        else:
+            raise UserError(f"unknown master '{desc.master}' (native or fmpy)")
+        if signals is None:
+            row["error"] = error
+        else:
+            row.update(metrics.flight_metrics(signals, desc.step, alpha_pitch, alpha_roll, estimating, stopped))
+            row["error"] = error
+            row["status"] = "ok" if np.isnan(row["divergence_time"]) else "diverged"
+    except Exception as e:  # a failed run is a row, never a crashed sweep
+        row["error"] = f"{type(e).__name__}: {e}" if not isinstance(e, UserError) else str(e)
+    row["wall_time"] = time.perf_counter() - started
+    return row
+
+
+_ROLES = {}
+
+
+def _roles(ssp_path, digest):
+    if digest not in _ROLES:
+        _ROLES[digest] = Roles(ssp_path)
+    return _ROLES[digest]
+
+
+def _record_names(roles):
+    return [SIGNALS[k] for k in SIGNALS] + [f"{roles.controller}.saturated"]
+
+
+def _signals(columns, data, roles):
+    col = {c: i for i, c in enumerate(columns)}
+    signals = {"time": data[:, col["time"]]}
+    for key, name in SIGNALS.items():
+        signals[key] = data[:, col[name]]
+    signals["saturated"] = data[:, col[f"{roles.controller}.saturated"]]
+    return signals
+
+
+def _native(binary, ssp_path, desc, overrides, roles):
+    """(signals, time of a refused step or None, error or None); signals None: no flight."""
+    args = [binary, "--ssp", ssp_path, "--step", repr(desc.step), "--record", ",".join(_record_names(roles)),
+            "--format", "binary", "--out", "-"]
+    if desc.stop_time is not None:
+        args += ["--stop-time", repr(desc.stop_time)]
+    for item in overrides:
+        args += ["--set", item]
+    p = subprocess.run(args, capture_output=True)
+    error = p.stderr.decode("utf-8", "replace").strip().removeprefix("cosim-native: error: ") if p.returncode else None
+    header, newline, body = p.stdout.partition(b"\n")
+    if not newline:  # refused before the first step
+        return None, None, error or "cosim-native wrote no output"
+    columns = header.decode().split(",")
+    data = np.frombuffer(body, dtype="<f8").reshape(-1, len(columns))
+    stopped = len(data) * desc.step if p.returncode else None
+    return _signals(columns, data, roles), stopped, error
+
+
+def _fmpy(ssp_path, desc, overrides, roles):
+    from . import fmpy_master
+
+    system = roles.system  # its FMUs were extracted once per worker
+    booleans = [f"{roles.controller}.saturated"]
+    try:
+        r = fmpy_master.run(system, desc.step, desc.stop_time, overrides, booleans=booleans)
+    except fmpy_master.StepRefused as e:
+        return _signals(e.result.columns, e.result.data, roles), e.time, str(e)
+    except UserError as e:
+        return None, None, str(e)
+    return _signals(r.columns, r.data, roles), None, None

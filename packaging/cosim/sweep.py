@@ -1,0 +1,242 @@
+"""Parameter sweeps on dask.distributed: every run description becomes one task on a worker
+(a LocalCluster of one single-threaded process per core by default, or any scheduler by its
+address), and each finished run is appended to a Parquet dataset at once, with a progress bar.
+`run_sweep` is the API; `python -m cosim sweep` the command line (see __main__.py)."""
+
+import json
+import os
+import time
+import uuid
+
+import numpy as np
+
+from . import UserError, flight
+from .sweep_spec import RunDescription, sha256
+
+DESCRIPTION = [("run_id", "string"), ("ssp", "string"), ("ssp_sha256", "string"), ("overrides", "string"),
+               ("seed", "int64"), ("master", "string"), ("master_version", "string"), ("step", "float64"),
+               ("stop_time", "float64")]
+STATUS = [("status", "string"), ("error", "string"), ("worker", "string"), ("wall_time", "float64")]
+DEFAULT_NATIVE = "target/release/cosim-native"
+
+
+def metric_names():
+    """The metric columns, in order (from the one definition in metrics.py)."""
+    from . import metrics
+
+    return list(metrics.flight_metrics({"time": np.empty(0)}, 1.0, 0.0, 0.0, True))
+
+
+def schema():
+    import pyarrow as pa
+
+    fields = DESCRIPTION + [(m, "float64") for m in metric_names()] + STATUS
+    return pa.schema([(n, getattr(pa, t)()) for n, t in fields])
+
+
+class ResultsWriter:
+    """A Parquet dataset (a directory of part files): every flush writes the rows gathered so
+    far as one more complete part file (written aside, then renamed), so an interrupted sweep
+    leaves readable results that `--resume` continues from."""
+
+    def __init__(self, path, flush_rows=64, flush_seconds=5.0):
+        self.path = path
+        self.rows = []
+        self.flush_rows, self.flush_seconds = flush_rows, flush_seconds
+        self.last = time.monotonic()
+        if os.path.isfile(path):
+            raise UserError(f"{path} is a file; the results are a Parquet directory (dataset)")
+        os.makedirs(path, exist_ok=True)
+
+    def add(self, row):
+        self.rows.append(row)
+        if len(self.rows) >= self.flush_rows or time.monotonic() - self.last >= self.flush_seconds:
+            self.flush()
+
+    def flush(self):
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        self.last = time.monotonic()
+        if not self.rows:
+            return
+        table = pa.Table.from_pylist(self.rows, schema=schema())
+        name = f"part-{time.time_ns():020d}-{uuid.uuid4().hex[:8]}.parquet"
+        tmp = os.path.join(self.path, "." + name + ".tmp")
+        pq.write_table(table, tmp)
+        os.replace(tmp, os.path.join(self.path, name))
+        self.rows = []
+
+
+def read_results(path):
+    """The results so far as a pyarrow Table (empty when there are none)."""
+    import pyarrow.parquet as pq
+
+    parts = sorted(f for f in os.listdir(path) if f.endswith(".parquet")) if os.path.isdir(path) else []
+    if not parts:
+        return schema().empty_table()
+    return pq.read_table(path, schema=schema())
+
+
+def done_ids(path):
+    return set(read_results(path).column("run_id").to_pylist())
+
+
+def describe_base(ssp_path, master, step=0.001, stop_time=None, overrides=()):
+    """The description every run of a sweep starts from: the SSP by name and content hash."""
+    if not os.path.isfile(ssp_path):
+        raise UserError(f"system description not found: {ssp_path} (build it with packaging/build_fmus.sh)")
+    if master not in ("native", "fmpy"):
+        raise UserError(f"unknown master '{master}' (native or fmpy)")
+    with open(ssp_path, "rb") as f:
+        digest = sha256(f.read())
+    name = os.path.splitext(os.path.basename(ssp_path))[0]
+    return RunDescription(name, digest, tuple(overrides), None, master, float(step),
+                          None if stop_time is None else float(stop_time))
+
+
+def check_names(ssp_path, runs):
+    """Refuses, before any run, an override that names no parameter or input of the system."""
+    roles = flight.Roles(ssp_path)
+    for run in runs[:1] + runs[-1:]:
+        for item in run.overrides:
+            key = item.partition("=")[0]
+            if key not in roles.types:
+                raise UserError(f"override '{item}': the system has no parameter or input '{key}'")
+    return roles
+
+
+def _payload(ssp_path, master, native):
+    with open(ssp_path, "rb") as f:
+        ssp_bytes = f.read()
+    if master != "native":
+        return ssp_bytes, None, None
+    if not os.path.isfile(native):
+        raise UserError(f"native master not found: {native} (build it with packaging/build_fmus.sh)")
+    with open(native, "rb") as f:
+        native_bytes = f.read()
+    return ssp_bytes, native_bytes, sha256(native_bytes)
+
+
+def run_serial(ssp_path, runs, native=DEFAULT_NATIVE):
+    """The same flights in this process, one after the other (the reference for the sweep)."""
+    masters = {r.master for r in runs}
+    payloads = {m: _payload(ssp_path, m, native) for m in masters}
+    return [flight.run_flight(r, *payloads[r.master]) for r in runs]
+
+
+def run_sweep(ssp_path, runs, out, scheduler=None, workers=None, native=DEFAULT_NATIVE, resume=False, progress=True,
+              client=None):
+    """Runs the descriptions on dask and appends one row per run to the Parquet dataset `out`.
+    `scheduler`: address of an existing cluster; else a LocalCluster with `workers` processes
+    (default: one per core), or the given `client`. `resume`: skip the runs already in `out`.
+    Returns (rows run now, runs skipped)."""
+    if not runs:
+        return 0, 0
+    if len({(r.ssp_sha256, r.master) for r in runs}) != 1:
+        raise UserError("one sweep runs one SSP through one master")
+    if not resume and os.path.isdir(out) and done_ids(out):
+        raise UserError(f"{out} already holds results: pass --resume to continue it, or choose another --out")
+    skip = done_ids(out) if resume else set()
+    todo = [r for r in runs if r.run_id not in skip]
+    ids = [r.run_id for r in todo]
+    if len(set(ids)) != len(ids):
+        raise UserError("the sweep lists the same run twice (same SSP, overrides and seed)")
+    writer = ResultsWriter(out)
+    if not todo:
+        return 0, len(runs)
+    ssp_bytes, native_bytes, native_digest = _payload(ssp_path, runs[0].master, native)
+    own = None
+    if client is None:
+        from dask.distributed import Client, LocalCluster
+
+        if scheduler:
+            client = own = Client(scheduler)
+            _upload_package(client)
+        else:
+            n = workers or os.cpu_count() or 1
+            _package_on_path()
+            own = Client(LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None))
+            client = own
+    try:
+        return _submit(client, todo, ssp_bytes, native_bytes, native_digest, writer, progress), len(runs) - len(todo)
+    finally:
+        writer.flush()
+        if own is not None:
+            cluster = own.cluster
+            own.close()
+            if cluster is not None:
+                cluster.close()
+
+
+def _package_on_path():
+    """Local worker processes import this package from where this process has it."""
+    here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    paths = os.environ.get("PYTHONPATH", "").split(os.pathsep)
+    if here not in paths:
+        os.environ["PYTHONPATH"] = os.pathsep.join([here] + [p for p in paths if p])
+
+
+def _upload_package(client):
+    """Remote workers get this package as a zip (they need the Python requirements installed)."""
+    import tempfile
+    import zipfile
+
+    here = os.path.dirname(os.path.abspath(__file__))
+    path = os.path.join(tempfile.mkdtemp(prefix="cosim-upload-"), "cosim.zip")
+    with zipfile.ZipFile(path, "w") as z:
+        for name in sorted(os.listdir(here)):
+            if name.endswith(".py"):
+                z.write(os.path.join(here, name), f"cosim/{name}")
+    client.upload_file(path)
+
+
+def _submit(client, todo, ssp_bytes, native_bytes, native_digest, writer, progress):
+    from dask.distributed import as_completed
+
+    # The FMUs and the master go to every worker once, as bytes: no shared filesystem.
+    ssp_future = client.scatter(ssp_bytes, broadcast=True, hash=True)
+    native_future = client.scatter(native_bytes, broadcast=True, hash=True) if native_bytes is not None else None
+    futures = [client.submit(flight.run_flight, r, ssp_future, native_future, native_digest, key=f"flight-{r.run_id}",
+                             pure=False, retries=0) for r in todo]
+    bar = _bar(len(futures), progress)
+    n = 0
+    try:
+        for future in as_completed(futures):
+            try:
+                row = future.result()
+            except Exception as e:  # the worker process itself died: still one row
+                row = _lost(todo[futures.index(future)], e)
+            writer.add(row)
+            n += 1
+            bar.update(1)
+    finally:
+        bar.close()
+    return n
+
+
+def _lost(desc, error):
+    """The row of a run whose worker died under it (the task raised on the scheduler's side)."""
+    return {"run_id": desc.run_id, "ssp": desc.ssp_name, "ssp_sha256": desc.ssp_sha256,
+            "overrides": "\n".join(desc.overrides), "seed": desc.seed, "master": desc.master, "step": desc.step,
+            "stop_time": desc.stop_time, "status": "failed", "error": f"worker lost: {type(error).__name__}: {error}"}
+
+
+def _bar(total, enabled):
+    from tqdm import tqdm
+
+    return tqdm(total=total, unit="flight", disable=not enabled, smoothing=0.1)
+
+
+def description_of(row):
+    """The RunDescription recorded in a result row (to rerun it exactly)."""
+    return RunDescription(row["ssp"], row["ssp_sha256"], tuple(row["overrides"].split("\n")) if row["overrides"] else (),
+                          row["seed"], row["master"], row["step"], row["stop_time"])
+
+
+def summarize(rows):
+    """Counts by status, for the command's last line."""
+    counts = {}
+    for r in rows:
+        counts[r["status"]] = counts.get(r["status"], 0) + 1
+    return json.dumps(counts, sort_keys=True)
