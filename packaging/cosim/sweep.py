@@ -178,9 +178,13 @@ def _package_on_path():
 
 
 def _upload_package(client):
-    """Remote workers get this package as a zip (they need the Python requirements installed)."""
+    """Remote workers get this package as a zip (they need the Python requirements installed).
+    Workers only: a worker plugin, not Client.upload_file, which also loads the zip into the
+    scheduler's process (the client's own, for a LocalCluster started here)."""
     import tempfile
     import zipfile
+
+    from distributed.diagnostics.plugin import UploadFile
 
     here = os.path.dirname(os.path.abspath(__file__))
     path = os.path.join(tempfile.mkdtemp(prefix="cosim-upload-"), "cosim.zip")
@@ -188,7 +192,7 @@ def _upload_package(client):
         for name in sorted(os.listdir(here)):
             if name.endswith(".py"):
                 z.write(os.path.join(here, name), f"cosim/{name}")
-    client.upload_file(path)
+    client.register_plugin(UploadFile(path), name="cosim-package")
 
 
 def _submit(client, todo, ssp_bytes, native_bytes, native_digest, writer, progress):
