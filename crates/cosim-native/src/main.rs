@@ -37,11 +37,8 @@ fn main_inner() -> Result<(), String> {
             "--step" => case.step = number(&a, args.next())?,
             "--stop-time" => case.stop_time = Some(number(&a, args.next())?),
             "--set" => {
-                let s = args.next().ok_or("--set needs component.name=value")?;
-                let (k, v) = s
-                    .split_once('=')
-                    .ok_or_else(|| format!("--set '{s}' is not component.name=value"))?;
-                case.overrides.push((k.to_string(), v.to_string()));
+                let s = args.next().ok_or("--set needs component.variable=value")?;
+                case.overrides.push(s.parse()?);
             }
             "--record" => {
                 let names = args.next().ok_or("--record needs output names")?;
