@@ -13,13 +13,19 @@ DIVERGENCE_DISTANCE = 5.0
 ESTIMATE_TIMES = (20.0, 60.0, 93.0)
 
 
-def xy_rms(t, ex, ey, settle=SETTLE):
+def settled(t, settle=SETTLE):
+    """The samples after the settling time; all of them for a flight shorter than that."""
     keep = t >= settle
+    return keep if keep.any() else np.ones_like(keep)
+
+
+def xy_rms(t, ex, ey, settle=SETTLE):
+    keep = settled(t, settle)
     return float(np.sqrt(np.mean(ex[keep] ** 2 + ey[keep] ** 2)))
 
 
 def z_rms(t, ez, settle=SETTLE):
-    keep = t >= settle
+    keep = settled(t, settle)
     return float(np.sqrt(np.mean(ez[keep] ** 2)))
 
 
@@ -81,10 +87,7 @@ def flight_metrics(signals, step, true_alpha_pitch, true_alpha_roll, estimating,
 def summary(result, true_jx, true_jy, settle=SETTLE):
     """Dict of RMS errors (after `settle` s), final estimates and timing."""
     t = result.column("time")
-    keep = t >= settle
-    if not keep.any():
-        # A flight shorter than the settling time: measured over all of it.
-        keep = np.ones_like(keep)
+    keep = settled(t, settle)
     ex = result.column("x") - result.column("x_ref_active")
     ey = result.column("y") - result.column("y_ref_active")
     ez = result.column("z") - result.column("z_ref_active")

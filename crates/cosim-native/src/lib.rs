@@ -11,6 +11,12 @@ use std::path::Path;
 
 mod fmu_log;
 
+/// "<component> refused <what>: <the message the FMU logged>" (its status when it logged none).
+fn refused(component: &str, what: &str, status: &dyn std::fmt::Debug) -> String {
+    let why = fmu_log::take_last(component).unwrap_or_else(|| format!("{status:?}"));
+    format!("{component} refused {what}: {why}")
+}
+
 /// One parameter override, `component.variable=value`, as every master's `--set` takes it.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Override {
@@ -73,7 +79,7 @@ impl Unit {
         i.enter_initialization_mode()
             .map_err(|e| format!("{name}: enterInitializationMode: {e:?}"))?;
         i.exit_initialization_mode()
-            .map_err(|e| format!("{name} refused its parameters: {e:?}"))?;
+            .map_err(|e| refused(&name, "its parameters", &e))?;
         Ok(())
     }
 
@@ -96,7 +102,7 @@ impl Unit {
         i.set_real(vrs, values)
             .map_err(|e| format!("{name}: fmi2SetReal of the inputs at {start_time}: {e:?}"))?;
         i.exit_initialization_mode()
-            .map_err(|e| format!("{name} refused its parameters: {e:?}"))?;
+            .map_err(|e| refused(&name, "its parameters", &e))?;
         Ok(())
     }
 
@@ -111,21 +117,21 @@ impl Unit {
         self.instance
             .get_real(vrs, values)
             .map(|_| ())
-            .map_err(|e| format!("{}: fmi2GetReal: {e:?}", self.name))
+            .map_err(|e| refused(&self.name, "fmi2GetReal", &e))
     }
 
     pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
         self.instance
             .set_real(vrs, values)
             .map(|_| ())
-            .map_err(|e| format!("{}: fmi2SetReal: {e:?}", self.name))
+            .map_err(|e| refused(&self.name, "fmi2SetReal", &e))
     }
 
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
         self.instance
             .do_step(t, h, true)
             .map(|_| ())
-            .map_err(|e| format!("{}: fmi2DoStep: {e:?}", self.name))
+            .map_err(|e| refused(&self.name, "fmi2DoStep", &e))
     }
 
     pub fn vr(&self, name: &str) -> Result<u32, String> {
