@@ -12,7 +12,7 @@
 //! `INVARIANT_SEED=<seed> cargo test --test invariants_core`). packaging/fuzz_core.sh runs it
 //! for a given number of minutes.
 
-use mixing_adaptive::config::{CandidateDesign, ReferenceSource};
+use mixing_adaptive::config::{CandidateDesign, GainDesign, ReferenceSource};
 use mixing_adaptive::limits;
 use mixing_adaptive::{Controller, ControllerConfig, Measurements, References};
 use proptest::prelude::*;
@@ -104,6 +104,11 @@ fn configuration() -> impl Strategy<Value = ControllerConfig> {
         prop_oneof![9 => Just(CandidateDesign::Table), 1 => Just(CandidateDesign::Lqr)],
         log_range(1e-5, 1e-3),
         (-0.5..0.0f64, 0.1..5.0f64),
+        // The discrete design at any rate down to 50 Hz (the paper's is refused above ~1 ms).
+        prop_oneof![
+            3 => Just(None),
+            1 => log_range(1e-5, 2e-2).prop_map(Some),
+        ],
     );
     (vehicle, estimator, outer, modes).prop_map(|(v, e, o, m)| {
         let mut c = ControllerConfig::default();
@@ -129,6 +134,10 @@ fn configuration() -> impl Strategy<Value = ControllerConfig> {
         };
         c.candidate_design = m.3;
         c.sample_period = m.4;
+        if let Some(ts) = m.6 {
+            c.design = GainDesign::Discrete;
+            c.sample_period = ts;
+        }
         c.pwm_min = m.5 .0;
         c.pwm_max = m.5 .1;
         c
