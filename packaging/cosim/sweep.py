@@ -198,9 +198,11 @@ def _upload_package(client):
 def _submit(client, todo, ssp_bytes, native_bytes, native_digest, writer, progress):
     from dask.distributed import as_completed
 
-    # The FMUs and the master go to every worker once, as bytes: no shared filesystem.
-    ssp_future = client.scatter(ssp_bytes, broadcast=True, hash=True)
-    native_future = client.scatter(native_bytes, broadcast=True, hash=True) if native_bytes is not None else None
+    # The FMUs and the master go to every worker once, as bytes: no shared filesystem. Unique
+    # keys (hash=False): with content-hashed keys, a sweep that ships the same bytes as the one
+    # before it could find them released under it ("Could not find data"), and lose every run.
+    ssp_future = client.scatter(ssp_bytes, broadcast=True, hash=False)
+    native_future = client.scatter(native_bytes, broadcast=True, hash=False) if native_bytes is not None else None
     futures = [client.submit(flight.run_flight, r, ssp_future, native_future, native_digest, key=f"flight-{r.run_id}",
                              pure=False, retries=0) for r in todo]
     bar = _bar(len(futures), progress)

@@ -215,3 +215,18 @@ def test_sweep_command_line_with_a_scheduler_address(cluster, tmp_path):
     bad = subprocess.run([PYTHON, "-m", "cosim", "sweep", "--ssp", SSP, "--grid", "plant.nope=1,2", "--out", str(tmp_path / "x")],
                          cwd=ROOT, env=env, capture_output=True, text=True)
     assert bad.returncode == 2 and "plant.nope" in bad.stderr
+
+
+def test_two_sweeps_through_one_client_both_fly(cluster, tmp_path):
+    """A client kept for several sweeps (the API's `client=`, the benchmark): the second sweep
+    ships the same SSP again while the first one's copy is being released on the workers."""
+    from dask.distributed import Client
+
+    runs = [r for r in _tiny_runs() if r.overrides != ("plant.Jx=-1",)][:4]
+    with Client(cluster) as client:
+        for k in range(3):
+            out = str(tmp_path / f"again{k}.parquet")
+            done, _ = sweep.run_sweep(SSP, runs, out, client=client, progress=False)
+            assert done == len(runs)
+            rows = _rows(out)
+            assert all(r["status"] == "ok" for r in rows.values()), [r["error"] for r in rows.values()]
