@@ -63,11 +63,20 @@ fn controller(c: &mut Criterion) {
 
 fn plant(c: &mut Criterion) {
     let unit = load("plant", &fmu("QuadrotorPlant.fmu")).unwrap();
+    // Hover PWM on u1..u4, still air on wind_x..wind_z.
+    let inputs = unit
+        .md
+        .model_variables
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Input && v.var_type() == Some(VarType::Real))
+        .map(|v| if v.name.starts_with('u') { 0.0286125 } else { 0.0 })
+        .collect();
     bench_unit(
         c,
-        "plant FMU: set 4 inputs + fmi2DoStep(1 ms) + get 16 outputs",
+        "plant FMU: set 7 inputs + fmi2DoStep(1 ms) + get 16 outputs",
         unit,
-        vec![0.0286125; 4],
+        inputs,
     );
 }
 
