@@ -7,7 +7,7 @@ set -euo pipefail
 DURATION=${1:-30}
 ROOT=$(cd "$(dirname "$0")/../../.." && pwd)
 cd "$ROOT"
-cargo build --release -p mac-adapter >&2
+cargo build --release -p mac-adapter -p mac-adapter-sim >&2
 BIN="$ROOT/target/release"
 WORK=$(mktemp -d)
 PIDS=()

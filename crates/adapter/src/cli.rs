@@ -1,7 +1,14 @@
-//! The command line both binaries share: `BINARY CONFIG.toml [--OPTION VALUE]`.
+//! The command line the binaries share (`BINARY CONFIG.toml [--OPTION VALUE]`), and the body of
+//! mac-adapter's main, which mac-adapter-inprocess reuses with its own choice of vehicle.
 
+use crate::config::{AdapterConfig, AdapterConfigError, VehicleKind};
+use crate::mavlink_vehicle::MavlinkVehicle;
+use crate::rt_loop::{AdapterError, StopReason};
+use crate::vehicle::Vehicle;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 
 /// The configuration file and the value of the one optional flag.
 pub struct Args {
@@ -32,4 +39,81 @@ pub fn parse(usage: &str, option_flag: &str) -> Result<Args, ExitCode> {
     }
     let config = config.ok_or_else(wrong)?;
     Ok(Args { config, option })
+}
+
+/// A vehicle chosen by the file's `vehicle.kind`, or why this binary cannot fly that kind.
+pub type BuiltVehicle = Result<Box<dyn Vehicle>, AdapterConfigError>;
+
+/// The vehicles of the flight binary: the ones on a real link.
+pub fn flight_vehicle(cfg: &AdapterConfig) -> BuiltVehicle {
+    match cfg.vehicle.kind {
+        VehicleKind::Mavlink => Ok(Box::new(MavlinkVehicle::new(&cfg.vehicle.mavlink))),
+        VehicleKind::Simulation => Err(AdapterConfigError {
+            field: "vehicle.kind".into(),
+            message: "\"simulation\" is not built into the flight binary: run the file with \
+                      mac-adapter-inprocess (crate mac-adapter-sim)"
+                .into(),
+        }),
+    }
+}
+
+/// `NAME CONFIG.toml [--log PATH]`: runs the loop until SIGINT/SIGTERM, the configured flight
+/// time or the run limit and prints the report. SIGUSR1 is the operator's re-arm. Exit status:
+/// 0 done, 1 stopped by an error (after the shutdown), 2 configuration error.
+pub fn adapter_main(name: &str, build: impl FnOnce(&AdapterConfig) -> BuiltVehicle) -> ExitCode {
+    let usage = format!("usage: {name} CONFIG.toml [--log PATH]");
+    let args = match parse(&usage, "--log") {
+        Ok(a) => a,
+        Err(code) => return code,
+    };
+    let path = args.config;
+    let mut cfg = match AdapterConfig::from_file(&path) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("{name}: {}: {e}", path.display());
+            return ExitCode::from(2);
+        }
+    };
+    if let Some(log) = args.option {
+        cfg.log.path = Some(PathBuf::from(log));
+    }
+    let vehicle = match build(&cfg) {
+        Ok(v) => v,
+        Err(e) => {
+            eprintln!("{name}: {}: {e}", path.display());
+            return ExitCode::from(2);
+        }
+    };
+    // Signals only set a flag; the loop sends zero PWM before anything else on its way out.
+    let stop = Arc::new(AtomicBool::new(false));
+    let rearm = Arc::new(AtomicBool::new(false));
+    use signal_hook::consts::{SIGINT, SIGTERM, SIGUSR1};
+    for (sig, flag) in [(SIGINT, &stop), (SIGTERM, &stop), (SIGUSR1, &rearm)] {
+        if let Err(e) = signal_hook::flag::register(sig, flag.clone()) {
+            eprintln!("{name}: cannot install handler for signal {sig}: {e}");
+            return ExitCode::FAILURE;
+        }
+    }
+    let ready = |rt: &Option<crate::clock::RealtimeStatus>| match rt {
+        Some(s) => eprintln!("{name}: real time: {s}"),
+        None => eprintln!("{name}: lockstep (no real-time scheduling needed)"),
+    };
+    match crate::rt_loop::run_with(&cfg, vehicle, &stop, &rearm, ready) {
+        Ok(report) => {
+            println!("{report}");
+            if let StopReason::Error(e) = &report.stopped_by {
+                eprintln!("{name}: stopped by an error after a clean shutdown: {e}");
+                return ExitCode::FAILURE;
+            }
+            ExitCode::SUCCESS
+        }
+        Err(AdapterError::Config(e)) => {
+            eprintln!("{name}: {}: {e}", path.display());
+            ExitCode::from(2)
+        }
+        Err(e) => {
+            eprintln!("{name}: {e}");
+            ExitCode::FAILURE
+        }
+    }
 }

@@ -1,5 +1,5 @@
-//! The adapter's and the simulated vehicle's TOML files. The controller section is the core's
-//! `ControllerConfig` as-is; every other section is the adapter's. Unknown keys are errors, and
+//! The adapter's TOML file (mac-sim-vehicle's is in the mac-adapter-sim crate). The controller
+//! section is the core's `ControllerConfig` as-is; every other section is the adapter's. Unknown keys are errors, and
 //! every error names its dotted field path (core errors are passed through under `controller.`).
 
 use crate::frames::GeoOrigin;
@@ -25,21 +25,21 @@ impl fmt::Display for AdapterConfigError {
 
 impl std::error::Error for AdapterConfigError {}
 
-fn err<T>(field: &str, message: impl Into<String>) -> Result<T, AdapterConfigError> {
+pub fn err<T>(field: &str, message: impl Into<String>) -> Result<T, AdapterConfigError> {
     Err(AdapterConfigError {
         field: field.into(),
         message: message.into(),
     })
 }
 
-fn prefixed(prefix: &str, e: ConfigError) -> AdapterConfigError {
+pub fn prefixed(prefix: &str, e: ConfigError) -> AdapterConfigError {
     AdapterConfigError {
         field: format!("{prefix}.{}", e.field),
         message: e.message,
     }
 }
 
-fn positive(field: &str, v: f64) -> Result<(), AdapterConfigError> {
+pub fn positive(field: &str, v: f64) -> Result<(), AdapterConfigError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
@@ -47,7 +47,7 @@ fn positive(field: &str, v: f64) -> Result<(), AdapterConfigError> {
     }
 }
 
-fn non_negative(field: &str, v: f64) -> Result<(), AdapterConfigError> {
+pub fn non_negative(field: &str, v: f64) -> Result<(), AdapterConfigError> {
     if v.is_finite() && v >= 0.0 {
         Ok(())
     } else {
@@ -573,107 +573,6 @@ impl AdapterConfig {
             Plant::new(&self.vehicle.simulation.plant)
                 .map_err(|e| prefixed("vehicle.simulation.plant", e))?;
         }
-        Ok(())
-    }
-}
-
-/// Which message the simulated vehicle sends its state in.
-pub type SimMessage = MeasurementSource;
-
-/// Fault injection of mac-sim-vehicle (all off by default; seeded, so reproducible).
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct FaultConfig {
-    pub seed: u64,
-    /// Probability that a datagram is lost, each direction.
-    pub loss_rate: f64,
-    /// Added one-way delay of outgoing datagrams, s.
-    pub delay_s: f64,
-    /// Probability that an outgoing datagram has one byte flipped.
-    pub corrupt_rate: f64,
-    /// Stop sending at this simulated time, s (none = no stall).
-    pub stall_start_s: Option<f64>,
-    /// Length of the stall in wall time, s.
-    pub stall_duration_s: f64,
-    /// Repeat the stall this often (simulated time), s; none = once.
-    pub stall_repeat_s: Option<f64>,
-}
-
-/// mac-sim-vehicle's whole file.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct SimServerConfig {
-    pub bind: SocketAddr,
-    pub mode: Clocking,
-    pub sample_period: f64,
-    pub message: SimMessage,
-    pub origin: GeoOrigin,
-    pub system_id: u8,
-    pub component_id: u8,
-    /// Stop after this much wall time, s (none = until a signal or idle).
-    pub max_run_s: Option<f64>,
-    /// Stop when the adapter has been silent this long after first contact, s.
-    pub idle_timeout_s: f64,
-    /// Lockstep: re-send the current sample if no command came within this wall time, s.
-    pub resend_after_s: f64,
-    pub heartbeat_period_s: f64,
-    pub physics: SimPhysics,
-    pub faults: FaultConfig,
-}
-
-impl Default for SimServerConfig {
-    fn default() -> Self {
-        SimServerConfig {
-            bind: SocketAddr::from(([127, 0, 0, 1], 14560)),
-            mode: Clocking::Lockstep,
-            sample_period: 5e-4,
-            message: SimMessage::Odometry,
-            origin: GeoOrigin::default(),
-            system_id: 1,
-            component_id: 1,
-            max_run_s: None,
-            idle_timeout_s: 2.0,
-            resend_after_s: 0.02,
-            heartbeat_period_s: 1.0,
-            physics: SimPhysics::default(),
-            faults: FaultConfig::default(),
-        }
-    }
-}
-
-impl SimServerConfig {
-    pub fn from_toml(text: &str) -> Result<Self, AdapterConfigError> {
-        let c: SimServerConfig = parse_toml(text)?;
-        c.validate()?;
-        Ok(c)
-    }
-
-    pub fn validate(&self) -> Result<(), AdapterConfigError> {
-        positive("sample_period", self.sample_period)?;
-        positive("idle_timeout_s", self.idle_timeout_s)?;
-        positive("resend_after_s", self.resend_after_s)?;
-        positive("heartbeat_period_s", self.heartbeat_period_s)?;
-        if let Some(d) = self.max_run_s {
-            positive("max_run_s", d)?;
-        }
-        let f = &self.faults;
-        for (name, p) in [
-            ("faults.loss_rate", f.loss_rate),
-            ("faults.corrupt_rate", f.corrupt_rate),
-        ] {
-            if !(0.0..=1.0).contains(&p) {
-                return err(name, format!("{p} is not a probability in [0, 1]"));
-            }
-        }
-        non_negative("faults.delay_s", f.delay_s)?;
-        non_negative("faults.stall_duration_s", f.stall_duration_s)?;
-        if let Some(s) = f.stall_start_s {
-            non_negative("faults.stall_start_s", s)?;
-        }
-        if let Some(r) = f.stall_repeat_s {
-            positive("faults.stall_repeat_s", r)?;
-        }
-        Plant::new(&self.physics.plant).map_err(|e| prefixed("physics.plant", e))?;
         Ok(())
     }
 }

@@ -2,30 +2,29 @@
 //! in real time or lockstep, with arming, watchdog, failsafe and a flight log.
 //!
 //! - [`vehicle`]: the ros2_control-shaped interface and its lifecycle/output guard
-//! - [`mavlink_vehicle`], [`sim_vehicle`]: the two vehicles; [`link`]: MAVLink over UDP
+//! - [`mavlink_vehicle`]: the MAVLink vehicle; [`link`]: MAVLink over UDP
 //! - [`frames`]: the one place where z-up (paper) meets NED/FRD (wire)
-//! - [`rt_loop`]: the loop; [`clock`]: deadlines and real-time requests; [`stats`]: histograms
+//! - [`rt_loop`]: the loop
+//! - [`clock`]: deadlines and real-time requests; [`stats`]: histograms
 //! - [`safety`]: arming/watchdog/failsafe; [`flight_log`]: SPSC queue → CSV writer thread
-//! - [`config`]: the TOML files; [`sim_server`], [`faults`], [`plant_backend`]: mac-sim-vehicle
+//! - [`config`]: the TOML file; [`cli`]: the command line and the binary's main
+//!
+//! The simulated vehicle (in process or mac-sim-vehicle) is the crate mac-adapter-sim: the flight
+//! binary links none of it.
 
 pub mod cli;
 pub mod clock;
 pub mod config;
 pub mod envelope;
-pub mod faults;
 pub mod flight_log;
-pub mod fmu_plant;
 pub mod frames;
 pub mod link;
 pub mod mavlink_vehicle;
-pub mod plant_backend;
 pub mod rt_loop;
 pub mod safety;
 pub mod sample_clock;
-pub mod sim_server;
-pub mod sim_vehicle;
 pub mod stats;
 pub mod vehicle;
 
-pub use config::{AdapterConfig, SimServerConfig};
+pub use config::AdapterConfig;
 pub use rt_loop::{run, run_with, RunReport};

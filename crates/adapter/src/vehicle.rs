@@ -272,3 +272,46 @@ impl<V: Vehicle> Hardware<V> {
         self.vehicle.acknowledge_operator(accepted)
     }
 }
+
+/// A boxed vehicle is a vehicle: a binary picks the kind from its file at run time.
+impl<V: Vehicle + ?Sized> Vehicle for Box<V> {
+    fn on_configure(&mut self, lockstep: bool) -> Result<(), VehicleError> {
+        (**self).on_configure(lockstep)
+    }
+    fn on_activate(&mut self) -> Result<(), VehicleError> {
+        (**self).on_activate()
+    }
+    fn on_deactivate(&mut self) -> Result<(), VehicleError> {
+        (**self).on_deactivate()
+    }
+    fn read(&mut self, t: f64, dt: f64, mode: ReadMode) -> Result<ReadOutcome, VehicleError> {
+        (**self).read(t, dt, mode)
+    }
+    fn send_pwm(
+        &mut self,
+        t: f64,
+        dt: f64,
+        pwm: &[f64; 4],
+        armed: bool,
+    ) -> Result<(), VehicleError> {
+        (**self).send_pwm(t, dt, pwm, armed)
+    }
+    fn request_arm(&mut self, arm: bool) -> Result<(), VehicleError> {
+        (**self).request_arm(arm)
+    }
+    fn is_armed(&self) -> bool {
+        (**self).is_armed()
+    }
+    fn stats(&self) -> LinkStats {
+        (**self).stats()
+    }
+    fn take_operator_command(&mut self) -> Option<OperatorCommand> {
+        (**self).take_operator_command()
+    }
+    fn take_arm_refusal(&mut self) -> Option<u8> {
+        (**self).take_arm_refusal()
+    }
+    fn acknowledge_operator(&mut self, accepted: bool) {
+        (**self).acknowledge_operator(accepted)
+    }
+}

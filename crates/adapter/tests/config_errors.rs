@@ -1,6 +1,7 @@
 //! Configuration errors name their field by dotted path; core errors keep the core's names.
 
-use mac_adapter::config::{AdapterConfig, SimServerConfig};
+use mac_adapter::config::AdapterConfig;
+use mac_adapter_sim::config::SimServerConfig;
 
 fn field(toml: &str) -> (String, String) {
     let e = AdapterConfig::from_toml(toml).unwrap_err();
@@ -88,9 +89,11 @@ fn sim_vehicle_errors_are_named() {
 
 #[test]
 fn shipped_examples_are_valid() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+    // The adapter's examples and the simulated vehicle's (crate mac-adapter-sim).
+    let here = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dirs = [here.join("examples"), here.join("../adapter-sim/examples")];
     let mut n = 0;
-    for entry in std::fs::read_dir(&dir).unwrap() {
+    for entry in dirs.iter().flat_map(|d| std::fs::read_dir(d).unwrap()) {
         let p = entry.unwrap().path();
         if p.extension().is_some_and(|e| e == "toml") {
             let text = std::fs::read_to_string(&p).unwrap();
@@ -103,7 +106,7 @@ fn shipped_examples_are_valid() {
             n += 1;
         }
     }
-    assert!(n >= 3);
+    assert!(n >= 4);
 }
 
 #[test]
@@ -221,6 +224,22 @@ fn a_missing_log_directory_names_the_path() {
     assert_eq!(code, Some(2), "{err}");
     assert!(
         err.contains("log.path") && err.contains("no-such-dir"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_flight_binary_refuses_the_in_process_simulation_naming_the_other_binary() {
+    let dir = std::env::temp_dir().join(format!("mac-cfg-sim-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (code, err) = run_binary(
+        &dir,
+        "[loop]\nmode = \"lockstep\"\nmax_run_s = 0.01\n[vehicle]\nkind = \"simulation\"\n",
+    );
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("vehicle.kind") && err.contains("mac-adapter-inprocess"),
         "{err}"
     );
     std::fs::remove_dir_all(&dir).ok();

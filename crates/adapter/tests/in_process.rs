@@ -5,10 +5,10 @@ mod common;
 
 use common::*;
 use mac_adapter::config::{AdapterConfig, Clocking, VehicleKind};
-use mac_adapter::sim_vehicle::SimVehicle;
 use mac_adapter::vehicle::{
     Command, Hardware, LinkStats, ReadMode, ReadOutcome, Vehicle, VehicleError,
 };
+use mac_adapter_sim::sim_vehicle::SimVehicle;
 use mixing_adaptive::config::ReferenceSource;
 use std::sync::atomic::AtomicBool;
 

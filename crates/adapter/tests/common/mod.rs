@@ -1,11 +1,12 @@
 //! Shared set-up for the integration tests: loopback only, ephemeral ports, bounded runs.
 #![allow(dead_code)]
 
-use mac_adapter::config::{AdapterConfig, Clocking, SimServerConfig, VehicleKind};
+use mac_adapter::config::{AdapterConfig, Clocking, VehicleKind};
 use mac_adapter::flight_log::read_csv;
 use mac_adapter::mavlink_vehicle::MavlinkVehicle;
-use mac_adapter::sim_server::{SimServer, SimStatus, SimStop};
 use mac_adapter::RunReport;
+use mac_adapter_sim::config::SimServerConfig;
+use mac_adapter_sim::sim_server::{SimServer, SimStatus, SimStop};
 use mixing_adaptive::closed_loop::Record;
 use mixing_adaptive::config::ReferenceSource;
 use mixing_adaptive::{ControllerOutput, Measurements, References};

@@ -3,7 +3,7 @@
 //! pattern is the same on every run with the same file.
 
 use crate::config::FaultConfig;
-use crate::link::MavSocket;
+use mac_adapter::link::MavSocket;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::collections::VecDeque;

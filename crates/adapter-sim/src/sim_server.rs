@@ -2,12 +2,12 @@
 //! then wait for the command that answers it) or real time (fixed rate, latest command held),
 //! through [`Faults`]. The peer is learned from its first datagram.
 
-use crate::clock::{now_ns, sleep_until};
 use crate::config::{AdapterConfigError, Clocking, SimMessage, SimServerConfig};
 use crate::faults::{FaultCounters, Faults};
-use crate::frames;
-use crate::link::{LinkCounters, MavSocket, Received};
 use crate::sim_vehicle::SimCore;
+use mac_adapter::clock::{now_ns, sleep_until};
+use mac_adapter::frames;
+use mac_adapter::link::{LinkCounters, MavSocket, Received};
 use mavlink::dialects::common::{
     MavAutopilot, MavCmd, MavMessage, MavModeFlag, MavResult, MavState, MavType, COMMAND_ACK_DATA,
     HEARTBEAT_DATA,

@@ -2,8 +2,9 @@
 //! Serves the simulated quadrotor over MAVLink/UDP. Prints `listening on ADDR` first, then runs
 //! until SIGINT/SIGTERM, the run limit, or the adapter going silent; prints its status at the end.
 
-use mac_adapter::config::{read_file, SimServerConfig};
-use mac_adapter::sim_server::SimServer;
+use mac_adapter::config::read_file;
+use mac_adapter_sim::config::SimServerConfig;
+use mac_adapter_sim::sim_server::SimServer;
 use std::io::Write;
 use std::process::ExitCode;
 use std::sync::atomic::AtomicBool;

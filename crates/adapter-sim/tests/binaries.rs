@@ -1,6 +1,7 @@
 //! The mac-sim-vehicle binary serves a lockstep flight to the adapter and stops by itself when
 //! the adapter goes silent.
 
+#[path = "../../adapter/tests/common/mod.rs"]
 mod common;
 
 use common::*;
@@ -67,5 +68,30 @@ fn sim_vehicle_binary_flies_lockstep_and_exits_when_idle() {
         rest.contains("last_command: [0.0, 0.0, 0.0, 0.0]"),
         "{rest}"
     );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn inprocess_binary_flies_the_simulated_vehicle_of_the_file() {
+    let dir = temp_dir("bin-inprocess");
+    let cfg = dir.join("adapter.toml");
+    std::fs::write(
+        &cfg,
+        "[controller]\nreference = \"paper_square\"\n[vehicle]\nkind = \"simulation\"\n\
+         [loop]\nmode = \"lockstep\"\nflight_s = 1.0\n[safety]\narm_after_healthy_s = 0.05\n",
+    )
+    .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_mac-adapter-inprocess"))
+        .arg(&cfg)
+        .output()
+        .unwrap();
+    let report = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{report}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(report.contains("stopped by FlightDone"), "{report}");
+    assert!(report.contains("2000 flying"), "{report}");
     std::fs::remove_dir_all(&dir).ok();
 }

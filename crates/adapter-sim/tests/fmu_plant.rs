@@ -3,6 +3,7 @@
 //! binary validated in co-simulation is the one the adapter is tested against. Without dist/,
 //! the test builds and packages the FMU itself.
 
+#[path = "../../adapter/tests/common/mod.rs"]
 mod common;
 
 use common::*;
@@ -116,12 +117,12 @@ fn fmu_backend_without_a_path_is_a_named_error() {
     let mut sim = sim_config(Clocking::Lockstep);
     sim.physics.plant_backend = PlantBackendKind::Fmu;
     sim.physics.plant_fmu = None;
-    let e = mac_adapter::sim_server::SimServer::new(&sim)
+    let e = mac_adapter_sim::sim_server::SimServer::new(&sim)
         .err()
         .expect("must be refused");
     assert_eq!(e.field, "physics.plant_fmu", "{e}");
     sim.physics.plant_fmu = Some(PathBuf::from("/nonexistent/QuadrotorPlant.fmu"));
-    let e = mac_adapter::sim_server::SimServer::new(&sim)
+    let e = mac_adapter_sim::sim_server::SimServer::new(&sim)
         .err()
         .expect("must be refused");
     assert_eq!(e.field, "physics.plant_fmu", "{e}");

@@ -1,0 +1,58 @@
+//! The flight binary links no simulator (issue 10): mac-adapter's normal dependency tree holds
+//! neither the simulated vehicle's crate nor, through its FMU plant, the FMI importer, zip,
+//! tempfile or the packager. The simulator reaches the adapter's tests only as a dev-dependency.
+
+use std::process::Command;
+
+/// Package names in `cargo tree -p mac-adapter -e normal`.
+fn normal_dependencies() -> Vec<String> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let out = Command::new(cargo)
+        .args([
+            "tree",
+            "-p",
+            "mac-adapter",
+            "-e",
+            "normal",
+            "--prefix",
+            "none",
+        ])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("cannot run cargo tree");
+    assert!(
+        out.status.success(),
+        "cargo tree failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .filter_map(|l| l.split_whitespace().next().map(str::to_string))
+        .collect()
+}
+
+#[test]
+fn the_flight_binary_links_no_simulator_and_no_fmi_importer() {
+    let deps = normal_dependencies();
+    // The tree is the real one: the adapter, the core and the MAVLink crate are in it.
+    for present in ["mac-adapter", "mixing-adaptive", "mavlink"] {
+        assert!(
+            deps.iter().any(|d| d == present),
+            "{present} missing: {deps:?}"
+        );
+    }
+    for absent in [
+        "mac-adapter-sim",
+        "cosim-native",
+        "fmi",
+        "fmi2-description",
+        "packager",
+        "zip",
+        "tempfile",
+    ] {
+        assert!(
+            !deps.iter().any(|d| d == absent),
+            "{absent} is linked: {deps:?}"
+        );
+    }
+}
