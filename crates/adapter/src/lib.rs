@@ -4,7 +4,7 @@
 //! - [`vehicle`]: the ros2_control-shaped interface and its lifecycle/output guard
 //! - [`mavlink_vehicle`]: the MAVLink vehicle; [`link`]: MAVLink over UDP
 //! - [`frames`]: the one place where z-up (paper) meets NED/FRD (wire)
-//! - [`rt_loop`]: the loop
+//! - [`rt_loop`]: the loop over one tick; [`pacing`]: deadlines or lockstep; [`run_report`]
 //! - [`clock`]: deadlines and real-time requests; [`stats`]: histograms
 //! - [`safety`]: arming/watchdog/failsafe; [`flight_log`]: SPSC queue → CSV writer thread
 //! - [`config`]: the TOML file; [`cli`]: the command line and the binary's main
@@ -20,7 +20,9 @@ pub mod flight_log;
 pub mod frames;
 pub mod link;
 pub mod mavlink_vehicle;
+pub mod pacing;
 pub mod rt_loop;
+pub mod run_report;
 pub mod safety;
 pub mod sample_clock;
 pub mod stats;

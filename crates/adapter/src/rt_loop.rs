@@ -1,158 +1,27 @@
-//! The control loop: per period read → envelope → safety → controller → write → log, clocked by
-//! absolute deadlines (real time) or by the vehicle's samples (lockstep). Nothing in the loop
-//! allocates or touches a file. Every way out (signal, flight done, run limit, an I/O error)
-//! goes through the shutdown: motors zero, disarm, deactivate (each step tried even if an
-//! earlier one failed, each logged), then the log is drained.
-//!
-//! Overruns: a period whose work ends after the next deadline counts as an overrun; the next
-//! deadline stays where it was (the loop catches up) unless it fell more than 10 periods behind,
-//! when the deadlines are re-based on now (counted as a resync) instead of bursting.
+//! The control loop: a loop over one [`FlightLoop::tick`] (read → envelope → safety →
+//! controller → write → log), paced by a [`Pacer`] (absolute deadlines in real time, the
+//! vehicle's samples in lockstep). Nothing in a tick allocates, locks or touches a file. Every
+//! way out (signal, flight done, run limit, an I/O error) goes through the one shutdown: motors
+//! zero, disarm, deactivate (each step tried even if an earlier one failed, each logged), then
+//! the log is drained.
 
-use crate::clock::{enter_realtime, now_ns, sleep_until, RealtimeRequest, RealtimeStatus};
+use crate::clock::{enter_realtime, now_ns, RealtimeRequest, RealtimeStatus};
 use crate::config::{AdapterConfig, AdapterConfigError, Clocking};
-use crate::envelope;
-use crate::flight_log::{FlightLog, LogRecord, LogReport};
-use crate::safety::{Action, Event, Input, Mode, Safety, State};
-use crate::stats::{Histogram, LoopStats, StatsSummary};
+use crate::envelope::{self, Violation};
+use crate::flight_log::{FlightLog, LogRecord};
+use crate::pacing::{Deadlines, Lockstep, Pacer};
+use crate::safety::{Action, Event, Input, Mode, Output, Safety, State};
+use crate::stats::LoopStats;
 use crate::vehicle::{
-    Command, Hardware, LinkStats, OperatorCommand, ReadMode, ReadOutcome, Vehicle, VehicleError,
+    Command, Hardware, OperatorCommand, ReadMode, ReadOutcome, Vehicle, VehicleError,
 };
 use mixing_adaptive::config::ReferenceSource;
 use mixing_adaptive::control::pwm::mix;
 use mixing_adaptive::{Controller, Measurements, References};
-use std::fmt;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
-#[derive(Debug)]
-pub enum AdapterError {
-    Config(AdapterConfigError),
-    Vehicle(VehicleError),
-    Log(std::io::Error),
-}
-
-impl fmt::Display for AdapterError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            AdapterError::Config(e) => write!(f, "configuration: {e}"),
-            AdapterError::Vehicle(e) => write!(f, "{e}"),
-            AdapterError::Log(e) => write!(f, "flight log: {e}"),
-        }
-    }
-}
-
-impl std::error::Error for AdapterError {}
-
-impl From<VehicleError> for AdapterError {
-    fn from(e: VehicleError) -> Self {
-        match e {
-            VehicleError::Config { field, message } => {
-                AdapterError::Config(AdapterConfigError { field, message })
-            }
-            e => AdapterError::Vehicle(e),
-        }
-    }
-}
-
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum StopReason {
-    Signal,
-    FlightDone,
-    RunLimit,
-    /// A vehicle I/O error ended the flight (after the shutdown).
-    Error(String),
-}
-
-#[derive(Debug, Clone)]
-pub struct RunReport {
-    pub periods: u64,
-    pub flight_periods: u64,
-    pub stats: StatsSummary,
-    pub link: LinkStats,
-    pub log: LogReport,
-    pub failsafes: u32,
-    pub vehicle_disarms: u32,
-    /// Samples that arrived with a NaN/∞ and were not used.
-    pub bad_samples: u64,
-    /// Samples outside the flight envelope (not used).
-    pub envelope_violations: u64,
-    /// Operator commands (GCS COMMAND_LONG, SIGUSR1 re-arm) and refused arm requests.
-    pub operator_commands: u32,
-    pub arm_refusals: u32,
-    /// Errors met during the shutdown (each step is still tried).
-    pub shutdown_errors: Vec<String>,
-    pub non_finite_commands: u64,
-    pub realtime: Option<RealtimeStatus>,
-    pub final_mode: Mode,
-    pub stopped_by: StopReason,
-    pub wall_s: f64,
-    /// Loop time covered (periods × Ts), s.
-    pub loop_s: f64,
-    pub final_alpha_hat: [f64; 2],
-}
-
-impl fmt::Display for RunReport {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        writeln!(
-            f,
-            "stopped by {:?} in mode {:?}: {} periods ({:.3} s loop time, {} flying) in {:.3} s wall = {:.1}× real time",
-            self.stopped_by,
-            self.final_mode,
-            self.periods,
-            self.loop_s,
-            self.flight_periods,
-            self.wall_s,
-            self.loop_s / self.wall_s.max(1e-9)
-        )?;
-        writeln!(f, "loop: {}", self.stats)?;
-        let l = &self.link;
-        writeln!(
-            f,
-            "link: sent {} received {} corrupt {} foreign {} wrong-ids {} stale {} ignored {} heartbeats {} commands {} interrupted {} drain-limited {}",
-            l.link.sent,
-            l.link.received,
-            l.link.corrupt,
-            l.link.foreign,
-            l.wrong_ids,
-            l.stale_samples,
-            l.ignored,
-            l.heartbeats_received,
-            l.commands_received,
-            l.link.interrupted,
-            l.drain_limited
-        )?;
-        let c = &l.clock;
-        writeln!(
-            f,
-            "timestamps: duplicates {} rejected {} re-based {} estimator resets {}",
-            c.duplicates, c.rejected, c.rebased, c.resets
-        )?;
-        writeln!(
-            f,
-            "safety: failsafes {} vehicle disarms {} bad samples {} envelope violations {} operator commands {} arm refusals {} non-finite commands {}",
-            self.failsafes,
-            self.vehicle_disarms,
-            self.bad_samples,
-            self.envelope_violations,
-            self.operator_commands,
-            self.arm_refusals,
-            self.non_finite_commands
-        )?;
-        for e in &self.shutdown_errors {
-            writeln!(f, "shutdown error: {e}")?;
-        }
-        writeln!(
-            f,
-            "estimates: 1/Jx {:.3} 1/Jy {:.3}",
-            self.final_alpha_hat[0], self.final_alpha_hat[1]
-        )?;
-        write!(
-            f,
-            "log: written {} dropped {} waits {}",
-            self.log.written, self.log.dropped, self.log.waits
-        )
-    }
-}
+pub use crate::run_report::{AdapterError, RunReport, StopReason};
 
 /// Closed-loop descent: collective = hover·(1 + gain·(vz_ref − vz)); with thrust ∝ PWM the
 /// vertical speed settles with a time constant 1/(g·gain) ≈ 0.2 s.
@@ -188,39 +57,8 @@ pub fn run_with<V: Vehicle>(
     on_ready: impl FnOnce(&Option<RealtimeStatus>),
 ) -> Result<RunReport, AdapterError> {
     cfg.validate().map_err(AdapterError::Config)?;
-    let ts = cfg.sample_period();
-    let ts_ns = (ts * 1e9).round() as i64;
     let lockstep = cfg.clock.mode == Clocking::Lockstep;
-    // The loop gives the controller its references (the square, the hold point, or the
-    // descent), so the controller always takes them as inputs.
-    let mut ctrl_cfg = cfg.controller.clone();
-    ctrl_cfg.reference = ReferenceSource::Inputs;
-    let mut ctrl = Controller::new(&ctrl_cfg).map_err(|e| {
-        AdapterError::Config(AdapterConfigError {
-            field: format!("controller.{}", e.field),
-            message: e.message,
-        })
-    })?;
-    let square = cfg.controller.reference == ReferenceSource::PaperSquare;
-    let candidates = ctrl.design().candidates.len();
-    let mut hw = Hardware::new(vehicle, cfg.controller.pwm_min, cfg.controller.pwm_max);
-    hw.configure(lockstep)?;
-    let mut log = match &cfg.log.path {
-        Some(p) => FlightLog::create(
-            p,
-            cfg.log.queue_capacity,
-            Duration::from_secs_f64(cfg.log.flush_interval_s),
-            candidates,
-            cfg.on_full(),
-        )
-        .map_err(|e| {
-            AdapterError::Config(AdapterConfigError {
-                field: "log.path".into(),
-                message: format!("cannot create {}: {e}", p.display()),
-            })
-        })?,
-        None => FlightLog::disabled(),
-    };
+    let mut fl = FlightLoop::new(cfg, vehicle, rearm, lockstep)?;
     let rt = (!lockstep).then(|| {
         enter_realtime(&RealtimeRequest {
             fifo_priority: cfg.realtime.fifo_priority,
@@ -228,234 +66,345 @@ pub fn run_with<V: Vehicle>(
             cpu: cfg.realtime.cpu,
         })
     });
-    hw.activate()?;
+    fl.activate()?;
     on_ready(&rt);
-
-    let hold = cfg.reference;
-    let hold_ref = References {
-        x: hold.x,
-        y: hold.y,
-        z: hold.z,
-        psi: hold.psi,
-        ..References::default()
-    };
-    let read_mode = if lockstep {
-        ReadMode::Wait {
-            timeout_s: cfg.clock.lockstep_timeout_s,
-        }
-    } else {
-        ReadMode::Poll
-    };
-    let vp = &cfg.controller.vehicle;
-    let mut safety = Safety::new(&cfg.safety, ts, vp.hover_pwm(), vp.g);
-    let mut stats = LoopStats::default();
-    let max_k = cfg.clock.max_run_s.map(|s| (s / ts).round() as u64);
-    let flight_k = cfg.clock.flight_s.map(|s| (s / ts).round() as u64);
-    let mut meas = Measurements::default();
-    let mut sample_time = 0u64;
-    let (mut k, mut flight, mut bad) = (0u64, 0u64, 0u64);
-    // Lateness and resyncs are recorded outside the period (the closure holds `stats`).
-    let mut late = Histogram::default();
-    let mut resyncs = 0u64;
     let start = now_ns();
-    let mut deadline = start;
-    // One period; an error ends the loop, and the shutdown below still runs.
-    let mut period =
-        |k: u64, flight: &mut u64, lateness: i64, deadline: i64| -> Result<(), VehicleError> {
-            let work_start = now_ns();
-            let t = k as f64 * ts;
-            let mut fresh = false;
-            let mut fresh_valid = false;
-            let mut timed_out = false;
-            let mut violation = None;
-            match hw.read(t, ts, read_mode)? {
-                ReadOutcome::New(s) => {
-                    fresh = true;
-                    // NaN/∞ never reaches the controller: the sample is dropped and counts as
-                    // missing; so does a sample outside the envelope.
-                    if s.measurements.first_non_finite().is_some() {
-                        bad += 1;
-                    } else if let Some(v) = envelope::check(&cfg.envelope, &s.measurements) {
-                        violation = Some(v);
-                    } else {
-                        meas = s.measurements;
-                        sample_time = s.time_usec;
-                        fresh_valid = true;
-                    }
-                }
-                ReadOutcome::Unusable => {}
-                ReadOutcome::Nothing => timed_out = lockstep,
-            }
-            let from_gcs = hw.take_operator_command();
-            let operator = from_gcs.or_else(|| {
-                rearm
-                    .swap(false, Ordering::Relaxed)
-                    .then_some(OperatorCommand::Rearm)
-            });
-            let out = safety.tick(Input {
-                fresh_valid,
-                timed_out,
-                vehicle_armed: hw.is_armed(),
-                violation,
-                operator,
-                arm_refused: hw.take_arm_refusal(),
-                state: State {
-                    x: meas.x,
-                    y: meas.y,
-                    z: meas.z,
-                    psi: meas.psi,
-                    vz: meas.vz,
-                },
-            });
-            if let (Some(_), Some(accepted)) = (from_gcs, out.operator_accepted) {
-                hw.acknowledge_operator(accepted);
-            }
-            if let Some(arm) = out.arm_request {
-                hw.request_arm(arm)?;
-            }
-            let given = if square {
-                cfg.controller.square.sample(ctrl.time())
-            } else {
-                hold_ref
-            };
-            let (cmd, reference) = match out.action {
-                Action::Control => {
-                    *flight += 1;
-                    (Command::Pwm(ctrl.step(&meas, &given).pwm), given)
-                }
-                Action::Descend([x, y, vz, psi]) => {
-                    // The controller keeps x, y, ψ and the attitude (its altitude error is held at
-                    // zero); the collective is a speed loop around hover, so the rate is the one set.
-                    let r = References {
-                        x,
-                        y,
-                        z: meas.z,
-                        psi,
-                        ..References::default()
-                    };
-                    let o = ctrl.step(&meas, &r);
-                    let hover = vp.hover_pwm();
-                    let u_z = (hover * (1.0 + DESCENT_SPEED_GAIN * (vz - meas.vz)))
-                        .clamp(0.5 * hover, 1.5 * hover);
-                    (Command::Pwm(mix(o.u_theta, o.u_phi, u_z, o.u_psi)), r)
-                }
-                Action::Equal(u) => (Command::Pwm([u; 4]), given),
-                Action::MotorsOff => (Command::MotorsOff, given),
-            };
-            let t_ctrl = ctrl.time();
-            match hw.write(t, ts, &cmd) {
-                // The vehicle disarmed under us: motors-off is the only command left.
-                Err(VehicleError::NotArmed) => hw.write(t, ts, &Command::MotorsOff)?,
-                r => r?,
-            }
-            let work_end = now_ns();
-            let compute = work_end - work_start;
-            stats.compute.record_ns(compute);
-            if !lockstep && work_end > deadline + ts_ns {
-                stats.overruns += 1;
-            }
-            log.push(&LogRecord {
-                k,
-                t,
-                t_ctrl,
-                mode: out.mode as u8,
-                fresh,
-                stale_periods: out.stale_periods,
-                sample_time_usec: sample_time,
-                lateness_us: lateness as f32 * 1e-3,
-                compute_us: compute as f32 * 1e-3,
-                measured: meas,
-                reference,
-                output: *ctrl.output(),
-                pwm_sent: hw.last_sent,
-                event: out.event as u8,
-                arm_request: out.arm_request.map_or(0, |a| if a { 1 } else { -1 }),
-            });
-            Ok(())
-        };
-    let stopped_by = loop {
-        if stop.load(Ordering::Relaxed) {
-            break StopReason::Signal;
-        }
-        if max_k.is_some_and(|m| k >= m) {
-            break StopReason::RunLimit;
-        }
-        if flight_k.is_some_and(|f| flight >= f) {
-            break StopReason::FlightDone;
-        }
-        let mut lateness = 0i64;
-        if !lockstep {
-            deadline += ts_ns;
-            sleep_until(deadline);
-            let wake = now_ns();
-            lateness = wake - deadline;
-            late.record_ns(lateness);
-            if lateness > 10 * ts_ns {
-                deadline = wake;
-                resyncs += 1;
-            }
-        }
-        if let Err(e) = period(k, &mut flight, lateness, deadline) {
-            break StopReason::Error(e.to_string());
-        }
-        k += 1;
+    let (stopped_by, periods) = if lockstep {
+        fl.fly(&mut Lockstep::new(cfg.clock.lockstep_timeout_s), stop)
+    } else {
+        fl.fly(&mut Deadlines::new(cfg.sample_period(), start), stop)
     };
     let wall_s = (now_ns() - start) as f64 * 1e-9;
+    fl.shutdown(periods, stopped_by, wall_s, rt)
+}
 
-    // Motors to zero first, then disarm, then close the link; the log last. Every step is
-    // tried and logged even if one before it failed.
-    let t = k as f64 * ts;
-    let mut shutdown_errors = Vec::new();
-    let mut note = |r: Result<(), VehicleError>| {
-        if let Err(e) = r {
-            shutdown_errors.push(e.to_string());
+/// What one period's read brought.
+#[derive(Default)]
+struct Reading {
+    /// Something arrived (used or not).
+    fresh: bool,
+    /// A new sample that passed the checks: it is now `meas`.
+    fresh_valid: bool,
+    /// Lockstep: the wait ended without a sample.
+    timed_out: bool,
+    violation: Option<Violation>,
+}
+
+/// Everything the loop carries from one period to the next; built once, before the first
+/// period, so a tick only reads and writes fields.
+pub struct FlightLoop<'a, V> {
+    cfg: &'a AdapterConfig,
+    hw: Hardware<V>,
+    ctrl: Controller,
+    safety: Safety,
+    log: FlightLog,
+    stats: LoopStats,
+    rearm: &'a AtomicBool,
+    ts: f64,
+    /// The square (controller time) or the hold point is the reference.
+    square: bool,
+    hold: References,
+    /// The last valid state and its vehicle time.
+    meas: Measurements,
+    sample_time: u64,
+    /// Samples dropped for a NaN/∞.
+    bad: u64,
+    /// Periods flown under the controller.
+    flight: u64,
+}
+
+impl<'a, V: Vehicle> FlightLoop<'a, V> {
+    /// Builds the controller, configures the vehicle and opens the log (in that order: a bad
+    /// controller section touches no resource).
+    pub fn new(
+        cfg: &'a AdapterConfig,
+        vehicle: V,
+        rearm: &'a AtomicBool,
+        lockstep: bool,
+    ) -> Result<Self, AdapterError> {
+        let ts = cfg.sample_period();
+        // The loop gives the controller its references (the square, the hold point, or the
+        // descent), so the controller always takes them as inputs.
+        let mut ctrl_cfg = cfg.controller.clone();
+        ctrl_cfg.reference = ReferenceSource::Inputs;
+        let ctrl = Controller::new(&ctrl_cfg).map_err(|e| {
+            AdapterError::Config(AdapterConfigError {
+                field: format!("controller.{}", e.field),
+                message: e.message,
+            })
+        })?;
+        let candidates = ctrl.design().candidates.len();
+        let mut hw = Hardware::new(vehicle, cfg.controller.pwm_min, cfg.controller.pwm_max);
+        hw.configure(lockstep)?;
+        let log = match &cfg.log.path {
+            Some(p) => FlightLog::create(
+                p,
+                cfg.log.queue_capacity,
+                Duration::from_secs_f64(cfg.log.flush_interval_s),
+                candidates,
+                cfg.on_full(),
+            )
+            .map_err(|e| {
+                AdapterError::Config(AdapterConfigError {
+                    field: "log.path".into(),
+                    message: format!("cannot create {}: {e}", p.display()),
+                })
+            })?,
+            None => FlightLog::disabled(),
+        };
+        let vp = &cfg.controller.vehicle;
+        let h = cfg.reference;
+        Ok(FlightLoop {
+            cfg,
+            hw,
+            ctrl,
+            safety: Safety::new(&cfg.safety, ts, vp.hover_pwm(), vp.g),
+            log,
+            stats: LoopStats::default(),
+            rearm,
+            ts,
+            square: cfg.controller.reference == ReferenceSource::PaperSquare,
+            hold: References {
+                x: h.x,
+                y: h.y,
+                z: h.z,
+                psi: h.psi,
+                ..References::default()
+            },
+            meas: Measurements::default(),
+            sample_time: 0,
+            bad: 0,
+            flight: 0,
+        })
+    }
+
+    /// Activates the vehicle interface (the last step before the first tick).
+    pub fn activate(&mut self) -> Result<(), VehicleError> {
+        self.hw.activate()
+    }
+
+    /// Ticks until a stop condition or an error; returns why, and the periods run.
+    fn fly<P: Pacer>(&mut self, pacer: &mut P, stop: &AtomicBool) -> (StopReason, u64) {
+        let clock = &self.cfg.clock;
+        let max_k = clock.max_run_s.map(|s| (s / self.ts).round() as u64);
+        let flight_k = clock.flight_s.map(|s| (s / self.ts).round() as u64);
+        let mut k = 0u64;
+        let why = loop {
+            if stop.load(Ordering::Relaxed) {
+                break StopReason::Signal;
+            }
+            if max_k.is_some_and(|m| k >= m) {
+                break StopReason::RunLimit;
+            }
+            if flight_k.is_some_and(|f| self.flight >= f) {
+                break StopReason::FlightDone;
+            }
+            let lateness = pacer.next_period();
+            if let Err(e) = self.tick(k, lateness, pacer) {
+                break StopReason::Error(e.to_string());
+            }
+            k += 1;
+        };
+        pacer.report(&mut self.stats);
+        (why, k)
+    }
+
+    /// One period: read → envelope → safety → controller → write → log.
+    pub fn tick<P: Pacer>(&mut self, k: u64, lateness: i64, pacer: &P) -> Result<(), VehicleError> {
+        let work_start = now_ns();
+        let t = k as f64 * self.ts;
+        let reading = self.read(t, pacer.read_mode(), pacer.nothing_is_timeout())?;
+        let out = self.safety_step(&reading)?;
+        let (cmd, reference) = self.command(&out);
+        let t_ctrl = self.ctrl.time();
+        self.write(t, &cmd)?;
+        let work_end = now_ns();
+        let compute = work_end - work_start;
+        self.stats.compute.record_ns(compute);
+        if pacer.overran(work_end) {
+            self.stats.overruns += 1;
         }
-    };
-    let final_row = |log: &mut FlightLog, hw: &Hardware<V>, k: u64, event: Event, arm: i8| {
-        log.push(&LogRecord {
+        self.log.push(&LogRecord {
             k,
             t,
-            t_ctrl: ctrl.time(),
+            t_ctrl,
+            mode: out.mode as u8,
+            fresh: reading.fresh,
+            stale_periods: out.stale_periods,
+            sample_time_usec: self.sample_time,
+            lateness_us: lateness as f32 * 1e-3,
+            compute_us: compute as f32 * 1e-3,
+            measured: self.meas,
+            reference,
+            output: *self.ctrl.output(),
+            pwm_sent: self.hw.last_sent,
+            event: out.event as u8,
+            arm_request: out.arm_request.map_or(0, |a| if a { 1 } else { -1 }),
+        });
+        Ok(())
+    }
+
+    /// Reads the vehicle. NaN/∞ never reaches the controller: such a sample is dropped and
+    /// counts as missing; so does a sample outside the envelope.
+    fn read(&mut self, t: f64, mode: ReadMode, timeout: bool) -> Result<Reading, VehicleError> {
+        let mut r = Reading::default();
+        match self.hw.read(t, self.ts, mode)? {
+            ReadOutcome::New(s) => {
+                r.fresh = true;
+                if s.measurements.first_non_finite().is_some() {
+                    self.bad += 1;
+                } else if let Some(v) = envelope::check(&self.cfg.envelope, &s.measurements) {
+                    r.violation = Some(v);
+                } else {
+                    self.meas = s.measurements;
+                    self.sample_time = s.time_usec;
+                    r.fresh_valid = true;
+                }
+            }
+            ReadOutcome::Unusable => {}
+            ReadOutcome::Nothing => r.timed_out = timeout,
+        }
+        Ok(r)
+    }
+
+    /// Advances the safety state machine with this period's reading and operator input, and
+    /// passes on its answers (ACK to the GCS, arm requests).
+    fn safety_step(&mut self, r: &Reading) -> Result<Output, VehicleError> {
+        let from_gcs = self.hw.take_operator_command();
+        let operator = from_gcs.or_else(|| {
+            self.rearm
+                .swap(false, Ordering::Relaxed)
+                .then_some(OperatorCommand::Rearm)
+        });
+        let m = &self.meas;
+        let out = self.safety.tick(Input {
+            fresh_valid: r.fresh_valid,
+            timed_out: r.timed_out,
+            vehicle_armed: self.hw.is_armed(),
+            violation: r.violation,
+            operator,
+            arm_refused: self.hw.take_arm_refusal(),
+            state: State {
+                x: m.x,
+                y: m.y,
+                z: m.z,
+                psi: m.psi,
+                vz: m.vz,
+            },
+        });
+        if let (Some(_), Some(accepted)) = (from_gcs, out.operator_accepted) {
+            self.hw.acknowledge_operator(accepted);
+        }
+        if let Some(arm) = out.arm_request {
+            self.hw.request_arm(arm)?;
+        }
+        Ok(out)
+    }
+
+    /// The motor command for the safety's action, and the reference it followed.
+    fn command(&mut self, out: &Output) -> (Command, References) {
+        let given = if self.square {
+            self.cfg.controller.square.sample(self.ctrl.time())
+        } else {
+            self.hold
+        };
+        match out.action {
+            Action::Control => {
+                self.flight += 1;
+                (Command::Pwm(self.ctrl.step(&self.meas, &given).pwm), given)
+            }
+            Action::Descend([x, y, vz, psi]) => {
+                // The controller keeps x, y, ψ and the attitude (its altitude error is held at
+                // zero); the collective is a speed loop around hover, so the rate is the one set.
+                let r = References {
+                    x,
+                    y,
+                    z: self.meas.z,
+                    psi,
+                    ..References::default()
+                };
+                let o = self.ctrl.step(&self.meas, &r);
+                let hover = self.cfg.controller.vehicle.hover_pwm();
+                let u_z = (hover * (1.0 + DESCENT_SPEED_GAIN * (vz - self.meas.vz)))
+                    .clamp(0.5 * hover, 1.5 * hover);
+                (Command::Pwm(mix(o.u_theta, o.u_phi, u_z, o.u_psi)), r)
+            }
+            Action::Equal(u) => (Command::Pwm([u; 4]), given),
+            Action::MotorsOff => (Command::MotorsOff, given),
+        }
+    }
+
+    fn write(&mut self, t: f64, cmd: &Command) -> Result<(), VehicleError> {
+        match self.hw.write(t, self.ts, cmd) {
+            // The vehicle disarmed under us: motors-off is the only command left.
+            Err(VehicleError::NotArmed) => self.hw.write(t, self.ts, &Command::MotorsOff),
+            r => r,
+        }
+    }
+
+    /// A final log row (mode Shutdown) after period `k`.
+    fn final_row(&mut self, k: u64, t: f64, event: Event, arm_request: i8) {
+        self.log.push(&LogRecord {
+            k,
+            t,
+            t_ctrl: self.ctrl.time(),
             mode: Mode::Shutdown as u8,
-            sample_time_usec: sample_time,
-            measured: meas,
-            output: *ctrl.output(),
-            pwm_sent: hw.last_sent,
+            sample_time_usec: self.sample_time,
+            measured: self.meas,
+            output: *self.ctrl.output(),
+            pwm_sent: self.hw.last_sent,
             event: event as u8,
-            arm_request: arm,
+            arm_request,
             ..LogRecord::default()
         });
-    };
-    note(hw.write(t, ts, &Command::MotorsOff));
-    final_row(&mut log, &hw, k, Event::ShutdownZero, 0);
-    note(hw.request_arm(false));
-    note(hw.write(t, ts, &Command::MotorsOff));
-    final_row(&mut log, &hw, k + 1, Event::ShutdownDisarm, -1);
-    note(hw.deactivate());
-    let log_report = log.finish().map_err(AdapterError::Log)?;
-    stats.lateness = late;
-    stats.resyncs = resyncs;
-    let o = ctrl.output();
-    let link = hw.stats();
-    Ok(RunReport {
-        periods: k,
-        flight_periods: flight,
-        stats: stats.summary(),
-        link,
-        log: log_report,
-        failsafes: safety.failsafes,
-        vehicle_disarms: safety.vehicle_disarms,
-        bad_samples: bad + link.non_finite,
-        envelope_violations: safety.envelope_violations,
-        operator_commands: safety.operator_commands,
-        arm_refusals: safety.arm_refusals,
-        shutdown_errors,
-        non_finite_commands: hw.non_finite_commands,
-        realtime: rt,
-        final_mode: safety.mode(),
-        stopped_by,
-        wall_s,
-        loop_s: k as f64 * ts,
-        final_alpha_hat: [o.alpha_hat_pitch, o.alpha_hat_roll],
-    })
+    }
+
+    /// The single way out: motors to zero first, then disarm, then close the link; the log
+    /// last. Every step is tried and logged even if one before it failed.
+    fn shutdown(
+        mut self,
+        k: u64,
+        stopped_by: StopReason,
+        wall_s: f64,
+        realtime: Option<RealtimeStatus>,
+    ) -> Result<RunReport, AdapterError> {
+        let t = k as f64 * self.ts;
+        let mut shutdown_errors = Vec::new();
+        let mut note = |r: Result<(), VehicleError>| {
+            if let Err(e) = r {
+                shutdown_errors.push(e.to_string());
+            }
+        };
+        note(self.hw.write(t, self.ts, &Command::MotorsOff));
+        self.final_row(k, t, Event::ShutdownZero, 0);
+        note(self.hw.request_arm(false));
+        note(self.hw.write(t, self.ts, &Command::MotorsOff));
+        self.final_row(k + 1, t, Event::ShutdownDisarm, -1);
+        note(self.hw.deactivate());
+        let log = self.log.finish().map_err(AdapterError::Log)?;
+        let o = self.ctrl.output();
+        let link = self.hw.stats();
+        let s = &self.safety;
+        Ok(RunReport {
+            periods: k,
+            flight_periods: self.flight,
+            stats: self.stats.summary(),
+            link,
+            log,
+            failsafes: s.failsafes,
+            vehicle_disarms: s.vehicle_disarms,
+            bad_samples: self.bad + link.non_finite,
+            envelope_violations: s.envelope_violations,
+            operator_commands: s.operator_commands,
+            arm_refusals: s.arm_refusals,
+            shutdown_errors,
+            non_finite_commands: self.hw.non_finite_commands,
+            realtime,
+            final_mode: s.mode(),
+            stopped_by,
+            wall_s,
+            loop_s: k as f64 * self.ts,
+            final_alpha_hat: [o.alpha_hat_pitch, o.alpha_hat_roll],
+        })
+    }
 }
