@@ -3,7 +3,7 @@
 
 use mac_adapter::config::{err, non_negative, parse_toml, positive, prefixed, MeasurementSource};
 pub use mac_adapter::config::{
-    AdapterConfigError, Clocking, HoldUntilArmed, PlantBackendKind, SimPhysics,
+    AdapterConfigError, Clocking, HoldUntilArmed, PlantBackendKind, SerialConfig, SimPhysics,
 };
 use mac_adapter::frames::GeoOrigin;
 use mixing_adaptive::Plant;
@@ -30,6 +30,12 @@ pub struct FaultConfig {
     pub stall_duration_s: f64,
     /// Repeat the stall this often (simulated time), s; none = once.
     pub stall_repeat_s: Option<f64>,
+    /// Serial only: probability that garbage (1..=`garbage_max_bytes` bytes, never 0xFD)
+    /// precedes a frame.
+    pub garbage_rate: f64,
+    pub garbage_max_bytes: usize,
+    /// Serial only: probability that a frame is written in two parts with a pause between.
+    pub split_rate: f64,
 }
 
 /// mac-sim-vehicle's whole file.
@@ -37,6 +43,8 @@ pub struct FaultConfig {
 #[serde(default, deny_unknown_fields)]
 pub struct SimServerConfig {
     pub bind: SocketAddr,
+    /// Serve over this serial port instead of UDP (`bind` is then unused).
+    pub serial: Option<SerialConfig>,
     pub mode: Clocking,
     pub sample_period: f64,
     pub message: SimMessage,
@@ -58,6 +66,7 @@ impl Default for SimServerConfig {
     fn default() -> Self {
         SimServerConfig {
             bind: SocketAddr::from(([127, 0, 0, 1], 14560)),
+            serial: None,
             mode: Clocking::Lockstep,
             sample_period: 5e-4,
             message: SimMessage::Odometry,
@@ -93,10 +102,15 @@ impl SimServerConfig {
         for (name, p) in [
             ("faults.loss_rate", f.loss_rate),
             ("faults.corrupt_rate", f.corrupt_rate),
+            ("faults.garbage_rate", f.garbage_rate),
+            ("faults.split_rate", f.split_rate),
         ] {
             if !(0.0..=1.0).contains(&p) {
                 return err(name, format!("{p} is not a probability in [0, 1]"));
             }
+        }
+        if f.garbage_max_bytes > 64 {
+            return err("faults.garbage_max_bytes", "must be ≤ 64");
         }
         non_negative("faults.delay_s", f.delay_s)?;
         non_negative("faults.stall_duration_s", f.stall_duration_s)?;

@@ -1,9 +1,10 @@
 //! Fault injection for the simulated vehicle's link: loss (both directions), added delay,
-//! single-byte corruption, and stalls (nothing sent for a while). Seeded ChaCha8, so a fault
+//! single-byte corruption, stalls (nothing sent for a while), and on a stream link (serial)
+//! garbage bytes between frames and frames written in two parts. Seeded ChaCha8, so a fault
 //! pattern is the same on every run with the same file.
 
 use crate::config::FaultConfig;
-use mac_adapter::link::MavSocket;
+use mac_adapter::transport::Transport;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::collections::VecDeque;
@@ -17,7 +18,16 @@ pub struct FaultCounters {
     /// Datagrams not sent because a stall was on.
     pub withheld: u64,
     pub stalls: u64,
+    /// Stream links: garbage bytes written between frames, and frames written in two parts.
+    pub garbage_bytes: u64,
+    pub split_frames: u64,
 }
+
+/// STX of a MAVLink 2 frame: never part of the injected garbage, so every garbage byte is one
+/// the reader must skip (and counts).
+const STX_V2: u8 = 0xFD;
+/// Pause between the two parts of a split frame: long enough for the reader to see the first.
+const SPLIT_PAUSE: std::time::Duration = std::time::Duration::from_micros(300);
 
 pub struct Faults {
     cfg: FaultConfig,
@@ -68,7 +78,7 @@ impl Faults {
     }
 
     /// Sends a frame through the faults.
-    pub fn send(&mut self, sock: &mut MavSocket, mut frame: [u8; 280], len: usize, now: i64) {
+    pub fn send(&mut self, sock: &mut Transport, mut frame: [u8; 280], len: usize, now: i64) {
         if self.stalled() {
             self.counters.withheld += 1;
             return;
@@ -87,15 +97,44 @@ impl Faults {
             self.queue
                 .push_back((now + (self.cfg.delay_s * 1e9) as i64, frame, len));
         } else {
-            sock.send_raw(&frame[..len]);
+            self.write(sock, &frame[..len]);
+        }
+    }
+
+    /// Writes one frame; on a stream, maybe after garbage and maybe in two parts.
+    fn write(&mut self, sock: &mut Transport, frame: &[u8]) {
+        if !sock.is_stream() {
+            sock.send_raw(frame);
+            return;
+        }
+        if self.cfg.garbage_rate > 0.0 && self.rng.gen::<f64>() < self.cfg.garbage_rate {
+            let n = self.rng.gen_range(1..=self.cfg.garbage_max_bytes.max(1));
+            let mut junk = [0u8; 64];
+            for b in junk.iter_mut().take(n) {
+                *b = self.rng.gen_range(0..=255u8);
+                if *b == STX_V2 {
+                    *b = 0;
+                }
+            }
+            sock.send_raw(&junk[..n]);
+            self.counters.garbage_bytes += n as u64;
+        }
+        if self.cfg.split_rate > 0.0 && self.rng.gen::<f64>() < self.cfg.split_rate {
+            let cut = self.rng.gen_range(1..frame.len());
+            sock.send_raw(&frame[..cut]);
+            std::thread::sleep(SPLIT_PAUSE);
+            sock.send_raw(&frame[cut..]);
+            self.counters.split_frames += 1;
+        } else {
+            sock.send_raw(frame);
         }
     }
 
     /// Sends the delayed frames that are due.
-    pub fn pump(&mut self, sock: &mut MavSocket, now: i64) {
+    pub fn pump(&mut self, sock: &mut Transport, now: i64) {
         while self.queue.front().is_some_and(|(due, _, _)| *due <= now) {
             if let Some((_, frame, len)) = self.queue.pop_front() {
-                sock.send_raw(&frame[..len]);
+                self.write(sock, &frame[..len]);
             }
         }
     }

@@ -1,4 +1,4 @@
-//! mac-sim-vehicle's engine: a [`SimCore`] served over MAVLink on UDP, in lockstep (one sample,
+//! mac-sim-vehicle's engine: a [`SimCore`] served over MAVLink on UDP or a serial port, in lockstep (one sample,
 //! then wait for the command that answers it) or real time (fixed rate, latest command held),
 //! through [`Faults`]. The peer is learned from its first datagram.
 
@@ -8,6 +8,8 @@ use crate::sim_vehicle::SimCore;
 use mac_adapter::clock::{now_ns, sleep_until};
 use mac_adapter::frames;
 use mac_adapter::link::{LinkCounters, MavSocket, Received};
+use mac_adapter::serial_link::SerialLink;
+use mac_adapter::transport::Transport;
 use mavlink::dialects::common::{
     MavAutopilot, MavCmd, MavMessage, MavModeFlag, MavResult, MavState, MavType, COMMAND_ACK_DATA,
     HEARTBEAT_DATA,
@@ -46,7 +48,7 @@ pub enum SimStop {
 
 pub struct SimServer {
     cfg: SimServerConfig,
-    sock: MavSocket,
+    sock: Transport,
     core: SimCore,
     faults: Faults,
     status: Arc<Mutex<SimStatus>>,
@@ -58,15 +60,30 @@ pub struct SimServer {
 }
 
 impl SimServer {
+    /// Binds `cfg.bind` (UDP) or opens `cfg.serial`.
     pub fn new(cfg: &SimServerConfig) -> Result<Self, AdapterConfigError> {
         cfg.validate()?;
-        let sock =
-            MavSocket::bind(cfg.bind, None, cfg.system_id, cfg.component_id).map_err(|e| {
-                AdapterConfigError {
+        let (sys, comp) = (cfg.system_id, cfg.component_id);
+        let sock = match &cfg.serial {
+            None => MavSocket::bind(cfg.bind, None, sys, comp)
+                .map(Transport::Udp)
+                .map_err(|e| AdapterConfigError {
                     field: "bind".into(),
                     message: format!("{}: {e}", cfg.bind),
-                }
-            })?;
+                })?,
+            Some(s) => SerialLink::open(&s.device, s.baud, sys, comp)
+                .map(Transport::Serial)
+                .map_err(|e| AdapterConfigError {
+                    field: "serial.device".into(),
+                    message: format!("{}: {e}", s.device),
+                })?,
+        };
+        Self::over(cfg, sock)
+    }
+
+    /// Serves over a link that is already open (e.g. one end of a pseudo-terminal pair).
+    pub fn over(cfg: &SimServerConfig, sock: Transport) -> Result<Self, AdapterConfigError> {
+        cfg.validate()?;
         let core =
             SimCore::new(&cfg.physics, cfg.sample_period).map_err(|e| AdapterConfigError {
                 field: format!("physics.{}", e.field),
@@ -86,7 +103,10 @@ impl SimServer {
     }
 
     pub fn local_addr(&self) -> SocketAddr {
-        self.sock.local_addr().unwrap_or(self.cfg.bind)
+        match &self.sock {
+            Transport::Udp(s) => s.local_addr().unwrap_or(self.cfg.bind),
+            Transport::Serial(_) => self.cfg.bind,
+        }
     }
 
     pub fn status(&self) -> Arc<Mutex<SimStatus>> {
@@ -189,7 +209,7 @@ impl SimServer {
         self.st.armed = self.core.armed();
         self.st.physics_running = self.core.physics_running();
         self.st.position = [m.x, m.y, m.z];
-        self.st.link = self.sock.counters;
+        self.st.link = self.sock.counters();
         self.st.faults = self.faults.counters;
         if let Ok(mut s) = self.status.lock() {
             *s = self.st;
@@ -231,7 +251,7 @@ impl SimServer {
     fn run_lockstep(&mut self, stop: &AtomicBool, start: i64) -> SimStop {
         let _ = self.sock.set_wait(Some(Duration::from_millis(1)));
         // Wait for the adapter to make itself known.
-        while self.sock.peer().is_none() {
+        while !self.sock.has_peer() {
             if let Some(why) = self.should_stop(stop, start) {
                 return why;
             }
@@ -295,7 +315,7 @@ impl SimServer {
                 return SimStop::Signal;
             }
             self.faults.update_stall(self.core.time(), now);
-            if self.sock.peer().is_some() {
+            if self.sock.has_peer() {
                 self.send_sample();
                 self.heartbeat_if_due();
             }

@@ -48,6 +48,10 @@ pub type BuiltVehicle = Result<Box<dyn Vehicle>, AdapterConfigError>;
 pub fn flight_vehicle(cfg: &AdapterConfig) -> BuiltVehicle {
     match cfg.vehicle.kind {
         VehicleKind::Mavlink => Ok(Box::new(MavlinkVehicle::new(&cfg.vehicle.mavlink))),
+        VehicleKind::Serial => Ok(Box::new(MavlinkVehicle::serial(
+            &cfg.vehicle.mavlink,
+            &cfg.vehicle.serial,
+        ))),
         VehicleKind::Simulation => Err(AdapterConfigError {
             field: "vehicle.kind".into(),
             message: "\"simulation\" is not built into the flight binary: run the file with \

@@ -265,10 +265,35 @@ impl Default for HoldReference {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum VehicleKind {
+    /// MAVLink over UDP (`vehicle.mavlink`).
     #[default]
     Mavlink,
-    /// The plant in this process (no sockets): deterministic.
+    /// MAVLink over a serial port (`vehicle.serial`; ids, source and timing from
+    /// `vehicle.mavlink`).
+    Serial,
+    /// The plant in this process (no sockets): deterministic (mac-adapter-inprocess only).
     Simulation,
+}
+
+/// The serial port of `vehicle.kind = "serial"`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SerialConfig {
+    pub device: String,
+    pub baud: u32,
+    /// Start-up refuses a configuration whose periodic traffic needs more than this fraction
+    /// of the line in either direction (8N1: 10 bits per byte).
+    pub max_load: f64,
+}
+
+impl Default for SerialConfig {
+    fn default() -> Self {
+        SerialConfig {
+            device: String::new(),
+            baud: 921_600,
+            max_load: 0.8,
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -361,6 +386,7 @@ impl Default for HoldUntilArmed {
 pub struct VehicleConfig {
     pub kind: VehicleKind,
     pub mavlink: MavlinkConfig,
+    pub serial: SerialConfig,
     pub simulation: SimPhysics,
 }
 
@@ -383,6 +409,7 @@ pub struct AdapterConfig {
 /// SCHED_FIFO 80 against whatever answers on the default port.
 const REQUIRED: [&str; 2] = ["loop.mode", "vehicle.kind"];
 const REQUIRED_MAVLINK: &str = "vehicle.mavlink.remote";
+const REQUIRED_SERIAL: &str = "vehicle.serial.device";
 
 /// Largest flight-log queue (records of ≈ 0.5 kB: ≈ 130 MB, 2 min at 2 kHz).
 pub const MAX_QUEUE_CAPACITY: usize = 1 << 18;
@@ -446,8 +473,10 @@ impl AdapterConfig {
         let c: AdapterConfig = parse_toml(text)?;
         c.validate()?;
         let mut required: Vec<&str> = REQUIRED.to_vec();
-        if c.vehicle.kind == VehicleKind::Mavlink {
-            required.push(REQUIRED_MAVLINK);
+        match c.vehicle.kind {
+            VehicleKind::Mavlink => required.push(REQUIRED_MAVLINK),
+            VehicleKind::Serial => required.push(REQUIRED_SERIAL),
+            VehicleKind::Simulation => {}
         }
         for key in required {
             if !has_key(text, key) {
@@ -568,6 +597,19 @@ impl AdapterConfig {
         positive("vehicle.mavlink.max_time_jump_s", m.max_time_jump_s)?;
         if m.rebase_after_samples == 0 {
             return err("vehicle.mavlink.rebase_after_samples", "must be ≥ 1");
+        }
+        if self.vehicle.kind == VehicleKind::Serial {
+            let sc = &self.vehicle.serial;
+            if sc.baud == 0 {
+                return err("vehicle.serial.baud", "must be > 0");
+            }
+            if !(sc.max_load > 0.0 && sc.max_load <= 1.0) {
+                return err(
+                    "vehicle.serial.max_load",
+                    format!("{} must be in (0, 1]", sc.max_load),
+                );
+            }
+            crate::bandwidth::check(self)?;
         }
         if self.vehicle.kind == VehicleKind::Simulation {
             Plant::new(&self.vehicle.simulation.plant)

@@ -2,7 +2,8 @@
 //! in real time or lockstep, with arming, watchdog, failsafe and a flight log.
 //!
 //! - [`vehicle`]: the ros2_control-shaped interface and its lifecycle/output guard
-//! - [`mavlink_vehicle`]: the MAVLink vehicle; [`link`]: MAVLink over UDP
+//! - [`mavlink_vehicle`]: the MAVLink vehicle over a [`transport`]: [`link`] (UDP) or
+//!   [`serial_link`] ([`stream_framer`]; [`bandwidth`]: the start-up check of the line)
 //! - [`frames`]: the one place where z-up (paper) meets NED/FRD (wire)
 //! - [`rt_loop`]: the loop over one tick; [`pacing`]: deadlines or lockstep; [`run_report`]
 //! - [`clock`]: deadlines and real-time requests; [`stats`]: histograms
@@ -12,6 +13,7 @@
 //! The simulated vehicle (in process or mac-sim-vehicle) is the crate mac-adapter-sim: the flight
 //! binary links none of it.
 
+pub mod bandwidth;
 pub mod cli;
 pub mod clock;
 pub mod config;
@@ -25,7 +27,10 @@ pub mod rt_loop;
 pub mod run_report;
 pub mod safety;
 pub mod sample_clock;
+pub mod serial_link;
 pub mod stats;
+pub mod stream_framer;
+pub mod transport;
 pub mod vehicle;
 
 pub use config::AdapterConfig;

@@ -25,6 +25,8 @@ pub struct LinkCounters {
     pub send_errors: u64,
     /// Receives interrupted by a signal (EINTR), retried.
     pub interrupted: u64,
+    /// Stream links (serial): bytes skipped between frames.
+    pub skipped_bytes: u64,
 }
 
 /// One receive attempt.
@@ -85,16 +87,44 @@ pub fn encode(buf: &mut [u8; 280], header: MavHeader, msg: &MavMessage) -> usize
     mavlink::write_v2_msg(&mut w, header, msg).unwrap_or(0)
 }
 
+/// This end's identity on the wire and its frame sequence: encodes outgoing messages.
+pub struct Outgoing {
+    system_id: u8,
+    component_id: u8,
+    sequence: u8,
+    tx: [u8; 280],
+}
+
+impl Outgoing {
+    pub fn new(system_id: u8, component_id: u8) -> Self {
+        Outgoing {
+            system_id,
+            component_id,
+            sequence: 0,
+            tx: [0; 280],
+        }
+    }
+
+    /// Encodes `msg` with this end's header and the next sequence number.
+    pub fn frame(&mut self, msg: &MavMessage) -> ([u8; 280], usize) {
+        let header = MavHeader {
+            system_id: self.system_id as u32,
+            component_id: self.component_id,
+            sequence: self.sequence,
+        };
+        self.sequence = self.sequence.wrapping_add(1);
+        let n = encode(&mut self.tx, header, msg);
+        (self.tx, n)
+    }
+}
+
 /// One end of the link.
 pub struct MavSocket {
     socket: UdpSocket,
     peer: Option<SocketAddr>,
-    system_id: u8,
-    component_id: u8,
-    sequence: u8,
+    out: Outgoing,
     pub counters: LinkCounters,
     rx: [u8; 512],
-    tx: [u8; 280],
 }
 
 impl MavSocket {
@@ -109,12 +139,9 @@ impl MavSocket {
         Ok(MavSocket {
             socket,
             peer,
-            system_id,
-            component_id,
-            sequence: 0,
+            out: Outgoing::new(system_id, component_id),
             counters: LinkCounters::default(),
             rx: [0; 512],
-            tx: [0; 280],
         })
     }
 
@@ -139,14 +166,7 @@ impl MavSocket {
 
     /// Encodes `msg` with this end's header (no send): for fault injection on the raw bytes.
     pub fn frame(&mut self, msg: &MavMessage) -> ([u8; 280], usize) {
-        let header = MavHeader {
-            system_id: self.system_id as u32,
-            component_id: self.component_id,
-            sequence: self.sequence,
-        };
-        self.sequence = self.sequence.wrapping_add(1);
-        let n = encode(&mut self.tx, header, msg);
-        (self.tx, n)
+        self.out.frame(msg)
     }
 
     /// Sends raw bytes to the peer (silently nothing while the peer is unknown).

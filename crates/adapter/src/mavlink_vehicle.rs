@@ -1,13 +1,15 @@
-//! A vehicle over MAVLink 2 / UDP (common dialect): state in from ODOMETRY or
+//! A vehicle over MAVLink 2 (common dialect), on UDP or a serial port ([`Transport`]): state in from ODOMETRY or
 //! HIL_STATE_QUATERNION, PWM out as HIL_ACTUATOR_CONTROLS, HEARTBEAT both ways, arming by
 //! COMMAND_LONG MAV_CMD_COMPONENT_ARM_DISARM answered by COMMAND_ACK. Frame conversion is
 //! entirely in [`crate::frames`].
 
 use crate::clock::now_ns;
-use crate::config::{MavlinkConfig, MeasurementSource};
+use crate::config::{MavlinkConfig, MeasurementSource, SerialConfig};
 use crate::frames;
 use crate::link::{MavSocket, Received};
 use crate::sample_clock::{SampleClock, Verdict};
+use crate::serial_link::SerialLink;
+use crate::transport::Transport;
 use crate::vehicle::{
     LinkStats, OperatorCommand, ReadMode, ReadOutcome, Sample, Vehicle, VehicleError,
 };
@@ -33,7 +35,9 @@ enum Handled {
 
 pub struct MavlinkVehicle {
     cfg: MavlinkConfig,
-    socket: Option<MavSocket>,
+    /// The serial port to open instead of the UDP socket.
+    serial: Option<SerialConfig>,
+    socket: Option<Transport>,
     lockstep: bool,
     active: bool,
     armed: bool,
@@ -59,9 +63,11 @@ pub struct MavlinkVehicle {
 }
 
 impl MavlinkVehicle {
+    /// Over UDP (`cfg.local` ↔ `cfg.remote`).
     pub fn new(cfg: &MavlinkConfig) -> Self {
         MavlinkVehicle {
             cfg: cfg.clone(),
+            serial: None,
             socket: None,
             lockstep: false,
             active: false,
@@ -81,10 +87,36 @@ impl MavlinkVehicle {
         }
     }
 
-    fn socket(&mut self) -> Result<&mut MavSocket, VehicleError> {
+    /// Over the serial port `serial` (ids, source and timing from `cfg`).
+    pub fn serial(cfg: &MavlinkConfig, serial: &SerialConfig) -> Self {
+        MavlinkVehicle {
+            serial: Some(serial.clone()),
+            ..Self::new(cfg)
+        }
+    }
+
+    fn socket(&mut self) -> Result<&mut Transport, VehicleError> {
         self.socket
             .as_mut()
-            .ok_or_else(|| VehicleError::Io("MAVLink socket not configured".into()))
+            .ok_or_else(|| VehicleError::Io("MAVLink link not configured".into()))
+    }
+
+    fn open(&self) -> Result<Transport, VehicleError> {
+        let (sys, comp) = (self.cfg.system_id, self.cfg.component_id);
+        match &self.serial {
+            None => MavSocket::bind(self.cfg.local, Some(self.cfg.remote), sys, comp)
+                .map(Transport::Udp)
+                .map_err(|e| VehicleError::Config {
+                    field: "vehicle.mavlink.local".into(),
+                    message: format!("cannot bind {}: {e}", self.cfg.local),
+                }),
+            Some(sc) => SerialLink::open(&sc.device, sc.baud, sys, comp)
+                .map(Transport::Serial)
+                .map_err(|e| VehicleError::Config {
+                    field: "vehicle.serial.device".into(),
+                    message: format!("cannot open {} at {} baud: {e}", sc.device, sc.baud),
+                }),
+        }
     }
 
     fn heartbeat(&mut self) {
@@ -307,16 +339,7 @@ impl MavlinkVehicle {
 
 impl Vehicle for MavlinkVehicle {
     fn on_configure(&mut self, lockstep: bool) -> Result<(), VehicleError> {
-        let socket = MavSocket::bind(
-            self.cfg.local,
-            Some(self.cfg.remote),
-            self.cfg.system_id,
-            self.cfg.component_id,
-        )
-        .map_err(|e| VehicleError::Config {
-            field: "vehicle.mavlink.local".into(),
-            message: format!("cannot bind {}: {e}", self.cfg.local),
-        })?;
+        let mut socket = self.open()?;
         socket.set_wait(if lockstep { Some(WAIT_SLICE) } else { None })?;
         self.lockstep = lockstep;
         self.socket = Some(socket);
@@ -397,7 +420,7 @@ impl Vehicle for MavlinkVehicle {
     fn stats(&self) -> LinkStats {
         let mut s = self.stats;
         if let Some(sock) = self.socket.as_ref() {
-            s.link = sock.counters;
+            s.link = sock.counters();
         }
         s.clock = self.clock.counters;
         s

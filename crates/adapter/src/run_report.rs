@@ -93,7 +93,7 @@ impl fmt::Display for RunReport {
         let l = &self.link;
         writeln!(
             f,
-            "link: sent {} received {} corrupt {} foreign {} wrong-ids {} stale {} ignored {} heartbeats {} commands {} interrupted {} drain-limited {}",
+            "link: sent {} received {} corrupt {} foreign {} wrong-ids {} stale {} ignored {} heartbeats {} commands {} interrupted {} drain-limited {} skipped-bytes {}",
             l.link.sent,
             l.link.received,
             l.link.corrupt,
@@ -104,7 +104,8 @@ impl fmt::Display for RunReport {
             l.heartbeats_received,
             l.commands_received,
             l.link.interrupted,
-            l.drain_limited
+            l.drain_limited,
+            l.link.skipped_bytes
         )?;
         let c = &l.clock;
         writeln!(

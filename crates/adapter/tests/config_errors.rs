@@ -244,3 +244,21 @@ fn the_flight_binary_refuses_the_in_process_simulation_naming_the_other_binary()
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn the_binary_refuses_a_serial_line_too_slow_for_the_stream_before_opening_it() {
+    let dir = std::env::temp_dir().join(format!("mac-cfg-serial-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (code, err) = run_binary(
+        &dir,
+        "[loop]\nmode = \"realtime\"\n[vehicle]\nkind = \"serial\"\n\
+         [vehicle.serial]\ndevice = \"/nonexistent/tty\"\nbaud = 921600\n",
+    );
+    assert_eq!(code, Some(2), "{err}");
+    // The refusal is the bandwidth's, not a failed open of the (missing) device.
+    assert!(
+        err.contains("vehicle.serial.baud") && err.contains("ODOMETRY 245 B at 2000 Hz"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -71,7 +71,11 @@ pub struct RunningSim {
 
 impl RunningSim {
     pub fn start(cfg: &SimServerConfig) -> Self {
-        let server = SimServer::new(cfg).unwrap();
+        Self::serve(SimServer::new(cfg).unwrap())
+    }
+
+    /// Runs a server that is already built (e.g. over a serial link).
+    pub fn serve(server: SimServer) -> Self {
         let addr = server.local_addr();
         let status = server.status();
         let stop = Arc::new(AtomicBool::new(false));

@@ -1,0 +1,133 @@
+//! The start-up bandwidth check of a serial link: the periodic traffic each way (the state
+//! message at the loop rate and a 1 Hz heartbeat in; the actuator message at the loop rate and
+//! our heartbeat out), at the largest MAVLink 2 frame of each message and 10 bits per byte
+//! (8N1), must fit within `vehicle.serial.max_load` of the baud rate. It refuses, with the
+//! numbers, rather than warns: a line that cannot carry the stream delivers stale state.
+
+use crate::config::{AdapterConfig, AdapterConfigError, MeasurementSource};
+use mavlink::dialects::common::{
+    HEARTBEAT_DATA, HIL_ACTUATOR_CONTROLS_DATA, HIL_STATE_QUATERNION_DATA, ODOMETRY_DATA,
+};
+use mavlink::MessageData;
+
+/// Bits on the line per byte: start, 8 data, stop.
+pub const BITS_PER_BYTE: f64 = 10.0;
+/// MAVLink 2 header (with STX) and CRC around the payload; no signature on this link.
+const FRAME_OVERHEAD: usize = 12;
+/// The vehicle's heartbeat rate assumed for the inbound direction, Hz.
+const VEHICLE_HEARTBEAT_HZ: f64 = 1.0;
+
+/// The largest MAVLink 2 frame of a message (payload not truncated), bytes.
+pub fn frame_bytes<M: MessageData>() -> usize {
+    M::ENCODED_LEN + FRAME_OVERHEAD
+}
+
+/// One periodic stream on the line.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stream {
+    pub name: &'static str,
+    pub rate_hz: f64,
+    pub frame_bytes: usize,
+}
+
+impl Stream {
+    pub fn bits_per_s(&self) -> f64 {
+        self.rate_hz * self.frame_bytes as f64 * BITS_PER_BYTE
+    }
+}
+
+/// The periodic traffic of `cfg`: (vehicle → adapter, adapter → vehicle); the first stream of
+/// each direction is the one at the loop rate.
+pub fn streams(cfg: &AdapterConfig) -> ([Stream; 2], [Stream; 2]) {
+    let rate = 1.0 / cfg.sample_period();
+    let heartbeat = frame_bytes::<HEARTBEAT_DATA>();
+    let state = match cfg.vehicle.mavlink.source {
+        MeasurementSource::Odometry => Stream {
+            name: "ODOMETRY",
+            rate_hz: rate,
+            frame_bytes: frame_bytes::<ODOMETRY_DATA>(),
+        },
+        MeasurementSource::HilStateQuaternion => Stream {
+            name: "HIL_STATE_QUATERNION",
+            rate_hz: rate,
+            frame_bytes: frame_bytes::<HIL_STATE_QUATERNION_DATA>(),
+        },
+    };
+    let inbound = [
+        state,
+        Stream {
+            name: "HEARTBEAT",
+            rate_hz: VEHICLE_HEARTBEAT_HZ,
+            frame_bytes: heartbeat,
+        },
+    ];
+    let outbound = [
+        Stream {
+            name: "HIL_ACTUATOR_CONTROLS",
+            rate_hz: rate,
+            frame_bytes: frame_bytes::<HIL_ACTUATOR_CONTROLS_DATA>(),
+        },
+        Stream {
+            name: "HEARTBEAT",
+            rate_hz: 1.0 / cfg.vehicle.mavlink.heartbeat_period_s,
+            frame_bytes: heartbeat,
+        },
+    ];
+    (inbound, outbound)
+}
+
+/// Refuses a serial configuration whose traffic does not fit, naming the direction, the
+/// streams, the load and what would fit.
+pub fn check(cfg: &AdapterConfig) -> Result<(), AdapterConfigError> {
+    let baud = cfg.vehicle.serial.baud as f64;
+    let max_load = cfg.vehicle.serial.max_load;
+    let (inbound, outbound) = streams(cfg);
+    for (direction, streams) in [
+        ("vehicle → adapter", inbound),
+        ("adapter → vehicle", outbound),
+    ] {
+        let bits: f64 = streams.iter().map(Stream::bits_per_s).sum();
+        let load = bits / baud;
+        if load > max_load {
+            let [main, other] = streams;
+            let room = max_load * baud - other.bits_per_s();
+            let max_rate = (room / (main.frame_bytes as f64 * BITS_PER_BYTE)).floor();
+            let min_baud = (bits / max_load).ceil();
+            return Err(AdapterConfigError {
+                field: "vehicle.serial.baud".into(),
+                message: format!(
+                    "{baud} baud cannot carry {direction}: {} {} B at {} Hz + {} {} B at {} Hz \
+                     × {BITS_PER_BYTE} bit/B = {bits:.0} bit/s = {:.1} % of the line, above \
+                     vehicle.serial.max_load = {:.0} %; it fits at ≤ {max_rate} Hz \
+                     (controller.sample_period ≥ {:.6} s) or ≥ {min_baud} baud",
+                    main.name,
+                    main.frame_bytes,
+                    main.rate_hz,
+                    other.name,
+                    other.frame_bytes,
+                    other.rate_hz,
+                    100.0 * load,
+                    100.0 * max_load,
+                    1.0 / max_rate,
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frame_sizes_are_the_mavlink_2_maxima() {
+        // Payload lengths summed from the field types of common.xml / minimal.xml: ODOMETRY
+        // 230 + 3 extension bytes (reset_counter, estimator_type, quality), HIL_STATE_QUATERNION
+        // 64, HIL_ACTUATOR_CONTROLS 81, HEARTBEAT 9; plus 10 header and 2 CRC bytes.
+        assert_eq!(frame_bytes::<ODOMETRY_DATA>(), 245);
+        assert_eq!(frame_bytes::<HIL_STATE_QUATERNION_DATA>(), 76);
+        assert_eq!(frame_bytes::<HIL_ACTUATOR_CONTROLS_DATA>(), 93);
+        assert_eq!(frame_bytes::<HEARTBEAT_DATA>(), 21);
+    }
+}
