@@ -309,8 +309,12 @@ pub enum MeasurementSource {
 pub struct MavlinkConfig {
     pub local: SocketAddr,
     pub remote: SocketAddr,
-    pub system_id: u8,
+    /// The adapter's own system id; none = the vehicle's (`target_system`), as a companion
+    /// computer on the vehicle has.
+    pub system_id: Option<u8>,
+    /// The adapter's component id: MAV_COMP_ID_ONBOARD_COMPUTER (191) by default.
     pub component_id: u8,
+    /// The vehicle (autopilot) the adapter talks to.
     pub target_system: u8,
     pub target_component: u8,
     pub source: MeasurementSource,
@@ -327,13 +331,26 @@ pub struct MavlinkConfig {
     pub rebase_after_samples: u32,
 }
 
+/// MAVLink's component id of a companion computer.
+pub const MAV_COMP_ID_ONBOARD_COMPUTER: u8 = 191;
+
+impl MavlinkConfig {
+    /// The adapter's (system, component) on the wire.
+    pub fn own_ids(&self) -> (u8, u8) {
+        (
+            self.system_id.unwrap_or(self.target_system),
+            self.component_id,
+        )
+    }
+}
+
 impl Default for MavlinkConfig {
     fn default() -> Self {
         MavlinkConfig {
             local: SocketAddr::from(([127, 0, 0, 1], 0)),
             remote: SocketAddr::from(([127, 0, 0, 1], 14560)),
-            system_id: 255,
-            component_id: 191,
+            system_id: None,
+            component_id: MAV_COMP_ID_ONBOARD_COMPUTER,
             target_system: 1,
             target_component: 1,
             source: MeasurementSource::Odometry,

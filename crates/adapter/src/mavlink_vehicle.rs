@@ -102,7 +102,7 @@ impl MavlinkVehicle {
     }
 
     fn open(&self) -> Result<Transport, VehicleError> {
-        let (sys, comp) = (self.cfg.system_id, self.cfg.component_id);
+        let (sys, comp) = self.cfg.own_ids();
         match &self.serial {
             None => MavSocket::bind(self.cfg.local, Some(self.cfg.remote), sys, comp)
                 .map(Transport::Udp)
@@ -168,8 +168,9 @@ impl MavlinkVehicle {
     /// (a GCS is routed through the vehicle).
     fn command(&mut self, from: MavHeader, c: &COMMAND_LONG_DATA) {
         let sender = (c.command, from.system_id as u8, from.component_id);
-        let to_us = (c.target_system == 0 || c.target_system == self.cfg.system_id)
-            && (c.target_component == 0 || c.target_component == self.cfg.component_id);
+        let (sys, comp) = self.cfg.own_ids();
+        let to_us = (c.target_system == 0 || c.target_system == sys)
+            && (c.target_component == 0 || c.target_component == comp);
         if !to_us {
             self.stats.ignored += 1;
             return;

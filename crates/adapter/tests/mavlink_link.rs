@@ -240,18 +240,19 @@ fn a_reset_counter_change_is_an_estimator_reset() {
 #[test]
 fn a_gcs_disarm_is_taken_and_acknowledged() {
     let mut p = Pair::new();
-    let disarm = |force: bool, target_system: u8| {
+    let disarm = |force: bool, target_system: u8, target_component: u8| {
         MavMessage::COMMAND_LONG(COMMAND_LONG_DATA {
             command: MavCmd::MAV_CMD_COMPONENT_ARM_DISARM,
             param1: 0.0,
             param2: if force { 21196.0 } else { 0.0 },
             target_system,
-            target_component: 0,
+            target_component,
             ..COMMAND_LONG_DATA::default()
         })
     };
-    // From the GCS (system 255), to the adapter's system id 255, and broadcast.
-    p.send_as(255, 190, &disarm(false, 255));
+    // From the GCS (system 255), to the adapter (the vehicle's system 1, component 191), and
+    // broadcast.
+    p.send_as(255, 190, &disarm(false, 1, 191));
     p.poll();
     assert_eq!(p.v.take_operator_command(), Some(OperatorCommand::Disarm));
     p.v.acknowledge_operator(true);
@@ -261,11 +262,14 @@ fn a_gcs_disarm_is_taken_and_acknowledged() {
     };
     assert_eq!(a.command, MavCmd::MAV_CMD_COMPONENT_ARM_DISARM);
     assert_eq!(a.result, MavResult::MAV_RESULT_ACCEPTED);
-    p.send_as(255, 190, &disarm(true, 0));
+    p.send_as(255, 190, &disarm(true, 0, 0));
     p.poll();
     assert_eq!(p.v.take_operator_command(), Some(OperatorCommand::Kill));
-    // Addressed to the vehicle (system 1): not ours.
-    p.send_as(255, 190, &disarm(true, 1));
+    // Addressed to the autopilot (system 1, component 1), or to another system: not ours.
+    p.send_as(255, 190, &disarm(true, 1, 1));
+    p.poll();
+    assert_eq!(p.v.take_operator_command(), None);
+    p.send_as(255, 190, &disarm(true, 2, 0));
     p.poll();
     assert_eq!(p.v.take_operator_command(), None);
 }
@@ -285,4 +289,42 @@ fn confirmation_counts_repeats_of_one_command_only() {
         sent,
         vec![(1.0, 0), (1.0, 1), (1.0, 2), (0.0, 0), (0.0, 1), (1.0, 0)]
     );
+}
+
+/// The next message from the adapter that `want` accepts, with its header.
+fn expect_with_header(p: &mut Pair, want: impl Fn(&MavMessage) -> bool) -> (MavHeader, MavMessage) {
+    let t0 = Instant::now();
+    let mut buf = [0u8; 512];
+    while t0.elapsed() < Duration::from_secs(2) {
+        if let Ok(n) = p.peer.recv(&mut buf) {
+            if let Ok((h, m)) = decode(&buf[..n]) {
+                if want(&m) {
+                    return (h, m);
+                }
+            }
+        }
+    }
+    panic!("the adapter did not send the expected message");
+}
+
+#[test]
+fn the_adapter_speaks_as_the_vehicles_companion_computer() {
+    // Issue 13 item 6: the vehicle's system id (target_system = 1) with component 191
+    // (MAV_COMP_ID_ONBOARD_COMPUTER), not a GCS's system 255.
+    let mut p = Pair::new();
+    p.v.request_arm(true).unwrap();
+    let (h, _) = expect_with_header(&mut p, |m| matches!(m, MavMessage::COMMAND_LONG(_)));
+    assert_eq!((h.system_id, h.component_id), (1, 191));
+    // Both are configurable; an explicit system id wins over the vehicle's.
+    let mut p = Pair::with(|c| {
+        c.target_system = 7;
+        c.component_id = 194;
+    });
+    p.v.request_arm(true).unwrap();
+    let (h, _) = expect_with_header(&mut p, |m| matches!(m, MavMessage::COMMAND_LONG(_)));
+    assert_eq!((h.system_id, h.component_id), (7, 194));
+    let mut p = Pair::with(|c| c.system_id = Some(42));
+    p.v.request_arm(true).unwrap();
+    let (h, _) = expect_with_header(&mut p, |m| matches!(m, MavMessage::COMMAND_LONG(_)));
+    assert_eq!((h.system_id, h.component_id), (42, 191));
 }

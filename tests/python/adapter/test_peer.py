@@ -156,7 +156,7 @@ def test_a_denied_arm_is_not_retried_and_says_why(adapter):
     assert a.count("arm refusals") == 1, a.out
 
 
-def _command(v, param1, param2, target=(255, 191)):
+def _command(v, param1, param2, target=(1, 191)):
     gcs = mav.MAVLink(None, srcSystem=255, srcComponent=190)
     v.send(gcs.command_long_encode(target[0], target[1], ARM_DISARM, 0, param1, param2, 0, 0, 0, 0, 0), gcs)
 
