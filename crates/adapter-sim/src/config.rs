@@ -6,6 +6,7 @@ pub use mac_adapter::config::{
     AdapterConfigError, Clocking, HoldUntilArmed, PlantBackendKind, SerialConfig, SimPhysics,
 };
 use mac_adapter::frames::GeoOrigin;
+use mac_adapter::motors::MotorConfig;
 use mixing_adaptive::Plant;
 use serde::{Deserialize, Serialize};
 use std::net::SocketAddr;
@@ -60,6 +61,8 @@ pub struct SimServerConfig {
     pub heartbeat_period_s: f64,
     pub physics: SimPhysics,
     pub faults: FaultConfig,
+    /// How the target's motor outputs map back to u1..u4 (the adapter's `vehicle.motors`).
+    pub motors: MotorConfig,
 }
 
 impl Default for SimServerConfig {
@@ -79,6 +82,7 @@ impl Default for SimServerConfig {
             heartbeat_period_s: 1.0,
             physics: SimPhysics::default(),
             faults: FaultConfig::default(),
+            motors: MotorConfig::default(),
         }
     }
 }
@@ -120,6 +124,7 @@ impl SimServerConfig {
         if let Some(r) = f.stall_repeat_s {
             positive("faults.stall_repeat_s", r)?;
         }
+        self.motors.validate("motors")?;
         Plant::new(&self.physics.plant).map_err(|e| prefixed("physics.plant", e))?;
         Ok(())
     }

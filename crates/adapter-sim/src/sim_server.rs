@@ -171,7 +171,8 @@ impl SimServer {
         }
         match msg {
             MavMessage::HIL_ACTUATOR_CONTROLS(a) => {
-                let (pwm, armed) = frames::from_actuator_controls(&a);
+                let (outputs, armed) = frames::from_actuator_controls(&a);
+                let pwm = self.cfg.motors.from_target(&outputs, armed);
                 self.st.commands += 1;
                 self.st.last_command = pwm;
                 self.st.last_command_armed = armed;

@@ -47,11 +47,13 @@ pub type BuiltVehicle = Result<Box<dyn Vehicle>, AdapterConfigError>;
 /// The vehicles of the flight binary: the ones on a real link.
 pub fn flight_vehicle(cfg: &AdapterConfig) -> BuiltVehicle {
     match cfg.vehicle.kind {
-        VehicleKind::Mavlink => Ok(Box::new(MavlinkVehicle::new(&cfg.vehicle.mavlink))),
-        VehicleKind::Serial => Ok(Box::new(MavlinkVehicle::serial(
-            &cfg.vehicle.mavlink,
-            &cfg.vehicle.serial,
-        ))),
+        VehicleKind::Mavlink => Ok(Box::new(
+            MavlinkVehicle::new(&cfg.vehicle.mavlink).with_motors(&cfg.vehicle.motors),
+        )),
+        VehicleKind::Serial => Ok(Box::new(
+            MavlinkVehicle::serial(&cfg.vehicle.mavlink, &cfg.vehicle.serial)
+                .with_motors(&cfg.vehicle.motors),
+        )),
         VehicleKind::Simulation => Err(AdapterConfigError {
             field: "vehicle.kind".into(),
             message: "\"simulation\" is not built into the flight binary: run the file with \

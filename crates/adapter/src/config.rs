@@ -3,6 +3,7 @@
 //! every error names its dotted field path (core errors are passed through under `controller.`).
 
 use crate::frames::GeoOrigin;
+use crate::motors::MotorConfig;
 use mixing_adaptive::{ConfigError, Controller, ControllerConfig, Plant, PlantConfig};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
@@ -404,6 +405,8 @@ pub struct VehicleConfig {
     pub kind: VehicleKind,
     pub mavlink: MavlinkConfig,
     pub serial: SerialConfig,
+    /// The paper's u1..u4 → the target's motor outputs (order, thrust curve, idle, range).
+    pub motors: MotorConfig,
     pub simulation: SimPhysics,
 }
 
@@ -615,6 +618,7 @@ impl AdapterConfig {
         if m.rebase_after_samples == 0 {
             return err("vehicle.mavlink.rebase_after_samples", "must be ≥ 1");
         }
+        self.vehicle.motors.validate("vehicle.motors")?;
         if self.vehicle.kind == VehicleKind::Serial {
             let sc = &self.vehicle.serial;
             if sc.baud == 0 {

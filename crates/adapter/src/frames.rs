@@ -259,7 +259,8 @@ pub fn to_hil_state_quaternion(
     }
 }
 
-/// PWM u1..u4 → HIL_ACTUATOR_CONTROLS (motors 0..1 in controls[0..4], rest zero).
+/// Motor outputs 1..4 → HIL_ACTUATOR_CONTROLS controls[0..4] (rest zero); the outputs are
+/// u1..u4 unless [`crate::motors`] maps them.
 pub fn to_actuator_controls(
     pwm: &[f64; 4],
     time_usec: u64,

@@ -4,7 +4,8 @@
 //! - [`vehicle`]: the ros2_control-shaped interface and its lifecycle/output guard
 //! - [`mavlink_vehicle`]: the MAVLink vehicle over a [`transport`]: [`link`] (UDP) or
 //!   [`serial_link`] ([`stream_framer`]; [`bandwidth`]: the start-up check of the line)
-//! - [`frames`]: the one place where z-up (paper) meets NED/FRD (wire)
+//! - [`frames`]: the one place where z-up (paper) meets NED/FRD (wire); [`motors`]: u1..u4 →
+//!   the target's motor order, thrust curve, idle and range
 //! - [`rt_loop`]: the loop over one tick; [`pacing`]: deadlines or lockstep; [`run_report`]
 //! - [`clock`]: deadlines and real-time requests; [`stats`]: histograms
 //! - [`safety`]: arming/watchdog/failsafe; [`flight_log`]: SPSC queue → CSV writer thread
@@ -22,6 +23,7 @@ pub mod flight_log;
 pub mod frames;
 pub mod link;
 pub mod mavlink_vehicle;
+pub mod motors;
 pub mod pacing;
 pub mod rt_loop;
 pub mod run_report;

@@ -7,6 +7,7 @@ use crate::clock::now_ns;
 use crate::config::{MavlinkConfig, MeasurementSource, SerialConfig};
 use crate::frames;
 use crate::link::{MavSocket, Received};
+use crate::motors::MotorConfig;
 use crate::sample_clock::{SampleClock, Verdict};
 use crate::serial_link::SerialLink;
 use crate::transport::Transport;
@@ -37,6 +38,7 @@ pub struct MavlinkVehicle {
     cfg: MavlinkConfig,
     /// The serial port to open instead of the UDP socket.
     serial: Option<SerialConfig>,
+    motors: MotorConfig,
     socket: Option<Transport>,
     lockstep: bool,
     active: bool,
@@ -68,6 +70,7 @@ impl MavlinkVehicle {
         MavlinkVehicle {
             cfg: cfg.clone(),
             serial: None,
+            motors: MotorConfig::default(),
             socket: None,
             lockstep: false,
             active: false,
@@ -93,6 +96,12 @@ impl MavlinkVehicle {
             serial: Some(serial.clone()),
             ..Self::new(cfg)
         }
+    }
+
+    /// Maps u1..u4 to the target's motor outputs with `motors` (default: sent as they are).
+    pub fn with_motors(mut self, motors: &MotorConfig) -> Self {
+        self.motors = motors.clone();
+        self
     }
 
     fn socket(&mut self) -> Result<&mut Transport, VehicleError> {
@@ -376,7 +385,7 @@ impl Vehicle for MavlinkVehicle {
         // Stamped with the sample it answers, so a lockstep vehicle can match them.
         let time_usec = self.answer_time_usec;
         let msg = MavMessage::HIL_ACTUATOR_CONTROLS(frames::to_actuator_controls(
-            pwm,
+            &self.motors.to_target(pwm, armed),
             time_usec,
             armed,
             self.lockstep,
