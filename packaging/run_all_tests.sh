@@ -18,5 +18,8 @@ echo "== writing the cross-check bundle"
 bash packaging/build_cross_check.sh
 echo "== cargo test"
 cargo test --workspace
+echo "== mac-adapter for aarch64: the lockstep square under qemu-aarch64"
+ensure_aarch64_toolchain
+bash crates/adapter/cross/aarch64-square.sh
 echo "== pytest"
 PYTHONPATH=packaging .venv/bin/python -m pytest -q tests/python

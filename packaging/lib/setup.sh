@@ -55,3 +55,13 @@ build_windows_importer() {
     BINDGEN_EXTRA_CLANG_ARGS_x86_64_pc_windows_gnu="-I$clang_include" \
         cargo build --release --target x86_64-pc-windows-gnu -p cosim-native
 }
+
+# The companion-computer cross build (crates/adapter/cross/aarch64-square.sh): the aarch64 Rust
+# target, its linker and sysroot (gcc-aarch64-linux-gnu), and qemu-user to run the binary.
+ensure_aarch64_toolchain() {
+    ensure_debian_packages gcc-aarch64-linux-gnu qemu-user
+    if ! rustup target list --installed | grep -qx aarch64-unknown-linux-gnu; then
+        echo "== adding the Rust target aarch64-unknown-linux-gnu"
+        rustup target add aarch64-unknown-linux-gnu
+    fi
+}
