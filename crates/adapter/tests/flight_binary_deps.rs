@@ -44,6 +44,8 @@ fn the_flight_binary_links_no_simulator_and_no_fmi_importer() {
     for absent in [
         "mac-adapter-sim",
         "cosim-native",
+        "fmu-plant",
+        "fmi2",
         "fmi",
         "fmi2-description",
         "packager",
