@@ -54,9 +54,21 @@ fn a_lockstep_flight_over_a_pty_survives_garbage_and_split_frames() {
     assert_eq!(report.failsafes, 0);
     let f = status.faults;
     assert!(f.garbage_bytes > 100 && f.split_frames > 100, "{f:?}");
-    // Every garbage byte was skipped (none is 0xFD, so none looks like a frame start) and no
-    // frame was lost to it or to the splits.
-    assert_eq!(report.link.link.skipped_bytes, f.garbage_bytes);
+    // Every garbage byte the adapter read was skipped (none is 0xFD, so none looks like a frame
+    // start) and no frame was lost to it or to the splits. Only the garbage in front of the
+    // last few frames, which the vehicle sends after the adapter's final read (the answers to
+    // the shutdown's commands: a sample, an ACK, a heartbeat), is never read.
+    let skipped = report.link.link.skipped_bytes;
+    assert!(
+        skipped <= f.garbage_bytes,
+        "{skipped} > {}",
+        f.garbage_bytes
+    );
+    assert!(
+        f.garbage_bytes - skipped <= 4 * sim.faults.garbage_max_bytes as u64,
+        "skipped {skipped} of {} garbage bytes",
+        f.garbage_bytes
+    );
     assert_eq!(report.link.link.corrupt, 0);
     // The vehicle saw the last command as motors off and was disarmed.
     assert_eq!(status.last_command, [0.0; 4]);
