@@ -127,8 +127,11 @@ fn corrupted_datagrams_are_counted_and_ignored() {
     assert_eq!(report.failsafes, 0);
     assert_eq!(report.bad_samples, 0);
     let l = Log::read(cfg.log.path.as_ref().unwrap());
+    // From the first sample on (in real time the first period may come before any sample, and
+    // then logs the default state, z = 0).
     let z = l.values("m_z");
-    assert!(z.iter().all(|z| (z - 0.45).abs() < 0.01));
+    let first = l.values("fresh").iter().position(|f| *f == 1.0).unwrap();
+    assert!(z[first..].iter().all(|z| (z - 0.45).abs() < 0.01));
     std::fs::remove_dir_all(&dir).ok();
 }
 
