@@ -1,8 +1,9 @@
-//! The adapter's and the simulated vehicle's TOML files. The controller section is the core's
-//! `ControllerConfig` as-is; every other section is the adapter's. Unknown keys are errors, and
+//! The adapter's TOML file (mac-sim-vehicle's is in the mac-adapter-sim crate). The controller
+//! section is the core's `ControllerConfig` as-is; every other section is the adapter's. Unknown keys are errors, and
 //! every error names its dotted field path (core errors are passed through under `controller.`).
 
 use crate::frames::GeoOrigin;
+use crate::motors::MotorConfig;
 use mixing_adaptive::{ConfigError, Controller, ControllerConfig, Plant, PlantConfig};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
@@ -25,21 +26,21 @@ impl fmt::Display for AdapterConfigError {
 
 impl std::error::Error for AdapterConfigError {}
 
-fn err<T>(field: &str, message: impl Into<String>) -> Result<T, AdapterConfigError> {
+pub fn err<T>(field: &str, message: impl Into<String>) -> Result<T, AdapterConfigError> {
     Err(AdapterConfigError {
         field: field.into(),
         message: message.into(),
     })
 }
 
-fn prefixed(prefix: &str, e: ConfigError) -> AdapterConfigError {
+pub fn prefixed(prefix: &str, e: ConfigError) -> AdapterConfigError {
     AdapterConfigError {
         field: format!("{prefix}.{}", e.field),
         message: e.message,
     }
 }
 
-fn positive(field: &str, v: f64) -> Result<(), AdapterConfigError> {
+pub fn positive(field: &str, v: f64) -> Result<(), AdapterConfigError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
@@ -47,7 +48,7 @@ fn positive(field: &str, v: f64) -> Result<(), AdapterConfigError> {
     }
 }
 
-fn non_negative(field: &str, v: f64) -> Result<(), AdapterConfigError> {
+pub fn non_negative(field: &str, v: f64) -> Result<(), AdapterConfigError> {
     if v.is_finite() && v >= 0.0 {
         Ok(())
     } else {
@@ -265,10 +266,35 @@ impl Default for HoldReference {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum VehicleKind {
+    /// MAVLink over UDP (`vehicle.mavlink`).
     #[default]
     Mavlink,
-    /// The plant in this process (no sockets): deterministic.
+    /// MAVLink over a serial port (`vehicle.serial`; ids, source and timing from
+    /// `vehicle.mavlink`).
+    Serial,
+    /// The plant in this process (no sockets): deterministic (mac-adapter-inprocess only).
     Simulation,
+}
+
+/// The serial port of `vehicle.kind = "serial"`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SerialConfig {
+    pub device: String,
+    pub baud: u32,
+    /// Start-up refuses a configuration whose periodic traffic needs more than this fraction
+    /// of the line in either direction (8N1: 10 bits per byte).
+    pub max_load: f64,
+}
+
+impl Default for SerialConfig {
+    fn default() -> Self {
+        SerialConfig {
+            device: String::new(),
+            baud: 921_600,
+            max_load: 0.8,
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -284,8 +310,12 @@ pub enum MeasurementSource {
 pub struct MavlinkConfig {
     pub local: SocketAddr,
     pub remote: SocketAddr,
-    pub system_id: u8,
+    /// The adapter's own system id; none = the vehicle's (`target_system`), as a companion
+    /// computer on the vehicle has.
+    pub system_id: Option<u8>,
+    /// The adapter's component id: MAV_COMP_ID_ONBOARD_COMPUTER (191) by default.
     pub component_id: u8,
+    /// The vehicle (autopilot) the adapter talks to.
     pub target_system: u8,
     pub target_component: u8,
     pub source: MeasurementSource,
@@ -302,13 +332,26 @@ pub struct MavlinkConfig {
     pub rebase_after_samples: u32,
 }
 
+/// MAVLink's component id of a companion computer.
+pub const MAV_COMP_ID_ONBOARD_COMPUTER: u8 = 191;
+
+impl MavlinkConfig {
+    /// The adapter's (system, component) on the wire.
+    pub fn own_ids(&self) -> (u8, u8) {
+        (
+            self.system_id.unwrap_or(self.target_system),
+            self.component_id,
+        )
+    }
+}
+
 impl Default for MavlinkConfig {
     fn default() -> Self {
         MavlinkConfig {
             local: SocketAddr::from(([127, 0, 0, 1], 0)),
             remote: SocketAddr::from(([127, 0, 0, 1], 14560)),
-            system_id: 255,
-            component_id: 191,
+            system_id: None,
+            component_id: MAV_COMP_ID_ONBOARD_COMPUTER,
             target_system: 1,
             target_component: 1,
             source: MeasurementSource::Odometry,
@@ -361,6 +404,9 @@ impl Default for HoldUntilArmed {
 pub struct VehicleConfig {
     pub kind: VehicleKind,
     pub mavlink: MavlinkConfig,
+    pub serial: SerialConfig,
+    /// The paper's u1..u4 → the target's motor outputs (order, thrust curve, idle, range).
+    pub motors: MotorConfig,
     pub simulation: SimPhysics,
 }
 
@@ -383,6 +429,7 @@ pub struct AdapterConfig {
 /// SCHED_FIFO 80 against whatever answers on the default port.
 const REQUIRED: [&str; 2] = ["loop.mode", "vehicle.kind"];
 const REQUIRED_MAVLINK: &str = "vehicle.mavlink.remote";
+const REQUIRED_SERIAL: &str = "vehicle.serial.device";
 
 /// Largest flight-log queue (records of ≈ 0.5 kB: ≈ 130 MB, 2 min at 2 kHz).
 pub const MAX_QUEUE_CAPACITY: usize = 1 << 18;
@@ -446,8 +493,10 @@ impl AdapterConfig {
         let c: AdapterConfig = parse_toml(text)?;
         c.validate()?;
         let mut required: Vec<&str> = REQUIRED.to_vec();
-        if c.vehicle.kind == VehicleKind::Mavlink {
-            required.push(REQUIRED_MAVLINK);
+        match c.vehicle.kind {
+            VehicleKind::Mavlink => required.push(REQUIRED_MAVLINK),
+            VehicleKind::Serial => required.push(REQUIRED_SERIAL),
+            VehicleKind::Simulation => {}
         }
         for key in required {
             if !has_key(text, key) {
@@ -569,111 +618,24 @@ impl AdapterConfig {
         if m.rebase_after_samples == 0 {
             return err("vehicle.mavlink.rebase_after_samples", "must be ≥ 1");
         }
+        self.vehicle.motors.validate("vehicle.motors")?;
+        if self.vehicle.kind == VehicleKind::Serial {
+            let sc = &self.vehicle.serial;
+            if sc.baud == 0 {
+                return err("vehicle.serial.baud", "must be > 0");
+            }
+            if !(sc.max_load > 0.0 && sc.max_load <= 1.0) {
+                return err(
+                    "vehicle.serial.max_load",
+                    format!("{} must be in (0, 1]", sc.max_load),
+                );
+            }
+            crate::bandwidth::check(self)?;
+        }
         if self.vehicle.kind == VehicleKind::Simulation {
             Plant::new(&self.vehicle.simulation.plant)
                 .map_err(|e| prefixed("vehicle.simulation.plant", e))?;
         }
-        Ok(())
-    }
-}
-
-/// Which message the simulated vehicle sends its state in.
-pub type SimMessage = MeasurementSource;
-
-/// Fault injection of mac-sim-vehicle (all off by default; seeded, so reproducible).
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct FaultConfig {
-    pub seed: u64,
-    /// Probability that a datagram is lost, each direction.
-    pub loss_rate: f64,
-    /// Added one-way delay of outgoing datagrams, s.
-    pub delay_s: f64,
-    /// Probability that an outgoing datagram has one byte flipped.
-    pub corrupt_rate: f64,
-    /// Stop sending at this simulated time, s (none = no stall).
-    pub stall_start_s: Option<f64>,
-    /// Length of the stall in wall time, s.
-    pub stall_duration_s: f64,
-    /// Repeat the stall this often (simulated time), s; none = once.
-    pub stall_repeat_s: Option<f64>,
-}
-
-/// mac-sim-vehicle's whole file.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct SimServerConfig {
-    pub bind: SocketAddr,
-    pub mode: Clocking,
-    pub sample_period: f64,
-    pub message: SimMessage,
-    pub origin: GeoOrigin,
-    pub system_id: u8,
-    pub component_id: u8,
-    /// Stop after this much wall time, s (none = until a signal or idle).
-    pub max_run_s: Option<f64>,
-    /// Stop when the adapter has been silent this long after first contact, s.
-    pub idle_timeout_s: f64,
-    /// Lockstep: re-send the current sample if no command came within this wall time, s.
-    pub resend_after_s: f64,
-    pub heartbeat_period_s: f64,
-    pub physics: SimPhysics,
-    pub faults: FaultConfig,
-}
-
-impl Default for SimServerConfig {
-    fn default() -> Self {
-        SimServerConfig {
-            bind: SocketAddr::from(([127, 0, 0, 1], 14560)),
-            mode: Clocking::Lockstep,
-            sample_period: 5e-4,
-            message: SimMessage::Odometry,
-            origin: GeoOrigin::default(),
-            system_id: 1,
-            component_id: 1,
-            max_run_s: None,
-            idle_timeout_s: 2.0,
-            resend_after_s: 0.02,
-            heartbeat_period_s: 1.0,
-            physics: SimPhysics::default(),
-            faults: FaultConfig::default(),
-        }
-    }
-}
-
-impl SimServerConfig {
-    pub fn from_toml(text: &str) -> Result<Self, AdapterConfigError> {
-        let c: SimServerConfig = parse_toml(text)?;
-        c.validate()?;
-        Ok(c)
-    }
-
-    pub fn validate(&self) -> Result<(), AdapterConfigError> {
-        positive("sample_period", self.sample_period)?;
-        positive("idle_timeout_s", self.idle_timeout_s)?;
-        positive("resend_after_s", self.resend_after_s)?;
-        positive("heartbeat_period_s", self.heartbeat_period_s)?;
-        if let Some(d) = self.max_run_s {
-            positive("max_run_s", d)?;
-        }
-        let f = &self.faults;
-        for (name, p) in [
-            ("faults.loss_rate", f.loss_rate),
-            ("faults.corrupt_rate", f.corrupt_rate),
-        ] {
-            if !(0.0..=1.0).contains(&p) {
-                return err(name, format!("{p} is not a probability in [0, 1]"));
-            }
-        }
-        non_negative("faults.delay_s", f.delay_s)?;
-        non_negative("faults.stall_duration_s", f.stall_duration_s)?;
-        if let Some(s) = f.stall_start_s {
-            non_negative("faults.stall_start_s", s)?;
-        }
-        if let Some(r) = f.stall_repeat_s {
-            positive("faults.stall_repeat_s", r)?;
-        }
-        Plant::new(&self.physics.plant).map_err(|e| prefixed("physics.plant", e))?;
         Ok(())
     }
 }
