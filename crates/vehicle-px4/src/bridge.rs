@@ -1,0 +1,333 @@
+//! The DDS side, on its own thread: it owns the participant, its readers and writers. The
+//! control loop talks to it only through two wait-free SPSC queues and atomics, so nothing in
+//! the loop's period allocates or takes a lock (rustdds does both, here, off the loop).
+//!
+//! The thread also publishes OffboardControlMode (PX4's proof of life) at a fixed rate of its
+//! own, so a slow or jittery loop never starves it; but only while the loop is alive: once the
+//! loop has not handed over a command for `loop_alive_s`, the proof of life stops and PX4's
+//! offboard-loss failsafe takes over, as it should for a hung companion.
+
+use crate::config::Px4Config;
+use crate::msgs::{
+    type_names, ActuatorMotors, OffboardControlMode, VehicleCommand, VehicleOdometry,
+    VehicleStatusHead, NUM_CONTROLS,
+};
+use crate::topics::{reader_qos, writer_qos, TopicNames};
+use mac_adapter::clock::now_ns;
+use mac_adapter::vehicle::VehicleError;
+use rustdds::mio1::{Events, Interest, Poll, Token, Waker};
+use rustdds::no_key::{DataReader, DataWriter};
+use rustdds::{
+    CDRDeserializerAdapter, CDRSerializerAdapter, DomainParticipant, DomainParticipantBuilder,
+    TopicKind,
+};
+use std::sync::atomic::{AtomicBool, AtomicI64, AtomicU64, AtomicU8, Ordering};
+use std::sync::{mpsc, Arc};
+use std::thread::JoinHandle;
+use std::time::{Duration, SystemTime, UNIX_EPOCH};
+
+/// What the loop hands to the DDS thread.
+#[derive(Debug, Clone, Copy)]
+pub enum Outgoing {
+    Motors {
+        control: [f32; NUM_CONTROLS],
+        timestamp_sample: u64,
+    },
+    Command(VehicleCommand),
+}
+
+/// Queue lengths: a few periods of the fastest loop; a full queue drops (and counts).
+const QUEUE: usize = 64;
+
+const WAKE: Token = Token(0);
+const ODOMETRY: Token = Token(1);
+const STATUS: Token = Token(2);
+
+/// State shared between the loop and the DDS thread (atomics only).
+#[derive(Default)]
+pub struct Shared {
+    pub stop: AtomicBool,
+    /// Between on_activate and on_deactivate.
+    pub active: AtomicBool,
+    /// Monotonic time of the loop's last command, ns.
+    pub loop_alive_ns: AtomicI64,
+    pub arming_state: AtomicU8,
+    pub nav_state: AtomicU8,
+    pub status_received: AtomicU64,
+    pub odometry_received: AtomicU64,
+    /// Samples that did not decode (wrong layout or representation).
+    pub corrupt: AtomicU64,
+    /// Odometry dropped because the loop's queue was full.
+    pub odometry_dropped: AtomicU64,
+    pub sent: AtomicU64,
+    pub send_errors: AtomicU64,
+    /// Commands the loop could not queue (queue full).
+    pub commands_dropped: AtomicU64,
+    pub proof_of_life_sent: AtomicU64,
+}
+
+/// The loop's end of the bridge.
+pub struct Bridge {
+    pub shared: Arc<Shared>,
+    pub odometry: rtrb::Consumer<VehicleOdometry>,
+    commands: rtrb::Producer<Outgoing>,
+    waker: Arc<Waker>,
+    thread: Option<JoinHandle<()>>,
+}
+
+impl Bridge {
+    /// Starts the DDS thread; returns once its participant, readers and writers exist.
+    pub fn start(cfg: &Px4Config) -> Result<Bridge, VehicleError> {
+        let shared = Arc::new(Shared::default());
+        let (odo_tx, odo_rx) = rtrb::RingBuffer::new(QUEUE);
+        let (cmd_tx, cmd_rx) = rtrb::RingBuffer::new(QUEUE);
+        let (ready_tx, ready_rx) = mpsc::channel();
+        let cfg2 = cfg.clone();
+        let sh = shared.clone();
+        let thread = std::thread::Builder::new()
+            .name("px4-dds".into())
+            .spawn(move || match Endpoints::open(&cfg2) {
+                Ok((mut ends, poll, waker)) => {
+                    let _ = ready_tx.send(Ok(waker));
+                    ends.run(poll, &cfg2, &sh, odo_tx, cmd_rx);
+                }
+                Err(e) => {
+                    let _ = ready_tx.send(Err(e));
+                }
+            })
+            .map_err(|e| VehicleError::Io(format!("cannot start the DDS thread: {e}")))?;
+        let waker = ready_rx
+            .recv()
+            .map_err(|_| VehicleError::Io("the DDS thread ended during set-up".into()))??;
+        Ok(Bridge {
+            shared,
+            odometry: odo_rx,
+            commands: cmd_tx,
+            waker,
+            thread: Some(thread),
+        })
+    }
+
+    /// Queues one message for the DDS thread and wakes it (an eventfd write: no lock).
+    pub fn send(&mut self, out: Outgoing) {
+        if self.commands.push(out).is_err() {
+            self.shared.commands_dropped.fetch_add(1, Ordering::Relaxed);
+        }
+        let _ = self.waker.wake();
+    }
+
+    /// The loop is alive now (it handed over a command).
+    pub fn alive(&self) {
+        self.shared.loop_alive_ns.store(now_ns(), Ordering::Relaxed);
+    }
+}
+
+impl Drop for Bridge {
+    fn drop(&mut self) {
+        self.shared.stop.store(true, Ordering::Relaxed);
+        let _ = self.waker.wake();
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
+
+type Reader<T> = DataReader<T, CDRDeserializerAdapter<T>>;
+type Writer<T> = DataWriter<T, CDRSerializerAdapter<T>>;
+
+/// The DDS entities (owned by the thread). The participant must outlive its endpoints.
+struct Endpoints {
+    odometry: Reader<VehicleOdometry>,
+    status: Reader<VehicleStatusHead>,
+    offboard: Writer<OffboardControlMode>,
+    motors: Writer<ActuatorMotors>,
+    command: Writer<VehicleCommand>,
+    _participant: DomainParticipant,
+}
+
+fn dds_error(what: &str, e: impl std::fmt::Debug) -> VehicleError {
+    VehicleError::Io(format!("DDS {what}: {e:?}"))
+}
+
+/// Wall-clock µs: what a ROS 2 node stamps with; PX4's timesync maps it to its own clock.
+fn stamp_us() -> u64 {
+    SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .map_or(0, |d| d.as_micros() as u64)
+}
+
+impl Endpoints {
+    fn open(cfg: &Px4Config) -> Result<(Endpoints, Poll, Arc<Waker>), VehicleError> {
+        let mut builder = DomainParticipantBuilder::new(cfg.domain_id);
+        if !cfg.only_networks.is_empty() {
+            builder = builder.with_only_networks(cfg.only_networks.iter().copied());
+        }
+        let participant = builder.build().map_err(|e| VehicleError::Config {
+            field: "px4.domain_id".into(),
+            message: format!("cannot join DDS domain {}: {e:?}", cfg.domain_id),
+        })?;
+        let names = TopicNames::new(&cfg.namespace, cfg.vehicle_status_version);
+        let wq = writer_qos();
+        let publisher = participant
+            .create_publisher(&wq)
+            .map_err(|e| dds_error("publisher", e))?;
+        let subscriber = participant
+            .create_subscriber(&reader_qos(1))
+            .map_err(|e| dds_error("subscriber", e))?;
+        let topic = |name: &str, type_name: &str| {
+            participant
+                .create_topic(name.into(), type_name.into(), &wq, TopicKind::NoKey)
+                .map_err(|e| dds_error(&format!("topic {name}"), e))
+        };
+        let odometry = subscriber
+            .create_datareader_no_key_cdr::<VehicleOdometry>(
+                &topic(&names.vehicle_odometry, type_names::VEHICLE_ODOMETRY)?,
+                Some(reader_qos(16)),
+            )
+            .map_err(|e| dds_error("odometry reader", e))?;
+        let status = subscriber
+            .create_datareader_no_key_cdr::<VehicleStatusHead>(
+                &topic(&names.vehicle_status, type_names::VEHICLE_STATUS)?,
+                Some(reader_qos(4)),
+            )
+            .map_err(|e| dds_error("status reader", e))?;
+        let writer = |name: &str, type_name: &str| topic(name, type_name);
+        let offboard = publisher
+            .create_datawriter_no_key_cdr::<OffboardControlMode>(
+                &writer(
+                    &names.offboard_control_mode,
+                    type_names::OFFBOARD_CONTROL_MODE,
+                )?,
+                None,
+            )
+            .map_err(|e| dds_error("offboard_control_mode writer", e))?;
+        let motors = publisher
+            .create_datawriter_no_key_cdr::<ActuatorMotors>(
+                &writer(&names.actuator_motors, type_names::ACTUATOR_MOTORS)?,
+                None,
+            )
+            .map_err(|e| dds_error("actuator_motors writer", e))?;
+        let command = publisher
+            .create_datawriter_no_key_cdr::<VehicleCommand>(
+                &writer(&names.vehicle_command, type_names::VEHICLE_COMMAND)?,
+                None,
+            )
+            .map_err(|e| dds_error("vehicle_command writer", e))?;
+        let poll = Poll::new()?;
+        let waker = Arc::new(Waker::new(poll.registry(), WAKE)?);
+        let mut ends = Endpoints {
+            odometry,
+            status,
+            offboard,
+            motors,
+            command,
+            _participant: participant,
+        };
+        poll.registry()
+            .register(&mut ends.odometry, ODOMETRY, Interest::READABLE)?;
+        poll.registry()
+            .register(&mut ends.status, STATUS, Interest::READABLE)?;
+        Ok((ends, poll, waker))
+    }
+
+    fn run(
+        &mut self,
+        mut poll: Poll,
+        cfg: &Px4Config,
+        sh: &Shared,
+        mut odo_tx: rtrb::Producer<VehicleOdometry>,
+        mut cmd_rx: rtrb::Consumer<Outgoing>,
+    ) {
+        let period_ns = (1e9 / cfg.offboard_rate_hz) as i64;
+        let alive_ns = (cfg.loop_alive_s * 1e9) as i64;
+        let mut events = Events::with_capacity(8);
+        let mut next_proof = now_ns();
+        while !sh.stop.load(Ordering::Relaxed) {
+            let wait = (next_proof - now_ns()).clamp(0, period_ns);
+            // EINTR and the like: just go round again.
+            let _ = poll.poll(&mut events, Some(Duration::from_nanos(wait as u64)));
+            // Edge-triggered sources: drain everything on any wake-up.
+            loop {
+                match self.odometry.take_next_sample() {
+                    Ok(Some(s)) => {
+                        sh.odometry_received.fetch_add(1, Ordering::Relaxed);
+                        if odo_tx.push(s.into_value()).is_err() {
+                            sh.odometry_dropped.fetch_add(1, Ordering::Relaxed);
+                        }
+                    }
+                    Ok(None) => break,
+                    Err(_) => {
+                        sh.corrupt.fetch_add(1, Ordering::Relaxed);
+                    }
+                }
+            }
+            loop {
+                match self.status.take_next_sample() {
+                    Ok(Some(s)) => {
+                        let s = s.into_value();
+                        sh.arming_state.store(s.arming_state, Ordering::Relaxed);
+                        sh.nav_state.store(s.nav_state, Ordering::Relaxed);
+                        sh.status_received.fetch_add(1, Ordering::Relaxed);
+                    }
+                    Ok(None) => break,
+                    Err(_) => {
+                        sh.corrupt.fetch_add(1, Ordering::Relaxed);
+                    }
+                }
+            }
+            while let Ok(out) = cmd_rx.pop() {
+                self.write(sh, out);
+            }
+            let now = now_ns();
+            if now >= next_proof {
+                let alive = now - sh.loop_alive_ns.load(Ordering::Relaxed) <= alive_ns;
+                if sh.active.load(Ordering::Relaxed) && alive {
+                    let msg = OffboardControlMode {
+                        timestamp: stamp_us(),
+                        direct_actuator: true,
+                        ..Default::default()
+                    };
+                    let ok = self.offboard.write(msg, None).is_ok();
+                    count(sh, ok);
+                    if ok {
+                        sh.proof_of_life_sent.fetch_add(1, Ordering::Relaxed);
+                    }
+                }
+                next_proof += period_ns;
+                if next_proof <= now {
+                    next_proof = now + period_ns;
+                }
+            }
+        }
+    }
+
+    fn write(&mut self, sh: &Shared, out: Outgoing) {
+        let ok = match out {
+            Outgoing::Motors {
+                control,
+                timestamp_sample,
+            } => self
+                .motors
+                .write(
+                    ActuatorMotors {
+                        timestamp: stamp_us(),
+                        timestamp_sample,
+                        reversible_flags: 0,
+                        control,
+                    },
+                    None,
+                )
+                .is_ok(),
+            Outgoing::Command(mut c) => {
+                c.timestamp = stamp_us();
+                self.command.write(c, None).is_ok()
+            }
+        };
+        count(sh, ok);
+    }
+}
+
+fn count(sh: &Shared, ok: bool) {
+    let c = if ok { &sh.sent } else { &sh.send_errors };
+    c.fetch_add(1, Ordering::Relaxed);
+}

@@ -1,0 +1,19 @@
+//! PX4 backend of the hardware adapter: direct motor control in offboard mode over PX4's
+//! uXRCE-DDS bridge, speaking its topics as a ROS 2 node would (rustdds underneath).
+//!
+//! - [`msgs`]: px4_msgs layouts (pinned version); [`topics`]: names and QoS of the bridge
+//! - [`convert`]: odometry → core measurements, PWM → ActuatorMotors
+//! - [`bridge`]: the DDS thread (lock-free hand-over to the loop, the proof of life)
+//! - [`vehicle`]: [`Px4Vehicle`], the `mac_adapter::vehicle::Vehicle`; [`config`]: `[px4]`
+//! - [`file`]: the mac-px4 binary's configuration file (the adapter's sections plus `[px4]`)
+
+pub mod bridge;
+pub mod config;
+pub mod convert;
+pub mod file;
+pub mod msgs;
+pub mod topics;
+pub mod vehicle;
+
+pub use config::Px4Config;
+pub use vehicle::Px4Vehicle;

@@ -1,0 +1,264 @@
+//! [`Px4Vehicle`]: PX4 in offboard mode with direct actuator control, as a
+//! [`mac_adapter::vehicle::Vehicle`].
+//!
+//! - state in from VehicleOdometry (stamped by `timestamp_sample`, reset by `reset_counter`);
+//! - PWM out as ActuatorMotors (NaN = motors off);
+//! - arming: VehicleCommand DO_SET_MODE (offboard), then COMPONENT_ARM_DISARM;
+//! - "armed" is the vehicle's own word in VehicleStatus: armed *and* in offboard. A disarm by
+//!   the vehicle or a switch out of offboard (RC, failsafe, GCS) reads as a vehicle disarm, and
+//!   the loop stops flying exactly as with the MAVLink backend.
+
+use crate::bridge::{Bridge, Outgoing};
+use crate::config::Px4Config;
+use crate::convert::{from_odometry, to_controls};
+use crate::msgs::{
+    VehicleCommand, VehicleOdometry, ARMING_STATE_ARMED, MODE_FLAG_CUSTOM_MODE_ENABLED,
+    NAVIGATION_STATE_OFFBOARD, PX4_CUSTOM_MAIN_MODE_OFFBOARD, VEHICLE_CMD_COMPONENT_ARM_DISARM,
+    VEHICLE_CMD_DO_SET_MODE,
+};
+use mac_adapter::clock::now_ns;
+use mac_adapter::sample_clock::{SampleClock, Verdict};
+use mac_adapter::vehicle::{LinkStats, ReadMode, ReadOutcome, Sample, Vehicle, VehicleError};
+use std::sync::atomic::Ordering;
+use std::time::Duration;
+
+/// Lockstep waits poll the queue this often.
+const WAIT_SLICE: Duration = Duration::from_micros(50);
+
+/// What one odometry sample meant.
+enum Judged {
+    Sample(Sample),
+    Unusable,
+    Other,
+}
+
+pub struct Px4Vehicle {
+    cfg: Px4Config,
+    bridge: Option<Bridge>,
+    clock: SampleClock,
+    /// Our own disarm request holds "not armed" until we ask to arm again (the vehicle's status
+    /// may still say armed for a while).
+    disarm_requested: bool,
+    /// timestamp_sample of the last odometry received: the motors answer it.
+    answer_time_usec: u64,
+    lockstep: bool,
+    /// Lockstep: the last motor command, re-sent when the vehicle repeats its sample (our
+    /// answer was lost: DDS here is best effort).
+    last_motors: Option<Outgoing>,
+    pub resent_commands: u64,
+    stats: LinkStats,
+}
+
+impl Px4Vehicle {
+    /// Checks the configuration; DDS starts at configure.
+    pub fn open(cfg: &Px4Config) -> Result<Self, VehicleError> {
+        cfg.validate().map_err(|e| VehicleError::Config {
+            field: e.field,
+            message: e.message,
+        })?;
+        Ok(Px4Vehicle {
+            cfg: cfg.clone(),
+            bridge: None,
+            clock: SampleClock::new(cfg.max_time_jump_s, cfg.rebase_after_samples),
+            disarm_requested: false,
+            answer_time_usec: 0,
+            lockstep: false,
+            last_motors: None,
+            resent_commands: 0,
+            stats: LinkStats::default(),
+        })
+    }
+
+    fn bridge(&mut self) -> Result<&mut Bridge, VehicleError> {
+        self.bridge
+            .as_mut()
+            .ok_or_else(|| VehicleError::Io("PX4 DDS bridge not configured".into()))
+    }
+
+    fn judge(&mut self, o: &VehicleOdometry) -> Judged {
+        let m = match from_odometry(o) {
+            Ok(m) => m,
+            Err(_) => {
+                self.stats.ignored += 1;
+                return Judged::Other;
+            }
+        };
+        let time_usec = if o.timestamp_sample != 0 {
+            o.timestamp_sample
+        } else {
+            o.timestamp
+        };
+        if m.first_non_finite().is_some() {
+            self.stats.non_finite += 1;
+            // Answered all the same, so a lockstep vehicle goes on.
+            self.answer_time_usec = time_usec;
+            return Judged::Unusable;
+        }
+        match self.clock.judge(time_usec, Some(o.reset_counter)) {
+            Verdict::Fresh => {
+                self.answer_time_usec = time_usec;
+                Judged::Sample(Sample {
+                    time_usec,
+                    measurements: m,
+                })
+            }
+            Verdict::Duplicate => {
+                self.stats.stale_samples += 1;
+                if let (true, Some(m), Some(b)) =
+                    (self.lockstep, self.last_motors, self.bridge.as_mut())
+                {
+                    b.send(m);
+                    self.resent_commands += 1;
+                }
+                Judged::Other
+            }
+            Verdict::Rejected => {
+                self.stats.stale_samples += 1;
+                self.answer_time_usec = time_usec;
+                Judged::Unusable
+            }
+        }
+    }
+
+    /// Real time: everything queued; the newest fresh sample wins.
+    fn drain(&mut self) -> Result<ReadOutcome, VehicleError> {
+        let mut newest = None;
+        while let Ok(o) = self.bridge()?.odometry.pop() {
+            if let Judged::Sample(s) = self.judge(&o) {
+                newest = Some(s);
+            }
+        }
+        Ok(newest.map_or(ReadOutcome::Nothing, ReadOutcome::New))
+    }
+
+    /// Lockstep: the next sample, or nothing after `timeout_s`.
+    fn wait(&mut self, timeout_s: f64) -> Result<ReadOutcome, VehicleError> {
+        let deadline = now_ns() + (timeout_s * 1e9) as i64;
+        loop {
+            while let Ok(o) = self.bridge()?.odometry.pop() {
+                match self.judge(&o) {
+                    Judged::Sample(s) => return Ok(ReadOutcome::New(s)),
+                    Judged::Unusable => return Ok(ReadOutcome::Unusable),
+                    Judged::Other => {}
+                }
+            }
+            if now_ns() >= deadline {
+                return Ok(ReadOutcome::Nothing);
+            }
+            std::thread::sleep(WAIT_SLICE);
+        }
+    }
+
+    fn command(&self, command: u32, param1: f32, param2: f32) -> VehicleCommand {
+        VehicleCommand {
+            command,
+            param1,
+            param2,
+            target_system: self.cfg.target_system,
+            target_component: self.cfg.target_component,
+            source_system: self.cfg.system_id,
+            source_component: self.cfg.component_id as u16,
+            from_external: true,
+            ..VehicleCommand::default()
+        }
+    }
+}
+
+impl Vehicle for Px4Vehicle {
+    fn on_configure(&mut self, lockstep: bool) -> Result<(), VehicleError> {
+        self.lockstep = lockstep;
+        self.bridge = Some(Bridge::start(&self.cfg)?);
+        Ok(())
+    }
+
+    fn on_activate(&mut self) -> Result<(), VehicleError> {
+        let b = self.bridge()?;
+        b.alive();
+        b.shared.active.store(true, Ordering::Relaxed);
+        Ok(())
+    }
+
+    fn on_deactivate(&mut self) -> Result<(), VehicleError> {
+        self.bridge()?.shared.active.store(false, Ordering::Relaxed);
+        Ok(())
+    }
+
+    fn read(&mut self, _t: f64, _dt: f64, mode: ReadMode) -> Result<ReadOutcome, VehicleError> {
+        match mode {
+            ReadMode::Poll => self.drain(),
+            ReadMode::Wait { timeout_s } => self.wait(timeout_s),
+        }
+    }
+
+    fn send_pwm(
+        &mut self,
+        _t: f64,
+        _dt: f64,
+        pwm: &[f64; 4],
+        armed: bool,
+    ) -> Result<(), VehicleError> {
+        let control = to_controls(pwm, armed, &self.cfg.motor_order);
+        let timestamp_sample = self.answer_time_usec;
+        let out = Outgoing::Motors {
+            control,
+            timestamp_sample,
+        };
+        let b = self.bridge()?;
+        b.alive();
+        b.send(out);
+        if self.lockstep {
+            self.last_motors = Some(out);
+        }
+        Ok(())
+    }
+
+    fn request_arm(&mut self, arm: bool) -> Result<(), VehicleError> {
+        if arm {
+            // Offboard first: PX4 arms in offboard only with the proof of life already flowing.
+            let mode = self.command(
+                VEHICLE_CMD_DO_SET_MODE,
+                MODE_FLAG_CUSTOM_MODE_ENABLED,
+                PX4_CUSTOM_MAIN_MODE_OFFBOARD,
+            );
+            self.bridge()?.send(Outgoing::Command(mode));
+            self.disarm_requested = false;
+        } else {
+            // Never wait for the vehicle to confirm a disarm before treating motors as off.
+            self.disarm_requested = true;
+        }
+        let c = self.command(
+            VEHICLE_CMD_COMPONENT_ARM_DISARM,
+            if arm { 1.0 } else { 0.0 },
+            0.0,
+        );
+        self.bridge()?.send(Outgoing::Command(c));
+        Ok(())
+    }
+
+    fn is_armed(&self) -> bool {
+        let Some(b) = self.bridge.as_ref() else {
+            return false;
+        };
+        let s = &b.shared;
+        !self.disarm_requested
+            && s.arming_state.load(Ordering::Relaxed) == ARMING_STATE_ARMED
+            && s.nav_state.load(Ordering::Relaxed) == NAVIGATION_STATE_OFFBOARD
+    }
+
+    fn stats(&self) -> LinkStats {
+        let mut st = self.stats;
+        st.clock = self.clock.counters;
+        if let Some(b) = self.bridge.as_ref() {
+            let s = &b.shared;
+            let get = |c: &std::sync::atomic::AtomicU64| c.load(Ordering::Relaxed);
+            st.link.received = get(&s.odometry_received) + get(&s.status_received);
+            st.link.corrupt = get(&s.corrupt);
+            st.link.sent = get(&s.sent);
+            st.link.send_errors = get(&s.send_errors) + get(&s.commands_dropped);
+            // A full queue means the loop fell behind the stream: counted as a drain limit.
+            st.drain_limited = get(&s.odometry_dropped);
+            st.heartbeats_received = get(&s.status_received);
+        }
+        st
+    }
+}
