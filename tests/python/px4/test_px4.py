@@ -1,0 +1,217 @@
+"""mac-px4 (rustdds) against a stand-in PX4 written with Cyclone DDS (px4_peer.py) on loopback:
+a step flown over DDS, the vehicle's offboard-loss failsafe when the adapter dies, a vehicle-side
+disarm or mode switch, and traffic of another domain or namespace. Each test is bounded in time."""
+
+import itertools
+import os
+import re
+import signal
+import subprocess
+import time
+
+import pytest
+
+import px4_types as px
+from px4_peer import Endpoints, Px4Peer
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+# A domain per test (a foreign one beside it): tests never hear each other's participants.
+_domains = itertools.count(20 + 2 * (os.getpid() % 50), 2)
+
+
+@pytest.fixture(scope="session")
+def px4_bin():
+    if os.environ.get("MAC_PX4_BIN"):
+        return os.environ["MAC_PX4_BIN"]
+    target = os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target"))
+    cargo = os.environ.get("CARGO", "cargo")
+    # A no-op when `cargo test` already built it.
+    subprocess.run([cargo, "build", "-q", "-p", "vehicle-px4", "--bin", "mac-px4"], cwd=ROOT, check=True, timeout=1200)
+    path = os.path.join(target, "debug", "mac-px4")
+    assert os.path.exists(path), path
+    return path
+
+
+class Adapter:
+    def __init__(self, binary, tmp, domain, mode, reference=(-0.5, -0.5, 0.45), max_run_s=30.0, extra=""):
+        config = os.path.join(tmp, "px4.toml")
+        x, y, z = reference
+        with open(config, "w") as f:
+            f.write(
+                f"""[controller]
+reference = "inputs"
+[reference]
+x = {x}
+y = {y}
+z = {z}
+[loop]
+mode = "{mode}"
+max_run_s = {max_run_s}
+[realtime]
+fifo_priority = 0
+lock_memory = false
+[safety]
+stale_after_periods = 1000
+[px4]
+domain_id = {domain}
+only_networks = ["127.0.0.1"]
+{extra}
+"""
+            )
+        self.proc = subprocess.Popen([binary, config], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        self.out = self.err = ""
+
+    def exited(self):
+        return self.proc.poll() is not None
+
+    def send_signal(self, sig=signal.SIGTERM):
+        if not self.exited():
+            self.proc.send_signal(sig)
+
+    def finish(self, sig=signal.SIGTERM, timeout=20):
+        self.send_signal(sig)
+        try:
+            self.out, self.err = self.proc.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            self.out, self.err = self.proc.communicate()
+            pytest.fail(f"mac-px4 did not stop: {self.err}")
+        return self.proc.returncode
+
+    def count(self, name):
+        m = re.search(rf"\b{name} (\d+)", self.out)
+        assert m, f"no '{name}' in the report:\n{self.out}\n{self.err}"
+        return int(m.group(1))
+
+
+@pytest.fixture
+def fly(px4_bin, tmp_path):
+    started = []
+
+    def start(mode="realtime", start=(-0.5, -0.5), **kw):
+        domain = next(_domains)
+        v = Px4Peer(domain, start=start)
+        a = Adapter(px4_bin, str(tmp_path), domain, mode, **kw)
+        started.append(a)
+        return v, a, domain
+
+    yield start
+    for a in started:
+        if not a.exited():
+            a.proc.kill()
+            a.proc.wait()
+
+
+def finite(c):
+    return all(x == x for x in c)
+
+
+def motors(v, t0, t1=1e9):
+    return [c for t, c in v.motor_log if t0 <= t < t1]
+
+
+def arm_commands(v, value, t0=0.0):
+    return [c for c in v.commands if c[1] == px.CMD_ARM_DISARM and c[2] == value and c[0] >= t0]
+
+
+def assert_clean_shutdown(v, a, rc):
+    assert rc == 0, f"exit {rc}\n{a.out}\n{a.err}"
+    assert "stopped by Signal" in a.out, a.out
+    time.sleep(0.05)
+    v.receive()  # the shutdown's messages
+    assert not finite(v.motor_log[-1][1]), f"last motors not NaN (off): {v.motor_log[-1]}"
+    assert v.commands[-1][1:3] == (px.CMD_ARM_DISARM, 0.0), v.commands[-1]
+    assert v.arming_state == px.ARMING_STATE_DISARMED
+
+
+def test_a_step_flies_over_dds_in_lockstep(fly):
+    # 0.3 m forward and 0.15 m up from the stand; lockstep: state at 2 kHz whatever the load.
+    v, a, _ = fly("lockstep", start=(-0.2, -0.5), reference=(-0.5, -0.5, 0.6))
+    v.lockstep(6.0, events={5.5: lambda v: a.send_signal()}, stop_when=a.exited, wall_limit=60.0)
+    rc = a.finish()
+    assert_clean_shutdown(v, a, rc)
+    assert a.count("failsafes") == 0, a.out
+    # Offboard before arming, both once: PX4 arms in offboard only after the mode switch.
+    kinds = [c[1] for c in v.commands]
+    assert kinds[:2] == [px.CMD_DO_SET_MODE, px.CMD_ARM_DISARM], v.commands
+    assert len(arm_commands(v, 1.0)) == 1, v.commands
+    flying = motors(v, 1.0, 5.4)
+    assert flying and all(finite(c) and all(0.0 < x < 1.0 for x in c) for c in flying)
+    # The core's (−0.5, −0.5, 0.6) z-up is NED (−0.5, +0.5, −0.6).
+    x, y, z = [p for t, p in v.trace if t >= 5.4][0]
+    assert abs(x + 0.5) < 0.02 and abs(y - 0.5) < 0.01, (x, y)
+    assert abs(-z - 0.6) < 0.05, z
+    # It moved: 0.3 m in x, 0.1 m or more in z.
+    x1, _, z1 = [p for t, p in v.trace if t >= 1.0][0]
+    assert x1 > -0.3 and -z1 < 0.5, (x1, z1)
+
+
+def test_the_vehicle_failsafe_cuts_the_motors_when_the_adapter_is_killed(fly):
+    v, a, _ = fly()
+    v.realtime(4.0, events={2.0: lambda v: a.send_signal(signal.SIGKILL)})
+    a.finish()
+    assert v.failsafe_at is not None, "no offboard-loss failsafe"
+    # The proof of life came until the kill, then stopped; 0.5 s later the vehicle acted.
+    last = max(t for t in v.offboard_times if t < v.failsafe_at)
+    assert 1.8 <= last <= 2.1, v.offboard_times[-5:]
+    assert 0.5 < v.failsafe_at - last <= 0.6, (last, v.failsafe_at)
+    assert not [t for t in v.offboard_times if t > v.failsafe_at]
+    # Flying until the kill, and nothing from the adapter said stop: its last motors were thrust.
+    assert motors(v, 1.0, 1.9) and all(finite(c) for c in motors(v, 1.0, 1.9))
+    assert finite(v.motor_log[-1][1]), "the adapter was killed; it cannot have sent motors-off"
+    assert not v.armed_offboard()
+    assert max(v.body.t) < 0.05, v.body.t  # rotor thrust (N) has decayed
+
+
+@pytest.mark.parametrize("by", ["disarm", "mode switch"])
+def test_a_vehicle_side_disarm_or_mode_switch_stops_the_adapters_motors(fly, by):
+    v, a, _ = fly()
+
+    def act(v):
+        if by == "disarm":
+            v.disarm()
+        else:
+            v.set_state(nav=px.NAV_POSCTL)
+
+    v.realtime(3.5, events={2.0: act, 3.0: lambda v: a.send_signal()}, stop_when=a.exited)
+    rc = a.finish()
+    assert rc == 0, a.err
+    assert all(finite(c) for c in motors(v, 1.0, 2.0)), "not flying before"
+    after = motors(v, 2.1)
+    assert after and not any(finite(c) for c in after), "motors commanded after the vehicle stopped them"
+    assert a.count("vehicle disarms") == 1, a.out
+    # No new arming or mode switch: that is the operator's call (SIGUSR1).
+    assert not arm_commands(v, 1.0, 2.0)
+    assert not [c for c in v.commands if c[1] == px.CMD_DO_SET_MODE and c[0] >= 2.0]
+
+
+def test_another_domain_or_namespace_does_not_reach_the_adapter(fly):
+    v, a, domain = fly()
+    # Wild state and a disarmed status from a vehicle on the next domain and one in "uav9".
+    ghosts = [Endpoints(domain + 1), Endpoints(domain, "uav9")]
+    wild = px.VehicleOdometry(
+        timestamp_sample=1, pose_frame=px.POSE_FRAME_NED, position=[5.0, 5.0, -5.0],
+        q=[0.7071, 0.7071, 0.0, 0.0], velocity_frame=px.VELOCITY_FRAME_BODY_FRD,
+        velocity=[3.0, 0.0, 0.0], angular_velocity=[5.0, 0.0, 0.0],
+    )
+
+    def noise(v):
+        for g in ghosts:
+            wild.timestamp_sample += 1000
+            wild.timestamp = wild.timestamp_sample
+            g.odometry.write(wild)
+            g.status.write(px.VehicleStatus(arming_state=px.ARMING_STATE_DISARMED, nav_state=px.NAV_POSCTL))
+
+    events = {0.2 + 0.01 * i: noise for i in range(300)}
+    events[3.5] = lambda v: a.send_signal()
+    v.realtime(4.0, events=events, stop_when=a.exited)
+    rc = a.finish()
+    assert_clean_shutdown(v, a, rc)
+    for name in ["failsafes", "vehicle disarms", "envelope violations"]:
+        assert a.count(name) == 0, a.out
+    during = [p for t, p in v.trace if 1.0 <= t <= 3.4]
+    assert during and all(abs(p[2] + 0.45) < 0.05 for p in during), "the hover was disturbed"
+    assert motors(v, 1.0, 3.4) and all(finite(c) for c in motors(v, 1.0, 3.4))
+    # And nothing of the adapter's reached the ghosts.
+    for g in ghosts:
+        assert not g.motors.take(N=64) and not g.command.take(N=64) and not g.offboard.take(N=64)
