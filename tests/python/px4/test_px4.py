@@ -215,3 +215,19 @@ def test_another_domain_or_namespace_does_not_reach_the_adapter(fly):
     # And nothing of the adapter's reached the ghosts.
     for g in ghosts:
         assert not g.motors.take(N=64) and not g.command.take(N=64) and not g.offboard.take(N=64)
+
+
+def test_the_stand_ins_messages_have_pxs_cdr_layout():
+    # Sizes and offsets worked out by hand from the .msg files (CDR: each primitive aligned to
+    # its size, after the 4-byte encapsulation header), as the Rust side's msgs.rs tests do.
+    def body(m):
+        b = m.serialize(use_version_2=False)
+        assert b[:2] == b"\x00\x01", "not XCDR1 little endian"
+        return b[4:]
+
+    assert len(body(px.OffboardControlMode())) == 15
+    assert len(body(px.ActuatorMotors())) == 68
+    assert len(body(px.VehicleCommand())) == 56
+    assert len(body(px.VehicleOdometry())) == 114
+    s = body(px.VehicleStatus(arming_state=2, nav_state_timestamp=77, nav_state=14))
+    assert (s[24], s[32], s[41]) == (2, 77, 14)
