@@ -191,10 +191,9 @@ impl Endpoints {
                 Some(reader_qos(4)),
             )
             .map_err(|e| dds_error("status reader", e))?;
-        let writer = |name: &str, type_name: &str| topic(name, type_name);
         let offboard = publisher
             .create_datawriter_no_key_cdr::<OffboardControlMode>(
-                &writer(
+                &topic(
                     &names.offboard_control_mode,
                     type_names::OFFBOARD_CONTROL_MODE,
                 )?,
@@ -203,13 +202,13 @@ impl Endpoints {
             .map_err(|e| dds_error("offboard_control_mode writer", e))?;
         let motors = publisher
             .create_datawriter_no_key_cdr::<ActuatorMotors>(
-                &writer(&names.actuator_motors, type_names::ACTUATOR_MOTORS)?,
+                &topic(&names.actuator_motors, type_names::ACTUATOR_MOTORS)?,
                 None,
             )
             .map_err(|e| dds_error("actuator_motors writer", e))?;
         let command = publisher
             .create_datawriter_no_key_cdr::<VehicleCommand>(
-                &writer(&names.vehicle_command, type_names::VEHICLE_COMMAND)?,
+                &topic(&names.vehicle_command, type_names::VEHICLE_COMMAND)?,
                 None,
             )
             .map_err(|e| dds_error("vehicle_command writer", e))?;
