@@ -255,8 +255,10 @@ impl Endpoints {
                         }
                     }
                     Ok(None) => break,
+                    // Counted; the rest waits for the next wake-up (never spins on an error).
                     Err(_) => {
                         sh.corrupt.fetch_add(1, Ordering::Relaxed);
+                        break;
                     }
                 }
             }
@@ -269,8 +271,10 @@ impl Endpoints {
                         sh.status_received.fetch_add(1, Ordering::Relaxed);
                     }
                     Ok(None) => break,
+                    // Counted; the rest waits for the next wake-up (never spins on an error).
                     Err(_) => {
                         sh.corrupt.fetch_add(1, Ordering::Relaxed);
+                        break;
                     }
                 }
             }
