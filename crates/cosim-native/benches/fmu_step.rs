@@ -70,7 +70,13 @@ fn plant(c: &mut Criterion) {
         .variables
         .iter()
         .filter(|v| v.causality == Causality::Input && v.var_type() == Some(VarType::Real))
-        .map(|v| if v.name.starts_with('u') { 0.0286125 } else { 0.0 })
+        .map(|v| {
+            if v.name.starts_with('u') {
+                0.0286125
+            } else {
+                0.0
+            }
+        })
         .collect();
     bench_unit(
         c,
