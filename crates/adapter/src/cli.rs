@@ -111,6 +111,10 @@ pub fn adapter_main(name: &str, build: impl FnOnce(&AdapterConfig) -> BuiltVehic
                 eprintln!("{name}: stopped by an error after a clean shutdown: {e}");
                 return ExitCode::FAILURE;
             }
+            if let StopReason::ArmRefused(e) = &report.stopped_by {
+                eprintln!("{name}: arming refused: {e}");
+                return ExitCode::FAILURE;
+            }
             ExitCode::SUCCESS
         }
         Err(AdapterError::Config(e)) => {

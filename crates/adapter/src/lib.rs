@@ -8,7 +8,7 @@
 //!   the target's motor order, thrust curve, idle and range
 //! - [`rt_loop`]: the loop over one tick; [`pacing`]: deadlines or lockstep; [`run_report`]
 //! - [`clock`]: deadlines and real-time requests; [`stats`]: histograms
-//! - [`safety`]: arming/watchdog/failsafe; [`flight_log`]: SPSC queue → CSV writer thread
+//! - [`safety`]: arming/watchdog/failsafe; [`state_rate`]: no arming on state slower than Ts; [`flight_log`]: SPSC queue → CSV writer thread
 //! - [`config`]: the TOML file; [`cli`]: the command line and the binary's main
 //!
 //! The simulated vehicle (in process or mac-sim-vehicle) is the crate mac-adapter-sim: the flight
@@ -30,6 +30,7 @@ pub mod run_report;
 pub mod safety;
 pub mod sample_clock;
 pub mod serial_link;
+pub mod state_rate;
 pub mod stats;
 pub mod stream_framer;
 pub mod transport;

@@ -11,6 +11,7 @@ use crate::envelope::{self, Violation};
 use crate::flight_log::{FlightLog, LogRecord};
 use crate::pacing::{Deadlines, Lockstep, Pacer};
 use crate::safety::{Action, Event, Input, Mode, Output, Safety, State};
+use crate::state_rate::{refusal_message, StateRate};
 use crate::stats::LoopStats;
 use crate::vehicle::{
     Command, Hardware, OperatorCommand, ReadMode, ReadOutcome, Vehicle, VehicleError,
@@ -111,6 +112,9 @@ pub struct FlightLoop<'a, V> {
     bad: u64,
     /// Periods flown under the controller.
     flight: u64,
+    /// The fresh-state period measured before arming, and the one found too slow to arm on.
+    state_rate: StateRate,
+    refused_state_period: Option<f64>,
 }
 
 impl<'a, V: Vehicle> FlightLoop<'a, V> {
@@ -175,6 +179,8 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
             sample_time: 0,
             bad: 0,
             flight: 0,
+            state_rate: StateRate::default(),
+            refused_state_period: None,
         })
     }
 
@@ -204,6 +210,9 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
                 break StopReason::Error(e.to_string());
             }
             k += 1;
+            if let Some(p) = self.refused_state_period {
+                break StopReason::ArmRefused(refusal_message(p, self.ts));
+            }
         };
         pacer.report(&mut self.stats);
         (why, k)
@@ -258,6 +267,7 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
                 } else {
                     self.meas = s.measurements;
                     self.sample_time = s.time_usec;
+                    self.state_rate.sample(s.time_usec);
                     r.fresh_valid = true;
                 }
             }
@@ -294,6 +304,23 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
         });
         if let (Some(_), Some(accepted)) = (from_gcs, out.operator_accepted) {
             self.hw.acknowledge_operator(accepted);
+        }
+        // The state period is measured over the healthy stream before arming only.
+        let stale = out.stale_periods > self.cfg.safety.stale_after_periods || r.timed_out;
+        if stale || !matches!(out.mode, Mode::Waiting | Mode::Arming) {
+            self.state_rate = StateRate::default();
+        }
+        if out.arm_request == Some(true) {
+            // Never arm on state slower than the controller: the loop stops with the reason.
+            if let Some(p) = self.state_rate.too_slow_for(self.ts) {
+                self.refused_state_period = Some(p);
+                self.safety.arm_refusals += 1;
+                return Ok(Output {
+                    arm_request: None,
+                    action: Action::MotorsOff,
+                    ..out
+                });
+            }
         }
         if let Some(arm) = out.arm_request {
             self.hw.request_arm(arm)?;

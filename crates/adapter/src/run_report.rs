@@ -46,6 +46,8 @@ pub enum StopReason {
     RunLimit,
     /// A vehicle I/O error ended the flight (after the shutdown).
     Error(String),
+    /// Arming was refused by the adapter itself (fresh state slower than the controller).
+    ArmRefused(String),
 }
 
 #[derive(Debug, Clone)]

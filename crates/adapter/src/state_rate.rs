@@ -1,0 +1,120 @@
+//! The period at which fresh state arrives, measured from the vehicle's own timestamps before
+//! arming, and the check that refuses to control faster than that (issue 13). A controller
+//! stepped at Ts on state that is new only every k·Ts runs its estimator and integrators on
+//! held values and is designed for the wrong Ts: the in-process flights at 500 Hz state with
+//! the 2 kHz controller already limit-cycle.
+//!
+//! The period is the mean interval between the first and the last fresh sample of the run of
+//! samples before the arm request (a few hundred in practice). Vehicle stamps are in µs, so over
+//! that run the mean is exact to well under 1 %; the tolerance (`TOLERANCE`, 10 %) is for lost
+//! frames, which lengthen the mean interval: one sample in eleven may be lost before a stream at
+//! the controller's rate is refused. A stream that is really at 1/k of the rate (k ≥ 2) is
+//! ≥ 100 % slow and never near it.
+
+/// Fraction by which the measured state period may exceed the controller's.
+pub const TOLERANCE: f64 = 0.10;
+
+#[derive(Debug, Clone, Copy, Default)]
+pub struct StateRate {
+    first: Option<u64>,
+    last: u64,
+    intervals: u64,
+}
+
+impl StateRate {
+    /// Takes a fresh sample's vehicle time (µs). A time that goes back (a reset or re-based
+    /// vehicle clock) starts the measurement again.
+    pub fn sample(&mut self, time_usec: u64) {
+        match self.first {
+            Some(_) if time_usec > self.last => {
+                self.last = time_usec;
+                self.intervals += 1;
+            }
+            Some(_) if time_usec == self.last => {}
+            _ => {
+                *self = StateRate {
+                    first: Some(time_usec),
+                    last: time_usec,
+                    intervals: 0,
+                };
+            }
+        }
+    }
+
+    /// The mean state period in s, once two fresh samples came.
+    pub fn period(&self) -> Option<f64> {
+        let first = self.first?;
+        (self.intervals > 0).then(|| (self.last - first) as f64 * 1e-6 / self.intervals as f64)
+    }
+
+    /// `Some(period)` when the measured state period is too long for a controller at `ts`.
+    pub fn too_slow_for(&self, ts: f64) -> Option<f64> {
+        self.period().filter(|p| *p > ts * (1.0 + TOLERANCE))
+    }
+}
+
+/// The one-line refusal: both rates and the fix.
+pub fn refusal_message(state_period: f64, ts: f64) -> String {
+    format!(
+        "state arrives at {:.0} Hz, the controller runs at {:.0} Hz: set controller.sample_period = {} and controller.design = \"discrete\"",
+        1.0 / state_period,
+        1.0 / ts,
+        round_period(state_period)
+    )
+}
+
+/// The state period to 4 significant digits (a value a user can paste).
+fn round_period(p: f64) -> f64 {
+    let scale = 10f64.powi(3 - p.log10().floor() as i32);
+    (p * scale).round() / scale
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mean_period_of_a_250_hz_stream() {
+        let mut r = StateRate::default();
+        assert_eq!(r.period(), None);
+        for i in 0..100u64 {
+            r.sample(1_000_000 + 4000 * i);
+        }
+        assert!((r.period().unwrap() - 0.004).abs() < 1e-12);
+        assert_eq!(r.too_slow_for(0.0005), Some(r.period().unwrap()));
+        assert_eq!(r.too_slow_for(0.004), None);
+    }
+
+    #[test]
+    fn a_few_lost_frames_pass_a_slower_stream_does_not() {
+        // 2 kHz with every 20th frame lost: 5 % longer mean interval.
+        let mut r = StateRate::default();
+        let stamps = (0..400u64).filter(|i| i % 20 != 19).map(|i| 500 * i);
+        stamps.for_each(|t| r.sample(t));
+        assert_eq!(r.too_slow_for(0.0005), None);
+        // 1.6 kHz (625 µs) against a 2 kHz controller: 25 % slow.
+        let mut r = StateRate::default();
+        (0..400u64).for_each(|i| r.sample(625 * i));
+        assert!(r.too_slow_for(0.0005).is_some());
+    }
+
+    #[test]
+    fn clock_going_back_restarts_and_duplicates_are_ignored() {
+        let mut r = StateRate::default();
+        (0..10u64).for_each(|i| r.sample(50_000_000 + 10_000 * i));
+        (0..10u64).for_each(|i| {
+            r.sample(1000 + 500 * i);
+            r.sample(1000 + 500 * i);
+        });
+        assert!((r.period().unwrap() - 0.0005).abs() < 1e-12);
+    }
+
+    #[test]
+    fn message_names_both_rates_and_the_fix() {
+        assert_eq!(
+            refusal_message(0.004, 0.0005),
+            "state arrives at 250 Hz, the controller runs at 2000 Hz: set controller.sample_period = 0.004 and controller.design = \"discrete\""
+        );
+        assert!(refusal_message(0.0040001, 0.0005).contains("sample_period = 0.004 "));
+    }
+}
