@@ -267,7 +267,10 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
                 } else {
                     self.meas = s.measurements;
                     self.sample_time = s.time_usec;
-                    self.state_rate.sample(s.time_usec);
+                    if matches!(self.safety.mode(), Mode::Waiting | Mode::Arming) {
+                        let produced = self.hw.stats().clock.fresh;
+                        self.state_rate.sample(s.time_usec, produced);
+                    }
                     r.fresh_valid = true;
                 }
             }

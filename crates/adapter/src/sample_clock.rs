@@ -7,6 +7,8 @@
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct ClockCounters {
+    /// Samples accepted as new (including those a later one superseded within a period).
+    pub fresh: u64,
     /// Samples with the same time as the last accepted one (repeats, lockstep re-sends).
     pub duplicates: u64,
     /// Samples rejected because their time was behind or too far ahead of the stream.
@@ -89,6 +91,7 @@ impl SampleClock {
     }
 
     fn accept(&mut self, time_usec: u64) -> Verdict {
+        self.counters.fresh += 1;
         self.last = Some(time_usec);
         self.candidate = None;
         Verdict::Fresh

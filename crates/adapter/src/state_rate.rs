@@ -4,12 +4,13 @@
 //! held values and is designed for the wrong Ts: the in-process flights at 500 Hz state with
 //! the 2 kHz controller already limit-cycle.
 //!
-//! The period is the mean interval between the first and the last fresh sample of the run of
-//! samples before the arm request (a few hundred in practice). Vehicle stamps are in µs, so over
-//! that run the mean is exact to well under 1 %; the tolerance (`TOLERANCE`, 10 %) is for lost
-//! frames, which lengthen the mean interval: one sample in eleven may be lost before a stream at
-//! the controller's rate is refused. A stream that is really at 1/k of the rate (k ≥ 2) is
-//! ≥ 100 % slow and never near it.
+//! The period is the mean interval between the first and the last fresh sample of the healthy
+//! stream before the arm request (a few hundred samples in practice), counting every sample the
+//! vehicle's clock accepted: in real time two samples can land in one period and the loop uses
+//! the later, but the vehicle did produce both. Vehicle stamps are in µs, so over that run the
+//! mean is exact to well under 1 %; the tolerance (`TOLERANCE`, 10 %) is for lost frames,
+//! which lengthen the mean interval: one sample in eleven may be lost before a stream at the
+//! controller's rate is refused. A stream at 1/k of the rate (k ≥ 2) is ≥ 100 % slow.
 
 /// Fraction by which the measured state period may exceed the controller's.
 pub const TOLERANCE: f64 = 0.10;
@@ -19,16 +20,21 @@ pub struct StateRate {
     first: Option<u64>,
     last: u64,
     intervals: u64,
+    /// The vehicle's count of accepted samples at the last one taken.
+    produced: u64,
 }
 
 impl StateRate {
-    /// Takes a fresh sample's vehicle time (µs). A time that goes back (a reset or re-based
-    /// vehicle clock) starts the measurement again.
-    pub fn sample(&mut self, time_usec: u64) {
+    /// Takes a fresh sample's vehicle time (µs) and the vehicle's running count of accepted
+    /// samples (`LinkStats::clock.fresh`; a vehicle that does not count gives 0, and then each
+    /// sample taken counts as one). A time that goes back (a reset or re-based vehicle clock)
+    /// starts the measurement again.
+    pub fn sample(&mut self, time_usec: u64, produced: u64) {
         match self.first {
             Some(_) if time_usec > self.last => {
                 self.last = time_usec;
-                self.intervals += 1;
+                self.intervals += produced.saturating_sub(self.produced).max(1);
+                self.produced = produced;
             }
             Some(_) if time_usec == self.last => {}
             _ => {
@@ -36,6 +42,7 @@ impl StateRate {
                     first: Some(time_usec),
                     last: time_usec,
                     intervals: 0,
+                    produced,
                 };
             }
         }
@@ -78,7 +85,7 @@ mod tests {
         let mut r = StateRate::default();
         assert_eq!(r.period(), None);
         for i in 0..100u64 {
-            r.sample(1_000_000 + 4000 * i);
+            r.sample(1_000_000 + 4000 * i, 0);
         }
         assert!((r.period().unwrap() - 0.004).abs() < 1e-12);
         assert_eq!(r.too_slow_for(0.0005), Some(r.period().unwrap()));
@@ -90,23 +97,33 @@ mod tests {
         // 2 kHz with every 20th frame lost: 5 % longer mean interval.
         let mut r = StateRate::default();
         let stamps = (0..400u64).filter(|i| i % 20 != 19).map(|i| 500 * i);
-        stamps.for_each(|t| r.sample(t));
+        stamps.for_each(|t| r.sample(t, 0));
         assert_eq!(r.too_slow_for(0.0005), None);
         // 1.6 kHz (625 µs) against a 2 kHz controller: 25 % slow.
         let mut r = StateRate::default();
-        (0..400u64).for_each(|i| r.sample(625 * i));
+        (0..400u64).for_each(|i| r.sample(625 * i, 0));
         assert!(r.too_slow_for(0.0005).is_some());
     }
 
     #[test]
     fn clock_going_back_restarts_and_duplicates_are_ignored() {
         let mut r = StateRate::default();
-        (0..10u64).for_each(|i| r.sample(50_000_000 + 10_000 * i));
+        (0..10u64).for_each(|i| r.sample(50_000_000 + 10_000 * i, 0));
         (0..10u64).for_each(|i| {
-            r.sample(1000 + 500 * i);
-            r.sample(1000 + 500 * i);
+            r.sample(1000 + 500 * i, 0);
+            r.sample(1000 + 500 * i, 0);
         });
         assert!((r.period().unwrap() - 0.0005).abs() < 1e-12);
+    }
+
+    #[test]
+    fn samples_superseded_within_a_period_still_count() {
+        // A 2 kHz vehicle whose samples the loop takes only every other period (jitter): the
+        // vehicle's counter says two were produced per interval seen.
+        let mut r = StateRate::default();
+        (0..100u64).for_each(|i| r.sample(1000 * i, 2 * i + 1));
+        assert!((r.period().unwrap() - 0.0005).abs() < 1e-12);
+        assert_eq!(r.too_slow_for(0.0005), None);
     }
 
     #[test]

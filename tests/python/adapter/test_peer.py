@@ -91,7 +91,8 @@ def test_flood_and_foreign_heartbeats_in_real_time(adapter):
     v, a = start(adapter, mode="realtime", extra="[safety]\narm_after_healthy_s = 0.05\nstale_after_periods = 400\n")
     q = multiprocessing.Queue()
     flood = multiprocessing.Process(target=_flood, args=(a.port, 1.5, q))
-    v.realtime(4.0, events={1.0: lambda v: flood.start()})
+    # State at the adapter's 2 kHz: slower state is refused at arming (issue 13).
+    v.realtime(4.0, dt=5e-4, events={1.0: lambda v: flood.start()})
     garbage, foreign = q.get(timeout=10)
     flood.join(5)
     rc = end(v, a)
