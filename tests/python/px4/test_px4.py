@@ -36,11 +36,15 @@ class Adapter:
     def __init__(self, binary, tmp, domain, mode, reference=(-0.5, -0.5, 0.45), max_run_s=30.0, extra=""):
         config = os.path.join(tmp, "px4.toml")
         x, y, z = reference
+        # The stand-in publishes odometry at 1 kHz in real time (a Python peer cannot hold
+        # 2 kHz on a loaded machine), so the controller runs at that rate with the gains
+        # designed for it; the adapter refuses to arm a 2 kHz controller on 1 kHz state.
+        rate = 'sample_period = 0.001\ndesign = "discrete"\n' if mode == "realtime" else ""
         with open(config, "w") as f:
             f.write(
                 f"""[controller]
 reference = "inputs"
-[reference]
+{rate}[reference]
 x = {x}
 y = {y}
 z = {z}
