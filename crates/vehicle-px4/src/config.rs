@@ -1,6 +1,7 @@
 //! The `[px4]` section: which vehicle on which DDS domain, and the proof-of-life timing.
 
 use mac_adapter::config::AdapterConfigError;
+use mac_adapter::motors::MotorLayout;
 use serde::{Deserialize, Serialize};
 use std::net::IpAddr;
 
@@ -26,8 +27,9 @@ pub struct Px4Config {
     /// The proof of life stops once the control loop has not written a command for this long,
     /// s: a hung loop must let PX4's offboard-loss failsafe (COM_OF_LOSS_T) act.
     pub loop_alive_s: f64,
-    /// ActuatorMotors.control index of u1..u4 (a permutation onto PX4's motor order).
-    pub motor_order: [usize; 4],
+    /// The airframe's motor geometry (PX4's `CA_*` outputs): which ActuatorMotors control is
+    /// which rotor. Required in the file (`crate::file`): a wrong guess flips the vehicle.
+    pub layout: MotorLayout,
     /// Local addresses DDS may use (multicast, advertised locators); empty = all interfaces.
     pub only_networks: Vec<IpAddr>,
     /// A sample stamped further than this after the last one is not believed, s.
@@ -48,7 +50,7 @@ impl Default for Px4Config {
             component_id: 191,
             offboard_rate_hz: 10.0,
             loop_alive_s: 0.3,
-            motor_order: [0, 1, 2, 3],
+            layout: MotorLayout::Paper,
             only_networks: Vec::new(),
             max_time_jump_s: 1.0,
             rebase_after_samples: 5,
@@ -99,18 +101,6 @@ impl Px4Config {
                     "{a} must be in (0, 1] s: below PX4's COM_OF_LOSS_T, so a hung loop is noticed"
                 ),
             );
-        }
-        let m = self.motor_order;
-        for (i, &c) in m.iter().enumerate() {
-            if c >= crate::msgs::NUM_CONTROLS || m[..i].contains(&c) {
-                return err(
-                    "motor_order",
-                    format!(
-                        "{m:?} must be four different indices below {}",
-                        crate::msgs::NUM_CONTROLS
-                    ),
-                );
-            }
         }
         let j = self.max_time_jump_s;
         if !(j.is_finite() && j > 0.0) {
@@ -182,20 +172,6 @@ mod tests {
                 ..d()
             }),
             "px4.loop_alive_s"
-        );
-        assert_eq!(
-            field_of(Px4Config {
-                motor_order: [0, 1, 1, 3],
-                ..d()
-            }),
-            "px4.motor_order"
-        );
-        assert_eq!(
-            field_of(Px4Config {
-                motor_order: [0, 1, 2, 12],
-                ..d()
-            }),
-            "px4.motor_order"
         );
         assert_eq!(
             field_of(Px4Config {

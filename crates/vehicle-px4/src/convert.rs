@@ -7,6 +7,7 @@ use crate::msgs::{
     VELOCITY_FRAME_FRD, VELOCITY_FRAME_NED,
 };
 use mac_adapter::frames::{body_to_euler_rates, flip_quat, quat_to_euler, rotate};
+use mac_adapter::motors::{MotorConfig, MotorLayout, OutputRange};
 use mixing_adaptive::Measurements;
 
 /// Why an odometry sample cannot be used.
@@ -50,13 +51,45 @@ pub fn from_odometry(o: &VehicleOdometry) -> Result<Measurements, Unsupported> {
     })
 }
 
-/// PWM u1..u4 → ActuatorMotors.control: `u(i+1)` at `motor_order[i]`, every other control NaN
-/// (unused). Motors-off is NaN everywhere: PX4 stops (disarms) a motor on NaN.
-pub fn to_controls(pwm: &[f64; 4], armed: bool, motor_order: &[usize; 4]) -> [f32; NUM_CONTROLS] {
+/// The adapter's motor mapping as PX4 needs it: only the layout is ours to choose. PX4 takes
+/// ActuatorMotors.control as relative thrust in [0, 1] and does the rest itself: it applies
+/// its own thrust curve (THR_MDL_FAC) and maps 0..1 onto the output's minimum (the idle spin)
+/// and maximum (`FunctionMotors::updateValues` in PX4's mixer module). Applying a curve or an
+/// idle here as well would apply it twice.
+pub fn px4_motors(layout: MotorLayout) -> MotorConfig {
+    MotorConfig {
+        layout,
+        thrust_model_factor: 0.0,
+        idle: 0.0,
+        range: OutputRange::Unit,
+    }
+}
+
+/// Hover thrust fractions outside this range mean K is not the rotor's full thrust: PX4 would
+/// get near-idle (or near-full) commands for hover. Multirotors are built to hover at 20–70 %.
+pub const PLAUSIBLE_HOVER: std::ops::RangeInclusive<f64> = 0.1..=0.8;
+
+/// A warning when the controller's vehicle hovers at an implausible fraction of full thrust:
+/// PX4 takes u as relative thrust, so `controller.vehicle.k_thrust` must be the rotor's maximum
+/// thrust (N). The paper's Qball-X4 (K = 120 N) hovers at u = 0.029.
+pub fn implausible_hover(hover_u: f64) -> Option<String> {
+    (!PLAUSIBLE_HOVER.contains(&hover_u)).then(|| {
+        format!(
+            "hover needs u = {hover_u:.3} of each rotor's full thrust (m g / (4 K)); PX4 takes u as relative thrust, so controller.vehicle.k_thrust must be the rotor's maximum thrust in N (hover is usually {:.1}–{:.1})",
+            PLAUSIBLE_HOVER.start(),
+            PLAUSIBLE_HOVER.end()
+        )
+    })
+}
+
+/// PWM u1..u4 (each rotor's thrust as a fraction of K) → ActuatorMotors.control: the
+/// airframe's motors 1..4 at controls 0..3 ([`MotorConfig::to_target`] with [`px4_motors`]),
+/// every other control NaN (unused). Motors-off is NaN everywhere: PX4 stops a motor on NaN.
+pub fn to_controls(pwm: &[f64; 4], armed: bool, motors: &MotorConfig) -> [f32; NUM_CONTROLS] {
     let mut c = [f32::NAN; NUM_CONTROLS];
     if armed {
-        for (u, &i) in pwm.iter().zip(motor_order) {
-            c[i] = *u as f32;
+        for (c, t) in c.iter_mut().zip(motors.to_target(pwm, true)) {
+            *c = t as f32;
         }
     }
     c
@@ -150,12 +183,39 @@ mod tests {
     }
 
     #[test]
-    fn controls_follow_the_motor_order_and_nan_means_off() {
-        let c = to_controls(&[0.1, 0.2, 0.3, 0.4], true, &[3, 2, 1, 0]);
-        assert_eq!(&c[..4], &[0.4, 0.3, 0.2, 0.1]);
-        assert!(c[4..].iter().all(|x| x.is_nan()));
-        assert!(to_controls(&[0.1; 4], false, &[0, 1, 2, 3])
-            .iter()
-            .all(|x| x.is_nan()));
+    fn controls_follow_the_airframe_layout_and_nan_means_off() {
+        let u = [0.1, 0.2, 0.3, 0.4];
+        let paper = to_controls(&u, true, &px4_motors(MotorLayout::Paper));
+        assert_eq!(&paper[..4], &[0.1, 0.2, 0.3, 0.4]);
+        // PX4 quad +: motor 1 right (u4), 2 left (u3), 3 front (u2), 4 rear (u1).
+        let plus = to_controls(&u, true, &px4_motors(MotorLayout::Px4QuadPlus));
+        assert_eq!(&plus[..4], &[0.4, 0.3, 0.2, 0.1]);
+        assert!(plus[4..].iter().all(|x| x.is_nan()));
+        let off = to_controls(&u, false, &px4_motors(MotorLayout::Px4QuadPlus));
+        assert!(off.iter().all(|x| x.is_nan()));
+    }
+
+    #[test]
+    fn the_papers_thrust_constant_is_flagged_for_px4() {
+        let paper = mixing_adaptive::VehicleParams::default();
+        let w = implausible_hover(paper.hover_pwm()).expect("Qball-X4 hovers at 0.029");
+        assert!(w.contains("u = 0.029") && w.contains("k_thrust"), "{w}");
+        assert_eq!(implausible_hover(0.45), None);
+    }
+
+    #[test]
+    fn controls_are_relative_thrust_without_curve_or_idle() {
+        // Hover on the paper's vehicle is u = m g / (4 K); PX4 gets exactly that, in [0, 1]:
+        // no second thrust curve, no idle offset, a saturating command clamped to 1.
+        let x = px4_motors(MotorLayout::Px4QuadX);
+        let hover = to_controls(&[0.3; 4], true, &x);
+        assert!(
+            hover[..4].iter().all(|c| (c - 0.3).abs() < 1e-7),
+            "{hover:?}"
+        );
+        let full = to_controls(&[1.5, 1.5, 1.5, 1.5], true, &x);
+        assert_eq!(&full[..4], &[1.0; 4]);
+        let zero = to_controls(&[0.0; 4], true, &x);
+        assert_eq!(&zero[..4], &[0.0; 4]);
     }
 }

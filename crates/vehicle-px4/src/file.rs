@@ -4,6 +4,9 @@
 use crate::config::Px4Config;
 use mac_adapter::config::{parse_toml, AdapterConfig, AdapterConfigError};
 
+/// What `px4.layout` may be; there is no default, since a wrong guess flips the vehicle.
+const LAYOUTS: &str = "the airframe's motor geometry, \"px4_quad_x\" or \"px4_quad_plus\" (PX4's motor numbering), or \"paper\" (motors 1..4 = the paper's u1..u4)";
+
 fn err<T>(field: &str, message: &str) -> Result<T, AdapterConfigError> {
     Err(AdapterConfigError {
         field: field.into(),
@@ -21,6 +24,15 @@ pub fn parse(text: &str) -> Result<(AdapterConfig, Px4Config), AdapterConfigErro
         );
     }
     let px4: Px4Config = match table.remove("px4") {
+        Some(v) if v.get("motor_order").is_some() => {
+            return err(
+                "px4.motor_order",
+                &format!("was replaced by px4.layout ({LAYOUTS})"),
+            )
+        }
+        Some(v) if v.is_table() && v.get("layout").is_none() => {
+            return err("px4.layout", &format!("is required: {LAYOUTS}"))
+        }
         Some(v) => serde_path_to_error::deserialize(v).map_err(|e| {
             let path = e.path().to_string();
             AdapterConfigError {
@@ -60,7 +72,7 @@ pub fn parse(text: &str) -> Result<(AdapterConfig, Px4Config), AdapterConfigErro
 mod tests {
     use super::*;
 
-    const PX4: &str = "[px4]\ndomain_id = 7\nnamespace = \"uav1\"\n";
+    const PX4: &str = "[px4]\ndomain_id = 7\nnamespace = \"uav1\"\nlayout = \"px4_quad_x\"\n";
 
     #[test]
     fn both_parts_are_read() {
@@ -70,6 +82,7 @@ mod tests {
         .unwrap();
         assert_eq!(a.clock.max_run_s, Some(3.0));
         assert_eq!((p.domain_id, p.namespace.as_str()), (7, "uav1"));
+        assert_eq!(p.layout, mac_adapter::motors::MotorLayout::Px4QuadX);
     }
 
     #[test]
@@ -83,13 +96,19 @@ mod tests {
             )),
             "vehicle"
         );
+        let with_layout = |rest: &str| {
+            format!("[loop]\nmode = \"realtime\"\n[px4]\nlayout = \"px4_quad_plus\"\n{rest}")
+        };
+        assert_eq!(field(&with_layout("domain_id = 999\n")), "px4.domain_id");
+        assert_eq!(field(&with_layout("bogus = 1\n")), "px4.bogus");
         assert_eq!(
-            field("[loop]\nmode = \"realtime\"\n[px4]\ndomain_id = 999\n"),
-            "px4.domain_id"
+            field(&with_layout("motor_order = [0, 1, 2, 3]\n")),
+            "px4.motor_order"
         );
+        assert_eq!(field("[loop]\nmode = \"realtime\"\n[px4]\n"), "px4.layout");
         assert_eq!(
-            field("[loop]\nmode = \"realtime\"\n[px4]\nbogus = 1\n"),
-            "px4.bogus"
+            field(&with_layout("").replace("px4_quad_plus", "quad_h")),
+            "px4.layout"
         );
     }
 }

@@ -2,7 +2,7 @@
 //! [`mac_adapter::vehicle::Vehicle`].
 //!
 //! - state in from VehicleOdometry (stamped by `timestamp_sample`, reset by `reset_counter`);
-//! - PWM out as ActuatorMotors (NaN = motors off);
+//! - PWM out as ActuatorMotors in the airframe's motor order (`px4.layout`; NaN = motors off);
 //! - arming: VehicleCommand DO_SET_MODE (offboard), then COMPONENT_ARM_DISARM;
 //! - "armed" is the vehicle's own word in VehicleStatus: armed *and* in offboard. A disarm by
 //!   the vehicle or a switch out of offboard (RC, failsafe, GCS) reads as a vehicle disarm, and
@@ -10,13 +10,14 @@
 
 use crate::bridge::{Bridge, Outgoing};
 use crate::config::Px4Config;
-use crate::convert::{from_odometry, to_controls};
+use crate::convert::{from_odometry, px4_motors, to_controls};
 use crate::msgs::{
     VehicleCommand, VehicleOdometry, ARMING_STATE_ARMED, MODE_FLAG_CUSTOM_MODE_ENABLED,
     NAVIGATION_STATE_OFFBOARD, PX4_CUSTOM_MAIN_MODE_OFFBOARD, VEHICLE_CMD_COMPONENT_ARM_DISARM,
     VEHICLE_CMD_DO_SET_MODE,
 };
 use mac_adapter::clock::now_ns;
+use mac_adapter::motors::MotorConfig;
 use mac_adapter::sample_clock::{SampleClock, Verdict};
 use mac_adapter::vehicle::{LinkStats, ReadMode, ReadOutcome, Sample, Vehicle, VehicleError};
 use std::sync::atomic::Ordering;
@@ -34,6 +35,7 @@ enum Judged {
 
 pub struct Px4Vehicle {
     cfg: Px4Config,
+    motors: MotorConfig,
     bridge: Option<Bridge>,
     clock: SampleClock,
     /// Our own disarm request holds "not armed" until we ask to arm again (the vehicle's status
@@ -58,6 +60,7 @@ impl Px4Vehicle {
         })?;
         Ok(Px4Vehicle {
             cfg: cfg.clone(),
+            motors: px4_motors(cfg.layout),
             bridge: None,
             clock: SampleClock::new(cfg.max_time_jump_s, cfg.rebase_after_samples),
             disarm_requested: false,
@@ -197,7 +200,7 @@ impl Vehicle for Px4Vehicle {
         pwm: &[f64; 4],
         armed: bool,
     ) -> Result<(), VehicleError> {
-        let control = to_controls(pwm, armed, &self.cfg.motor_order);
+        let control = to_controls(pwm, armed, &self.motors);
         let timestamp_sample = self.answer_time_usec;
         let out = Outgoing::Motors {
             control,

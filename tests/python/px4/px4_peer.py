@@ -4,7 +4,8 @@ speaking what PX4's uXRCE-DDS bridge speaks, and the rigid-body quadrotor of the
 
 What it does of PX4's offboard logic: it switches to offboard (DO_SET_MODE 1/6) only while the
 proof of life (OffboardControlMode with direct_actuator) is fresh; it arms on
-COMPONENT_ARM_DISARM; ActuatorMotors drive the rotors only while armed in offboard (NaN = off);
+COMPONENT_ARM_DISARM; ActuatorMotors drive the rotors only while armed in offboard (NaN = off),
+numbered as PX4's quad "+" airframe numbers them and taken as relative thrust (THR_MDL_FAC = 0);
 and its offboard-loss failsafe (COM_OF_LOSS_T = 0.5 s here) leaves offboard and, having no
 position controller of its own, cuts the motors and disarms. Commands for another system id
 are ignored, as PX4 does."""
@@ -34,6 +35,10 @@ import px4_types as px  # noqa: E402
 from peer import Body, rotate  # noqa: E402  (the MAVLink peer's plant)
 
 OFFBOARD_LOSS_S = 0.5
+# PX4's quad "+" geometry (ROMFS airframe "quad_plus"): motor 1 right, 2 left, 3 front, 4 rear.
+# The plant's rotors are aft, fore, left (port), right (starboard): rotor i is motor
+# PLUS_MOTOR_OF_ROTOR[i] (0-based).
+PLUS_MOTOR_OF_ROTOR = (3, 2, 1, 0)
 XCDR1 = Policy.DataRepresentation(use_cdrv0_representation=True)
 # PX4's bridge: writers best effort, transient local, keep last; readers best effort, volatile.
 OUT_QOS = Qos(Policy.Reliability.BestEffort, Policy.Durability.TransientLocal, Policy.History.KeepLast(1), XCDR1)
@@ -168,7 +173,8 @@ class Px4Peer:
     # --- physics ----------------------------------------------------------------------------
     def advance(self, dt):
         on = self.armed_offboard()
-        u = [0.0 if math.isnan(c) else c for c in self.controls] if on else [0.0] * 4
+        motors = [0.0 if math.isnan(c) else min(max(c, 0.0), 1.0) for c in self.controls]
+        u = [motors[i] for i in PLUS_MOTOR_OF_ROTOR] if on else [0.0] * 4
         self.running |= on and any(c > 0.0 for c in u)
         if self.running:
             for _ in range(2):

@@ -33,7 +33,8 @@ def px4_bin():
 
 
 class Adapter:
-    def __init__(self, binary, tmp, domain, mode, reference=(-0.5, -0.5, 0.45), max_run_s=30.0, extra=""):
+    def __init__(self, binary, tmp, domain, mode, reference=(-0.5, -0.5, 0.45), max_run_s=30.0, extra="",
+                 layout="px4_quad_plus"):
         config = os.path.join(tmp, "px4.toml")
         x, y, z = reference
         # The stand-in publishes odometry at 1 kHz in real time (a Python peer cannot hold
@@ -58,6 +59,7 @@ lock_memory = false
 stale_after_periods = 1000
 [px4]
 domain_id = {domain}
+layout = "{layout}"
 only_networks = ["127.0.0.1"]
 {extra}
 """
@@ -148,6 +150,17 @@ def test_a_step_flies_over_dds_in_lockstep(fly):
     # It moved: 0.3 m in x, 0.1 m or more in z.
     x1, _, z1 = [p for t, p in v.trace if t >= 1.0][0]
     assert x1 > -0.3 and -z1 < 0.5, (x1, z1)
+
+
+def test_the_paper_motor_numbering_on_a_quad_plus_airframe_does_not_fly(fly):
+    # The stand-in is a quad "+" airframe. Told "paper", the adapter puts the pitch pair's
+    # commands on the roll pair and reverses yaw: the vehicle tips over and the envelope's
+    # failsafe stops it. The step test above flies only because the layout is right.
+    v, a, _ = fly("lockstep", layout="paper", start=(-0.2, -0.5), reference=(-0.5, -0.5, 0.6))
+    v.lockstep(4.0, events={3.5: lambda v: a.send_signal()}, stop_when=a.exited, wall_limit=60.0)
+    a.finish()
+    assert a.count("failsafes") >= 1, a.out
+    assert a.count("envelope violations") >= 1, a.out
 
 
 def test_the_vehicle_failsafe_cuts_the_motors_when_the_adapter_is_killed(fly):

@@ -29,6 +29,9 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    if let Some(w) = vehicle_px4::convert::implausible_hover(cfg.controller.vehicle.hover_pwm()) {
+        eprintln!("mac-px4: warning: {w}");
+    }
     if let Some(log) = args.option {
         cfg.log.path = Some(PathBuf::from(log));
     }
