@@ -11,7 +11,7 @@ use crate::envelope::{self, Violation};
 use crate::flight_log::{FlightLog, LogRecord};
 use crate::pacing::{Deadlines, Lockstep, Pacer};
 use crate::safety::{Action, Event, Input, Mode, Output, Safety, State};
-use crate::state_rate::{refusal_message, StateRate};
+use crate::state_rate::{refusal_message, SlowStream, StateRate};
 use crate::stats::LoopStats;
 use crate::vehicle::{
     Command, Hardware, OperatorCommand, ReadMode, ReadOutcome, Vehicle, VehicleError,
@@ -114,6 +114,10 @@ pub struct FlightLoop<'a, V> {
     flight: u64,
     /// The fresh-state period measured before arming, and the one found too slow to arm on.
     state_rate: StateRate,
+    /// While waiting: a stream too slow to ever become healthy, i.e. with every interval
+    /// longer than `stale_limit_us` (the staleness limit, `stale_after_periods` + 1 periods).
+    slow_stream: SlowStream,
+    stale_limit_us: u64,
     refused_state_period: Option<f64>,
 }
 
@@ -180,6 +184,8 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
             bad: 0,
             flight: 0,
             state_rate: StateRate::default(),
+            slow_stream: SlowStream::default(),
+            stale_limit_us: ((cfg.safety.stale_after_periods as f64 + 1.0) * ts * 1e6) as u64,
             refused_state_period: None,
         })
     }
@@ -270,6 +276,8 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
                     if matches!(self.safety.mode(), Mode::Waiting | Mode::Arming) {
                         let produced = self.hw.stats().clock.fresh;
                         self.state_rate.sample(s.time_usec, produced);
+                        self.slow_stream
+                            .sample(s.time_usec, produced, self.stale_limit_us);
                     }
                     r.fresh_valid = true;
                 }
@@ -312,6 +320,18 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
         let stale = out.stale_periods > self.cfg.safety.stale_after_periods || r.timed_out;
         if stale || !matches!(out.mode, Mode::Waiting | Mode::Arming) {
             self.state_rate = StateRate::default();
+        }
+        if !matches!(out.mode, Mode::Waiting | Mode::Arming) {
+            self.slow_stream = SlowStream::default();
+        } else if let Some(p) = self.slow_stream.steady_period() {
+            // Too slow to ever be healthy, so no arm request would come: stop and say why.
+            self.refused_state_period = Some(p);
+            self.safety.arm_refusals += 1;
+            return Ok(Output {
+                arm_request: None,
+                action: Action::MotorsOff,
+                ..out
+            });
         }
         if out.arm_request == Some(true) {
             // Never arm on state slower than the controller: the loop stops with the reason.

@@ -11,6 +11,9 @@
 //! mean is exact to well under 1 %; the tolerance (`TOLERANCE`, 10 %) is for lost frames,
 //! which lengthen the mean interval: one sample in eleven may be lost before a stream at the
 //! controller's rate is refused. A stream at 1/k of the rate (k ≥ 2) is ≥ 100 % slow.
+//!
+//! A stream slower than the staleness limit itself is never healthy, so it is caught before
+//! that, while waiting: [`SlowStream`].
 
 /// Fraction by which the measured state period may exceed the controller's.
 pub const TOLERANCE: f64 = 0.10;
@@ -57,6 +60,55 @@ impl StateRate {
     /// `Some(period)` when the measured state period is too long for a controller at `ts`.
     pub fn too_slow_for(&self, ts: f64) -> Option<f64> {
         self.period().filter(|p| *p > ts * (1.0 + TOLERANCE))
+    }
+}
+
+/// Consecutive slow intervals that make a stream steadily too slow to ever become healthy.
+pub const STEADY_INTERVALS: u64 = 10;
+
+/// A stream that is alive but steadily slower than the staleness limit: every interval between
+/// its samples is longer than the loop tolerates, so it never becomes healthy and
+/// [`StateRate`] (measured over the healthy stream) never sees it. Without this the adapter
+/// would wait for ever without a word. One long gap (a vehicle still booting) followed by a
+/// fast stream is not steady: the run of slow intervals starts again after any fast one.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SlowStream {
+    last: Option<u64>,
+    /// The vehicle's count of accepted samples at the last one taken (as for [`StateRate`]).
+    produced: u64,
+    run: u64,
+    run_us: u64,
+}
+
+impl SlowStream {
+    /// Takes a fresh sample's vehicle time (µs) and the vehicle's running count of accepted
+    /// samples; `limit_us` is the longest interval the loop tolerates without going stale.
+    /// Samples the loop skipped (two in one period) count, so a stall of the loop does not
+    /// make the stream look slower than it is.
+    pub fn sample(&mut self, time_usec: u64, produced: u64, limit_us: u64) {
+        match self.last {
+            Some(last) if time_usec > last => {
+                let d = time_usec - last;
+                let n = produced.saturating_sub(self.produced).max(1);
+                if d > limit_us * n {
+                    self.run += n;
+                    self.run_us += d;
+                } else {
+                    (self.run, self.run_us) = (0, 0);
+                }
+            }
+            Some(last) if time_usec == last => return,
+            // First sample, or the vehicle clock went back: start again.
+            _ => (self.run, self.run_us) = (0, 0),
+        }
+        self.last = Some(time_usec);
+        self.produced = produced;
+    }
+
+    /// The mean period (s) of the last [`STEADY_INTERVALS`] intervals or more, once all of
+    /// them were slow.
+    pub fn steady_period(&self) -> Option<f64> {
+        (self.run >= STEADY_INTERVALS).then(|| self.run_us as f64 * 1e-6 / self.run as f64)
     }
 }
 
@@ -124,6 +176,29 @@ mod tests {
         (0..100u64).for_each(|i| r.sample(1000 * i, 2 * i + 1));
         assert!((r.period().unwrap() - 0.0005).abs() < 1e-12);
         assert_eq!(r.too_slow_for(0.0005), None);
+    }
+
+    #[test]
+    fn a_steadily_slow_stream_is_seen_a_boot_gap_is_not() {
+        // 50 Hz against a 10.5 ms limit: slow from the second interval on.
+        let mut s = SlowStream::default();
+        (0..=STEADY_INTERVALS).for_each(|i| s.sample(1_000_000 + 20_000 * i, 0, 10_500));
+        assert!((s.steady_period().unwrap() - 0.02).abs() < 1e-12);
+        // The same stream with a sample the loop skipped (the vehicle counted it): same period.
+        let mut s = SlowStream::default();
+        let taken = (0..=STEADY_INTERVALS + 1).filter(|&i| i != 4);
+        taken.for_each(|i| s.sample(1_000_000 + 20_000 * i, i + 1, 10_500));
+        assert!((s.steady_period().unwrap() - 0.02).abs() < 1e-12);
+        // One second of silence, then 2 kHz: one slow interval, then the run is broken.
+        let mut s = SlowStream::default();
+        s.sample(0, 0, 10_500);
+        (0..100u64).for_each(|i| s.sample(1_000_000 + 500 * i, 0, 10_500));
+        assert_eq!(s.steady_period(), None);
+        // A clock that goes back starts the count again.
+        let mut s = SlowStream::default();
+        (0..STEADY_INTERVALS).for_each(|i| s.sample(1_000_000 + 20_000 * i, 0, 10_500));
+        (0..5u64).for_each(|i| s.sample(20_000 * i, 0, 10_500));
+        assert_eq!(s.steady_period(), None);
     }
 
     #[test]
