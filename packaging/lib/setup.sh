@@ -1,11 +1,12 @@
 # Shared set-up steps for the project's commands (sourced, not run).
 
 # Debian packages the build needs: libclang for the `fmi` crate's bindings, mingw-w64 for the
-# win64 FMU binaries; and the tests: wine to run a Windows importer on them.
+# win64 FMU binaries; and the tests: wine to run a Windows importer on them (`wine`, the
+# command, is its own package; wine64 only recommends it).
 ensure_debian_packages() {
     local missing=()
     local pkg
-    for pkg in libclang-dev mingw-w64 wine64 "$@"; do
+    for pkg in libclang-dev mingw-w64 wine wine64 "$@"; do
         dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")
     done
     if [ ${#missing[@]} -gt 0 ]; then

@@ -8,64 +8,87 @@ mod common;
 
 use common::*;
 use mac_adapter::config::{Clocking, PlantBackendKind};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
-/// dist/QuadrotorPlant.fmu if packaging/build_fmus.sh made it; otherwise the test builds the
-/// FMU libraries (release, as build_fmus.sh does) and packages them into a temporary directory.
+/// dist/QuadrotorPlant.fmu if packaging/build_fmus.sh made it; otherwise the one
+/// [`package_plant_fmu`] makes.
 fn plant_fmu() -> PathBuf {
     static FMU: OnceLock<PathBuf> = OnceLock::new();
     FMU.get_or_init(|| {
-        let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
-        let dist = root.join("dist/QuadrotorPlant.fmu");
+        let dist = workspace_root().join("dist/QuadrotorPlant.fmu");
         if dist.exists() {
-            return dist;
-        }
-        // `cargo test` holds the lock of its own profile's build directory while tests run:
-        // a debug test builds release in the same target directory (shared, mostly built);
-        // a release test needs a target directory of its own.
-        let target = std::env::var_os("CARGO_TARGET_DIR")
-            .map(PathBuf::from)
-            .unwrap_or_else(|| root.join("target"));
-        let target = if cfg!(debug_assertions) {
-            target
+            dist
         } else {
-            target.join("adapter-fmu-test")
-        };
-        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-        let status = Command::new(&cargo)
-            .args([
-                "build",
-                "--release",
-                "-p",
-                "fmu-controller",
-                "-p",
-                "fmu-plant",
-                "-p",
-                "packager",
-            ])
-            .arg("--target-dir")
-            .arg(&target)
-            .current_dir(&root)
-            .status()
-            .expect("cannot run cargo to build the plant FMU");
-        assert!(status.success(), "building the plant FMU failed: {status}");
-        let out = temp_dir("fmu-dist");
-        let status = Command::new(target.join("release/package-fmus"))
-            .arg("--target-dir")
-            .arg(target.join("release"))
-            // Only what this test flies: the win64 cross build needs mingw-w64.
-            .args(["--platforms", "linux64"])
-            .arg("--out")
-            .arg(&out)
-            .current_dir(&root)
-            .status()
-            .expect("cannot run package-fmus");
-        assert!(status.success(), "packaging the plant FMU failed: {status}");
-        out.join("QuadrotorPlant.fmu")
+            package_plant_fmu(&temp_dir("fmu-dist"))
+        }
     })
     .clone()
+}
+
+fn workspace_root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// What a machine without dist/ does: build the FMU libraries (release, as build_fmus.sh does)
+/// and package them into `out`. The packager packages every model description, so every FMU
+/// library is built, not only the plant's.
+fn package_plant_fmu(out: &Path) -> PathBuf {
+    let root = workspace_root();
+    // `cargo test` holds the lock of its own profile's build directory while tests run:
+    // a debug test builds release in the same target directory (shared, mostly built);
+    // a release test needs a target directory of its own.
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join("target"));
+    let target = if cfg!(debug_assertions) {
+        target
+    } else {
+        target.join("adapter-fmu-test")
+    };
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let status = Command::new(&cargo)
+        .args(["build", "--release"])
+        .args(["-p", "fmu-controller", "-p", "fmu-plant", "-p", "fmu-wind"])
+        .args(["-p", "packager"])
+        .arg("--target-dir")
+        .arg(&target)
+        .current_dir(&root)
+        .status()
+        .expect("cannot run cargo to build the FMU libraries");
+    assert!(
+        status.success(),
+        "building the FMU libraries failed: {status}"
+    );
+    let status = Command::new(target.join("release/package-fmus"))
+        .arg("--target-dir")
+        .arg(target.join("release"))
+        // Only what this test flies: the win64 cross build needs mingw-w64.
+        .args(["--platforms", "linux64"])
+        .arg("--out")
+        .arg(out)
+        .current_dir(&root)
+        .status()
+        .expect("cannot run package-fmus");
+    assert!(status.success(), "packaging the FMUs failed: {status}");
+    out.join("QuadrotorPlant.fmu")
+}
+
+#[test]
+fn without_dist_the_test_packages_the_plant_fmu_itself() {
+    // The test command always builds dist/ first, so this path is exercised here on purpose.
+    let out = temp_dir("fmu-fallback");
+    let fmu = package_plant_fmu(&out);
+    let mut archive = zip::ZipArchive::new(std::fs::File::open(&fmu).unwrap()).unwrap();
+    for entry in ["modelDescription.xml", "binaries/linux64/QuadrotorPlant.so"] {
+        assert!(
+            archive.by_name(entry).is_ok(),
+            "{} lacks {entry}",
+            fmu.display()
+        );
+    }
+    std::fs::remove_dir_all(&out).ok();
 }
 
 fn flight_log(backend: PlantBackendKind, name: &str) -> (Log, u64) {
