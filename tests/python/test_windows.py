@@ -1,7 +1,8 @@
 """The win64 binaries are tested, not only built: the native Rust master, cross-compiled for
 Windows, runs the paper's closed loop from the SSP on the win64 DLLs under wine, and flies what
-the linux64 binaries fly. Also: every FMU ships both platforms, and the DLLs import only DLLs that
-every Windows has (libgcc and libwinpthread are linked in, not imported)."""
+the linux64 binaries fly; it also runs the cross-check bundle's win64 folders, and their results
+pass the checker against the references. Also: every FMU ships both platforms, and the DLLs
+import only DLLs that every Windows has (libgcc and libwinpthread are linked in, not imported)."""
 
 import os
 import shutil
@@ -11,7 +12,7 @@ import zipfile
 import numpy as np
 import pytest
 
-from conftest import ALL_FMUS, CONTROLLER_FMU, NATIVE_BIN, PLANT_FMU, ROOT, SSP
+from conftest import ALL_FMUS, CONTROLLER_FMU, DIST, NATIVE_BIN, PLANT_FMU, ROOT, SSP
 
 WINDOWS_MASTER = os.path.join(ROOT, "target", "x86_64-pc-windows-gnu", "release", "cosim-native.exe")
 STUB_SOURCE = os.path.join(ROOT, "tests", "windows", "bcryptprimitives_stub.c")
@@ -60,20 +61,37 @@ def read_csv(path):
     return header, np.loadtxt(path, delimiter=",", skiprows=1)
 
 
-def test_the_win64_binaries_fly_the_paper_closed_loop_under_wine_like_linux64(tmp_path):
+def windows_path(path):
+    """wine's Z: drive is the Linux root."""
+    return "Z:" + str(path).replace("/", "\\")
+
+
+@pytest.fixture(scope="module")
+def wine(tmp_path_factory):
+    """A directory holding the Windows master, and a function that runs it there under wine."""
     assert os.path.isfile(WINDOWS_MASTER), f"{WINDOWS_MASTER} is missing: packaging/run_all_tests.sh builds it"
-    run_dir = tmp_path / "win"
+    root = tmp_path_factory.mktemp("wine")
+    run_dir = root / "win"
     run_dir.mkdir()
     shutil.copy(WINDOWS_MASTER, run_dir)
     # wine 8.0 has no bcryptprimitives.dll; Rust's std imports ProcessPrng from it. The stub goes
     # beside the executable, where the loader finds it for the exe and for the FMU DLLs.
     subprocess.run(["x86_64-w64-mingw32-gcc", "-O2", "-shared", "-o", str(run_dir / "bcryptprimitives.dll"),
                     STUB_SOURCE, "-ladvapi32"], check=True)
-    env = dict(os.environ, WINEPREFIX=str(tmp_path / "prefix"), WINEDEBUG="-all", WINEDLLOVERRIDES="mscoree,mshtml=")
+    env = dict(os.environ, WINEPREFIX=str(root / "prefix"), WINEDEBUG="-all", WINEDLLOVERRIDES="mscoree,mshtml=")
+
+    def run(*args):
+        return subprocess.run(["wine", str(run_dir / "cosim-native.exe"), *args],
+                              capture_output=True, text=True, env=env, timeout=300)
+
+    run.dir = run_dir
+    return run
+
+
+def test_the_win64_binaries_fly_the_paper_closed_loop_under_wine_like_linux64(wine, tmp_path):
+    run_dir = wine.dir
     win_csv = run_dir / "flight.csv"
-    p = subprocess.run(["wine", str(run_dir / "cosim-native.exe"), "--ssp", "Z:" + SSP.replace("/", "\\"),
-                        "--out", "Z:" + str(win_csv).replace("/", "\\")],
-                       capture_output=True, text=True, env=env, timeout=300)
+    p = wine("--ssp", windows_path(SSP), "--out", windows_path(win_csv))
     assert p.returncode == 0, p.stdout + p.stderr
     assert "93000 steps" in p.stdout, p.stdout
     linux_csv = tmp_path / "linux.csv"
@@ -91,3 +109,24 @@ def test_the_win64_binaries_fly_the_paper_closed_loop_under_wine_like_linux64(tm
     # The same flight: the square was flown (the comparison is not of constants).
     x = lh.index("x")
     assert np.ptp(w[:, x]) > 0.9
+
+
+@pytest.mark.parametrize("model", ["QuadrotorPlant", "MixingAdaptiveController"])
+def test_the_win64_folders_of_the_cross_check_bundle_pass_under_wine(wine, model, tmp_path):
+    from cosim import crosscheck
+    from fmpy.util import read_ref_opt_file
+
+    d = os.path.join(DIST, "cross-check", "fmus", "2.0", "cs", "win64", "mixing-adaptive", "0.1.0", model)
+    assert os.path.isdir(d), f"{d} is missing: packaging/build_cross_check.sh writes it"
+    opts = read_ref_opt_file(os.path.join(d, f"{model}_ref.opt"))
+    out = tmp_path / "win64.csv"
+    p = wine("--fmu", windows_path(os.path.join(d, f"{model}.fmu")), "--inputs", windows_path(os.path.join(d, f"{model}_in.csv")),
+             "--step", repr(opts["StepSize"]), "--stop-time", repr(opts["StopTime"]), "--out", windows_path(out))
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert crosscheck.check(str(out), d) == []
+    # And closer than the band: the linux64 reference to 1e-6 of each signal's scale (libm).
+    rh, ref = read_csv(os.path.join(d, f"{model}_ref.csv"))
+    wh, win = read_csv(out)
+    assert wh == rh and win.shape == ref.shape
+    for i, name in enumerate(rh[1:], start=1):
+        assert relative_difference(win[:, i], ref[:, i]) <= 1e-6, name
