@@ -9,8 +9,9 @@
 
 use crate::config::Px4Config;
 use crate::msgs::{
-    type_names, ActuatorMotors, OffboardControlMode, VehicleCommand, VehicleOdometry,
-    VehicleStatusHead, NUM_CONTROLS,
+    type_names, ActuatorMotors, OffboardControlMode, VehicleCommand, VehicleCommandAck,
+    VehicleOdometry, VehicleStatusHead, NUM_CONTROLS, VEHICLE_CMD_COMPONENT_ARM_DISARM,
+    VEHICLE_CMD_DO_SET_MODE,
 };
 use crate::topics::{reader_qos, writer_qos, TopicNames};
 use mac_adapter::clock::now_ns;
@@ -42,6 +43,33 @@ const QUEUE: usize = 64;
 const WAKE: Token = Token(0);
 const ODOMETRY: Token = Token(1);
 const STATUS: Token = Token(2);
+const ACKS: [Token; 2] = [Token(3), Token(4)];
+
+/// The last answer to one of our arming commands, in one atomic word so the loop never sees a
+/// command of one ack with the result of another: a sequence number (bits 32..), the command
+/// (bits 8..24) and the result (bits 0..8). Sequence 0 = none yet.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ArmingAck {
+    pub seq: u32,
+    pub command: u32,
+    pub result: u8,
+}
+
+impl ArmingAck {
+    fn pack(self) -> u64 {
+        (u64::from(self.seq) << 32)
+            | (u64::from(self.command & 0xFFFF) << 8)
+            | u64::from(self.result)
+    }
+
+    pub fn unpack(word: u64) -> ArmingAck {
+        ArmingAck {
+            seq: (word >> 32) as u32,
+            command: ((word >> 8) & 0xFFFF) as u32,
+            result: word as u8,
+        }
+    }
+}
 
 /// State shared between the loop and the DDS thread (atomics only).
 #[derive(Default)]
@@ -64,6 +92,11 @@ pub struct Shared {
     /// Commands the loop could not queue (queue full).
     pub commands_dropped: AtomicU64,
     pub proof_of_life_sent: AtomicU64,
+    /// [`ArmingAck`] packed: the latest ack of DO_SET_MODE or COMPONENT_ARM_DISARM addressed
+    /// to our ids.
+    pub arming_ack: AtomicU64,
+    /// Acks of any command addressed to another system or component (not ours, not counted).
+    pub foreign_acks: AtomicU64,
 }
 
 /// The loop's end of the bridge.
@@ -139,6 +172,7 @@ type Writer<T> = DataWriter<T, CDRSerializerAdapter<T>>;
 struct Endpoints {
     odometry: Reader<VehicleOdometry>,
     status: Reader<VehicleStatusHead>,
+    acks: [Reader<VehicleCommandAck>; 2],
     offboard: Writer<OffboardControlMode>,
     motors: Writer<ActuatorMotors>,
     command: Writer<VehicleCommand>,
@@ -191,6 +225,19 @@ impl Endpoints {
                 Some(reader_qos(4)),
             )
             .map_err(|e| dds_error("status reader", e))?;
+        let mut acks = Vec::with_capacity(2);
+        for name in &names.vehicle_command_ack {
+            let reader = subscriber
+                .create_datareader_no_key_cdr::<VehicleCommandAck>(
+                    &topic(name, type_names::VEHICLE_COMMAND_ACK)?,
+                    Some(reader_qos(8)),
+                )
+                .map_err(|e| dds_error("vehicle_command_ack reader", e))?;
+            acks.push(reader);
+        }
+        let acks: [Reader<VehicleCommandAck>; 2] = acks
+            .try_into()
+            .map_err(|_| dds_error("vehicle_command_ack readers", "not two"))?;
         let offboard = publisher
             .create_datawriter_no_key_cdr::<OffboardControlMode>(
                 &topic(
@@ -217,6 +264,7 @@ impl Endpoints {
         let mut ends = Endpoints {
             odometry,
             status,
+            acks,
             offboard,
             motors,
             command,
@@ -226,6 +274,10 @@ impl Endpoints {
             .register(&mut ends.odometry, ODOMETRY, Interest::READABLE)?;
         poll.registry()
             .register(&mut ends.status, STATUS, Interest::READABLE)?;
+        for (reader, token) in ends.acks.iter_mut().zip(ACKS) {
+            poll.registry()
+                .register(reader, token, Interest::READABLE)?;
+        }
         Ok((ends, poll, waker))
     }
 
@@ -278,6 +330,7 @@ impl Endpoints {
                     }
                 }
             }
+            self.take_acks(cfg, sh);
             while let Ok(out) = cmd_rx.pop() {
                 self.write(sh, out);
             }
@@ -299,6 +352,45 @@ impl Endpoints {
                 next_proof += period_ns;
                 if next_proof <= now {
                     next_proof = now + period_ns;
+                }
+            }
+        }
+    }
+
+    /// Acks of our arming commands go to the loop ([`ArmingAck`]); an ack for anybody else is
+    /// only counted (a GCS's arm being refused says nothing about ours).
+    fn take_acks(&mut self, cfg: &Px4Config, sh: &Shared) {
+        for reader in &mut self.acks {
+            loop {
+                match reader.take_next_sample() {
+                    Ok(Some(s)) => {
+                        let a = s.into_value();
+                        let ours = a.target_system == cfg.system_id
+                            && a.target_component == u16::from(cfg.component_id);
+                        if !ours {
+                            sh.foreign_acks.fetch_add(1, Ordering::Relaxed);
+                            continue;
+                        }
+                        if a.command == VEHICLE_CMD_COMPONENT_ARM_DISARM
+                            || a.command == VEHICLE_CMD_DO_SET_MODE
+                        {
+                            let seq = ArmingAck::unpack(sh.arming_ack.load(Ordering::Relaxed))
+                                .seq
+                                .wrapping_add(1)
+                                .max(1);
+                            let ack = ArmingAck {
+                                seq,
+                                command: a.command,
+                                result: a.result,
+                            };
+                            sh.arming_ack.store(ack.pack(), Ordering::Release);
+                        }
+                    }
+                    Ok(None) => break,
+                    Err(_) => {
+                        sh.corrupt.fetch_add(1, Ordering::Relaxed);
+                        break;
+                    }
                 }
             }
         }
@@ -333,4 +425,20 @@ impl Endpoints {
 fn count(sh: &Shared, ok: bool) {
     let c = if ok { &sh.sent } else { &sh.send_errors };
     c.fetch_add(1, Ordering::Relaxed);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_arming_ack_survives_its_packing() {
+        let a = ArmingAck {
+            seq: u32::MAX,
+            command: VEHICLE_CMD_COMPONENT_ARM_DISARM,
+            result: 4,
+        };
+        assert_eq!(ArmingAck::unpack(a.pack()), a);
+        assert_eq!(ArmingAck::unpack(0).seq, 0);
+    }
 }

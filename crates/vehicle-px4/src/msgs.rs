@@ -31,6 +31,10 @@ pub const VEHICLE_CMD_COMPONENT_ARM_DISARM: u32 = 400;
 pub const MODE_FLAG_CUSTOM_MODE_ENABLED: f32 = 1.0;
 pub const PX4_CUSTOM_MAIN_MODE_OFFBOARD: f32 = 6.0;
 
+/// `VehicleCommandAck.result` values (MAVLink's MAV_RESULT numbers) that are not a refusal.
+pub const VEHICLE_CMD_RESULT_ACCEPTED: u8 = 0;
+pub const VEHICLE_CMD_RESULT_IN_PROGRESS: u8 = 5;
+
 /// ActuatorMotors.NUM_CONTROLS.
 pub const NUM_CONTROLS: usize = 12;
 
@@ -76,6 +80,21 @@ pub struct VehicleCommand {
     pub from_external: bool,
 }
 
+/// msg/VehicleCommandAck.msg (complete): MESSAGE_VERSION 0 up to PX4 v1.17, 1 on main (the
+/// same fields; only the topic name differs, see [`crate::topics`]). PX4 addresses the ack to
+/// the command's source: `target_system`/`target_component` are our ids.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct VehicleCommandAck {
+    pub timestamp: u64,
+    pub command: u32,
+    pub result: u8,
+    pub result_param1: u8,
+    pub result_param2: i32,
+    pub target_system: u8,
+    pub target_component: u16,
+    pub from_external: bool,
+}
+
 /// msg/VehicleOdometry.msg, MESSAGE_VERSION 0 (complete).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct VehicleOdometry {
@@ -114,6 +133,7 @@ pub mod type_names {
     pub const OFFBOARD_CONTROL_MODE: &str = "px4_msgs::msg::dds_::OffboardControlMode_";
     pub const ACTUATOR_MOTORS: &str = "px4_msgs::msg::dds_::ActuatorMotors_";
     pub const VEHICLE_COMMAND: &str = "px4_msgs::msg::dds_::VehicleCommand_";
+    pub const VEHICLE_COMMAND_ACK: &str = "px4_msgs::msg::dds_::VehicleCommandAck_";
     pub const VEHICLE_ODOMETRY: &str = "px4_msgs::msg::dds_::VehicleOdometry_";
     pub const VEHICLE_STATUS: &str = "px4_msgs::msg::dds_::VehicleStatus_";
 }
@@ -187,6 +207,23 @@ mod tests {
         assert_eq!(&b[44..48], &400u32.to_le_bytes());
         assert_eq!(&b[48..51], &[7, 8, 9]);
         assert_eq!(&b[52..56], &[2, 1, 3, 1]);
+    }
+
+    #[test]
+    fn vehicle_command_ack_decodes_from_hand_laid_bytes() {
+        let mut b = vec![0u8; 25];
+        b[8..12].copy_from_slice(&400u32.to_le_bytes());
+        b[12] = 1; // result: temporarily rejected
+        b[13] = 7; // result_param1
+        b[16..20].copy_from_slice(&(-3i32).to_le_bytes()); // after a 2-byte pad
+        b[20] = 1; // target_system
+        b[22..24].copy_from_slice(&191u16.to_le_bytes()); // after a 1-byte pad
+        b[24] = 1;
+        let a: VehicleCommandAck = decode(&b);
+        assert_eq!((a.command, a.result, a.result_param1), (400, 1, 7));
+        assert_eq!(a.result_param2, -3);
+        assert_eq!((a.target_system, a.target_component), (1, 191));
+        assert!(a.from_external);
     }
 
     #[test]

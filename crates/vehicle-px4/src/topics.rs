@@ -12,7 +12,7 @@
 use rustdds::policy::{Durability, History, Reliability};
 use rustdds::{QosPolicies, QosPolicyBuilder};
 
-/// The five topics of the backend, for one vehicle.
+/// The topics of the backend, for one vehicle.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct TopicNames {
     pub offboard_control_mode: String,
@@ -20,6 +20,9 @@ pub struct TopicNames {
     pub vehicle_command: String,
     pub vehicle_odometry: String,
     pub vehicle_status: String,
+    /// VehicleCommandAck under both of its names: `vehicle_command_ack` (MESSAGE_VERSION 0, up
+    /// to PX4 v1.17) and `vehicle_command_ack_v1` (main). A PX4 publishes one of them.
+    pub vehicle_command_ack: [String; 2],
 }
 
 fn name(namespace: &str, direction: &str, topic: &str, version: u32) -> String {
@@ -44,6 +47,7 @@ impl TopicNames {
             vehicle_command: name(namespace, "in", "vehicle_command", 0),
             vehicle_odometry: name(namespace, "out", "vehicle_odometry", 0),
             vehicle_status: name(namespace, "out", "vehicle_status", vehicle_status_version),
+            vehicle_command_ack: [0, 1].map(|v| name(namespace, "out", "vehicle_command_ack", v)),
         }
     }
 }
@@ -76,6 +80,13 @@ mod tests {
         assert_eq!(t.actuator_motors, "rt/fmu/in/actuator_motors");
         assert_eq!(t.vehicle_odometry, "rt/fmu/out/vehicle_odometry");
         assert_eq!(t.vehicle_status, "rt/fmu/out/vehicle_status_v1");
+        assert_eq!(
+            t.vehicle_command_ack,
+            [
+                "rt/fmu/out/vehicle_command_ack",
+                "rt/fmu/out/vehicle_command_ack_v1"
+            ]
+        );
         let t = TopicNames::new("uav2", 0);
         assert_eq!(
             t.offboard_control_mode,

@@ -3,18 +3,19 @@
 //!
 //! - state in from VehicleOdometry (stamped by `timestamp_sample`, reset by `reset_counter`);
 //! - PWM out as ActuatorMotors in the airframe's motor order (`px4.layout`; NaN = motors off);
-//! - arming: VehicleCommand DO_SET_MODE (offboard), then COMPONENT_ARM_DISARM;
+//! - arming: VehicleCommand DO_SET_MODE (offboard), then COMPONENT_ARM_DISARM; a refusal of
+//!   either in VehicleCommandAck is the vehicle refusing the arm;
 //! - "armed" is the vehicle's own word in VehicleStatus: armed *and* in offboard. A disarm by
 //!   the vehicle or a switch out of offboard (RC, failsafe, GCS) reads as a vehicle disarm, and
 //!   the loop stops flying exactly as with the MAVLink backend.
 
-use crate::bridge::{Bridge, Outgoing};
+use crate::bridge::{ArmingAck, Bridge, Outgoing};
 use crate::config::Px4Config;
 use crate::convert::{from_odometry, px4_motors, to_controls};
 use crate::msgs::{
     VehicleCommand, VehicleOdometry, ARMING_STATE_ARMED, MODE_FLAG_CUSTOM_MODE_ENABLED,
     NAVIGATION_STATE_OFFBOARD, PX4_CUSTOM_MAIN_MODE_OFFBOARD, VEHICLE_CMD_COMPONENT_ARM_DISARM,
-    VEHICLE_CMD_DO_SET_MODE,
+    VEHICLE_CMD_DO_SET_MODE, VEHICLE_CMD_RESULT_ACCEPTED, VEHICLE_CMD_RESULT_IN_PROGRESS,
 };
 use mac_adapter::clock::now_ns;
 use mac_adapter::motors::MotorConfig;
@@ -41,6 +42,11 @@ pub struct Px4Vehicle {
     /// Our own disarm request holds "not armed" until we ask to arm again (the vehicle's status
     /// may still say armed for a while).
     disarm_requested: bool,
+    /// An arm request is outstanding: a refusal of its mode switch or of the arm itself, in
+    /// `vehicle_command_ack`, ends it (reported once).
+    arm_pending: bool,
+    /// Sequence number of the last [`ArmingAck`] looked at.
+    ack_seen: u32,
     /// timestamp_sample of the last odometry received: the motors answer it.
     answer_time_usec: u64,
     lockstep: bool,
@@ -64,6 +70,8 @@ impl Px4Vehicle {
             bridge: None,
             clock: SampleClock::new(cfg.max_time_jump_s, cfg.rebase_after_samples),
             disarm_requested: false,
+            arm_pending: false,
+            ack_seen: 0,
             answer_time_usec: 0,
             lockstep: false,
             last_motors: None,
@@ -225,7 +233,9 @@ impl Vehicle for Px4Vehicle {
             );
             self.bridge()?.send(Outgoing::Command(mode));
             self.disarm_requested = false;
+            self.arm_pending = true;
         } else {
+            self.arm_pending = false;
             // Never wait for the vehicle to confirm a disarm before treating motors as off.
             self.disarm_requested = true;
         }
@@ -236,6 +246,30 @@ impl Vehicle for Px4Vehicle {
         );
         self.bridge()?.send(Outgoing::Command(c));
         Ok(())
+    }
+
+    /// PX4's refusal of our arm request: of the switch to offboard (which would leave the
+    /// vehicle armed in another mode) or of the arm itself. The MAV_RESULT code, once.
+    fn take_arm_refusal(&mut self) -> Option<u8> {
+        let word = self
+            .bridge
+            .as_ref()?
+            .shared
+            .arming_ack
+            .load(Ordering::Acquire);
+        let ack = ArmingAck::unpack(word);
+        if ack.seq == self.ack_seen {
+            return None;
+        }
+        self.ack_seen = ack.seq;
+        let refused = !matches!(
+            ack.result,
+            VEHICLE_CMD_RESULT_ACCEPTED | VEHICLE_CMD_RESULT_IN_PROGRESS
+        );
+        (self.arm_pending && refused).then(|| {
+            self.arm_pending = false;
+            ack.result
+        })
     }
 
     fn is_armed(&self) -> bool {
@@ -261,6 +295,8 @@ impl Vehicle for Px4Vehicle {
             // A full queue means the loop fell behind the stream: counted as a drain limit.
             st.drain_limited = get(&s.odometry_dropped);
             st.heartbeats_received = get(&s.status_received);
+            // Acks addressed to another system or component (a GCS's, a second companion's).
+            st.wrong_ids = get(&s.foreign_acks);
         }
         st
     }

@@ -8,7 +8,10 @@ COMPONENT_ARM_DISARM; ActuatorMotors drive the rotors only while armed in offboa
 numbered as PX4's quad "+" airframe numbers them and taken as relative thrust (THR_MDL_FAC = 0);
 and its offboard-loss failsafe (COM_OF_LOSS_T = 0.5 s here) leaves offboard and, having no
 position controller of its own, cuts the motors and disarms. Commands for another system id
-are ignored, as PX4 does."""
+are ignored, as PX4 does; every other command gets a VehicleCommandAck addressed to its source
+(`fmu/out/vehicle_command_ack`, or `..._v1` as on PX4 main). `deny_arm` makes it refuse arming
+(TEMPORARILY_REJECTED, as PX4 does when a pre-arm check fails); `foreign_ack` makes it first
+answer a GCS's arm request, refused, in the same topic."""
 
 import math
 import os
@@ -57,7 +60,7 @@ def valid(reader, kind):
 class Endpoints:
     """PX4's side of the five topics on one domain and namespace."""
 
-    def __init__(self, domain, namespace=""):
+    def __init__(self, domain, namespace="", ack_version=0):
         self.dp = DomainParticipant(domain)
 
         def topic(direction, name, kind):
@@ -68,13 +71,18 @@ class Endpoints:
         self.command = DataReader(self.dp, topic("in", "vehicle_command", px.VehicleCommand), qos=IN_QOS)
         self.odometry = DataWriter(self.dp, topic("out", "vehicle_odometry", px.VehicleOdometry), qos=OUT_QOS)
         self.status = DataWriter(self.dp, topic("out", "vehicle_status_v1", px.VehicleStatus), qos=OUT_QOS)
+        ack = "vehicle_command_ack" + (f"_v{ack_version}" if ack_version else "")
+        self.ack = DataWriter(self.dp, topic("out", ack, px.VehicleCommandAck), qos=OUT_QOS)
 
 
 class Px4Peer:
     """The vehicle; `altitude` and `start` (core x, y) place it on its stand."""
 
-    def __init__(self, domain, namespace="", altitude=0.45, start=(-0.5, -0.5), sysid=1):
-        self.ends = Endpoints(domain, namespace)
+    def __init__(self, domain, namespace="", altitude=0.45, start=(-0.5, -0.5), sysid=1, ack_version=0,
+                 deny_arm=False, foreign_ack=False):
+        self.ends = Endpoints(domain, namespace, ack_version)
+        self.deny_arm = deny_arm
+        self.foreign_ack = foreign_ack
         self.sysid = sysid
         self.body = Body((start[0], -start[1], -altitude))
         self.time_usec = 0
@@ -85,6 +93,7 @@ class Px4Peer:
         self.running = False  # on the stand until the first armed command
         self.commands = []  # (t, command, param1, param2, target_system)
         self.foreign_commands = 0
+        self.acks = []  # (t, command, result, target system, target component) as sent
         self.motor_log = []  # (t, controls[:4]) as received
         self.offboard_times = []  # vehicle time of each proof of life
         self.failsafe_at = None
@@ -117,14 +126,29 @@ class Px4Peer:
             self.foreign_commands += 1
             return
         self.commands.append((self.now(), c.command, c.param1, c.param2, c.target_system))
+        result = px.RESULT_ACCEPTED
         if c.command == px.CMD_DO_SET_MODE and c.param1 == 1.0 and c.param2 == 6.0:
             if self.offboard_alive():
                 self.set_state(nav=px.NAV_OFFBOARD)
+            else:
+                result = px.RESULT_TEMPORARILY_REJECTED
         elif c.command == px.CMD_ARM_DISARM:
             if c.param1 > 0.5:
-                self.set_state(arming=px.ARMING_STATE_ARMED)
+                if self.deny_arm:
+                    result = px.RESULT_TEMPORARILY_REJECTED
+                else:
+                    self.set_state(arming=px.ARMING_STATE_ARMED)
             else:
                 self.set_state(arming=px.ARMING_STATE_DISARMED)
+            if self.foreign_ack:
+                # A GCS (255/190) asked to arm too and was refused: not the adapter's answer.
+                self.acknowledge(c.command, px.RESULT_DENIED, 255, 190)
+        self.acknowledge(c.command, result, c.source_system, c.source_component)
+
+    def acknowledge(self, command, result, system, component):
+        self.acks.append((self.now(), command, result, system, component))
+        self.ends.ack.write(px.VehicleCommandAck(timestamp=self.time_usec, command=command, result=result,
+                                                 target_system=system, target_component=component))
 
     def receive(self):
         # take() also returns invalid samples (instance-state changes): only data counts.

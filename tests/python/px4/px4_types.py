@@ -54,6 +54,18 @@ class VehicleCommand(IdlStruct, typename="px4_msgs::msg::dds_::VehicleCommand_")
 
 
 @dataclass
+class VehicleCommandAck(IdlStruct, typename="px4_msgs::msg::dds_::VehicleCommandAck_"):
+    timestamp: t.uint64 = 0
+    command: t.uint32 = 0
+    result: t.uint8 = 0
+    result_param1: t.uint8 = 0
+    result_param2: t.int32 = 0
+    target_system: t.uint8 = 0
+    target_component: t.uint16 = 0
+    from_external: bool = False
+
+
+@dataclass
 class VehicleOdometry(IdlStruct, typename="px4_msgs::msg::dds_::VehicleOdometry_"):
     timestamp: t.uint64 = 0
     timestamp_sample: t.uint64 = 0
@@ -120,3 +132,4 @@ VELOCITY_FRAME_BODY_FRD = 3
 ARMING_STATE_DISARMED, ARMING_STATE_ARMED = 1, 2
 NAV_POSCTL, NAV_AUTO_LAND, NAV_OFFBOARD = 2, 18, 14
 CMD_DO_SET_MODE, CMD_ARM_DISARM = 176, 400
+RESULT_ACCEPTED, RESULT_TEMPORARILY_REJECTED, RESULT_DENIED = 0, 1, 2

@@ -94,9 +94,9 @@ only_networks = ["127.0.0.1"]
 def fly(px4_bin, tmp_path):
     started = []
 
-    def start(mode="realtime", start=(-0.5, -0.5), **kw):
+    def start(mode="realtime", start=(-0.5, -0.5), peer=None, **kw):
         domain = next(_domains)
-        v = Px4Peer(domain, start=start)
+        v = Px4Peer(domain, start=start, **(peer or {}))
         a = Adapter(px4_bin, str(tmp_path), domain, mode, **kw)
         started.append(a)
         return v, a, domain
@@ -132,7 +132,10 @@ def assert_clean_shutdown(v, a, rc):
 
 def test_a_step_flies_over_dds_in_lockstep(fly):
     # 0.3 m forward and 0.15 m up from the stand; lockstep: state at 2 kHz whatever the load.
-    v, a, _ = fly("lockstep", start=(-0.2, -0.5), reference=(-0.5, -0.5, 0.6))
+    # The acks come as from PX4 main (`vehicle_command_ack_v1`), each arm answered first by a
+    # refusal addressed to a GCS, which is not the adapter's.
+    peer = {"ack_version": 1, "foreign_ack": True}
+    v, a, _ = fly("lockstep", start=(-0.2, -0.5), reference=(-0.5, -0.5, 0.6), peer=peer)
     v.lockstep(6.0, events={5.5: lambda v: a.send_signal()}, stop_when=a.exited, wall_limit=60.0)
     rc = a.finish()
     assert_clean_shutdown(v, a, rc)
@@ -141,6 +144,7 @@ def test_a_step_flies_over_dds_in_lockstep(fly):
     kinds = [c[1] for c in v.commands]
     assert kinds[:2] == [px.CMD_DO_SET_MODE, px.CMD_ARM_DISARM], v.commands
     assert len(arm_commands(v, 1.0)) == 1, v.commands
+    assert a.count("arm refusals") == 0 and a.count("wrong-ids") >= 1, a.out
     flying = motors(v, 1.0, 5.4)
     assert flying and all(finite(c) and all(0.0 < x < 1.0 for x in c) for c in flying)
     # The core's (−0.5, −0.5, 0.6) z-up is NED (−0.5, +0.5, −0.6).
@@ -150,6 +154,20 @@ def test_a_step_flies_over_dds_in_lockstep(fly):
     # It moved: 0.3 m in x, 0.1 m or more in z.
     x1, _, z1 = [p for t, p in v.trace if t >= 1.0][0]
     assert x1 > -0.3 and -z1 < 0.5, (x1, z1)
+
+
+def test_a_refused_arm_is_not_retried_and_is_reported(fly):
+    # PX4 refuses to arm (a pre-arm check failed): TEMPORARILY_REJECTED in vehicle_command_ack.
+    v, a, _ = fly("lockstep", peer={"deny_arm": True})
+    v.lockstep(3.0, events={2.5: lambda v: a.send_signal()}, stop_when=a.exited, wall_limit=60.0)
+    rc = a.finish()
+    assert rc == 0, a.err
+    assert a.count("arm refusals") == 1, a.out
+    # One arm request, then the disarm that holds the motors; never armed, motors never on.
+    assert len(arm_commands(v, 1.0)) == 1, v.commands
+    assert arm_commands(v, 0.0), v.commands
+    assert v.arming_state == px.ARMING_STATE_DISARMED
+    assert not any(finite(c) for _, c in v.motor_log), "motors commanded on a refused arm"
 
 
 def test_the_paper_motor_numbering_on_a_quad_plus_airframe_does_not_fly(fly):
