@@ -325,30 +325,30 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
             self.slow_stream = SlowStream::default();
         } else if let Some(p) = self.slow_stream.steady_period() {
             // Too slow to ever be healthy, so no arm request would come: stop and say why.
-            self.refused_state_period = Some(p);
-            self.safety.arm_refusals += 1;
-            return Ok(Output {
-                arm_request: None,
-                action: Action::MotorsOff,
-                ..out
-            });
+            return Ok(self.refuse_to_arm(p, out));
         }
         if out.arm_request == Some(true) {
             // Never arm on state slower than the controller: the loop stops with the reason.
             if let Some(p) = self.state_rate.too_slow_for(self.ts) {
-                self.refused_state_period = Some(p);
-                self.safety.arm_refusals += 1;
-                return Ok(Output {
-                    arm_request: None,
-                    action: Action::MotorsOff,
-                    ..out
-                });
+                return Ok(self.refuse_to_arm(p, out));
             }
         }
         if let Some(arm) = out.arm_request {
             self.hw.request_arm(arm)?;
         }
         Ok(out)
+    }
+
+    /// Motors off, no arm request, and the state period that ends the run (`fly` stops with
+    /// `StopReason::ArmRefused` after this period).
+    fn refuse_to_arm(&mut self, state_period: f64, out: Output) -> Output {
+        self.refused_state_period = Some(state_period);
+        self.safety.arm_refusals += 1;
+        Output {
+            arm_request: None,
+            action: Action::MotorsOff,
+            ..out
+        }
     }
 
     /// The motor command for the safety's action, and the reference it followed.
