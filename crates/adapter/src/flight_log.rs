@@ -124,16 +124,10 @@ pub struct FlightLog {
 }
 
 impl FlightLog {
-    /// A log that records nothing.
-    pub fn disabled() -> Self {
-        FlightLog {
-            producer: None,
-            writer: None,
-            on_full: OnFull::Drop,
-            path: None,
-            dropped: 0,
-            waits: 0,
-        }
+    /// No file: the loop's records only tell their safety events (on stderr, as a log does),
+    /// so an operator who did not ask for a log still hears of a failsafe or a refused arm.
+    pub fn events_only(capacity: usize, on_full: OnFull) -> io::Result<Self> {
+        Self::start(None, capacity, Duration::from_secs(1), 0, on_full)
     }
 
     /// Creates the file, writes the header and starts the writer thread.
@@ -147,10 +141,24 @@ impl FlightLog {
         let mut out = BufWriter::with_capacity(1 << 16, File::create(path)?);
         writeln!(out, "{}", header(candidates))?;
         out.flush()?;
+        let mut log = Self::start(Some(out), capacity, flush_interval, candidates, on_full)?;
+        log.path = Some(path.to_path_buf());
+        Ok(log)
+    }
+
+    /// The writer thread: tells each record's event, writes its row when there is a file.
+    fn start(
+        mut out: Option<BufWriter<File>>,
+        capacity: usize,
+        flush_interval: Duration,
+        candidates: usize,
+        on_full: OnFull,
+    ) -> io::Result<Self> {
         let (producer, mut consumer) = rtrb::RingBuffer::<LogRecord>::new(capacity);
         let writer = std::thread::Builder::new()
             .name("flight-log".into())
             .spawn(move || -> io::Result<u64> {
+                let program = program_name();
                 let mut written = 0u64;
                 let mut last_flush = Instant::now();
                 loop {
@@ -158,14 +166,18 @@ impl FlightLog {
                     while let Ok(r) = consumer.pop() {
                         if r.event != 0 {
                             // Told here, off the control thread.
-                            eprintln!("mac-adapter: t = {:.4} s: {}", r.t, Event::text(r.event));
+                            eprintln!("{program}: t = {:.4} s: {}", r.t, Event::text(r.event));
                         }
-                        write_row(&mut out, &r, candidates)?;
-                        written += 1;
+                        if let Some(out) = out.as_mut() {
+                            write_row(out, &r, candidates)?;
+                            written += 1;
+                        }
                         got = true;
                     }
                     if last_flush.elapsed() >= flush_interval {
-                        out.flush()?;
+                        if let Some(out) = out.as_mut() {
+                            out.flush()?;
+                        }
                         last_flush = Instant::now();
                     }
                     if !got {
@@ -175,15 +187,17 @@ impl FlightLog {
                         std::thread::sleep(Duration::from_millis(1));
                     }
                 }
-                out.flush()?;
-                out.get_ref().sync_data()?;
+                if let Some(out) = out.as_mut() {
+                    out.flush()?;
+                    out.get_ref().sync_data()?;
+                }
                 Ok(written)
             })?;
         Ok(FlightLog {
             producer: Some(producer),
             writer: Some(writer),
             on_full,
-            path: Some(path.to_path_buf()),
+            path: None,
             dropped: 0,
             waits: 0,
         })
@@ -195,6 +209,9 @@ impl FlightLog {
         let Some(p) = self.producer.as_mut() else {
             return;
         };
+        if self.path.is_none() && r.event == 0 {
+            return; // no file: only events are told
+        }
         let mut rec = *r;
         loop {
             match p.push(rec) {
@@ -229,6 +246,14 @@ impl FlightLog {
             waits: self.waits,
         })
     }
+}
+
+/// The running binary's name (mac-adapter, mac-px4, ...), for the events it tells.
+fn program_name() -> String {
+    std::env::current_exe()
+        .ok()
+        .and_then(|p| p.file_stem().map(|s| s.to_string_lossy().into_owned()))
+        .unwrap_or_else(|| "adapter".into())
 }
 
 /// A flight log read back (for tests and tools).

@@ -158,7 +158,8 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
                     message: format!("cannot create {}: {e}", p.display()),
                 })
             })?,
-            None => FlightLog::disabled(),
+            None => FlightLog::events_only(cfg.log.queue_capacity, cfg.on_full())
+                .map_err(AdapterError::Log)?,
         };
         let vp = &cfg.controller.vehicle;
         let h = cfg.reference;

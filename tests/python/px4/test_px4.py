@@ -156,13 +156,15 @@ def test_a_step_flies_over_dds_in_lockstep(fly):
     assert x1 > -0.3 and -z1 < 0.5, (x1, z1)
 
 
-def test_a_refused_arm_is_not_retried_and_is_reported(fly):
+def test_a_refused_arm_is_not_retried_and_the_adapter_says_why(fly):
     # PX4 refuses to arm (a pre-arm check failed): TEMPORARILY_REJECTED in vehicle_command_ack.
     v, a, _ = fly("lockstep", peer={"deny_arm": True})
     v.lockstep(3.0, events={2.5: lambda v: a.send_signal()}, stop_when=a.exited, wall_limit=60.0)
     rc = a.finish()
     assert rc == 0, a.err
     assert a.count("arm refusals") == 1, a.out
+    # Told on stderr although no flight log was asked for.
+    assert re.search(r"^mac-px4: t = [0-9.]+ s: arm refused by the vehicle", a.err, re.M), a.err
     # One arm request, then the disarm that holds the motors; never armed, motors never on.
     assert len(arm_commands(v, 1.0)) == 1, v.commands
     assert arm_commands(v, 0.0), v.commands
