@@ -1,7 +1,8 @@
 //! The MAVLink vehicle against a raw UDP peer on loopback, one message at a time: draining past
 //! dropped datagrams (issue 9 item 1), accepting only the configured system/component (item 4),
-//! timestamps that jump (item 5), the GCS disarm with its COMMAND_ACK (item 7) and the
-//! confirmation count of repeated commands (item 10).
+//! timestamps that jump (item 5), GCS commands (disarm, kill, the operator's re-arm, unsupported
+//! ones) with their COMMAND_ACK (items 3 and 7) and the confirmation count of repeated commands
+//! (item 10).
 
 mod common;
 
@@ -12,7 +13,7 @@ use mac_adapter::link::{decode, encode};
 use mac_adapter::mavlink_vehicle::MavlinkVehicle;
 use mac_adapter::vehicle::{OperatorCommand, ReadMode, ReadOutcome, Vehicle};
 use mavlink::dialects::common::{
-    MavCmd, MavMessage, MavModeFlag, MavResult, COMMAND_LONG_DATA, HEARTBEAT_DATA,
+    MavCmd, MavMessage, MavModeFlag, MavResult, COMMAND_ACK_DATA, COMMAND_LONG_DATA, HEARTBEAT_DATA,
 };
 use mavlink::MavHeader;
 use mixing_adaptive::Measurements;
@@ -327,4 +328,107 @@ fn the_adapter_speaks_as_the_vehicles_companion_computer() {
     p.v.request_arm(true).unwrap();
     let (h, _) = expect_with_header(&mut p, |m| matches!(m, MavMessage::COMMAND_LONG(_)));
     assert_eq!((h.system_id, h.component_id), (42, 191));
+}
+
+fn arm_ack(result: MavResult) -> MavMessage {
+    MavMessage::COMMAND_ACK(COMMAND_ACK_DATA {
+        command: MavCmd::MAV_CMD_COMPONENT_ARM_DISARM,
+        result,
+        ..COMMAND_ACK_DATA::default()
+    })
+}
+
+#[test]
+fn an_arm_ack_from_another_system_or_component_does_not_arm() {
+    // Issue 9 item 4: a camera (1, 100) or a relayed GCS (255, 190) answering our arm request.
+    let mut p = Pair::new();
+    p.v.request_arm(true).unwrap();
+    p.send_as(1, 100, &arm_ack(MavResult::MAV_RESULT_ACCEPTED));
+    p.send_as(255, 190, &arm_ack(MavResult::MAV_RESULT_ACCEPTED));
+    p.poll();
+    assert!(!p.v.is_armed(), "a foreign COMMAND_ACK armed the vehicle");
+    assert_eq!(p.v.take_arm_refusal(), None);
+    assert_eq!(p.v.stats().wrong_ids, 2);
+    // The request is still open: the configured vehicle's own ACK arms it.
+    p.send(&arm_ack(MavResult::MAV_RESULT_ACCEPTED));
+    p.poll();
+    assert!(p.v.is_armed());
+    assert_eq!(p.v.stats().wrong_ids, 2);
+}
+
+#[test]
+fn an_arm_denied_from_another_system_or_component_is_no_refusal() {
+    let mut p = Pair::new();
+    p.v.request_arm(true).unwrap();
+    p.send_as(1, 100, &arm_ack(MavResult::MAV_RESULT_DENIED));
+    p.send_as(255, 190, &arm_ack(MavResult::MAV_RESULT_DENIED));
+    p.poll();
+    assert_eq!(
+        p.v.take_arm_refusal(),
+        None,
+        "a foreign DENIED was a refusal"
+    );
+    assert_eq!(p.v.stats().wrong_ids, 2);
+    // The same DENIED from the configured vehicle is one.
+    p.send(&arm_ack(MavResult::MAV_RESULT_DENIED));
+    p.poll();
+    assert_eq!(
+        p.v.take_arm_refusal(),
+        Some(MavResult::MAV_RESULT_DENIED as u8)
+    );
+    assert!(!p.v.is_armed());
+}
+
+#[test]
+fn a_gcs_arm_command_is_the_operators_rearm() {
+    // Issue 9 items 3 and 7: after a vehicle-side disarm only the operator re-arms; a GCS
+    // COMMAND_LONG ARM_DISARM with param1 = 1 is that operator command.
+    let mut p = Pair::new();
+    p.send_as(
+        255,
+        190,
+        &MavMessage::COMMAND_LONG(COMMAND_LONG_DATA {
+            command: MavCmd::MAV_CMD_COMPONENT_ARM_DISARM,
+            param1: 1.0,
+            target_system: 1,
+            target_component: 191,
+            ..COMMAND_LONG_DATA::default()
+        }),
+    );
+    p.poll();
+    assert_eq!(p.v.take_operator_command(), Some(OperatorCommand::Rearm));
+    assert_eq!(p.v.take_operator_command(), None);
+    // The adapter only asks the vehicle to arm itself; the GCS command arms nothing directly.
+    assert!(!p.v.is_armed());
+    p.v.acknowledge_operator(true);
+    let MavMessage::COMMAND_ACK(a) = p.expect(|m| matches!(m, MavMessage::COMMAND_ACK(_))) else {
+        unreachable!()
+    };
+    assert_eq!(a.command, MavCmd::MAV_CMD_COMPONENT_ARM_DISARM);
+    assert_eq!(a.result, MavResult::MAV_RESULT_ACCEPTED);
+    assert_eq!((a.target_system, a.target_component), (255, 190));
+}
+
+#[test]
+fn a_command_the_adapter_does_not_handle_is_answered_unsupported() {
+    let mut p = Pair::new();
+    p.send_as(
+        255,
+        190,
+        &MavMessage::COMMAND_LONG(COMMAND_LONG_DATA {
+            command: MavCmd::MAV_CMD_NAV_TAKEOFF,
+            target_system: 1,
+            target_component: 191,
+            ..COMMAND_LONG_DATA::default()
+        }),
+    );
+    p.poll();
+    let MavMessage::COMMAND_ACK(a) = p.expect(|m| matches!(m, MavMessage::COMMAND_ACK(_))) else {
+        unreachable!()
+    };
+    assert_eq!(a.command, MavCmd::MAV_CMD_NAV_TAKEOFF);
+    assert_eq!(a.result, MavResult::MAV_RESULT_UNSUPPORTED);
+    assert_eq!((a.target_system, a.target_component), (255, 190));
+    assert_eq!(p.v.take_operator_command(), None);
+    assert_eq!(p.v.stats().commands_received, 1);
 }
