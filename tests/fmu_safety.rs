@@ -1,6 +1,7 @@
-//! Issue 8 against the packaged FMUs: one regression test per numbered item (1-8 and the
-//! all-or-nothing fmi2SetReal of item 10), and the one validation that exitInitializationMode,
-//! fmi2SetFMUstate and fmi2DeSerializeFMUstate share (tampered saved states).
+//! Issue 8 against the packaged FMUs: one regression test per numbered item (1-8, and of item
+//! 10 the all-or-nothing fmi2SetReal and the step that cannot advance time), and the one
+//! validation that exitInitializationMode, fmi2SetFMUstate and fmi2DeSerializeFMUstate share
+//! (tampered saved states).
 
 mod fmu_support;
 
@@ -548,4 +549,28 @@ fn saved_state_relabelled_to_initialization_mode_is_refused() {
     });
     let what = "StepComplete state relabelled InitializationMode".to_string();
     assert_refused_and_usable(i, bytes, "initialisation flag", what);
+}
+
+// --- Item 10: a step too small to move time at its magnitude is an error. ---
+
+#[test]
+fn item10_do_step_that_cannot_advance_time_at_1e17_is_refused() {
+    // Doubles near 1e17 are 16 apart, so 1e17 + 1e-3 == 1e17: time would never move.
+    assert_eq!(1e17 + H, 1e17);
+    for fmu in [controller(), plant()] {
+        let i = Instance::new(fmu);
+        i.expect(
+            i.setup(1e17, None),
+            OK,
+            "fmi2SetupExperiment(startTime = 1e17)",
+        );
+        i.expect(i.enter(), OK, "fmi2EnterInitializationMode");
+        i.expect(i.exit(), OK, "fmi2ExitInitializationMode");
+        i.expect(i.step(1e17, H), ERROR, "fmi2DoStep(t = 1e17, h = 1e-3)");
+        i.assert_logged(
+            ERROR,
+            "communicationStepSize = 0.001 at currentCommunicationPoint = 1e17: t + h rounds to t \
+             (doubles there are 16 apart), time cannot advance at that magnitude",
+        );
+    }
 }
