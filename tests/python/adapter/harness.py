@@ -88,18 +88,23 @@ path = "{self.log}"
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 
 
-@pytest.fixture(scope="session")
-def adapter_bin():
-    # MAC_ADAPTER_BIN: run the peer against another build (e.g. an older one).
-    if os.environ.get("MAC_ADAPTER_BIN"):
-        return os.environ["MAC_ADAPTER_BIN"]
+def cargo_binary(package, binary, override_env):
+    """The debug `binary` of `package`, built by cargo if needed (a no-op when `cargo test`
+    already built it); `override_env` names a variable that points at another build instead
+    (e.g. an older one)."""
+    if os.environ.get(override_env):
+        return os.environ[override_env]
     target = os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target"))
     cargo = os.environ.get("CARGO", "cargo")
-    # A no-op when `cargo test` already built it; otherwise builds the debug binary.
-    subprocess.run([cargo, "build", "-q", "-p", "mac-adapter", "--bin", "mac-adapter"], cwd=ROOT, check=True, timeout=1200)
-    path = os.path.join(target, "debug", "mac-adapter")
+    subprocess.run([cargo, "build", "-q", "-p", package, "--bin", binary], cwd=ROOT, check=True, timeout=1200)
+    path = os.path.join(target, "debug", binary)
     assert os.path.exists(path), path
     return path
+
+
+@pytest.fixture(scope="session")
+def adapter_bin():
+    return cargo_binary("mac-adapter", "mac-adapter", "MAC_ADAPTER_BIN")
 
 
 @pytest.fixture

@@ -13,23 +13,15 @@ import pytest
 
 import px4_types as px
 from px4_peer import Endpoints, Px4Peer
+from harness import cargo_binary  # noqa: E402  (tests/python/adapter, on the path via px4_peer)
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 # A domain per test (a foreign one beside it): tests never hear each other's participants.
 _domains = itertools.count(20 + 2 * (os.getpid() % 50), 2)
 
 
 @pytest.fixture(scope="session")
 def px4_bin():
-    if os.environ.get("MAC_PX4_BIN"):
-        return os.environ["MAC_PX4_BIN"]
-    target = os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target"))
-    cargo = os.environ.get("CARGO", "cargo")
-    # A no-op when `cargo test` already built it.
-    subprocess.run([cargo, "build", "-q", "-p", "vehicle-px4", "--bin", "mac-px4"], cwd=ROOT, check=True, timeout=1200)
-    path = os.path.join(target, "debug", "mac-px4")
-    assert os.path.exists(path), path
-    return path
+    return cargo_binary("vehicle-px4", "mac-px4", "MAC_PX4_BIN")
 
 
 class Adapter:
