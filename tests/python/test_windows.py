@@ -14,6 +14,8 @@ import pytest
 
 from conftest import ALL_FMUS, CONTROLLER_FMU, DIST, NATIVE_BIN, PLANT_FMU, ROOT, SSP
 
+WIND_SSP = os.path.join(DIST, "PaperExperimentWind.ssp")
+
 WINDOWS_MASTER = os.path.join(ROOT, "target", "x86_64-pc-windows-gnu", "release", "cosim-native.exe")
 STUB_SOURCE = os.path.join(ROOT, "tests", "windows", "bcryptprimitives_stub.c")
 # DLLs of Windows itself (and of wine). Anything else (libgcc_s_seh-1.dll, libwinpthread-1.dll,
@@ -130,3 +132,20 @@ def test_the_win64_folders_of_the_cross_check_bundle_pass_under_wine(wine, model
     assert wh == rh and win.shape == ref.shape
     for i, name in enumerate(rh[1:], start=1):
         assert relative_difference(win[:, i], ref[:, i]) <= 1e-6, name
+
+
+def test_the_win64_wind_fmu_flies_the_wind_ssp_under_wine_like_linux64(wine, tmp_path):
+    # 10 s of moderate turbulence: the seeded noise is portable (ChaCha), the rest is libm.
+    win_csv = tmp_path / "wind_win64.csv"
+    p = wine("--ssp", windows_path(WIND_SSP), "--stop-time", "10", "--out", windows_path(win_csv))
+    assert p.returncode == 0, p.stdout + p.stderr
+    linux_csv = tmp_path / "wind_linux64.csv"
+    subprocess.run([NATIVE_BIN, "--ssp", WIND_SSP, "--stop-time", "10", "--out", str(linux_csv)],
+                   check=True, capture_output=True)
+    wh, w = read_csv(win_csv)
+    lh, l = read_csv(linux_csv)
+    assert wh == lh and w.shape == l.shape
+    for i, name in enumerate(lh[1:], start=1):
+        assert relative_difference(w[:, i], l[:, i]) <= 1e-6, (name, relative_difference(w[:, i], l[:, i]))
+    # The wind blew (the comparison is not of zeros).
+    assert np.std(w[:, wh.index("wind_x")]) > 1.0
