@@ -1,7 +1,7 @@
 """The win64 binaries are tested, not only built: the native Rust master, cross-compiled for
 Windows, runs the paper's closed loop from the SSP on the win64 DLLs under wine, and flies what
-the linux64 binaries fly; it also runs the cross-check bundle's win64 folders, and their results
-pass the checker against the references. Also: every FMU ships both platforms, and the DLLs
+the linux64 binaries fly, with and without the wind FMU; it also runs the cross-check bundle's
+win64 folders, and their results pass the checker against the references. Also: every FMU ships both platforms, and the DLLs
 import only DLLs that every Windows has (libgcc and libwinpthread are linked in, not imported)."""
 
 import os
