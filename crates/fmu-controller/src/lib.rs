@@ -133,7 +133,7 @@ impl ControllerFmu {
 }
 
 impl FmuModel for ControllerFmu {
-    fmi2::generated_interface!();
+    fmi2::generated_interface!(on_parameter_set = refresh_preview);
 
     fn instantiate(_resources: Option<&std::path::Path>) -> Self {
         let config = ControllerConfig::default();
@@ -157,56 +157,6 @@ impl FmuModel for ControllerFmu {
         (fmu.given.x, fmu.given.y, fmu.given.z) = (x, y, z);
         fmu.active = fmu.controller.reference(&fmu.given);
         fmu
-    }
-
-    fn get_real(&self, vr: u32) -> Result<f64, ModelError> {
-        self.declared_get_real(vr)
-    }
-
-    fn check_real(&self, vr: u32, v: f64) -> Result<(), ModelError> {
-        Self::declared_check_real(vr, v)
-    }
-
-    fn set_real(&mut self, vr: u32, v: f64) -> Result<(), ModelError> {
-        // A refused value changes nothing: the last good value is kept.
-        Self::declared_check_real(vr, v)?;
-        self.declared_set_real(vr, v)?;
-        let is_input = fmi2::variables::lookup::<Self>(fmi2::VarType::Real, vr)
-            .is_some_and(|v| v.causality == fmi2::Causality::Input);
-        if !is_input {
-            self.refresh_preview();
-        }
-        Ok(())
-    }
-
-    fn get_integer(&self, vr: u32) -> Result<i32, ModelError> {
-        self.declared_get_integer(vr)
-    }
-
-    fn check_integer(&self, vr: u32, v: i32) -> Result<(), ModelError> {
-        Self::declared_check_integer(vr, v)
-    }
-
-    fn set_integer(&mut self, vr: u32, v: i32) -> Result<(), ModelError> {
-        Self::declared_check_integer(vr, v)?;
-        self.declared_set_integer(vr, v)?;
-        self.refresh_preview();
-        Ok(())
-    }
-
-    fn get_boolean(&self, vr: u32) -> Result<bool, ModelError> {
-        self.declared_get_boolean(vr)
-    }
-
-    fn check_boolean(&self, vr: u32, v: bool) -> Result<(), ModelError> {
-        Self::declared_check_boolean(vr, v)
-    }
-
-    fn set_boolean(&mut self, vr: u32, v: bool) -> Result<(), ModelError> {
-        Self::declared_check_boolean(vr, v)?;
-        self.declared_set_boolean(vr, v)?;
-        self.refresh_preview();
-        Ok(())
     }
 
     /// One validation: the values pass the fmi2Set* checks, and the controller meets the

@@ -75,10 +75,9 @@ impl PlantFmu {
         Plant::new(&cfg).map_err(|e| config_error(&e))
     }
 
-    /// Is `vr` an input (whose value the plant is not built from)?
-    fn is_input(vr: u32) -> bool {
-        fmi2::variables::lookup::<Self>(fmi2::VarType::Real, vr)
-            .is_some_and(|v| v.causality == fmi2::Causality::Input)
+    /// Keeps the pre-initialisation preview of the outputs current (after a parameter set).
+    fn rebuild_preview(&mut self) {
+        self.plant = self.build().ok();
     }
 }
 
@@ -89,59 +88,10 @@ pub fn parameters(config: &PlantConfig) -> Vec<(&'static str, Value)> {
 }
 
 impl FmuModel for PlantFmu {
-    fmi2::generated_interface!();
+    fmi2::generated_interface!(on_parameter_set = rebuild_preview);
 
     fn instantiate(_resources: Option<&std::path::Path>) -> Self {
         PlantFmu::with_config(&PlantConfig::default())
-    }
-
-    fn get_real(&self, vr: u32) -> Result<f64, ModelError> {
-        self.declared_get_real(vr)
-    }
-
-    fn check_real(&self, vr: u32, v: f64) -> Result<(), ModelError> {
-        Self::declared_check_real(vr, v)
-    }
-
-    fn set_real(&mut self, vr: u32, v: f64) -> Result<(), ModelError> {
-        // A refused value changes nothing: the last good value is kept.
-        Self::declared_check_real(vr, v)?;
-        self.declared_set_real(vr, v)?;
-        if !Self::is_input(vr) {
-            // Keep the pre-initialisation preview of the outputs current.
-            self.plant = self.build().ok();
-        }
-        Ok(())
-    }
-
-    fn get_integer(&self, vr: u32) -> Result<i32, ModelError> {
-        self.declared_get_integer(vr)
-    }
-
-    fn check_integer(&self, vr: u32, v: i32) -> Result<(), ModelError> {
-        Self::declared_check_integer(vr, v)
-    }
-
-    fn set_integer(&mut self, vr: u32, v: i32) -> Result<(), ModelError> {
-        Self::declared_check_integer(vr, v)?;
-        self.declared_set_integer(vr, v)?;
-        self.plant = self.build().ok();
-        Ok(())
-    }
-
-    fn get_boolean(&self, vr: u32) -> Result<bool, ModelError> {
-        self.declared_get_boolean(vr)
-    }
-
-    fn check_boolean(&self, vr: u32, v: bool) -> Result<(), ModelError> {
-        Self::declared_check_boolean(vr, v)
-    }
-
-    fn set_boolean(&mut self, vr: u32, v: bool) -> Result<(), ModelError> {
-        Self::declared_check_boolean(vr, v)?;
-        self.declared_set_boolean(vr, v)?;
-        self.plant = self.build().ok();
-        Ok(())
     }
 
     /// One validation: every stored value passes its fmi2SetReal check, and the plant (the

@@ -53,7 +53,7 @@ impl WindFmu {
 }
 
 impl FmuModel for WindFmu {
-    fmi2::generated_interface!();
+    fmi2::generated_interface!(on_parameter_set = preview);
 
     fn instantiate(_resources: Option<&std::path::Path>) -> Self {
         let mut fmu = WindFmu {
@@ -65,40 +65,6 @@ impl FmuModel for WindFmu {
         };
         fmu.preview();
         fmu
-    }
-
-    fn get_real(&self, vr: u32) -> Result<f64, ModelError> {
-        self.declared_get_real(vr)
-    }
-
-    fn check_real(&self, vr: u32, v: f64) -> Result<(), ModelError> {
-        Self::declared_check_real(vr, v)
-    }
-
-    fn set_real(&mut self, vr: u32, v: f64) -> Result<(), ModelError> {
-        // A refused value changes nothing: the last good value is kept.
-        Self::declared_check_real(vr, v)?;
-        self.declared_set_real(vr, v)?;
-        // The altitude is held for the samples of the next step; it changes no sample taken.
-        if vr != VR_Z {
-            self.preview();
-        }
-        Ok(())
-    }
-
-    fn get_integer(&self, vr: u32) -> Result<i32, ModelError> {
-        self.declared_get_integer(vr)
-    }
-
-    fn check_integer(&self, vr: u32, v: i32) -> Result<(), ModelError> {
-        Self::declared_check_integer(vr, v)
-    }
-
-    fn set_integer(&mut self, vr: u32, v: i32) -> Result<(), ModelError> {
-        Self::declared_check_integer(vr, v)?;
-        self.declared_set_integer(vr, v)?;
-        self.preview();
-        Ok(())
     }
 
     /// One validation: every stored value passes its fmi2Set* check, and the generator meets
