@@ -6,64 +6,12 @@ mod common;
 
 use common::*;
 use mac_adapter::config::{AdapterConfig, Clocking, VehicleKind};
-use mac_adapter::vehicle::{LinkStats, ReadMode, ReadOutcome, Vehicle, VehicleError};
+use mac_adapter::vehicle::{ReadOutcome, VehicleError};
 use mac_adapter_sim::sim_vehicle::SimVehicle;
 use mixing_adaptive::config::ReferenceSource;
 use mixing_adaptive::Measurements;
 use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex};
-
-/// Alters samples number `from..to` (counted from the first) with `alter`.
-struct Injector {
-    inner: SimVehicle,
-    n: u64,
-    from: u64,
-    to: u64,
-    alter: fn(&mut Measurements),
-    /// The plant's true state at each sample.
-    truth: Arc<Mutex<Vec<Measurements>>>,
-}
-
-impl Vehicle for Injector {
-    fn on_configure(&mut self, lockstep: bool) -> Result<(), VehicleError> {
-        self.inner.on_configure(lockstep)
-    }
-    fn on_activate(&mut self) -> Result<(), VehicleError> {
-        self.inner.on_activate()
-    }
-    fn on_deactivate(&mut self) -> Result<(), VehicleError> {
-        self.inner.on_deactivate()
-    }
-    fn read(&mut self, t: f64, dt: f64, mode: ReadMode) -> Result<ReadOutcome, VehicleError> {
-        let mut r = self.inner.read(t, dt, mode)?;
-        if let ReadOutcome::New(s) = &mut r {
-            self.truth.lock().unwrap().push(s.measurements);
-            if (self.from..self.to).contains(&self.n) {
-                (self.alter)(&mut s.measurements);
-            }
-            self.n += 1;
-        }
-        Ok(r)
-    }
-    fn send_pwm(
-        &mut self,
-        t: f64,
-        dt: f64,
-        pwm: &[f64; 4],
-        armed: bool,
-    ) -> Result<(), VehicleError> {
-        self.inner.send_pwm(t, dt, pwm, armed)
-    }
-    fn request_arm(&mut self, arm: bool) -> Result<(), VehicleError> {
-        self.inner.request_arm(arm)
-    }
-    fn is_armed(&self) -> bool {
-        self.inner.is_armed()
-    }
-    fn stats(&self) -> LinkStats {
-        self.inner.stats()
-    }
-}
 
 /// Hover at `z` (the plant starts there), alter samples `from..to`, run `run_s` of loop time.
 fn hover(
@@ -82,15 +30,23 @@ fn hover(
     c.reference.z = z;
     c.vehicle.simulation.plant.initial.position = [-0.5, -0.5, z];
     c.clock.max_run_s = Some(run_s);
-    let v = Injector {
+    // Samples number `from..to` (counted from the first) altered with `alter`; the plant's true
+    // state of each sample recorded.
+    let truth = Arc::new(Mutex::new(Vec::new()));
+    let (record, mut n) = (truth.clone(), 0u64);
+    let v = MapRead {
         inner: SimVehicle::new(&c.vehicle.simulation, c.sample_period()),
-        n: 0,
-        from,
-        to,
-        alter,
-        truth: Arc::new(Mutex::new(Vec::new())),
+        map: move |mut r: Result<ReadOutcome, VehicleError>| {
+            if let Ok(ReadOutcome::New(s)) = &mut r {
+                record.lock().unwrap().push(s.measurements);
+                if (from..to).contains(&n) {
+                    alter(&mut s.measurements);
+                }
+                n += 1;
+            }
+            r
+        },
     };
-    let truth = v.truth.clone();
     let report = mac_adapter::run(&c, v, &AtomicBool::new(false), |_| {}).unwrap();
     let truth = std::mem::take(&mut *truth.lock().unwrap());
     let l = Log::read(&log);

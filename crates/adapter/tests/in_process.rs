@@ -176,58 +176,21 @@ fn hardware_guard_enforces_lifecycle_arming_and_limits() {
     ));
 }
 
-/// Fails every read from sample `fail_at` on, like a socket that errors.
-struct FailingRead<V> {
-    inner: V,
-    n: u64,
-    fail_at: u64,
-}
-
-impl<V: Vehicle> Vehicle for FailingRead<V> {
-    fn on_configure(&mut self, lockstep: bool) -> Result<(), VehicleError> {
-        self.inner.on_configure(lockstep)
-    }
-    fn on_activate(&mut self) -> Result<(), VehicleError> {
-        self.inner.on_activate()
-    }
-    fn on_deactivate(&mut self) -> Result<(), VehicleError> {
-        self.inner.on_deactivate()
-    }
-    fn read(&mut self, t: f64, dt: f64, mode: ReadMode) -> Result<ReadOutcome, VehicleError> {
-        self.n += 1;
-        if self.n >= self.fail_at {
-            return Err(VehicleError::Io("recvfrom: Network is unreachable".into()));
-        }
-        self.inner.read(t, dt, mode)
-    }
-    fn send_pwm(
-        &mut self,
-        t: f64,
-        dt: f64,
-        pwm: &[f64; 4],
-        armed: bool,
-    ) -> Result<(), VehicleError> {
-        self.inner.send_pwm(t, dt, pwm, armed)
-    }
-    fn request_arm(&mut self, arm: bool) -> Result<(), VehicleError> {
-        self.inner.request_arm(arm)
-    }
-    fn is_armed(&self) -> bool {
-        self.inner.is_armed()
-    }
-    fn stats(&self) -> LinkStats {
-        self.inner.stats()
-    }
-}
-
 #[test]
 fn a_read_error_in_flight_still_goes_through_the_shutdown() {
     let (c, dir) = config("read-error", 3.0);
     let dt = c.sample_period();
-    let v = FailingRead {
+    // Every read from the 2000th on fails, like a socket that errors.
+    let mut n = 0u64;
+    let v = MapRead {
         inner: SimVehicle::new(&c.vehicle.simulation, dt),
-        n: 0,
-        fail_at: 2000,
+        map: move |r| {
+            n += 1;
+            if n >= 2000 {
+                return Err(VehicleError::Io("recvfrom: Network is unreachable".into()));
+            }
+            r
+        },
     };
     let r = run_sim(&c, v);
     assert!(

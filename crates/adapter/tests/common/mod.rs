@@ -4,6 +4,9 @@
 use mac_adapter::config::{AdapterConfig, Clocking, VehicleKind};
 use mac_adapter::flight_log::read_csv;
 use mac_adapter::mavlink_vehicle::MavlinkVehicle;
+use mac_adapter::vehicle::{
+    LinkStats, OperatorCommand, ReadMode, ReadOutcome, Vehicle, VehicleError,
+};
 use mac_adapter::RunReport;
 use mac_adapter_sim::config::SimServerConfig;
 use mac_adapter_sim::sim_server::{SimServer, SimStatus, SimStop};
@@ -195,5 +198,58 @@ impl Log {
                 }
             })
             .collect()
+    }
+}
+
+/// A vehicle whose every read result passes through `map` before the loop sees it: the faults
+/// the tests inject (NaN, implausible states, read errors). Everything else is `inner`'s.
+pub struct MapRead<V, F> {
+    pub inner: V,
+    pub map: F,
+}
+
+impl<V, F> Vehicle for MapRead<V, F>
+where
+    V: Vehicle,
+    F: FnMut(Result<ReadOutcome, VehicleError>) -> Result<ReadOutcome, VehicleError> + Send,
+{
+    fn on_configure(&mut self, lockstep: bool) -> Result<(), VehicleError> {
+        self.inner.on_configure(lockstep)
+    }
+    fn on_activate(&mut self) -> Result<(), VehicleError> {
+        self.inner.on_activate()
+    }
+    fn on_deactivate(&mut self) -> Result<(), VehicleError> {
+        self.inner.on_deactivate()
+    }
+    fn read(&mut self, t: f64, dt: f64, mode: ReadMode) -> Result<ReadOutcome, VehicleError> {
+        (self.map)(self.inner.read(t, dt, mode))
+    }
+    fn send_pwm(
+        &mut self,
+        t: f64,
+        dt: f64,
+        pwm: &[f64; 4],
+        armed: bool,
+    ) -> Result<(), VehicleError> {
+        self.inner.send_pwm(t, dt, pwm, armed)
+    }
+    fn request_arm(&mut self, arm: bool) -> Result<(), VehicleError> {
+        self.inner.request_arm(arm)
+    }
+    fn is_armed(&self) -> bool {
+        self.inner.is_armed()
+    }
+    fn stats(&self) -> LinkStats {
+        self.inner.stats()
+    }
+    fn take_operator_command(&mut self) -> Option<OperatorCommand> {
+        self.inner.take_operator_command()
+    }
+    fn take_arm_refusal(&mut self) -> Option<u8> {
+        self.inner.take_arm_refusal()
+    }
+    fn acknowledge_operator(&mut self, accepted: bool) {
+        self.inner.acknowledge_operator(accepted)
     }
 }
