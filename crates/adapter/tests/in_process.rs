@@ -5,9 +5,7 @@ mod common;
 
 use common::*;
 use mac_adapter::config::{AdapterConfig, Clocking, VehicleKind};
-use mac_adapter::vehicle::{
-    Command, Hardware, LinkStats, ReadMode, ReadOutcome, Vehicle, VehicleError,
-};
+use mac_adapter::vehicle::{Command, Hardware, ReadMode, ReadOutcome, Vehicle, VehicleError};
 use mac_adapter_sim::sim_vehicle::SimVehicle;
 use mixing_adaptive::config::ReferenceSource;
 use std::sync::atomic::AtomicBool;
@@ -48,55 +46,26 @@ fn in_process_lockstep_is_deterministic() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// Wraps a vehicle and puts NaN into θ of some samples.
-struct NanInjector<V> {
+/// Puts NaN into θ of every `every`-th new sample and of all from sample `from` on; the
+/// wrapper checks that every PWM the vehicle gets is finite.
+fn nan_injector<V: Vehicle>(
     inner: V,
-    n: u64,
     every: u64,
     from: u64,
-}
-
-impl<V: Vehicle> Vehicle for NanInjector<V> {
-    fn on_configure(&mut self, lockstep: bool) -> Result<(), VehicleError> {
-        self.inner.on_configure(lockstep)
-    }
-    fn on_activate(&mut self) -> Result<(), VehicleError> {
-        self.inner.on_activate()
-    }
-    fn on_deactivate(&mut self) -> Result<(), VehicleError> {
-        self.inner.on_deactivate()
-    }
-    fn read(&mut self, t: f64, dt: f64, mode: ReadMode) -> Result<ReadOutcome, VehicleError> {
-        let mut r = self.inner.read(t, dt, mode)?;
-        if let ReadOutcome::New(s) = &mut r {
-            self.n += 1;
-            if self.n >= self.from || self.n.is_multiple_of(self.every) {
-                s.measurements.theta = f64::NAN;
+) -> MapRead<V, impl FnMut(Result<ReadOutcome, VehicleError>) -> Result<ReadOutcome, VehicleError>>
+{
+    let mut n = 0u64;
+    MapRead {
+        inner,
+        map: move |mut r: Result<ReadOutcome, VehicleError>| {
+            if let Ok(ReadOutcome::New(s)) = &mut r {
+                n += 1;
+                if n >= from || n.is_multiple_of(every) {
+                    s.measurements.theta = f64::NAN;
+                }
             }
-        }
-        Ok(r)
-    }
-    fn send_pwm(
-        &mut self,
-        t: f64,
-        dt: f64,
-        pwm: &[f64; 4],
-        armed: bool,
-    ) -> Result<(), VehicleError> {
-        assert!(
-            pwm.iter().all(|u| u.is_finite()),
-            "non-finite PWM reached the vehicle"
-        );
-        self.inner.send_pwm(t, dt, pwm, armed)
-    }
-    fn request_arm(&mut self, arm: bool) -> Result<(), VehicleError> {
-        self.inner.request_arm(arm)
-    }
-    fn is_armed(&self) -> bool {
-        self.inner.is_armed()
-    }
-    fn stats(&self) -> LinkStats {
-        self.inner.stats()
+            r
+        },
     }
 }
 
@@ -108,12 +77,7 @@ fn nan_in_a_measurement_never_reaches_a_motor() {
     c.safety.failsafe = mac_adapter::config::FailsafeAction::Cut;
     let dt = c.sample_period();
     // Every 50th sample bad: dropped, held, no failsafe.
-    let v = NanInjector {
-        inner: SimVehicle::new(&c.vehicle.simulation, dt),
-        n: 0,
-        every: 50,
-        from: u64::MAX,
-    };
+    let v = nan_injector(SimVehicle::new(&c.vehicle.simulation, dt), 50, u64::MAX);
     let r = run_sim(&c, v);
     assert!(r.bad_samples > 100, "{}", r.bad_samples);
     assert_eq!(r.failsafes, 0);
@@ -123,12 +87,7 @@ fn nan_in_a_measurement_never_reaches_a_motor() {
     assert!(z.iter().all(|z| (z - 0.45).abs() < 0.005));
 
     // A stream that turns to NaN for good: stale → failsafe, motors cut.
-    let v = NanInjector {
-        inner: SimVehicle::new(&c.vehicle.simulation, dt),
-        n: 0,
-        every: u64::MAX,
-        from: 2000,
-    };
+    let v = nan_injector(SimVehicle::new(&c.vehicle.simulation, dt), u64::MAX, 2000);
     let r = run_sim(&c, v);
     assert_eq!(r.failsafes, 1);
     let l = Log::read(c.log.path.as_ref().unwrap());

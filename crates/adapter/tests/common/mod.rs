@@ -202,7 +202,8 @@ impl Log {
 }
 
 /// A vehicle whose every read result passes through `map` before the loop sees it: the faults
-/// the tests inject (NaN, implausible states, read errors). Everything else is `inner`'s.
+/// the tests inject (NaN, implausible states, read errors). Everything else is `inner`'s, and
+/// every PWM command on its way to `inner` must be finite, whatever the reads were.
 pub struct MapRead<V, F> {
     pub inner: V,
     pub map: F,
@@ -232,6 +233,10 @@ where
         pwm: &[f64; 4],
         armed: bool,
     ) -> Result<(), VehicleError> {
+        assert!(
+            pwm.iter().all(|u| u.is_finite()),
+            "non-finite PWM reached the vehicle: {pwm:?}"
+        );
         self.inner.send_pwm(t, dt, pwm, armed)
     }
     fn request_arm(&mut self, arm: bool) -> Result<(), VehicleError> {
