@@ -284,6 +284,7 @@ impl ControllerConfig {
             p0: e.p0,
             p_max: e.p_max,
             alpha_hat0: e.alpha_hat0,
+            exact_sampling: self.design == GainDesign::Discrete,
         };
         Ok(Design {
             config: self.clone(),

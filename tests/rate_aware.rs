@@ -36,10 +36,10 @@ fn discrete_design_flies_the_93_s_square_at_100_250_500_and_1000_hz() {
         );
         assert!(s.max_tilt < 0.25, "{rate} Hz: tilt {} rad", s.max_tilt);
         assert_eq!(s.saturated_samples, 0, "{rate} Hz");
-        // The estimator runs at Ts as before: its held-input filter costs some accuracy at
-        // 100 Hz (7 %), none of the tracking.
+        // The estimator's model of the sampled plant is as exact at 100 Hz as at 1 kHz (the
+        // paper's filters on held inputs settle 7.5 % high at 100 Hz, 0.6 % at 1 kHz).
         for a in [s.final_alpha_hat_pitch, s.final_alpha_hat_roll] {
-            assert!((a - truth).abs() < 0.1 * truth, "{rate} Hz: α̂ = {a}");
+            assert!((a - truth).abs() < 0.005 * truth, "{rate} Hz: α̂ = {a}");
         }
         let far = records
             .iter()

@@ -44,8 +44,8 @@ fn main() -> ExitCode {
         }
     };
     let mut refusals = Vec::new();
-    println!("| state rate | design | x-y RMS (mm) | z RMS (mm) | max tilt (deg) | saturated |");
-    println!("|---:|---|---:|---:|---:|---:|");
+    println!("| state rate | design | x-y RMS (mm) | z RMS (mm) | max tilt (deg) | saturated | 1/J estimate at the end, pitch / roll (error) |");
+    println!("|---:|---|---:|---:|---:|---:|---:|");
     for rate in RATES_HZ {
         for design in DESIGNS {
             let mut cfg = ClosedLoopConfig::default();
@@ -56,16 +56,22 @@ fn main() -> ExitCode {
             match run(&cfg) {
                 Ok(records) => {
                     let s = summarise(&records, 0.0);
+                    let v = &cfg.plant.vehicle;
+                    let error = |hat: f64, j: f64| 100.0 * (hat * j - 1.0);
                     println!(
-                        "| {rate:.0} Hz | {name} | {:.2} | {:.3} | {:.2} | {:.1} % |",
+                        "| {rate:.0} Hz | {name} | {:.2} | {:.3} | {:.2} | {:.1} % | {:.2} / {:.2} ({:+.1} % / {:+.1} %) |",
                         1e3 * s.xy_rms,
                         1e3 * s.z_rms,
                         s.max_tilt.to_degrees(),
-                        100.0 * s.saturated_fraction
+                        100.0 * s.saturated_fraction,
+                        s.final_alpha_hat_pitch,
+                        s.final_alpha_hat_roll,
+                        error(s.final_alpha_hat_pitch, v.jy),
+                        error(s.final_alpha_hat_roll, v.jx),
                     );
                 }
                 Err(e) => {
-                    println!("| {rate:.0} Hz | {name} | refused | | | |");
+                    println!("| {rate:.0} Hz | {name} | refused | | | | |");
                     refusals.push(format!("- {rate:.0} Hz, {name}: {e}"));
                 }
             }

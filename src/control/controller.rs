@@ -270,6 +270,17 @@ impl Controller {
 
         // The rotor model follows the applied (saturated) commands, exactly discretised.
         let a = self.actuator_decay;
+        if cfg.adaptive && d.pitch_estimator.exact_sampling {
+            // ∫v dt over the coming sample, v relaxing from v̂ to the held command u.
+            let relax = (1.0 - a) / cfg.vehicle.w;
+            let mut integral = [0.0; 4];
+            for ((i, v), u) in integral.iter_mut().zip(self.v_hat).zip(out.pwm) {
+                *i = ts * u + relax * (v - u);
+            }
+            let (i_theta, i_phi, _, _) = unmix(&integral);
+            self.pitch_estimator.advance(i_theta);
+            self.roll_estimator.advance(i_phi);
+        }
         for (v, u) in self.v_hat.iter_mut().zip(out.pwm) {
             *v = a * *v + (1.0 - a) * u;
         }

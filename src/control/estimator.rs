@@ -8,6 +8,15 @@
 //! at most p_max: with forgetting and no excitation it grows by (1 + βTs) per sample.
 //! With the inputs conditioned to the envelope (`crate::limits`) every term is bounded, so α̂,
 //! p and both filters stay finite; a non-finite step is skipped all the same.
+//!
+//! Two samplings of the parametric model. `exact_sampling = false` (the paper's, with
+//! `design = "paper"`): both filters run on their inputs held over a sample. But η̇ ramps and
+//! v relaxes within a sample, so z ≠ α μ by a term of order Ts: α̂ settles 0.3 % high at 2 kHz
+//! and 7.5 % high at 100 Hz on the paper's square. `exact_sampling = true` (`design =
+//! "discrete"`): the model of the sampled plant itself. Over one sample, with the command u
+//! held and v relaxing to it, η̇(k) − η̇(k−1) = α·2Kl·∫v dt exactly, and ∫v dt is known from v
+//! and u (`advance`). Both sides go through the same stable filter, the discrete 1/(s+λ) with
+//! the continuous one's DC gain, so z = α μ holds at the samples for any Ts.
 
 /// Estimator settings (see [`crate::config::EstimatorConfig`] for the defaults).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -22,6 +31,9 @@ pub struct EstimatorParams {
     /// Bound on p (forgetting without excitation would grow it without limit).
     pub p_max: f64,
     pub alpha_hat0: f64,
+    /// The parametric model of the sampled plant (see the module text), not the continuous
+    /// filters on held inputs.
+    pub exact_sampling: bool,
 }
 
 /// State of one estimator; plain data so it can be copied into an FMU state.
@@ -29,12 +41,16 @@ pub struct EstimatorParams {
 pub struct LeastSquaresEstimator {
     params: EstimatorParams,
     ts: f64,
-    /// e^{−λTs} and (1 − e^{−λTs})/λ, precomputed.
+    /// e^{−λTs}, and the input weight: (1 − e^{−λTs})/λ on held inputs, (1 − e^{−λTs})/(λTs)
+    /// on increments (exact sampling); precomputed.
     decay: f64,
     input_weight: f64,
-    /// η̇/(s+λ), so that z = η̇ − λ·zeta.
+    /// Held inputs: η̇/(s+λ), so that z = η̇ − λ·zeta. Exact sampling: z itself.
     zeta: f64,
     mu: f64,
+    /// Exact sampling: η̇ at the last sample, and 2Kl·∫v dt over the sample since then.
+    last_rate: f64,
+    pending_input: f64,
     alpha_hat: f64,
     p: f64,
 }
@@ -42,13 +58,20 @@ pub struct LeastSquaresEstimator {
 impl LeastSquaresEstimator {
     pub fn new(params: EstimatorParams, ts: f64) -> Self {
         let decay = (-params.lambda * ts).exp();
+        let held_weight = (1.0 - decay) / params.lambda;
         LeastSquaresEstimator {
             params,
             ts,
             decay,
-            input_weight: (1.0 - decay) / params.lambda,
+            input_weight: if params.exact_sampling {
+                held_weight / ts
+            } else {
+                held_weight
+            },
             zeta: 0.0,
             mu: 0.0,
+            last_rate: 0.0,
+            pending_input: 0.0,
             alpha_hat: params.alpha_hat0,
             p: params.p0,
         }
@@ -56,16 +79,29 @@ impl LeastSquaresEstimator {
 
     /// Restarts the filters with η̇ at rest-consistent values (z = 0 for a steady rate).
     pub fn preset_rate(&mut self, eta_dot: f64) {
-        self.zeta = crate::limits::RATE.condition(eta_dot, 0.0) / self.params.lambda;
+        let rate = crate::limits::RATE.condition(eta_dot, 0.0);
+        if self.params.exact_sampling {
+            self.last_rate = rate;
+        } else {
+            self.zeta = rate / self.params.lambda;
+        }
     }
 
     /// One sample: `eta_dot` is the measured rate, `v` the modelled actuator state of the axis
-    /// at this sample. Returns the new α̂.
+    /// at this sample (held inputs only; exact sampling takes the input from `advance`).
+    /// Returns the new α̂.
     #[inline]
     pub fn update(&mut self, eta_dot: f64, v: f64) -> f64 {
         let pr = &self.params;
-        let z = eta_dot - pr.lambda * self.zeta;
-        let mu = self.mu;
+        let (z, mu) = if pr.exact_sampling {
+            // Both filters take this sample's interval: z = α μ at the samples.
+            self.zeta = self.decay * self.zeta + self.input_weight * (eta_dot - self.last_rate);
+            self.mu = self.decay * self.mu + self.input_weight * self.pending_input;
+            self.last_rate = eta_dot;
+            (self.zeta, self.mu)
+        } else {
+            (eta_dot - pr.lambda * self.zeta, self.mu)
+        };
         let m2 = 1.0 + mu * mu;
         let inside = self.alpha_hat > pr.alpha_min && self.alpha_hat < pr.alpha_max;
         if inside {
@@ -81,9 +117,18 @@ impl LeastSquaresEstimator {
         if step.is_finite() {
             self.alpha_hat = (self.alpha_hat + step).clamp(pr.alpha_min, pr.alpha_max);
         }
-        self.zeta = self.decay * self.zeta + self.input_weight * eta_dot;
-        self.mu = self.decay * self.mu + self.input_weight * pr.input_gain * v;
+        if !pr.exact_sampling {
+            self.zeta = self.decay * self.zeta + self.input_weight * eta_dot;
+            self.mu = self.decay * self.mu + self.input_weight * pr.input_gain * v;
+        }
         self.alpha_hat
+    }
+
+    /// Exact sampling: the axis's ∫v dt over the sample that starts now (from the actuator
+    /// model and the command held over it), for the next `update`. Without it, nothing.
+    #[inline]
+    pub fn advance(&mut self, v_integral: f64) {
+        self.pending_input = self.params.input_gain * v_integral;
     }
 
     pub fn alpha_hat(&self) -> f64 {
@@ -137,11 +182,24 @@ impl LeastSquaresEstimator {
         // input bound / λ (1e-9 of slack for round-off).
         let slack = 1.0 + 1e-9;
         let within = |x: f64, bound: f64| crate::limits::Range::new(-bound, bound).contains(x);
-        if !within(self.zeta, slack * rate_bound / pr.lambda) {
+        // On increments (exact sampling) the rate filter's input is at most 2·rate_bound per
+        // sample, the regressor's at most input_gain·v_bound·Ts.
+        let zeta_bound = if pr.exact_sampling {
+            2.0 * rate_bound / (pr.lambda * ts)
+        } else {
+            rate_bound / pr.lambda
+        };
+        if !within(self.zeta, slack * zeta_bound) {
             return Err("zeta (rate filter out of its bound)");
         }
         if !within(self.mu, slack * pr.input_gain * v_bound / pr.lambda) {
             return Err("mu (regressor filter out of its bound)");
+        }
+        if !within(self.last_rate, rate_bound) {
+            return Err("last_rate (outside the rate envelope)");
+        }
+        if !within(self.pending_input, slack * pr.input_gain * v_bound * ts) {
+            return Err("pending_input (more than the actuator envelope gives in a sample)");
         }
         Ok(())
     }
@@ -161,6 +219,7 @@ mod tests {
             p0: 1e9,
             p_max: 1e12,
             alpha_hat0: 25.0,
+            exact_sampling: false,
         }
     }
 
@@ -189,6 +248,50 @@ mod tests {
         let a = est.alpha_hat();
         assert!((a - 20.0).abs() < 0.2, "α̂ = {a}");
         assert!(est.covariance() > 0.0);
+    }
+
+    /// η̈ = 48 α v with the command u held over each sample of `ts` and v relaxing to it at
+    /// w = 15 rad/s (as the controller's actuator model has it), integrated finely. Returns α̂
+    /// after `seconds`; `exact` picks the estimator's sampling.
+    fn sampled_channel(alpha: f64, ts: f64, exact: bool, seconds: f64) -> f64 {
+        let (w, sub) = (15.0, 200);
+        let h = ts / sub as f64;
+        let mut est = LeastSquaresEstimator::new(
+            EstimatorParams {
+                exact_sampling: exact,
+                ..params()
+            },
+            ts,
+        );
+        let (mut eta_dot, mut v, mut t) = (0.0, 0.0f64, 0.0f64);
+        for _ in 0..(seconds / ts).round() as usize {
+            let u = 1e-3 * ((3.0 * t).sin() + 0.5 * (7.3 * t).sin());
+            est.update(eta_dot, v);
+            let a = (-w * ts).exp();
+            est.advance(ts * u + (1.0 - a) / w * (v - u));
+            for _ in 0..sub {
+                // Exact for v over the sub-step, midpoint for η̇.
+                let v_mid = u + (v - u) * (-w * 0.5 * h).exp();
+                eta_dot += h * 48.0 * alpha * v_mid;
+                v = u + (v - u) * (-w * h).exp();
+                t += h;
+            }
+        }
+        est.alpha_hat()
+    }
+
+    #[test]
+    fn exact_sampling_is_unbiased_at_100_hz_where_held_inputs_are_not() {
+        let exact = sampled_channel(20.0, 0.01, true, 60.0);
+        assert!((exact - 20.0).abs() < 1e-3 * 20.0, "exact: α̂ = {exact}");
+        let held = sampled_channel(20.0, 0.01, false, 60.0);
+        assert!((held - 20.0).abs() > 0.03 * 20.0, "held: α̂ = {held}");
+        // At 2 kHz both agree with the truth.
+        let fast = sampled_channel(20.0, 5e-4, false, 60.0);
+        assert!(
+            (fast - 20.0).abs() < 0.01 * 20.0,
+            "held at 2 kHz: α̂ = {fast}"
+        );
     }
 
     #[test]
