@@ -11,8 +11,8 @@
 //!
 //! Two samplings of the parametric model. `exact_sampling = false` (the paper's, with
 //! `design = "paper"`): both filters run on their inputs held over a sample. But η̇ ramps and
-//! v relaxes within a sample, so z ≠ α μ by a term of order Ts: α̂ settles 0.3 % high at 2 kHz
-//! and 7.5 % high at 100 Hz on the paper's square. `exact_sampling = true` (`design =
+//! v relaxes within a sample, so z ≠ α μ by a term of order Ts: on the paper's square α̂
+//! settles 0.3 % high at 2 kHz, and (with the discrete gains) 7.5 % high at 100 Hz. `exact_sampling = true` (`design =
 //! "discrete"`): the model of the sampled plant itself. Over one sample, with the command u
 //! held and v relaxing to it, η̇(k) − η̇(k−1) = α·2Kl·∫v dt exactly, and ∫v dt is known from v
 //! and u (`advance`). Both sides go through the same stable filter, the discrete 1/(s+λ) with
@@ -286,7 +286,7 @@ mod tests {
         assert!((exact - 20.0).abs() < 1e-3 * 20.0, "exact: α̂ = {exact}");
         let held = sampled_channel(20.0, 0.01, false, 60.0);
         assert!((held - 20.0).abs() > 0.03 * 20.0, "held: α̂ = {held}");
-        // At 2 kHz both agree with the truth.
+        // At 2 kHz held inputs are close (0.4 % here), as the paper ran them.
         let fast = sampled_channel(20.0, 5e-4, false, 60.0);
         assert!(
             (fast - 20.0).abs() < 0.01 * 20.0,

@@ -95,7 +95,7 @@ pub struct Shared {
     /// [`ArmingAck`] packed: the latest ack of DO_SET_MODE or COMPONENT_ARM_DISARM addressed
     /// to our ids.
     pub arming_ack: AtomicU64,
-    /// Acks of any command addressed to another system or component (not ours, not counted).
+    /// Acks of any command addressed to another system or component: counted, else ignored.
     pub foreign_acks: AtomicU64,
 }
 
