@@ -20,7 +20,13 @@ pub struct ClosedLoopConfig {
     pub communication_step: Option<f64>,
     /// Length of the run in s; `None` = the square trajectory's duration.
     pub duration: Option<f64>,
+    /// Transport and computation delay, in communication steps: the plant gets each command
+    /// this many steps after the measurement it answers (hover before the first arrives).
+    pub command_delay_steps: usize,
 }
+
+/// Most steps of delay a run may model (a second at 1 kHz).
+pub const MAX_COMMAND_DELAY_STEPS: usize = 1000;
 
 impl ClosedLoopConfig {
     /// The paper's experiment with true inertias `jx`, `jy` (the controller keeps its nominal ones).
@@ -38,6 +44,19 @@ impl ClosedLoopConfig {
 
     pub fn duration(&self) -> f64 {
         self.duration.unwrap_or(self.controller.square.duration)
+    }
+
+    fn check_delay(&self) -> Result<(), ConfigError> {
+        if self.command_delay_steps > MAX_COMMAND_DELAY_STEPS {
+            return Err(ConfigError {
+                field: "command_delay_steps".into(),
+                message: format!(
+                    "{} must be at most {MAX_COMMAND_DELAY_STEPS}",
+                    self.command_delay_steps
+                ),
+            });
+        }
+        Ok(())
     }
 
     /// Controller samples per communication step; h must be a whole multiple of Ts.
@@ -92,9 +111,14 @@ pub(crate) fn fly(
 ) -> Result<(), ConfigError> {
     let mut plant = Plant::new(&cfg.plant)?;
     let n = cfg.samples_per_step()?;
+    cfg.check_delay()?;
     let h = cfg.step();
     let steps = (cfg.duration() / h).round() as usize;
     let square = cfg.controller.square;
+    // Commands on their way to the plant, oldest first.
+    let hover = [cfg.plant.vehicle.hover_pwm(); 4];
+    let mut in_flight = std::collections::VecDeque::with_capacity(cfg.command_delay_steps + 1);
+    in_flight.extend(std::iter::repeat_n(hover, cfg.command_delay_steps));
     for k in 0..steps {
         let t = k as f64 * h;
         let measured = *plant.measurements();
@@ -104,7 +128,9 @@ pub(crate) fn fly(
             controller.step(&measured, &given);
         }
         let output = *controller.output();
-        plant.step(&output.pwm, h);
+        in_flight.push_back(output.pwm);
+        let applied = in_flight.pop_front().unwrap_or(output.pwm);
+        plant.step(&applied, h);
         sink(&Record {
             time: t,
             measured,
@@ -191,6 +217,32 @@ mod tests {
         .unwrap();
         let last = records.last().unwrap().measured;
         (summarise(&records, 0.0), last)
+    }
+
+    #[test]
+    fn a_delayed_command_reaches_the_plant_that_many_steps_late() {
+        let mut cfg = ClosedLoopConfig::default();
+        cfg.plant.initial.attitude[2] = 0.01; // the controller answers at once
+        cfg.duration = Some(0.01);
+        cfg.command_delay_steps = 3;
+        let delayed = run(&cfg).unwrap();
+        cfg.command_delay_steps = 0;
+        let prompt = run(&cfg).unwrap();
+        // For three steps the plant holds hover, whatever the controller said.
+        let h = cfg.step();
+        let mut hovering = Plant::new(&cfg.plant).unwrap();
+        let hover = [cfg.plant.vehicle.hover_pwm(); 4];
+        for (k, record) in delayed.iter().enumerate().skip(1).take(3) {
+            hovering.step(&hover, h);
+            assert_eq!(record.measured, *hovering.measurements(), "step {k}");
+        }
+        assert_ne!(prompt[3].measured, delayed[3].measured);
+        // Then it gets the first command: one step more of the prompt run's first input.
+        let mut late = hovering.clone();
+        late.step(&prompt[0].output.pwm, h);
+        assert_eq!(delayed[4].measured, *late.measurements());
+        cfg.command_delay_steps = MAX_COMMAND_DELAY_STEPS + 1;
+        assert_eq!(run(&cfg).unwrap_err().field, "command_delay_steps");
     }
 
     #[test]

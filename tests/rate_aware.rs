@@ -173,3 +173,23 @@ fn discrete_design_refuses_given_candidate_gains_it_cannot_redesign() {
     cfg.candidate_design = CandidateDesign::Lqr;
     assert!(cfg.validated().is_ok());
 }
+
+/// The delay margin the README's table states for the paper's design at 2 kHz: the first
+/// 20 s of the square fly with 2 samples (1 ms) of transport delay and are lost with 3.
+#[test]
+fn the_papers_design_at_2_khz_flies_with_1_ms_of_delay_and_not_with_1_5_ms() {
+    let flight = |delay: usize| {
+        let cfg = ClosedLoopConfig {
+            duration: Some(20.0),
+            command_delay_steps: delay,
+            ..Default::default()
+        };
+        summarise(&run(&cfg).unwrap(), 0.0)
+    };
+    let (ok, lost) = (flight(2), flight(3));
+    assert!(ok.xy_rms < 0.02 && ok.saturated_samples == 0, "{ok:?}");
+    assert!(
+        lost.saturated_samples > 0 && lost.max_tilt > 0.5,
+        "{lost:?}"
+    );
+}
