@@ -77,7 +77,7 @@ macro_rules! __fmi2_accessors {
             Self::$dcheck(vr, v)?;
             self.$dset(vr, v)?;
             let input = $crate::variables::lookup::<Self>($crate::VarType::$ty, vr)
-                .is_some_and(|v| v.causality == $crate::Causality::Input);
+                .is_some_and(|info| info.causality == $crate::Causality::Input);
             if !input {
                 self.$hook();
             }
