@@ -87,7 +87,8 @@ pub struct Record {
     /// What the controller saw at this point.
     pub measured: Measurements,
     pub reference: References,
-    /// The controller's output computed from it (held on the plant until the next point).
+    /// The controller's output computed from it, held on the plant over one communication
+    /// step once it arrives there (`command_delay_steps` points later; at once by default).
     pub output: ControllerOutput,
 }
 
