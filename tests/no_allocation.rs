@@ -2,51 +2,10 @@
 //! global allocator).
 
 use mixing_adaptive::{Controller, ControllerConfig, Measurements, Plant, PlantConfig, References};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 
-struct Counting;
-
-thread_local! {
-    /// Both the switch and the count are per thread: the test harness's threads and the other
-    /// test (which runs in parallel and allocates on purpose) never reach this thread's count.
-    /// A global count once made this test see the other test's deliberate allocation.
-    /// Const-initialised, no destructor: safe to touch inside the allocator.
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count_one() {
-    if COUNTING.try_with(Cell::get).unwrap_or(false) {
-        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-    }
-}
-
-/// Counts the allocations `f` makes on this thread.
-fn allocations_in(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.with(Cell::get);
-    COUNTING.with(|c| c.set(true));
-    f();
-    COUNTING.with(|c| c.set(false));
-    ALLOCATIONS.with(Cell::get) - before
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count_one();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count_one();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+#[path = "support/counting_allocator.rs"]
+mod counting_allocator;
+use counting_allocator::allocations_in;
 
 #[test]
 fn controller_and_plant_steps_do_not_allocate() {
@@ -61,7 +20,7 @@ fn controller_and_plant_steps_do_not_allocate() {
     let mut plant = Plant::new(&plant_cfg).unwrap();
     let refs = References::default();
     let mut steps = 0u32;
-    let allocations = allocations_in(|| {
+    let (allocations, ()) = allocations_in(|| {
         for _ in 0..20_000 {
             let m: Measurements = *plant.measurements();
             let u = controller.step(&m, &refs).pwm;
@@ -72,7 +31,7 @@ fn controller_and_plant_steps_do_not_allocate() {
     assert_eq!(steps, 20_000);
     assert_eq!(allocations, 0, "{allocations} allocations in the step path");
     // The counter works: an allocation outside the step path is seen.
-    assert_eq!(allocations_in(|| drop(vec![1u8; 16])), 1);
+    assert_eq!(allocations_in(|| drop(vec![1u8; 16])).0, 1);
 }
 
 #[test]
@@ -89,7 +48,7 @@ fn wind_samples_and_a_plant_in_wind_do_not_allocate() {
     plant_cfg.options.drag = [0.0, 0.0, 0.0, 0.3, 0.3, 0.3];
     let mut plant = Plant::new(&plant_cfg).unwrap();
     let u = [plant_cfg.vehicle.hover_pwm(); 4];
-    let allocations = allocations_in(|| {
+    let (allocations, ()) = allocations_in(|| {
         for k in 1..=20_000u32 {
             // A climbing altitude: the Dryden scales (and the cached transition) change each
             // sample.
@@ -101,5 +60,5 @@ fn wind_samples_and_a_plant_in_wind_do_not_allocate() {
     });
     assert_ne!(wind.velocity(), [0.0; 3]);
     assert_eq!(allocations, 0, "{allocations} allocations");
-    assert_eq!(allocations_in(|| drop(vec![1u8; 16])), 1);
+    assert_eq!(allocations_in(|| drop(vec![1u8; 16])).0, 1);
 }

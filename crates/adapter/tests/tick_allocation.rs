@@ -13,40 +13,11 @@ use mac_adapter::rt_loop::FlightLoop;
 use mac_adapter::vehicle::Vehicle;
 use mac_adapter::AdapterConfig;
 use mac_adapter_sim::sim_vehicle::SimVehicle;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 use std::sync::atomic::AtomicBool;
 
-struct Counting;
-
-thread_local! {
-    /// Const-initialised, no destructor: safe to touch inside the allocator.
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count_one() {
-    if COUNTING.try_with(Cell::get).unwrap_or(false) {
-        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-    }
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count_one();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count_one();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+#[path = "../../../tests/support/counting_allocator.rs"]
+mod counting_allocator;
+use counting_allocator::allocations_in;
 
 /// Ticks `periods` times (arming, then flying the square) and counts this thread's allocations.
 fn allocations_in_ticks<V: Vehicle>(cfg: &AdapterConfig, vehicle: V, periods: u64) -> usize {
@@ -60,13 +31,7 @@ fn allocations_in_ticks<V: Vehicle>(cfg: &AdapterConfig, vehicle: V, periods: u6
     };
     // The first period may set up lazily (thread-locals of the I/O paths).
     tick(0);
-    let before = ALLOCATIONS.with(Cell::get);
-    COUNTING.with(|c| c.set(true));
-    for k in 1..periods {
-        tick(k);
-    }
-    COUNTING.with(|c| c.set(false));
-    ALLOCATIONS.with(Cell::get) - before
+    allocations_in(|| (1..periods).for_each(&mut tick)).0
 }
 
 fn config(name: &str) -> (AdapterConfig, std::path::PathBuf) {
