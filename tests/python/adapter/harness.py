@@ -21,7 +21,41 @@ def free_port():
     return port
 
 
-class Adapter:
+class Child:
+    """An adapter binary run as a child process on one configuration file: its exit, its
+    signals, and the counters of the run report it prints."""
+
+    def __init__(self, binary, config):
+        self.name = os.path.basename(binary)
+        self.proc = subprocess.Popen([binary, config], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        self.out = self.err = None
+
+    def exited(self):
+        return self.proc.poll() is not None
+
+    def signal(self, sig=SIGTERM):
+        if not self.exited():
+            self.proc.send_signal(sig)
+
+    def finish(self, sig=SIGTERM, timeout=20):
+        """Stops the adapter (if still running) and returns its exit code."""
+        self.signal(sig)
+        try:
+            self.out, self.err = self.proc.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            self.out, self.err = self.proc.communicate()
+            pytest.fail(f"{self.name} did not stop: {self.err}")
+        return self.proc.returncode
+
+    def count(self, name):
+        """A counter of the run report, e.g. count("failsafes")."""
+        m = re.search(rf"\b{name} (\d+)", self.out or "")
+        assert m, f"no '{name}' in the report:\n{self.out}\n{self.err}"
+        return int(m.group(1))
+
+
+class Adapter(Child):
     """mac-adapter as a child process, configured for one test."""
 
     def __init__(self, binary, tmp, port, vehicle_port, mode="lockstep", extra="", max_run_s=60.0):
@@ -48,32 +82,7 @@ path = "{self.log}"
 """
             )
         self.port = port
-        self.proc = subprocess.Popen([binary, config], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        self.out = self.err = None
-
-    def exited(self):
-        return self.proc.poll() is not None
-
-    def signal(self, sig=SIGTERM):
-        if not self.exited():
-            self.proc.send_signal(sig)
-
-    def finish(self, sig=SIGTERM, timeout=20):
-        """Stops the adapter (if still running) and returns its exit code."""
-        self.signal(sig)
-        try:
-            self.out, self.err = self.proc.communicate(timeout=timeout)
-        except subprocess.TimeoutExpired:
-            self.proc.kill()
-            self.out, self.err = self.proc.communicate()
-            pytest.fail(f"mac-adapter did not stop: {self.err}")
-        return self.proc.returncode
-
-    def count(self, name):
-        """A counter of the run report, e.g. count("failsafes")."""
-        m = re.search(rf"\b{name} (\d+)", self.out or "")
-        assert m, f"no '{name}' in the report:\n{self.out}\n{self.err}"
-        return int(m.group(1))
+        super().__init__(binary, config)
 
     def rows(self):
         """The flight log: header and rows of floats (every line must be whole)."""

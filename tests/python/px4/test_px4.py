@@ -6,14 +6,13 @@ import itertools
 import os
 import re
 import signal
-import subprocess
 import time
 
 import pytest
 
 import px4_types as px
 from px4_peer import Endpoints, Px4Peer
-from harness import cargo_binary  # noqa: E402  (tests/python/adapter, on the path via px4_peer)
+from harness import Child, cargo_binary  # noqa: E402  (tests/python/adapter, on the path via px4_peer)
 
 # A domain per test (a foreign one beside it): tests never hear each other's participants.
 _domains = itertools.count(20 + 2 * (os.getpid() % 50), 2)
@@ -24,7 +23,9 @@ def px4_bin():
     return cargo_binary("vehicle-px4", "mac-px4", "MAC_PX4_BIN")
 
 
-class Adapter:
+class Adapter(Child):
+    """mac-px4 as a child process, configured for one test."""
+
     def __init__(self, binary, tmp, domain, mode, reference=(-0.5, -0.5, 0.45), max_run_s=30.0, extra="",
                  layout="px4_quad_plus"):
         config = os.path.join(tmp, "px4.toml")
@@ -56,30 +57,7 @@ only_networks = ["127.0.0.1"]
 {extra}
 """
             )
-        self.proc = subprocess.Popen([binary, config], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        self.out = self.err = ""
-
-    def exited(self):
-        return self.proc.poll() is not None
-
-    def send_signal(self, sig=signal.SIGTERM):
-        if not self.exited():
-            self.proc.send_signal(sig)
-
-    def finish(self, sig=signal.SIGTERM, timeout=20):
-        self.send_signal(sig)
-        try:
-            self.out, self.err = self.proc.communicate(timeout=timeout)
-        except subprocess.TimeoutExpired:
-            self.proc.kill()
-            self.out, self.err = self.proc.communicate()
-            pytest.fail(f"mac-px4 did not stop: {self.err}")
-        return self.proc.returncode
-
-    def count(self, name):
-        m = re.search(rf"\b{name} (\d+)", self.out)
-        assert m, f"no '{name}' in the report:\n{self.out}\n{self.err}"
-        return int(m.group(1))
+        super().__init__(binary, config)
 
 
 @pytest.fixture
@@ -128,7 +106,7 @@ def test_a_step_flies_over_dds_in_lockstep(fly):
     # refusal addressed to a GCS, which is not the adapter's.
     peer = {"ack_version": 1, "foreign_ack": True}
     v, a, _ = fly("lockstep", start=(-0.2, -0.5), reference=(-0.5, -0.5, 0.6), peer=peer)
-    v.lockstep(6.0, events={5.5: lambda v: a.send_signal()}, stop_when=a.exited, wall_limit=60.0)
+    v.lockstep(6.0, events={5.5: lambda v: a.signal()}, stop_when=a.exited, wall_limit=60.0)
     rc = a.finish()
     assert_clean_shutdown(v, a, rc)
     assert a.count("failsafes") == 0, a.out
@@ -151,7 +129,7 @@ def test_a_step_flies_over_dds_in_lockstep(fly):
 def test_a_refused_arm_is_not_retried_and_the_adapter_says_why(fly):
     # PX4 refuses to arm (a pre-arm check failed): TEMPORARILY_REJECTED in vehicle_command_ack.
     v, a, _ = fly("lockstep", peer={"deny_arm": True})
-    v.lockstep(3.0, events={2.5: lambda v: a.send_signal()}, stop_when=a.exited, wall_limit=60.0)
+    v.lockstep(3.0, events={2.5: lambda v: a.signal()}, stop_when=a.exited, wall_limit=60.0)
     rc = a.finish()
     assert rc == 0, a.err
     assert a.count("arm refusals") == 1, a.out
@@ -169,7 +147,7 @@ def test_the_paper_motor_numbering_on_a_quad_plus_airframe_does_not_fly(fly):
     # commands on the roll pair and reverses yaw: the vehicle tips over and the envelope's
     # failsafe stops it. The step test above flies only because the layout is right.
     v, a, _ = fly("lockstep", layout="paper", start=(-0.2, -0.5), reference=(-0.5, -0.5, 0.6))
-    v.lockstep(4.0, events={3.5: lambda v: a.send_signal()}, stop_when=a.exited, wall_limit=60.0)
+    v.lockstep(4.0, events={3.5: lambda v: a.signal()}, stop_when=a.exited, wall_limit=60.0)
     a.finish()
     assert a.count("failsafes") >= 1, a.out
     assert a.count("envelope violations") >= 1, a.out
@@ -177,7 +155,7 @@ def test_the_paper_motor_numbering_on_a_quad_plus_airframe_does_not_fly(fly):
 
 def test_the_vehicle_failsafe_cuts_the_motors_when_the_adapter_is_killed(fly):
     v, a, _ = fly()
-    v.realtime(4.0, events={2.0: lambda v: a.send_signal(signal.SIGKILL)})
+    v.realtime(4.0, events={2.0: lambda v: a.signal(signal.SIGKILL)})
     a.finish()
     assert v.failsafe_at is not None, "no offboard-loss failsafe"
     # The proof of life came until the kill, then stopped; 0.5 s later the vehicle acted.
@@ -202,7 +180,7 @@ def test_a_vehicle_side_disarm_or_mode_switch_stops_the_adapters_motors(fly, by)
         else:
             v.set_state(nav=px.NAV_POSCTL)
 
-    v.realtime(3.5, events={2.0: act, 3.0: lambda v: a.send_signal()}, stop_when=a.exited)
+    v.realtime(3.5, events={2.0: act, 3.0: lambda v: a.signal()}, stop_when=a.exited)
     rc = a.finish()
     assert rc == 0, a.err
     assert all(finite(c) for c in motors(v, 1.0, 2.0)), "not flying before"
@@ -232,7 +210,7 @@ def test_another_domain_or_namespace_does_not_reach_the_adapter(fly):
             g.status.write(px.VehicleStatus(arming_state=px.ARMING_STATE_DISARMED, nav_state=px.NAV_POSCTL))
 
     events = {0.2 + 0.01 * i: noise for i in range(300)}
-    events[3.5] = lambda v: a.send_signal()
+    events[3.5] = lambda v: a.signal()
     v.realtime(4.0, events=events, stop_when=a.exited)
     rc = a.finish()
     assert_clean_shutdown(v, a, rc)
