@@ -8,6 +8,7 @@
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/../../.." && pwd)
 cd "$ROOT"
+source crates/adapter/scripts/sim_vehicle.sh
 cargo build --release -p mac-adapter -p mac-adapter-sim --bin mac-adapter --bin mac-sim-vehicle >&2
 BIN="$ROOT/target/release"
 WORK=$(mktemp -d)
@@ -40,15 +41,7 @@ sample_period = $TS
 idle_timeout_s = 1.0
 max_run_s = 300
 TOML
-  "$BIN/mac-sim-vehicle" "$WORK/sim.toml" > "$WORK/sim.out" &
-  SIM_PID=$!
-  SIM_ADDR=
-  for _ in $(seq 100); do
-    SIM_ADDR=$(sed -n 's/^listening on //p' "$WORK/sim.out")
-    [ -n "$SIM_ADDR" ] && break
-    sleep 0.05
-  done
-  [ -n "$SIM_ADDR" ] || { echo "sim vehicle did not start" >&2; exit 1; }
+  start_sim_vehicle "$BIN/mac-sim-vehicle" "$WORK/sim.toml" "$WORK/sim.out"
   cat > "$WORK/adapter.toml" <<TOML
 [controller]
 reference = "paper_square"

@@ -10,6 +10,7 @@ set -euo pipefail
 FLIGHT=${1:-93}
 ROOT=$(cd "$(dirname "$0")/../../.." && pwd)
 cd "$ROOT"
+source crates/adapter/scripts/sim_vehicle.sh
 TARGET=aarch64-unknown-linux-gnu
 SYSROOT=/usr/aarch64-linux-gnu
 export CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_LINKER=aarch64-linux-gnu-gcc
@@ -37,22 +38,14 @@ trap cleanup EXIT
 fly() {
   local name=$1; shift
   printf 'bind = "127.0.0.1:0"\nmode = "lockstep"\nidle_timeout_s = 2.0\nmax_run_s = 600.0\n' > "$WORK/sim.toml"
-  "$HOST_DIR/mac-sim-vehicle" "$WORK/sim.toml" > "$WORK/sim-$name.out" &
-  SIM_PID=$!
-  local addr=""
-  for _ in $(seq 200); do
-    addr=$(sed -n 's/^listening on //p' "$WORK/sim-$name.out")
-    [ -n "$addr" ] && break
-    sleep 0.05
-  done
-  [ -n "$addr" ] || { echo "the simulated vehicle did not start" >&2; exit 1; }
+  start_sim_vehicle "$HOST_DIR/mac-sim-vehicle" "$WORK/sim.toml" "$WORK/sim-$name.out"
   cat > "$WORK/adapter.toml" <<TOML
 [controller]
 reference = "paper_square"
 [vehicle]
 kind = "mavlink"
 [vehicle.mavlink]
-remote = "$addr"
+remote = "$SIM_ADDR"
 [loop]
 mode = "lockstep"
 flight_s = $FLIGHT
