@@ -2,10 +2,13 @@
 //! paper's values as defaults, and its validation into a ready-to-run [`Design`].
 
 use crate::control::axis_model::{design_axis_gain, Gain};
+use crate::control::delay::{delay_samples, predictor_gain, DelayedGain, MAX_DELAY_SAMPLES};
 use crate::control::estimator::EstimatorParams;
 use crate::control::mixing::{CandidateSet, MAX_CANDIDATES};
-use crate::control::sampled_design::design_axis_sampled_gain;
-use crate::control::sampled_stability::check_sampled_loop;
+use crate::control::sampled_design::{
+    design_axis_delayed, design_axis_sampled_gain, first_delay_error,
+};
+use crate::control::sampled_stability::check_delayed_loop;
 use crate::limits;
 use crate::params::VehicleParams;
 use crate::reference::SquareTrajectory;
@@ -145,6 +148,64 @@ pub enum ReferenceSource {
     PaperSquare,
 }
 
+/// Time from the state a command answers to the command acting on the plant: the link, the
+/// flight stack's output path and the ESCs. The design compensates it in whole samples,
+/// rounded up (`control::delay`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CommandDelay {
+    /// A known delay, s (`command_delay = 0.012`).
+    Seconds(f64),
+    /// `command_delay = "auto"`: the adapter measures the link before arming and designs for
+    /// what it finds. The core alone cannot measure, so it refuses this.
+    Auto,
+}
+
+impl Default for CommandDelay {
+    fn default() -> Self {
+        CommandDelay::Seconds(0.0)
+    }
+}
+
+impl Serialize for CommandDelay {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            CommandDelay::Seconds(v) => s.serialize_f64(*v),
+            CommandDelay::Auto => s.serialize_str("auto"),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for CommandDelay {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl serde::de::Visitor<'_> for Visitor {
+            type Value = CommandDelay;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a delay in seconds or \"auto\"")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<CommandDelay, E> {
+                Ok(CommandDelay::Seconds(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<CommandDelay, E> {
+                Ok(CommandDelay::Seconds(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<CommandDelay, E> {
+                Ok(CommandDelay::Seconds(v as f64))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<CommandDelay, E> {
+                if v == "auto" {
+                    Ok(CommandDelay::Auto)
+                } else {
+                    Err(E::custom(format!(
+                        "'{v}' is not a delay: give seconds or \"auto\""
+                    )))
+                }
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
+}
+
 /// Everything the controller needs; defaults are the paper's values.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -154,6 +215,8 @@ pub struct ControllerConfig {
     pub sample_period: f64,
     /// How the loop gains are designed for `sample_period`.
     pub design: GainDesign,
+    /// The command delay every loop is designed for (0: none, the paper's assumption).
+    pub command_delay: CommandDelay,
     /// Nominal vehicle parameters the controller is designed with.
     pub vehicle: VehicleParams,
     /// Subsets Ω_j = [min, max] of α = 1/J, one per candidate, ordered and overlapping.
@@ -183,6 +246,7 @@ impl Default for ControllerConfig {
         ControllerConfig {
             sample_period: 5e-4,
             design: GainDesign::Paper,
+            command_delay: CommandDelay::default(),
             vehicle: VehicleParams::default(),
             subsets: PAPER_SUBSETS.to_vec(),
             candidate_design: CandidateDesign::Table,
@@ -236,8 +300,14 @@ fn err<T>(field: impl Into<String>, message: impl Into<String>) -> Result<T, Con
 pub struct Design {
     pub config: ControllerConfig,
     pub candidates: CandidateSet,
+    /// The undelayed gains of the fixed loops (the candidates' are in `candidates`).
     pub altitude_gain: Gain,
     pub yaw_gain: Gain,
+    /// Samples of command delay the loops compensate, and the fixed loops' gains on the
+    /// augmented state (the undelayed ones when it is 0).
+    pub delay_samples: usize,
+    pub altitude_delayed: DelayedGain,
+    pub yaw_delayed: DelayedGain,
     pub pitch_estimator: EstimatorParams,
     pub roll_estimator: EstimatorParams,
 }
@@ -257,11 +327,37 @@ impl ControllerConfig {
         self.vehicle.validate("vehicle")?;
         self.check_estimator()?;
         self.check_subsets()?;
+        let delay = self.delay_samples()?;
         let gains = self.candidate_gains_checked()?;
-        let candidates = CandidateSet::new(&self.subsets, &gains);
         let v = &self.vehicle;
+        let candidate_weights = LoopWeights {
+            q: self.candidate_q,
+            r: self.candidate_r,
+        };
+        let candidates = CandidateSet::new(&self.subsets, &gains).with_delay(|j, centre, k| {
+            let sigma = v.sigma_per_alpha() * centre;
+            let fields = ("candidate_q", "candidate_r");
+            let name = format!("candidate {}", j + 1);
+            self.delayed_gain(&name, sigma, &candidate_weights, fields, k, delay)
+        })?;
         let altitude_gain = self.fixed_loop_gain("altitude", v.sigma_altitude(), &self.altitude)?;
         let yaw_gain = self.fixed_loop_gain("yaw", v.sigma_yaw(), &self.yaw)?;
+        let altitude_delayed = self.delayed_gain(
+            "altitude",
+            v.sigma_altitude(),
+            &self.altitude,
+            ("altitude.q", "altitude.r"),
+            &altitude_gain,
+            delay,
+        )?;
+        let yaw_delayed = self.delayed_gain(
+            "yaw",
+            v.sigma_yaw(),
+            &self.yaw,
+            ("yaw.q", "yaw.r"),
+            &yaw_gain,
+            delay,
+        )?;
         self.check_outer_and_pwm()?;
         if self.fixed_candidate == 0 || self.fixed_candidate > candidates.len() {
             return err(
@@ -291,9 +387,39 @@ impl ControllerConfig {
             candidates,
             altitude_gain,
             yaw_gain,
+            delay_samples: delay,
+            altitude_delayed,
+            yaw_delayed,
             pitch_estimator: estimator(v.sigma_per_alpha()),
             roll_estimator: estimator(v.sigma_per_alpha()),
         })
+    }
+
+    /// The command delay in whole samples at the sample period.
+    pub fn delay_samples(&self) -> Result<usize, ConfigError> {
+        let seconds = match self.command_delay {
+            CommandDelay::Seconds(s) => s,
+            CommandDelay::Auto => {
+                return err(
+                    "command_delay",
+                    "\"auto\" is measured by the adapter on its link before arming; here give \
+                     the delay in seconds",
+                )
+            }
+        };
+        limits::COMMAND_DELAY.check("command_delay", seconds)?;
+        let d = delay_samples(seconds, self.sample_period);
+        if d > MAX_DELAY_SAMPLES {
+            return err(
+                "command_delay",
+                format!(
+                    "{seconds:?} s is {d} samples at sample_period = {:?} s; at most \
+                     {MAX_DELAY_SAMPLES} can be compensated (lengthen sample_period)",
+                    self.sample_period
+                ),
+            );
+        }
+        Ok(d)
     }
 
     fn check_estimator(&self) -> Result<(), ConfigError> {
@@ -465,27 +591,53 @@ impl ControllerConfig {
     fn check_sampled_stability(&self, design: &Design) -> Result<(), ConfigError> {
         let v = &self.vehicle;
         let ts = self.sample_period;
-        let check = |name: String, sigma: f64, k: &Gain| {
-            check_sampled_loop(sigma, v.w, k, ts).or_else(|e| {
+        let d = design.delay_samples;
+        let delay = if d == 0 {
+            String::new()
+        } else {
+            format!(
+                ", command delay {d} samples = {:.1} ms",
+                1e3 * d as f64 * ts
+            )
+        };
+        let check = |name: String, sigma: f64, k: &DelayedGain| {
+            check_delayed_loop(sigma, v.w, k, ts, d).or_else(|e| {
                 err(
                     "sample_period",
                     format!(
-                        "{name} loop (design = {}) {}",
+                        "{name} loop (design = {}{delay}) {}",
                         self.design.name(),
                         e.describe(ts)
                     ) + self.remedy(),
                 )
-            })
+            })?;
+            // Real delay jitters: a design must also stand one sample more, or any less.
+            match first_delay_error(sigma, v.w, k, ts, d) {
+                Some((actual, e)) if d > 0 => err(
+                    "command_delay",
+                    format!(
+                        "{name} loop (design = {}{delay}) stands only its own delay: with the \
+                         commands arriving after {actual} samples it {}",
+                        self.design.name(),
+                        e.describe(ts)
+                    ) + self.remedy(),
+                ),
+                _ => Ok(()),
+            }
         };
-        check("altitude".into(), v.sigma_altitude(), &design.altitude_gain)?;
-        check("yaw".into(), v.sigma_yaw(), &design.yaw_gain)?;
+        check(
+            "altitude".into(),
+            v.sigma_altitude(),
+            &design.altitude_delayed,
+        )?;
+        check("yaw".into(), v.sigma_yaw(), &design.yaw_delayed)?;
         let candidates = &design.candidates;
         for j in 0..candidates.len() {
             let sigma = v.sigma_per_alpha() * candidates.centre(j);
             check(
                 format!("pitch/roll candidate {}", j + 1),
                 sigma,
-                candidates.gain(j),
+                candidates.delayed(j),
             )?;
         }
         Ok(())
@@ -495,7 +647,7 @@ impl ControllerConfig {
         match self.design {
             GainDesign::Paper => {
                 "; design = \"discrete\" synthesises the loops for this \
-                                  sample period, or shorten sample_period"
+                                  sample period and delay, or shorten sample_period"
             }
             GainDesign::Discrete => "; change the weights or the sample period",
         }
@@ -545,6 +697,49 @@ impl ControllerConfig {
                 q_field,
                 format!(
                     "{name} loop: the design gives gain {k:?}, outside {}; change the weights",
+                    limits::GAIN
+                ),
+            );
+        }
+        Ok(gain)
+    }
+}
+
+impl ControllerConfig {
+    /// One loop's gain on the state augmented with `d` commands in flight: `design =
+    /// "discrete"` designs it for the delay (softened where the loop would not stand a wrong
+    /// delay, `sampled_design::design_axis_delayed`); `"paper"` keeps the given gain
+    /// `undelayed` and applies it to the predicted state.
+    fn delayed_gain(
+        &self,
+        name: &str,
+        sigma: f64,
+        weights: &LoopWeights,
+        (q_field, r_field): (&str, &str),
+        undelayed: &Gain,
+        d: usize,
+    ) -> Result<DelayedGain, ConfigError> {
+        let (w, ts) = (self.vehicle.w, self.sample_period);
+        if d == 0 {
+            return Ok(DelayedGain::undelayed(undelayed));
+        }
+        let gain = match self.design {
+            GainDesign::Paper => predictor_gain(sigma, w, undelayed, ts, d),
+            GainDesign::Discrete => design_axis_delayed(sigma, w, &weights.q, weights.r, ts, d)
+                .or_else(|e| {
+                    err(
+                        r_field,
+                        format!("{name} loop with a command delay of {d} samples: {e}"),
+                    )
+                })?,
+        };
+        let all = gain.state.iter().chain(&gain.in_flight[..d]);
+        if let Some(k) = all.copied().find(|k| !limits::GAIN.contains(*k)) {
+            return err(
+                q_field,
+                format!(
+                    "{name} loop with a command delay of {d} samples: the design gives gain \
+                     {k:?}, outside {}; change the weights",
                     limits::GAIN
                 ),
             );

@@ -76,6 +76,9 @@ pub const RATE: Range = Range::new(-1e3, 1e3);
 /// Sample period Ts, s: 100 kHz to 10 Hz. The lower end bounds the samples per second of
 /// simulated time; a longer period is refused anyway by the sampled-stability check.
 pub const SAMPLE_PERIOD: Range = Range::new(1e-5, 0.1);
+/// Command delay, s: from the state a command answers to the command acting on the plant
+/// (a second at most; at a given rate also at most `control::delay::MAX_DELAY_SAMPLES`).
+pub const COMMAND_DELAY: Range = Range::new(0.0, 1.0);
 /// Inertias Jx, Jy, Jz, kg m² (a 20 g micro quadrotor has ~1e-5).
 pub const INERTIA: Range = Range::new(1e-6, 1e2);
 /// Actuator gain K, N per unit PWM.

@@ -5,11 +5,15 @@
 //! the controller's PWM is held between its samples (zero-order hold). Then the same with one
 //! sample of delay, and each design's delay margin in whole samples.
 //!
-//! Usage: rate-table [--duration SECONDS]
+//! Last, the delay-aware designs (`command_delay`) against the delay they were designed for
+//! and the actual delays around it.
+//!
+//! Usage: rate-table [--duration SECONDS] [--delay-only]
 
 use mixing_adaptive::closed_loop::{run, summarise, ClosedLoopConfig};
-use mixing_adaptive::config::GainDesign;
+use mixing_adaptive::config::{CommandDelay, GainDesign};
 use mixing_adaptive::control::controller::Controller;
+use mixing_adaptive::control::delay::delay_samples;
 use std::process::ExitCode;
 
 const RATES_HZ: [f64; 5] = [100.0, 250.0, 500.0, 1000.0, 2000.0];
@@ -17,10 +21,24 @@ const DESIGNS: [GainDesign; 2] = [GainDesign::Discrete, GainDesign::Paper];
 /// The delay-margin scan: tracking that still counts as flying, and how far it looks.
 const MARGIN_XY_MM: f64 = 20.0;
 const MAX_DELAY_SAMPLES: usize = 40;
+/// The delay-aware rows: (state rate, design, delay designed for in s).
+const DELAY_ROWS: [(f64, GainDesign, f64); 8] = [
+    (100.0, GainDesign::Discrete, 0.03),
+    (250.0, GainDesign::Discrete, 0.012),
+    (500.0, GainDesign::Discrete, 0.01),
+    (1000.0, GainDesign::Discrete, 0.01),
+    (2000.0, GainDesign::Discrete, 0.005),
+    (2000.0, GainDesign::Paper, 0.005),
+    (2000.0, GainDesign::Paper, 0.001),
+    (2000.0, GainDesign::Paper, 0.0005),
+];
+/// How far past the design delay the scan looks, in samples.
+const SCAN_PAST_DESIGN: usize = 12;
 
-fn parse_duration() -> Result<Option<f64>, String> {
+fn parse_args() -> Result<(Option<f64>, bool), String> {
     let mut args = std::env::args().skip(1);
     let mut duration = None;
+    let mut delay_only = false;
     while let Some(flag) = args.next() {
         match flag.as_str() {
             "--duration" => {
@@ -33,11 +51,14 @@ fn parse_duration() -> Result<Option<f64>, String> {
                 }
                 duration = Some(d);
             }
-            "-h" | "--help" => return Err("usage: rate-table [--duration SECONDS]".into()),
+            "--delay-only" => delay_only = true,
+            "-h" | "--help" => {
+                return Err("usage: rate-table [--duration SECONDS] [--delay-only]".into())
+            }
             other => return Err(format!("unknown option '{other}' (see --help)")),
         }
     }
-    Ok(duration)
+    Ok((duration, delay_only))
 }
 
 const HEADER: &str = "| state rate | design | x-y RMS (mm) | z RMS (mm) | max tilt (deg) | saturated | 1/J estimate at the end, pitch / roll (error) |\n|---:|---|---:|---:|---:|---:|---:|";
@@ -62,7 +83,7 @@ fn row(cfg: &ClosedLoopConfig, rate: f64, name: &str) -> Result<String, String> 
 }
 
 fn main() -> ExitCode {
-    let duration = match parse_duration() {
+    let (duration, delay_only) = match parse_args() {
         Ok(d) => d,
         Err(e) => {
             eprintln!("rate-table: {e}");
@@ -77,6 +98,10 @@ fn main() -> ExitCode {
         cfg.command_delay_steps = delay;
         cfg
     };
+    if delay_only {
+        delay_aware_table(&config);
+        return ExitCode::SUCCESS;
+    }
     let mut refusals = Vec::new();
     println!("{HEADER}");
     for rate in RATES_HZ {
@@ -129,5 +154,73 @@ fn main() -> ExitCode {
             }
         }
     }
+    delay_aware_table(&config);
     ExitCode::SUCCESS
+}
+
+/// The delay-aware designs against the delay they were designed for and the delays around it.
+fn delay_aware_table(config: &dyn Fn(f64, GainDesign, usize) -> ClosedLoopConfig) {
+    println!("\nDelay-aware design (`command_delay`): each row is designed for one delay and flown with every actual delay from 0 up; it flies where x-y RMS < {MARGIN_XY_MM} mm with no saturated sample. Tracking and the estimate are for the actual delay equal to the design's.\n");
+    println!("| state rate | design | designed for | actual delays that fly | x-y RMS (mm) | z RMS (mm) | 1/J estimate error at the end, pitch / roll |\n|---:|---|---:|---:|---:|---:|---:|");
+    let mut refusals = Vec::new();
+    for (rate, design, delay) in DELAY_ROWS {
+        let name = design.name().trim_matches('"');
+        let d = delay_samples(delay, 1.0 / rate);
+        let flight = |actual: usize| {
+            let mut cfg = config(rate, design, actual);
+            cfg.controller.command_delay = CommandDelay::Seconds(delay);
+            run(&cfg).map(|r| (summarise(&r, 0.0), cfg))
+        };
+        let flies = |actual: usize| {
+            flight(actual)
+                .is_ok_and(|(s, _)| s.xy_rms < MARGIN_XY_MM * 1e-3 && s.saturated_samples == 0)
+        };
+        let ms = |n: usize| 1e3 * n as f64 / rate;
+        let flying: Vec<usize> = (0..=d + SCAN_PAST_DESIGN).filter(|&a| flies(a)).collect();
+        let span = describe_span(&flying, d + SCAN_PAST_DESIGN, &ms);
+        match flight(d) {
+            Ok((s, cfg)) => {
+                let v = &cfg.plant.vehicle;
+                let error = |hat: f64, j: f64| 100.0 * (hat * j - 1.0);
+                println!(
+                    "| {rate:.0} Hz | {name} | {d} ({:.1} ms) | {span} | {:.2} | {:.3} | {:+.2} % / {:+.2} % |",
+                    ms(d),
+                    1e3 * s.xy_rms,
+                    1e3 * s.z_rms,
+                    error(s.final_alpha_hat_pitch, v.jy),
+                    error(s.final_alpha_hat_roll, v.jx),
+                )
+            }
+            Err(e) => {
+                println!(
+                    "| {rate:.0} Hz | {name} | {d} ({:.1} ms) | refused | | | |",
+                    ms(d)
+                );
+                refusals.push(format!("- {rate:.0} Hz, {name}, {d} samples: {e}"));
+            }
+        }
+    }
+    if !refusals.is_empty() {
+        println!("\nRefused:\n{}", refusals.join("\n"));
+    }
+}
+
+/// "a–b samples (x–y ms)" for a contiguous run from 0, else the list.
+fn describe_span(flying: &[usize], scanned: usize, ms: &dyn Fn(usize) -> f64) -> String {
+    let contiguous = flying.iter().enumerate().all(|(i, a)| i == *a);
+    match (flying.first(), flying.last()) {
+        (None, _) | (_, None) => "none".into(),
+        (Some(0), Some(&last)) if contiguous => {
+            let more = if last == scanned { " or more" } else { "" };
+            format!("0–{last}{more} ({:.0}–{:.0} ms)", ms(0), ms(last))
+        }
+        _ => format!(
+            "{} samples",
+            flying
+                .iter()
+                .map(|a| a.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
 }

@@ -12,6 +12,7 @@
 //! product; [`Controller::validate`] checks a restored controller against the same invariants.
 
 use super::axis_model::Gain;
+use super::delay::MAX_DELAY_SAMPLES;
 use super::estimator::LeastSquaresEstimator;
 use super::mixing::MAX_CANDIDATES;
 use super::outer_loop::attitude_references;
@@ -56,6 +57,10 @@ pub struct Controller {
     v_hat: [f64; 4],
     /// e^{−w Ts}, precomputed for the actuator model.
     actuator_decay: f64,
+    /// The PWM commands issued but not yet acting on the plant (`design.delay_samples` of
+    /// them, a ring with the oldest, the one acting now, at `in_flight_head`).
+    in_flight: [[f64; 4]; MAX_DELAY_SAMPLES],
+    in_flight_head: usize,
     pitch_estimator: LeastSquaresEstimator,
     roll_estimator: LeastSquaresEstimator,
     output: ControllerOutput,
@@ -131,6 +136,8 @@ impl Controller {
             pitch_estimator: LeastSquaresEstimator::new(design.pitch_estimator, ts),
             roll_estimator: LeastSquaresEstimator::new(design.roll_estimator, ts),
             actuator_decay: (-config.vehicle.w * ts).exp(),
+            in_flight: [[0.0; 4]; MAX_DELAY_SAMPLES],
+            in_flight_head: 0,
             design,
             time: 0.0,
             integral: [0.0; 4],
@@ -152,8 +159,17 @@ impl Controller {
         self.reference_used = References::default();
         self.conditioned = Conditioning::default();
         self.v_hat = [hover; 4];
-        let k = &d.altitude_gain;
-        let preset = limits::INTEGRAL.condition(-(1.0 + k[3]) * hover / k[0], 0.0);
+        // Hover is in flight too: the first commands to act are the ones before take-over.
+        self.in_flight = [[hover; 4]; MAX_DELAY_SAMPLES];
+        self.in_flight_head = 0;
+        let k = &d.altitude_delayed.state;
+        let in_flight: f64 = d.altitude_delayed.in_flight[..d.delay_samples].iter().sum();
+        let preset = if d.delay_samples == 0 {
+            -(1.0 + k[3]) * hover / k[0]
+        } else {
+            -(1.0 + k[3] + in_flight) * hover / k[0]
+        };
+        let preset = limits::INTEGRAL.condition(preset, 0.0);
         self.integral = [0.0, 0.0, preset, 0.0];
         self.pitch_estimator = LeastSquaresEstimator::new(d.pitch_estimator, ts);
         self.roll_estimator = LeastSquaresEstimator::new(d.roll_estimator, ts);
@@ -214,6 +230,19 @@ impl Controller {
     /// Inputs are conditioned into the envelope of `crate::limits` (NaN counts as 0); hosts
     /// should refuse values outside it and report which, as the FMU does.
     pub fn step(&mut self, measured: &Measurements, given: &References) -> &ControllerOutput {
+        self.step_with_collective(measured, given, |out| out.u_z)
+    }
+
+    /// [`Controller::step`] with the collective chosen by the host from the output so far
+    /// (a failsafe descent's speed loop): whatever it returns is what is mixed, applied, and
+    /// remembered as in flight, so the delay line and the actuator model stay true.
+    #[inline]
+    pub fn step_with_collective(
+        &mut self,
+        measured: &Measurements,
+        given: &References,
+        collective: impl FnOnce(&ControllerOutput) -> f64,
+    ) -> &ControllerOutput {
         let m = &conditioned_measurements(measured);
         let wanted = self.reference(given);
         let r = conditioned_references(&wanted);
@@ -254,10 +283,25 @@ impl Controller {
         let i = &self.integral;
         out.u_theta = -dot(&k_pitch, [i[PITCH], e[PITCH], m.theta_dot, v_theta]);
         out.u_phi = -dot(&k_roll, [i[ROLL], e[ROLL], m.phi_dot, v_phi]);
-        out.u_z = -dot(&d.altitude_gain, [i[ALT], e[ALT], m.vz, v_z]);
-        out.u_psi = -dot(&d.yaw_gain, [i[YAW], e[YAW], m.psi_dot, v_psi]);
+        out.u_z = -dot(&d.altitude_delayed.state, [i[ALT], e[ALT], m.vz, v_z]);
+        out.u_psi = -dot(&d.yaw_delayed.state, [i[YAW], e[YAW], m.psi_dot, v_psi]);
+        let delay = d.delay_samples;
+        if delay > 0 {
+            let k_pitch = d.candidates.blend_in_flight(&out.beta_pitch, delay);
+            let k_roll = d.candidates.blend_in_flight(&out.beta_roll, delay);
+            let (k_alt, k_yaw) = (&d.altitude_delayed, &d.yaw_delayed);
+            for age in 0..delay {
+                let slot = &self.in_flight[(self.in_flight_head + age) % delay];
+                let (b_theta, b_phi, b_z, b_psi) = unmix(slot);
+                out.u_theta -= k_pitch[age] * b_theta;
+                out.u_phi -= k_roll[age] * b_phi;
+                out.u_z -= k_alt.in_flight[age] * b_z;
+                out.u_psi -= k_yaw.in_flight[age] * b_psi;
+            }
+        }
         out.theta_ref = theta_ref;
         out.phi_ref = phi_ref;
+        out.u_z = collective(out);
 
         let raw = mix(out.u_theta, out.u_phi, out.u_z, out.u_psi);
         out.saturated = false;
@@ -268,20 +312,30 @@ impl Controller {
             out.saturated |= *p != u;
         }
 
-        // The rotor model follows the applied (saturated) commands, exactly discretised.
+        // The command acting over the coming sample: this one, or the oldest in flight (which
+        // this one replaces in the ring).
+        let acting = if delay == 0 {
+            out.pwm
+        } else {
+            let oldest = self.in_flight_head;
+            let acting = std::mem::replace(&mut self.in_flight[oldest], out.pwm);
+            self.in_flight_head = (oldest + 1) % delay;
+            acting
+        };
+        // The rotor model follows the acting (saturated) commands, exactly discretised.
         let a = self.actuator_decay;
         if cfg.adaptive && d.pitch_estimator.exact_sampling {
             // ∫v dt over the coming sample, v relaxing from v̂ to the held command u.
             let relax = (1.0 - a) / cfg.vehicle.w;
             let mut integral = [0.0; 4];
-            for ((i, v), u) in integral.iter_mut().zip(self.v_hat).zip(out.pwm) {
+            for ((i, v), u) in integral.iter_mut().zip(self.v_hat).zip(acting) {
                 *i = ts * u + relax * (v - u);
             }
             let (i_theta, i_phi, _, _) = unmix(&integral);
             self.pitch_estimator.advance(i_theta);
             self.roll_estimator.advance(i_phi);
         }
-        for (v, u) in self.v_hat.iter_mut().zip(out.pwm) {
+        for (v, u) in self.v_hat.iter_mut().zip(acting) {
             *v = a * *v + (1.0 - a) * u;
         }
         // Conditional integration: while a rotor is saturated the integrators hold (anti-windup).
@@ -309,6 +363,12 @@ impl Controller {
 
     pub fn actuator_model(&self) -> &[f64; 4] {
         &self.v_hat
+    }
+
+    /// The commands in flight, oldest (acting now) first.
+    pub fn in_flight(&self) -> impl Iterator<Item = &[f64; 4]> {
+        let d = self.design.delay_samples;
+        (0..d).map(move |age| &self.in_flight[(self.in_flight_head + age) % d])
     }
 
     /// What the samples since the last call had to condition; clears it.
@@ -353,6 +413,21 @@ impl Controller {
         let pwm = Range::new(cfg.pwm_min, cfg.pwm_max);
         for (i, v) in self.v_hat.iter().enumerate() {
             pwm.check(&format!("v_hat[{i}]"), *v)?;
+        }
+        let delay = self.design.delay_samples;
+        if self.in_flight_head >= delay.max(1) {
+            return fail(
+                "in_flight_head",
+                format!(
+                    "{} is not below the delay, {delay} samples",
+                    self.in_flight_head
+                ),
+            );
+        }
+        for (j, slot) in self.in_flight.iter().enumerate() {
+            for (i, v) in slot.iter().enumerate() {
+                pwm.check(&format!("in_flight[{j}][{i}]"), *v)?;
+            }
         }
         let v_bound = cfg.pwm_min.abs().max(cfg.pwm_max.abs());
         let estimators = [

@@ -5,6 +5,7 @@
 //! Σ β_j k_j. Fixed-size storage keeps the control step free of heap allocation.
 
 use super::axis_model::Gain;
+use super::delay::{DelayedGain, InFlightGain, MAX_DELAY_SAMPLES};
 
 /// Most candidates a configuration may hold (the paper uses 7).
 pub const MAX_CANDIDATES: usize = 16;
@@ -27,6 +28,9 @@ pub struct CandidateSet {
     centre: [f64; MAX_CANDIDATES],
     half_width: [f64; MAX_CANDIDATES],
     gain: [Gain; MAX_CANDIDATES],
+    /// Each gain on the state augmented with the commands in flight (the gain itself without
+    /// delay): what the controller blends.
+    delayed: [DelayedGain; MAX_CANDIDATES],
 }
 
 impl CandidateSet {
@@ -39,13 +43,27 @@ impl CandidateSet {
             centre: [0.0; MAX_CANDIDATES],
             half_width: [0.0; MAX_CANDIDATES],
             gain: [[0.0; 4]; MAX_CANDIDATES],
+            delayed: [DelayedGain::undelayed(&[0.0; 4]); MAX_CANDIDATES],
         };
         for (j, (s, k)) in subsets.iter().zip(gains).enumerate() {
             set.centre[j] = 0.5 * (s[0] + s[1]);
             set.half_width[j] = 0.5 * (s[1] - s[0]);
             set.gain[j] = *k;
+            set.delayed[j] = DelayedGain::undelayed(k);
         }
         set
+    }
+
+    /// The same set with each candidate's gain augmented for a command delay:
+    /// `augment(j, centre, gain)` gives candidate j's delayed gain.
+    pub(crate) fn with_delay<E>(
+        mut self,
+        augment: impl Fn(usize, f64, &Gain) -> Result<DelayedGain, E>,
+    ) -> Result<Self, E> {
+        for j in 0..self.count {
+            self.delayed[j] = augment(j, self.centre[j], &self.gain[j])?;
+        }
+        Ok(self)
     }
 
     pub fn len(&self) -> usize {
@@ -62,6 +80,11 @@ impl CandidateSet {
 
     pub fn gain(&self, j: usize) -> &Gain {
         &self.gain[j]
+    }
+
+    /// Candidate j's gain on the state augmented with the commands in flight.
+    pub fn delayed(&self, j: usize) -> &DelayedGain {
+        &self.delayed[j]
     }
 
     /// Writes β_j(α) into `beta[..len]` (zeros beyond). Where Σψ = 0 (α̂ exactly on the outer
@@ -92,11 +115,22 @@ impl CandidateSet {
         }
     }
 
-    /// Σ β_j k_j for given weights.
+    /// Σ β_j k_j for given weights: the state part of the (delayed) gains.
     pub fn blend(&self, beta: &[f64; MAX_CANDIDATES]) -> Gain {
         let mut k = [0.0; 4];
-        for (b, gain) in beta.iter().zip(&self.gain[..self.count]) {
-            for (ki, kj) in k.iter_mut().zip(gain) {
+        for (b, gain) in beta.iter().zip(&self.delayed[..self.count]) {
+            for (ki, kj) in k.iter_mut().zip(&gain.state) {
+                *ki += b * kj;
+            }
+        }
+        k
+    }
+
+    /// Σ β_j k_j on the first `d` commands in flight.
+    pub fn blend_in_flight(&self, beta: &[f64; MAX_CANDIDATES], d: usize) -> InFlightGain {
+        let mut k = [0.0; MAX_DELAY_SAMPLES];
+        for (b, gain) in beta.iter().zip(&self.delayed[..self.count]) {
+            for (ki, kj) in k[..d].iter_mut().zip(&gain.in_flight[..d]) {
                 *ki += b * kj;
             }
         }

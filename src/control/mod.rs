@@ -2,6 +2,7 @@
 
 pub mod axis_model;
 pub mod controller;
+pub mod delay;
 pub mod dlqr;
 pub mod estimator;
 pub mod lqr;

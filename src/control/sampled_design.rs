@@ -9,8 +9,10 @@
 //! LQR gain.
 
 use super::axis_model::{axis_matrices, sampled_axis, Gain};
+use super::delay::{mismatched_poles, predictor_gain, DelayedGain};
 use super::dlqr::{dlqr, DlqrSolution};
 use super::lqr::LqrError;
+use super::sampled_stability::{judge_poles, SampledLoopError};
 use nalgebra::{Matrix4, SMatrix, Vector4};
 
 /// Exact ZOH cost over one period `ts`: (Q_d, N_d, R_d) such that the continuous cost of one
@@ -88,6 +90,65 @@ pub fn design_axis_sampled_gain(
 ) -> Result<Gain, LqrError> {
     let k = design_axis_sampled(sigma, w, q, r, ts)?.gain;
     Ok([k[0], k[1], k[2], k[3]])
+}
+
+/// Softening steps of √10 tried at most: R × 10⁸.
+const MAX_SOFTENING_STEPS: u32 = 16;
+
+/// The discrete design of one axis for `d` samples of command delay that also stands a wrong
+/// delay. With (q, r) as given, the predictor form (`control::delay`) is the optimum for
+/// exactly d samples, but a fast loop (yaw above all: σ is 30 times the pitch axis's) goes
+/// unstable when the commands arrive a sample earlier or later than designed. So R is raised
+/// by the least power of √10 at which the loop stays stable, with the damping margin, for
+/// every actual delay from 0 to d + 1 samples; the factor is kept in the gain's `r_scale`.
+pub fn design_axis_delayed(
+    sigma: f64,
+    w: f64,
+    q: &[f64; 4],
+    r: f64,
+    ts: f64,
+    d: usize,
+) -> Result<DelayedGain, LqrError> {
+    let undelayed = design_axis_sampled_gain(sigma, w, q, r, ts)?;
+    if d == 0 {
+        return Ok(DelayedGain::undelayed(&undelayed));
+    }
+    for step in 0..=MAX_SOFTENING_STEPS {
+        let scale = 10f64.powf(0.5 * step as f64);
+        let k = design_axis_sampled_gain(sigma, w, q, r * scale, ts)?;
+        let mut gain = predictor_gain(sigma, w, &k, ts, d);
+        gain.r_scale = scale;
+        if stands_delay_errors(sigma, w, &gain, ts, d) {
+            return Ok(gain);
+        }
+    }
+    Err(LqrError::NoStabilisingSolution(format!(
+        "no R up to ×1e8 keeps the loop stable for actual delays of 0–{} samples",
+        d + 1
+    )))
+}
+
+/// The loop designed for `d` samples is stable, with the damping margin, for every actual delay
+/// from 0 to d + 1 samples.
+pub fn stands_delay_errors(sigma: f64, w: f64, k: &DelayedGain, ts: f64, d: usize) -> bool {
+    first_delay_error(sigma, w, k, ts, d).is_none()
+}
+
+/// The first actual delay from 0 to d + 1 samples at which the loop designed for `d` fails the
+/// stability check, and why.
+pub fn first_delay_error(
+    sigma: f64,
+    w: f64,
+    k: &DelayedGain,
+    ts: f64,
+    d: usize,
+) -> Option<(usize, SampledLoopError)> {
+    (0..=d + 1).find_map(|actual| {
+        let verdict = mismatched_poles(sigma, w, k, ts, d, actual)
+            .ok_or(SampledLoopError::Overflow)
+            .and_then(|poles| judge_poles(&poles, ts));
+        verdict.err().map(|e| (actual, e))
+    })
 }
 
 #[cfg(test)]
@@ -168,5 +229,53 @@ mod tests {
         }
         assert!(design_axis_sampled(1600.0, 15.0, &[-1.0, 0.0, 0.0, 0.0], 3000.0, 1e-3).is_err());
         assert!(design_axis_sampled(1600.0, 15.0, &q, 0.0, 1e-3).is_err());
+    }
+
+    #[test]
+    fn the_delay_aware_yaw_loop_stands_delays_from_zero_to_one_past_its_own() {
+        // Yaw at 250 Hz, designed for 3 samples (12 ms): with the given R the predictor loop is
+        // stable only at exactly 3; the softened design at every delay from 0 to 4.
+        let (sigma, w, q, r, ts, d) = (48000.0, 15.0, [400.0, 0.0, 15000.0, 40.0], 2000.0, 4e-3, 3);
+        let k = design_axis_sampled_gain(sigma, w, &q, r, ts).unwrap();
+        let plain = predictor_gain(sigma, w, &k, ts, d);
+        assert!(!stands_delay_errors(sigma, w, &plain, ts, d));
+        let stable_at = |g: &DelayedGain, actual| {
+            let poles = mismatched_poles(sigma, w, g, ts, d, actual).unwrap();
+            poles.iter().all(|z| z.norm() < 1.0)
+        };
+        assert!(stable_at(&plain, 3));
+        assert!(!stable_at(&plain, 2) && !stable_at(&plain, 4));
+        let robust = design_axis_delayed(sigma, w, &q, r, ts, d).unwrap();
+        assert!(robust.r_scale > 1.0, "{}", robust.r_scale);
+        for actual in 0..=d + 1 {
+            assert!(stable_at(&robust, actual), "actual delay {actual}");
+        }
+        // A loop that already stands them is not softened: the altitude loop.
+        let alt = design_axis_delayed(342.857, w, &[180.0, 0.0, 25000.0, 40.0], 12000.0, ts, d);
+        assert_eq!(alt.unwrap().r_scale, 1.0);
+    }
+
+    #[test]
+    fn with_the_delay_it_was_designed_for_the_mismatch_model_is_the_designed_loop() {
+        // The mismatch model at actual = designed has the designed poles, plus the decay of the
+        // actuator model's error (e^{−w Ts}).
+        let (sigma, w, ts, d) = (48000.0, 15.0, 1e-2, 2);
+        let k =
+            design_axis_sampled_gain(sigma, w, &[400.0, 0.0, 15000.0, 40.0], 2000.0, ts).unwrap();
+        let g = predictor_gain(sigma, w, &k, ts, d);
+        let designed = crate::control::delay::delayed_poles(sigma, w, &g, ts, d).unwrap();
+        let mismatch = mismatched_poles(sigma, w, &g, ts, d, d).unwrap();
+        assert_eq!(mismatch.len(), designed.len() + 1);
+        for p in designed.iter().filter(|z| z.norm() > 1e-3) {
+            let nearest = mismatch
+                .iter()
+                .map(|z| (z - p).norm())
+                .fold(f64::MAX, f64::min);
+            assert!(nearest < 1e-6, "{p}: {mismatch:?}");
+        }
+        let decay = (-w * ts).exp();
+        assert!(mismatch
+            .iter()
+            .any(|z| (z.re - decay).abs() < 1e-9 && z.im.abs() < 1e-9));
     }
 }

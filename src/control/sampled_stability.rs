@@ -9,6 +9,7 @@
 //! e^(−ζ·|arg z|/√(1−ζ²)).
 
 use super::axis_model::{sampled_poles, Gain};
+use super::delay::{delayed_poles, DelayedGain};
 use nalgebra::Complex;
 use std::f64::consts::PI;
 
@@ -47,6 +48,27 @@ pub fn sampled_damping(z: Complex<f64>, ts: f64) -> f64 {
 /// the unit circle with damping ratio ≥ [`MIN_DAMPING`].
 pub fn check_sampled_loop(sigma: f64, w: f64, k: &Gain, ts: f64) -> Result<(), SampledLoopError> {
     let poles = sampled_poles(sigma, w, k, ts).ok_or(SampledLoopError::Overflow)?;
+    judge_poles(&poles, ts)
+}
+
+/// [`check_sampled_loop`] for the loop augmented with `d` commands in flight, with its gain on
+/// the augmented state (`control::delay`). Without delay it is [`check_sampled_loop`].
+pub fn check_delayed_loop(
+    sigma: f64,
+    w: f64,
+    k: &DelayedGain,
+    ts: f64,
+    d: usize,
+) -> Result<(), SampledLoopError> {
+    if d == 0 {
+        return check_sampled_loop(sigma, w, &k.state, ts);
+    }
+    let poles = delayed_poles(sigma, w, k, ts, d).ok_or(SampledLoopError::Overflow)?;
+    judge_poles(&poles, ts)
+}
+
+/// Every pole inside the unit circle with damping ratio ≥ [`MIN_DAMPING`].
+pub fn judge_poles(poles: &[Complex<f64>], ts: f64) -> Result<(), SampledLoopError> {
     let spectral_radius = poles.iter().map(|z| z.norm()).fold(0.0, f64::max);
     if spectral_radius.is_nan() || spectral_radius >= 1.0 {
         return Err(SampledLoopError::Unstable { spectral_radius });
