@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MixingAdaptiveController" guid="{4bcf4366-96a2-529a-ba0f-e9103bc9c5df}"
+<fmiModelDescription fmiVersion="2.0" modelName="MixingAdaptiveController" guid="{fc235f4f-cd6f-5f8c-a9a2-8a92044a7cdc}"
   description="Mixing adaptive controller for the Quanser Qball-X4 quadrotor (Büyükkabasakal et al., ECC 2015): seven LQR candidate pitch/roll controllers blended by bump functions of a least-squares estimate of 1/J, fixed LQR altitude and yaw loops, an outer position loop, PWM outputs u1..u4 (eq. 5). Sample-and-hold on the grid startTime + k*sample_period: a communication step runs every sample inside it on the inputs held at its start. trajectory = 1 flies the paper's square."
   generationTool="mixing-adaptive (written by crates/fmi2-description from the declarations of the FMU crate; do not edit)"
   variableNamingConvention="flat" numberOfEventIndicators="0">
@@ -458,6 +458,9 @@
     </ScalarVariable>
     <!-- 144 --><ScalarVariable name="design" valueReference="144" description="0 (paper): the paper's continuous-time gains run sampled at sample_period, refused where a sampled loop is unstable or barely stable (Ts > ~1 ms); 1 (discrete): every fixed loop and candidate by discrete LQR on its axis sampled at sample_period" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <!-- 145 --><ScalarVariable name="command_delay" valueReference="145" description="time from the measurement a command answers to the command acting on the plant (link, flight stack, ESCs); every loop is designed for it in whole samples, rounded up (0: none)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" max="1" unit="s" start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorPlant" guid="{e9b3ea21-c959-5e0a-a9fe-4ce6afdf2219}"
+<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorPlant" guid="{267aeba8-2c9a-5c73-adcf-0552d4bfa0be}"
   description="Nonlinear Qball-X4 quadrotor (eq. 2; eq. 1's coupling and drag terms as options) with first-order actuators (eq. 3), integrated by RK4 sub-steps of at most max_substep. Inputs u1..u4 (PWM) are held over each communication step. Optional seeded measurement noise."
   generationTool="mixing-adaptive (written by crates/fmi2-description from the declarations of the FMU crate; do not edit)"
   variableNamingConvention="flat" numberOfEventIndicators="0">
@@ -211,6 +211,9 @@
     </ScalarVariable>
     <!-- 62 --><ScalarVariable name="wind_z" valueReference="62" description="air velocity along z (world frame); the translational drag acts on the airspeed (v - wind)" causality="input" variability="continuous">
       <Real min="-1000" max="1000" unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- 63 --><ScalarVariable name="command_delay" valueReference="63" description="each PWM command acts this long after it is given (link, flight stack, ESCs), from the first communication step that starts then; hover until the first arrives (0: at once)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" max="1" unit="s" start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

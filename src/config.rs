@@ -6,7 +6,7 @@ use crate::control::delay::{delay_samples, predictor_gain, DelayedGain, MAX_DELA
 use crate::control::estimator::EstimatorParams;
 use crate::control::mixing::{CandidateSet, MAX_CANDIDATES};
 use crate::control::sampled_design::{
-    design_axis_delayed, design_axis_sampled_gain, first_delay_error,
+    design_axis_delayed, design_axis_sampled_gain, first_delay_error, stable_with_delay,
 };
 use crate::control::sampled_stability::check_delayed_loop;
 use crate::limits;
@@ -310,6 +310,35 @@ pub struct Design {
     pub yaw_delayed: DelayedGain,
     pub pitch_estimator: EstimatorParams,
     pub roll_estimator: EstimatorParams,
+}
+
+impl Design {
+    /// The longest actual command delay, in samples, at which every loop is still stable, for
+    /// every delay from none up to it (scanned to `delay_samples + scan` at most). Hosts
+    /// that measure their delay refuse or fail safe beyond it. A design for d > 0 stands at
+    /// least d + 1 (with the damping margin, `sampled_design::design_axis_delayed`).
+    pub fn delay_margin_samples(&self, scan: usize) -> usize {
+        let c = &self.config;
+        let v = &c.vehicle;
+        let (ts, d) = (c.sample_period, self.delay_samples);
+        let mut loops = vec![
+            (v.sigma_altitude(), self.altitude_delayed),
+            (v.sigma_yaw(), self.yaw_delayed),
+        ];
+        for j in 0..self.candidates.len() {
+            let sigma = v.sigma_per_alpha() * self.candidates.centre(j);
+            loops.push((sigma, *self.candidates.delayed(j)));
+        }
+        let stable = |actual| {
+            loops
+                .iter()
+                .all(|(sigma, k)| stable_with_delay(*sigma, v.w, k, ts, d, actual))
+        };
+        (1..=d + scan)
+            .take_while(|&actual| stable(actual))
+            .last()
+            .unwrap_or(0)
+    }
 }
 
 impl ControllerConfig {

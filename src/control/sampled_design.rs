@@ -134,6 +134,20 @@ pub fn stands_delay_errors(sigma: f64, w: f64, k: &DelayedGain, ts: f64, d: usiz
     first_delay_error(sigma, w, k, ts, d).is_none()
 }
 
+/// The loop designed for `d` samples is stable (spectral radius below 1) with the commands
+/// arriving `actual` samples late.
+pub fn stable_with_delay(
+    sigma: f64,
+    w: f64,
+    k: &DelayedGain,
+    ts: f64,
+    d: usize,
+    actual: usize,
+) -> bool {
+    mismatched_poles(sigma, w, k, ts, d, actual)
+        .is_some_and(|poles| poles.iter().all(|z| z.norm() < 1.0))
+}
+
 /// The first actual delay from 0 to d + 1 samples at which the loop designed for `d` fails the
 /// stability check, and why.
 pub fn first_delay_error(

@@ -1,9 +1,11 @@
 //! The simulated vehicle: nonlinear quadrotor dynamics (eq. 2, optionally eq. 1's extra terms),
 //! first-order actuators (eq. 3), fixed-step RK4, seeded measurement noise.
 
+mod delay_line;
 mod dynamics;
 mod noise;
 
+pub use delay_line::{DelayLine, MAX_IN_FLIGHT};
 pub use dynamics::{derivative, derivative_in_wind, Coefficients, State, STATE_LEN};
 pub use noise::{MeasurementNoise, NoiseConfig};
 
@@ -57,6 +59,9 @@ pub struct PlantConfig {
     /// Longest RK4 sub-step, s; each `step` is split into equal sub-steps no longer than this.
     pub max_substep: f64,
     pub noise: NoiseConfig,
+    /// Each command acts this long (s) after it is given, from the first step that starts
+    /// then: the link, flight stack and ESCs between a controller and the rotors (0: at once).
+    pub command_delay: f64,
 }
 
 impl Default for PlantConfig {
@@ -67,6 +72,7 @@ impl Default for PlantConfig {
             initial: InitialState::default(),
             max_substep: 5e-4,
             noise: NoiseConfig::default(),
+            command_delay: 0.0,
         }
     }
 }
@@ -97,6 +103,7 @@ impl PlantConfig {
             }
         }
         MAX_SUBSTEP.check("max_substep", self.max_substep)?;
+        COMMAND_DELAY.check("command_delay", self.command_delay)?;
         self.noise.validate()
     }
 }
@@ -116,6 +123,8 @@ pub struct Plant {
     /// Air velocity (world frame, m/s) held over each step; drag acts on v − wind.
     #[serde(default)]
     wind: [f64; 3],
+    /// The commands given but not yet acting (`config.command_delay`).
+    commands: DelayLine,
 }
 
 impl Plant {
@@ -129,6 +138,7 @@ impl Plant {
             noise: MeasurementNoise::new(&config.noise),
             measured: Measurements::default(),
             wind: [0.0; 3],
+            commands: DelayLine::new(config.command_delay, [config.vehicle.hover_pwm(); 4]),
         };
         p.measured = p.noise.apply(&dynamics::true_measurements(&p.state));
         Ok(p)
@@ -146,9 +156,16 @@ impl Plant {
         self.time
     }
 
-    /// Advances by `dt` with PWM `u` held, in ⌈dt / max_substep⌉ equal RK4 sub-steps, then
-    /// samples the (noisy) measurement.
+    /// Advances by `dt` with PWM `u` given (acting at once, or `command_delay` later), in
+    /// ⌈dt / max_substep⌉ equal RK4 sub-steps, then samples the (noisy) measurement. A delay
+    /// line too long for its storage holds the last acting command (see [`Plant::try_step`]).
     pub fn step(&mut self, u: &[f64; 4], dt: f64) {
+        let acting = self.commands.pass(self.time, u, dt);
+        let u = acting.unwrap_or(*self.commands.acting());
+        self.advance(&u, dt);
+    }
+
+    fn advance(&mut self, u: &[f64; 4], dt: f64) {
         let n = (dt / self.config.max_substep).ceil().max(1.0);
         let h = dt / n;
         for _ in 0..n as usize {
@@ -170,7 +187,8 @@ impl Plant {
                 self.config.max_substep
             ));
         }
-        self.step(u, dt);
+        let acting = self.commands.pass(self.time, u, dt)?;
+        self.advance(&acting, dt);
         let measured_finite = self.measured.first_non_finite().is_none();
         if let Some(i) = self.state.iter().position(|v| !v.is_finite()) {
             return Err(format!(
@@ -214,6 +232,12 @@ impl Plant {
         }
         for (i, w) in self.wind.iter().enumerate() {
             crate::limits::VELOCITY.check(&format!("wind[{i}]"), *w)?;
+        }
+        if self.commands.delay() != self.config.command_delay {
+            return fail("commands", "delay differs from command_delay");
+        }
+        if let Err(e) = self.commands.check() {
+            return fail("commands", &e);
         }
         if let Some(i) = self.measured.first_non_finite() {
             return fail(

@@ -37,6 +37,10 @@ pub struct FaultConfig {
     pub garbage_max_bytes: usize,
     /// Serial only: probability that a frame is written in two parts with a pause between.
     pub split_rate: f64,
+    /// From this vehicle time on, s, TIMESYNC answers come `timesync_extra_delay_s` later
+    /// than the command delay: a link whose round trip grows in flight.
+    pub timesync_extra_from_s: Option<f64>,
+    pub timesync_extra_delay_s: f64,
 }
 
 /// mac-sim-vehicle's whole file.
@@ -63,6 +67,9 @@ pub struct SimServerConfig {
     pub faults: FaultConfig,
     /// How the target's motor outputs map back to u1..u4 (the adapter's `vehicle.motors`).
     pub motors: MotorConfig,
+    /// Answer TIMESYNC requests (after `physics.plant.command_delay`, as PX4 and ArduPilot
+    /// answer them at once); false plays a vehicle that never does.
+    pub answer_timesync: bool,
 }
 
 impl Default for SimServerConfig {
@@ -83,6 +90,7 @@ impl Default for SimServerConfig {
             physics: SimPhysics::default(),
             faults: FaultConfig::default(),
             motors: MotorConfig::default(),
+            answer_timesync: true,
         }
     }
 }
@@ -117,6 +125,10 @@ impl SimServerConfig {
             return err("faults.garbage_max_bytes", "must be ≤ 64");
         }
         non_negative("faults.delay_s", f.delay_s)?;
+        non_negative("faults.timesync_extra_delay_s", f.timesync_extra_delay_s)?;
+        if let Some(s) = f.timesync_extra_from_s {
+            non_negative("faults.timesync_extra_from_s", s)?;
+        }
         non_negative("faults.stall_duration_s", f.stall_duration_s)?;
         if let Some(s) = f.stall_start_s {
             non_negative("faults.stall_start_s", s)?;

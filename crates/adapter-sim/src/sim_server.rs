@@ -12,8 +12,9 @@ use mac_adapter::serial_link::SerialLink;
 use mac_adapter::transport::Transport;
 use mavlink::dialects::common::{
     MavAutopilot, MavCmd, MavMessage, MavModeFlag, MavResult, MavState, MavType, COMMAND_ACK_DATA,
-    HEARTBEAT_DATA,
+    HEARTBEAT_DATA, TIMESYNC_DATA,
 };
+use std::collections::VecDeque;
 use std::net::SocketAddr;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
@@ -57,6 +58,9 @@ pub struct SimServer {
     command: ([f64; 4], bool, u64),
     last_rx_ns: Option<i64>,
     last_heartbeat_ns: i64,
+    /// TIMESYNC requests waiting for their answer: (vehicle time due, ns; the stamp to echo).
+    /// They are answered after the plant's command delay, as a command would take effect.
+    timesync_due: VecDeque<(i64, i64)>,
 }
 
 impl SimServer {
@@ -99,6 +103,7 @@ impl SimServer {
             command: ([0.0; 4], false, 0),
             last_rx_ns: None,
             last_heartbeat_ns: i64::MIN / 2,
+            timesync_due: VecDeque::new(),
         })
     }
 
@@ -178,6 +183,19 @@ impl SimServer {
                 self.st.last_command_armed = armed;
                 self.command = (pwm, armed, a.time_usec);
             }
+            MavMessage::TIMESYNC(t) if t.tc1 == 0 && self.cfg.answer_timesync => {
+                let f = &self.cfg.faults;
+                let grown = f
+                    .timesync_extra_from_s
+                    .is_some_and(|from| self.core.time() >= from);
+                let extra = if grown { f.timesync_extra_delay_s } else { 0.0 };
+                let delay = self.cfg.physics.plant.command_delay + extra;
+                let delay_ns = (delay * 1e9).round() as i64;
+                // The vehicle clock its samples carry, so an answer at once is a round trip of 0.
+                let now_ns = self.core.time_usec() as i64 * 1000;
+                self.timesync_due.push_back((now_ns + delay_ns, t.ts1));
+                self.answer_timesync();
+            }
             MavMessage::COMMAND_LONG(c) => {
                 let result = if c.command == MavCmd::MAV_CMD_COMPONENT_ARM_DISARM {
                     let arm = c.param1 > 0.5;
@@ -202,6 +220,24 @@ impl SimServer {
             _ => {}
         }
         true
+    }
+
+    /// Answers every TIMESYNC whose delay has passed in vehicle time; tc1 is the time it was
+    /// due (the vehicle's clock, in ns).
+    fn answer_timesync(&mut self) {
+        let now_ns = self.core.time_usec() as i64 * 1000;
+        while let Some(&(due, ts1)) = self.timesync_due.front() {
+            if due > now_ns {
+                break;
+            }
+            self.timesync_due.pop_front();
+            let reply = MavMessage::TIMESYNC(TIMESYNC_DATA {
+                tc1: due.max(1),
+                ts1,
+                ..TIMESYNC_DATA::default()
+            });
+            self.send(&reply);
+        }
     }
 
     fn publish(&mut self) {
@@ -288,6 +324,7 @@ impl SimServer {
                 return SimStop::Signal;
             }
             self.command.2 = u64::MAX; // consumed
+            self.answer_timesync();
             if self.st.samples_sent.is_multiple_of(64) {
                 self.publish();
             }
@@ -316,6 +353,7 @@ impl SimServer {
                 return SimStop::Signal;
             }
             self.faults.update_stall(self.core.time(), now);
+            self.answer_timesync();
             if self.sock.has_peer() {
                 self.send_sample();
                 self.heartbeat_if_due();

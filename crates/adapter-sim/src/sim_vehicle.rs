@@ -90,6 +90,9 @@ pub struct SimVehicle {
     core: Option<SimCore>,
     /// A sample is given once per write (the vehicle "sends one sample per period").
     pending: bool,
+    /// A probe's answer: the plant's command delay, the only delay between this vehicle and
+    /// the loop.
+    round_trip: Option<f64>,
     stats: LinkStats,
 }
 
@@ -100,6 +103,7 @@ impl SimVehicle {
             dt,
             core: None,
             pending: true,
+            round_trip: None,
             stats: LinkStats::default(),
         }
     }
@@ -166,5 +170,14 @@ impl Vehicle for SimVehicle {
 
     fn stats(&self) -> LinkStats {
         self.stats
+    }
+
+    fn probe_round_trip(&mut self) -> Result<bool, VehicleError> {
+        self.round_trip = Some(self.physics.plant.command_delay);
+        Ok(true)
+    }
+
+    fn take_round_trip(&mut self) -> Option<f64> {
+        self.round_trip.take()
     }
 }

@@ -4,6 +4,7 @@
 
 use crate::frames::GeoOrigin;
 use crate::motors::MotorConfig;
+use mixing_adaptive::config::CommandDelay;
 use mixing_adaptive::{ConfigError, Controller, ControllerConfig, Plant, PlantConfig};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
@@ -242,6 +243,72 @@ impl Default for LogConfig {
     }
 }
 
+/// The link's round trip, measured before arming and watched in flight (`crate::link_delay`).
+/// With `controller.command_delay = "auto"` (the default in a file) the controller is designed
+/// for what it measures.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DelayConfig {
+    /// The delay no round trip shows, s: the flight stack's output path and the ESCs' update.
+    pub actuation_s: f64,
+    /// Round-trip probes (MAVLink TIMESYNC) per second in flight (every period before).
+    pub probe_hz: f64,
+    /// The quantile of the wait's replies taken as the link's round trip.
+    pub percentile: f64,
+    /// Replies the wait must bring before an arm with `command_delay = "auto"`.
+    pub min_replies: u32,
+    /// In flight, this many replies in a row later than the design stands are a failsafe.
+    pub late_replies_for_failsafe: u32,
+}
+
+impl Default for DelayConfig {
+    fn default() -> Self {
+        DelayConfig {
+            actuation_s: 0.0,
+            probe_hz: 50.0,
+            percentile: 0.95,
+            min_replies: 10,
+            late_replies_for_failsafe: 3,
+        }
+    }
+}
+
+impl DelayConfig {
+    fn validate(&self, ts: f64) -> Result<(), AdapterConfigError> {
+        if !(0.0..=1.0).contains(&self.actuation_s) {
+            return err(
+                "delay.actuation_s",
+                format!("{} must be in [0, 1] s", self.actuation_s),
+            );
+        }
+        positive("delay.probe_hz", self.probe_hz)?;
+        if self.probe_hz * ts > 1.0 {
+            return err(
+                "delay.probe_hz",
+                format!(
+                    "{} Hz is faster than the loop ({} Hz)",
+                    self.probe_hz,
+                    1.0 / ts
+                ),
+            );
+        }
+        if !(self.percentile > 0.0 && self.percentile <= 1.0) {
+            return err(
+                "delay.percentile",
+                format!("{} must be in (0, 1]", self.percentile),
+            );
+        }
+        let window = crate::link_delay::WINDOW as u32;
+        if !(1..=window).contains(&self.min_replies) {
+            return err("delay.min_replies", format!("must be in 1..={window}"));
+        }
+        if self.late_replies_for_failsafe == 0 {
+            return err("delay.late_replies_for_failsafe", "must be ≥ 1");
+        }
+        Ok(())
+    }
+}
+
 /// Setpoint used when `controller.reference = "inputs"`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -423,6 +490,7 @@ pub struct AdapterConfig {
     pub envelope: EnvelopeConfig,
     pub log: LogConfig,
     pub reference: HoldReference,
+    pub delay: DelayConfig,
 }
 
 /// Keys an adapter file must set: an empty file would otherwise fly the defaults at
@@ -490,7 +558,11 @@ fn has_key(text: &str, key: &str) -> bool {
 impl AdapterConfig {
     /// Parses and validates an adapter file; keys in [`REQUIRED`] must be there.
     pub fn from_toml(text: &str) -> Result<Self, AdapterConfigError> {
-        let c: AdapterConfig = parse_toml(text)?;
+        let mut c: AdapterConfig = parse_toml(text)?;
+        // A real link has a delay: unless the file gives one, the adapter measures it.
+        if !has_key(text, "controller.command_delay") {
+            c.controller.command_delay = CommandDelay::Auto;
+        }
         c.validate()?;
         let mut required: Vec<&str> = REQUIRED.to_vec();
         match c.vehicle.kind {
@@ -517,6 +589,28 @@ impl AdapterConfig {
         self.controller.sample_period
     }
 
+    /// The controller's configuration designed for `delay_samples` of command delay (the
+    /// measured one, for "auto"), taking its references as inputs: the loop gives it the
+    /// square, the hold point or the descent.
+    pub fn controller_for(&self, delay_samples: usize) -> ControllerConfig {
+        let mut c = self.controller.clone();
+        c.command_delay = CommandDelay::Seconds(delay_samples as f64 * c.sample_period);
+        c.reference = mixing_adaptive::config::ReferenceSource::Inputs;
+        c
+    }
+
+    /// The configured design delay in samples; `None` for "auto" (measured before arming).
+    pub fn configured_delay_samples(&self) -> Result<Option<usize>, AdapterConfigError> {
+        match self.controller.command_delay {
+            CommandDelay::Auto => Ok(None),
+            CommandDelay::Seconds(_) => self
+                .controller
+                .delay_samples()
+                .map(Some)
+                .map_err(|e| prefixed("controller", e)),
+        }
+    }
+
     pub fn on_full(&self) -> OnFull {
         self.log.on_full.unwrap_or(match self.clock.mode {
             Clocking::Realtime => OnFull::Drop,
@@ -526,8 +620,11 @@ impl AdapterConfig {
 
     /// Everything the parser cannot see: ranges, consistency, and the core's own checks.
     pub fn validate(&self) -> Result<(), AdapterConfigError> {
-        Controller::new(&self.controller).map_err(|e| prefixed("controller", e))?;
+        // "auto" is designed once measured; until then the undelayed design must hold.
+        let designed = self.configured_delay_samples()?.unwrap_or(0);
+        Controller::new(&self.controller_for(designed)).map_err(|e| prefixed("controller", e))?;
         let ts = self.controller.sample_period;
+        self.delay.validate(ts)?;
         if let Some(rate) = self.clock.rate_hz {
             positive("loop.rate_hz", rate)?;
             if (rate * ts - 1.0).abs() > 1e-9 {

@@ -35,6 +35,8 @@ pub struct LogRecord {
     pub event: u8,
     /// 1 = arm request sent this period, −1 = disarm request, 0 = none.
     pub arm_request: i8,
+    /// The link's last measured round trip, ms (0 before the first reply).
+    pub round_trip_ms: f32,
 }
 
 /// CSV column names for `n` candidates.
@@ -62,7 +64,7 @@ pub fn header(n: usize) -> String {
     for j in 1..=4 {
         h.push_str(&format!(",pwm_sent_{j}"));
     }
-    h.push_str(",event,arm_request");
+    h.push_str(",event,arm_request,round_trip_ms");
     h
 }
 
@@ -103,7 +105,7 @@ fn write_row(w: &mut impl Write, r: &LogRecord, n: usize) -> io::Result<()> {
     for v in o.pwm.iter().chain(&r.pwm_sent) {
         f(w, *v)?;
     }
-    writeln!(w, ",{},{}", r.event, r.arm_request)
+    writeln!(w, ",{},{},{}", r.event, r.arm_request, r.round_trip_ms)
 }
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]

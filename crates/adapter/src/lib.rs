@@ -22,6 +22,7 @@ pub mod envelope;
 pub mod flight_log;
 pub mod frames;
 pub mod link;
+pub mod link_delay;
 pub mod mavlink_vehicle;
 pub mod motors;
 pub mod pacing;

@@ -16,7 +16,7 @@ use crate::vehicle::{
 };
 use mavlink::dialects::common::{
     MavAutopilot, MavCmd, MavMessage, MavModeFlag, MavResult, MavState, MavType, COMMAND_ACK_DATA,
-    COMMAND_LONG_DATA, HEARTBEAT_DATA,
+    COMMAND_LONG_DATA, HEARTBEAT_DATA, TIMESYNC_DATA,
 };
 use mavlink::MavHeader;
 use std::time::Duration;
@@ -61,6 +61,8 @@ pub struct MavlinkVehicle {
     /// The GCS command that `acknowledge` answers, and its sender's system/component.
     pending_ack: Option<(MavCmd, u8, u8)>,
     arm_refusal: Option<u8>,
+    /// The round trip of the last TIMESYNC answered, s (taken by the loop).
+    round_trip: Option<f64>,
     stats: LinkStats,
 }
 
@@ -86,6 +88,7 @@ impl MavlinkVehicle {
             operator: None,
             pending_ack: None,
             arm_refusal: None,
+            round_trip: None,
             stats: LinkStats::default(),
         }
     }
@@ -238,6 +241,10 @@ impl MavlinkVehicle {
                     .contains(MavModeFlag::MAV_MODE_FLAG_SAFETY_ARMED);
                 return Handled::Other;
             }
+            (MavMessage::TIMESYNC(t), _) if t.tc1 != 0 => {
+                self.timesync_answered(t);
+                return Handled::Other;
+            }
             (MavMessage::COMMAND_ACK(a), _)
                 if a.command == MavCmd::MAV_CMD_COMPONENT_ARM_DISARM =>
             {
@@ -291,6 +298,23 @@ impl MavlinkVehicle {
                 self.answer_time_usec = time_usec;
                 Handled::Unusable
             }
+        }
+    }
+
+    /// The vehicle's answer to our TIMESYNC (tc1: its clock, ts1: our stamp echoed). In real
+    /// time the stamp is our monotonic clock; in lockstep it is the vehicle time of the sample
+    /// we were answering, so the round trip is in the vehicle's time, which is the only time a
+    /// lockstep vehicle's delays pass in.
+    fn timesync_answered(&mut self, t: &TIMESYNC_DATA) {
+        let rtt_ns = if self.lockstep {
+            t.tc1.saturating_sub(t.ts1)
+        } else {
+            now_ns().saturating_sub(t.ts1)
+        };
+        if rtt_ns >= 0 {
+            self.round_trip = Some(rtt_ns as f64 * 1e-9);
+        } else {
+            self.stats.ignored += 1;
         }
     }
 
@@ -446,5 +470,25 @@ impl Vehicle for MavlinkVehicle {
 
     fn acknowledge_operator(&mut self, accepted: bool) {
         self.acknowledge(accepted);
+    }
+
+    fn probe_round_trip(&mut self) -> Result<bool, VehicleError> {
+        let ts1 = if self.lockstep {
+            (self.answer_time_usec as i64).saturating_mul(1000)
+        } else {
+            now_ns()
+        };
+        let msg = MavMessage::TIMESYNC(TIMESYNC_DATA {
+            tc1: 0,
+            ts1,
+            target_system: self.cfg.target_system,
+            target_component: self.cfg.target_component,
+        });
+        self.socket()?.send(&msg);
+        Ok(true)
+    }
+
+    fn take_round_trip(&mut self) -> Option<f64> {
+        self.round_trip.take()
     }
 }

@@ -9,6 +9,7 @@ use crate::clock::{enter_realtime, now_ns, RealtimeRequest, RealtimeStatus};
 use crate::config::{AdapterConfig, AdapterConfigError, Clocking};
 use crate::envelope::{self, Violation};
 use crate::flight_log::{FlightLog, LogRecord};
+use crate::link_delay::LinkDelay;
 use crate::pacing::{Deadlines, Lockstep, Pacer};
 use crate::safety::{Action, Event, Input, Mode, Output, Safety, State};
 use crate::state_rate::{refusal_message, SlowStream, StateRate};
@@ -17,16 +18,18 @@ use crate::vehicle::{
     Command, Hardware, OperatorCommand, ReadMode, ReadOutcome, Vehicle, VehicleError,
 };
 use mixing_adaptive::config::ReferenceSource;
-use mixing_adaptive::control::pwm::mix;
 use mixing_adaptive::{Controller, Measurements, References};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
-pub use crate::run_report::{AdapterError, RunReport, StopReason};
+pub use crate::run_report::{AdapterError, LinkDelayReport, RunReport, StopReason};
 
 /// Closed-loop descent: collective = hover·(1 + gain·(vz_ref − vz)); with thrust ∝ PWM the
 /// vertical speed settles with a time constant 1/(g·gain) ≈ 0.2 s.
 const DESCENT_SPEED_GAIN: f64 = 0.5;
+
+/// How far past its own delay a design's margin is looked for, in samples.
+const MARGIN_SCAN: usize = 8;
 
 /// Flags the operator sets from outside the loop (signal handlers).
 #[derive(Default)]
@@ -118,7 +121,17 @@ pub struct FlightLoop<'a, V> {
     /// longer than `stale_limit_us` (the staleness limit, `stale_after_periods` + 1 periods).
     slow_stream: SlowStream,
     stale_limit_us: u64,
-    refused_state_period: Option<f64>,
+    /// The link's round trip: probes, replies, and the design delay decided at the first arm.
+    link: LinkDelay,
+    /// The most delay the flying design stands, samples (computed with the design, not in a
+    /// tick: it allocates).
+    margin: usize,
+    probes_answered: bool,
+    last_round_trip: f64,
+    link_report: LinkDelayReport,
+    designed_for_link: bool,
+    /// Why arming was refused; `fly` stops with it after this period.
+    refusal: Option<String>,
 }
 
 impl<'a, V: Vehicle> FlightLoop<'a, V> {
@@ -131,17 +144,20 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
         lockstep: bool,
     ) -> Result<Self, AdapterError> {
         let ts = cfg.sample_period();
-        // The loop gives the controller its references (the square, the hold point, or the
-        // descent), so the controller always takes them as inputs.
-        let mut ctrl_cfg = cfg.controller.clone();
-        ctrl_cfg.reference = ReferenceSource::Inputs;
-        let ctrl = Controller::new(&ctrl_cfg).map_err(|e| {
+        // Designed for the configured delay now; for "auto", undelayed until the link is
+        // measured before the first arm.
+        let designed = cfg
+            .configured_delay_samples()
+            .map_err(AdapterError::Config)?
+            .unwrap_or(0);
+        let ctrl = Controller::new(&cfg.controller_for(designed)).map_err(|e| {
             AdapterError::Config(AdapterConfigError {
                 field: format!("controller.{}", e.field),
                 message: e.message,
             })
         })?;
         let candidates = ctrl.design().candidates.len();
+        let margin = ctrl.design().delay_margin_samples(MARGIN_SCAN);
         let mut hw = Hardware::new(vehicle, cfg.controller.pwm_min, cfg.controller.pwm_max);
         hw.configure(lockstep)?;
         let log = match &cfg.log.path {
@@ -187,7 +203,16 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
             state_rate: StateRate::default(),
             slow_stream: SlowStream::default(),
             stale_limit_us: ((cfg.safety.stale_after_periods as f64 + 1.0) * ts * 1e6) as u64,
-            refused_state_period: None,
+            link: LinkDelay::new(&cfg.delay, ts),
+            margin,
+            probes_answered: false,
+            last_round_trip: 0.0,
+            link_report: LinkDelayReport {
+                design_samples: designed,
+                ..LinkDelayReport::default()
+            },
+            designed_for_link: false,
+            refusal: None,
         })
     }
 
@@ -217,8 +242,8 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
                 break StopReason::Error(e.to_string());
             }
             k += 1;
-            if let Some(p) = self.refused_state_period {
-                break StopReason::ArmRefused(refusal_message(p, self.ts));
+            if let Some(why) = self.refusal.take() {
+                break StopReason::ArmRefused(why);
             }
         };
         pacer.report(&mut self.stats);
@@ -233,6 +258,11 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
         let out = self.safety_step(&reading)?;
         let (cmd, reference) = self.command(&out);
         let t_ctrl = self.ctrl.time();
+        // Before the command: a lockstep vehicle then takes the probe while it waits for the
+        // command, at the time of the sample it answers.
+        if self.link.probe_due(out.mode == Mode::Flying) {
+            self.probes_answered |= self.hw.probe_round_trip()?;
+        }
         self.write(t, &cmd)?;
         let work_end = now_ns();
         let compute = work_end - work_start;
@@ -256,6 +286,7 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
             pwm_sent: self.hw.last_sent,
             event: out.event as u8,
             arm_request: out.arm_request.map_or(0, |a| if a { 1 } else { -1 }),
+            round_trip_ms: (1e3 * self.last_round_trip) as f32,
         });
         Ok(())
     }
@@ -286,6 +317,11 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
             ReadOutcome::Unusable => {}
             ReadOutcome::Nothing => r.timed_out = timeout,
         }
+        if let Some(rtt) = self.hw.take_round_trip() {
+            let flying = self.safety.mode() == Mode::Flying;
+            self.link.reply(rtt, flying);
+            self.last_round_trip = rtt;
+        }
         Ok(r)
     }
 
@@ -306,6 +342,7 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
             violation: r.violation,
             operator,
             arm_refused: self.hw.take_arm_refusal(),
+            link_too_slow: self.link.too_slow(),
             state: State {
                 x: m.x,
                 y: m.y,
@@ -326,12 +363,18 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
             self.slow_stream = SlowStream::default();
         } else if let Some(p) = self.slow_stream.steady_period() {
             // Too slow to ever be healthy, so no arm request would come: stop and say why.
-            return Ok(self.refuse_to_arm(p, out));
+            return Ok(self.refuse_to_arm(refusal_message(p, self.ts), out));
         }
         if out.arm_request == Some(true) {
             // Never arm on state slower than the controller: the loop stops with the reason.
             if let Some(p) = self.state_rate.too_slow_for(self.ts) {
-                return Ok(self.refuse_to_arm(p, out));
+                return Ok(self.refuse_to_arm(refusal_message(p, self.ts), out));
+            }
+        }
+        if out.event == Event::ArmRequested {
+            // Never arm on a link slower than the design stands, or one "auto" cannot measure.
+            if let Err(why) = self.design_for_the_link() {
+                return Ok(self.refuse_to_arm(why, out));
             }
         }
         if let Some(arm) = out.arm_request {
@@ -340,10 +383,42 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
         Ok(out)
     }
 
-    /// Motors off, no arm request, and the state period that ends the run (`fly` stops with
+    /// Decides the delay the controller flies with from the round trip measured while
+    /// waiting (`link_delay`). At the first arm with "auto" the controller is designed for it:
+    /// the one period of a run that allocates, before any motor turns. Later arms keep that
+    /// design and only check the link against it. `Err`: the refusal, with the numbers.
+    fn design_for_the_link(&mut self) -> Result<(), String> {
+        let configured = match self.cfg.configured_delay_samples() {
+            Ok(c) => c,
+            Err(e) => return Err(e.to_string()),
+        };
+        let configured = configured.or(self
+            .designed_for_link
+            .then_some(self.link_report.design_samples));
+        let configured = configured.map(|d| (d, self.margin));
+        let decision = self.link.decide(configured, self.probes_answered)?;
+        let d = decision.design_samples;
+        if d != self.ctrl.design().delay_samples {
+            self.ctrl = Controller::new(&self.cfg.controller_for(d)).map_err(|e| {
+                format!(
+                    "the design for the measured command delay of {d} samples ({:.1} ms) is \
+                     refused: controller.{e}",
+                    1e3 * d as f64 * self.ts
+                )
+            })?;
+            self.margin = self.ctrl.design().delay_margin_samples(MARGIN_SCAN);
+        }
+        self.designed_for_link = true;
+        self.link.fly_with(self.margin);
+        self.link_report.round_trip_s = decision.round_trip;
+        self.link_report.design_samples = d;
+        Ok(())
+    }
+
+    /// Motors off, no arm request, and the reason that ends the run (`fly` stops with
     /// `StopReason::ArmRefused` after this period).
-    fn refuse_to_arm(&mut self, state_period: f64, out: Output) -> Output {
-        self.refused_state_period = Some(state_period);
+    fn refuse_to_arm(&mut self, why: String, out: Output) -> Output {
+        self.refusal = Some(why);
         self.safety.arm_refusals += 1;
         Output {
             arm_request: None,
@@ -374,11 +449,13 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
                     psi,
                     ..References::default()
                 };
-                let o = self.ctrl.step(&self.meas, &r);
                 let hover = self.cfg.controller.vehicle.hover_pwm();
                 let u_z = (hover * (1.0 + DESCENT_SPEED_GAIN * (vz - self.meas.vz)))
                     .clamp(0.5 * hover, 1.5 * hover);
-                (Command::Pwm(mix(o.u_theta, o.u_phi, u_z, o.u_psi)), r)
+                // The descent's collective is what acts: the controller's delay line and
+                // actuator model must know it.
+                let o = self.ctrl.step_with_collective(&self.meas, &r, |_| u_z);
+                (Command::Pwm(o.pwm), r)
             }
             Action::Equal(u) => (Command::Pwm([u; 4]), given),
             Action::MotorsOff => (Command::MotorsOff, given),
@@ -456,6 +533,13 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
             wall_s,
             loop_s: k as f64 * self.ts,
             final_alpha_hat: [o.alpha_hat_pitch, o.alpha_hat_roll],
+            link_delay: LinkDelayReport {
+                probes: self.link.probes,
+                replies: self.link.replies,
+                late_replies: self.link.late_replies,
+                longest_in_flight_s: self.link.longest_in_flight,
+                ..self.link_report
+            },
         })
     }
 }

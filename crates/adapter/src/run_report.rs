@@ -46,8 +46,23 @@ pub enum StopReason {
     RunLimit,
     /// A vehicle I/O error ended the flight (after the shutdown).
     Error(String),
-    /// Arming was refused by the adapter itself (fresh state slower than the controller).
+    /// Arming was refused by the adapter itself (fresh state slower than the controller, a
+    /// link slower than the design stands, or a delay it cannot measure).
     ArmRefused(String),
+}
+
+/// The link's round trip as the run saw it (`crate::link_delay`).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct LinkDelayReport {
+    /// The round trip measured before arming (the configured percentile), s.
+    pub round_trip_s: Option<f64>,
+    /// Samples of command delay the flying controller was designed for.
+    pub design_samples: usize,
+    pub probes: u64,
+    pub replies: u64,
+    /// Replies in flight later than the design stands.
+    pub late_replies: u64,
+    pub longest_in_flight_s: f64,
 }
 
 #[derive(Debug, Clone)]
@@ -76,6 +91,7 @@ pub struct RunReport {
     /// Loop time covered (periods × Ts), s.
     pub loop_s: f64,
     pub final_alpha_hat: [f64; 2],
+    pub link_delay: LinkDelayReport,
 }
 
 impl fmt::Display for RunReport {
@@ -125,6 +141,18 @@ impl fmt::Display for RunReport {
             self.operator_commands,
             self.arm_refusals,
             self.non_finite_commands
+        )?;
+        let d = &self.link_delay;
+        writeln!(
+            f,
+            "round trip: before arming {} designed for {} samples probes {} replies {} late in flight {} longest in flight {:.1} ms",
+            d.round_trip_s
+                .map_or("not measured".into(), |r| format!("{:.1} ms", 1e3 * r)),
+            d.design_samples,
+            d.probes,
+            d.replies,
+            d.late_replies,
+            1e3 * d.longest_in_flight_s
         )?;
         for e in &self.shutdown_errors {
             writeln!(f, "shutdown error: {e}")?;

@@ -78,6 +78,7 @@ pub enum Event {
     ShutdownZero = 16,
     ShutdownDisarm = 17,
     RearmRefused = 18,
+    FailsafeRoundTrip = 19,
 }
 
 impl Event {
@@ -101,6 +102,7 @@ impl Event {
             16 => "shutdown: motors zero",
             17 => "shutdown: disarm",
             18 => "re-arm refused: the failsafe is latched until restart",
+            19 => "failsafe: the link's round trip is longer than the design stands",
             _ => "",
         }
     }
@@ -129,6 +131,8 @@ pub struct Input {
     pub operator: Option<OperatorCommand>,
     /// The vehicle refused an arm request (MAV_RESULT code).
     pub arm_refused: Option<u8>,
+    /// The link's round trip is longer than the flying design stands (`crate::link_delay`).
+    pub link_too_slow: bool,
     /// Last valid state (held when no valid sample came).
     pub state: State,
 }
@@ -151,6 +155,7 @@ enum Cause {
     Stream,
     Envelope,
     Gcs,
+    Link,
 }
 
 /// Open-loop descent plan, in periods from its start.
@@ -355,6 +360,9 @@ impl Safety {
         } else if !input.vehicle_armed {
             self.vehicle_disarms += 1;
             return self.hold_motors(out, Event::VehicleDisarmed);
+        } else if input.link_too_slow {
+            self.enter_failsafe(Cause::Link, input);
+            out.event = Event::FailsafeRoundTrip;
         } else {
             out.action = Action::Control;
             return;
@@ -379,6 +387,7 @@ impl Safety {
             && self.cause != Cause::Gcs
             && !stale
             && !self.violating
+            && !input.link_too_slow
             && self.healthy >= self.periods(self.cfg.recover_after_healthy_s).max(1);
         if recovered && input.vehicle_armed && !self.disarm_sent {
             self.mode = Mode::Flying;

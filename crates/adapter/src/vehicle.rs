@@ -139,6 +139,14 @@ pub trait Vehicle: Send {
     }
     /// Answers the last operator command (COMMAND_ACK accepted or denied).
     fn acknowledge_operator(&mut self, _accepted: bool) {}
+    /// Sends a round-trip probe (MAVLink TIMESYNC); `Ok(false)`: this vehicle has none.
+    fn probe_round_trip(&mut self) -> Result<bool, VehicleError> {
+        Ok(false)
+    }
+    /// The round trip of a probe answered since the last call, s.
+    fn take_round_trip(&mut self) -> Option<f64> {
+        None
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -271,6 +279,15 @@ impl<V: Vehicle> Hardware<V> {
     pub fn acknowledge_operator(&mut self, accepted: bool) {
         self.vehicle.acknowledge_operator(accepted)
     }
+
+    pub fn probe_round_trip(&mut self) -> Result<bool, VehicleError> {
+        self.require("probe_round_trip", Lifecycle::Active)?;
+        self.vehicle.probe_round_trip()
+    }
+
+    pub fn take_round_trip(&mut self) -> Option<f64> {
+        self.vehicle.take_round_trip()
+    }
 }
 
 /// A boxed vehicle is a vehicle: a binary picks the kind from its file at run time.
@@ -313,5 +330,11 @@ impl<V: Vehicle + ?Sized> Vehicle for Box<V> {
     }
     fn acknowledge_operator(&mut self, accepted: bool) {
         (**self).acknowledge_operator(accepted)
+    }
+    fn probe_round_trip(&mut self) -> Result<bool, VehicleError> {
+        (**self).probe_round_trip()
+    }
+    fn take_round_trip(&mut self) -> Option<f64> {
+        (**self).take_round_trip()
     }
 }

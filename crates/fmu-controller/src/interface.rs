@@ -2,7 +2,7 @@
 //! `modelDescription/MixingAdaptiveController.xml` is written from these declarations
 //! (`fmi2-description`, checked by the test `committed_model_description_is_current`).
 
-use mixing_adaptive::config::{CandidateDesign, GainDesign, ReferenceSource};
+use mixing_adaptive::config::{CandidateDesign, CommandDelay, GainDesign, ReferenceSource};
 use mixing_adaptive::limits::*;
 
 use super::ControllerFmu;
@@ -548,4 +548,15 @@ fmi2::declare! {
         set |v| {
             s.config.design = if v == 0 { GainDesign::Paper } else { GainDesign::Discrete }
         };
+    /// time from the measurement a command answers to the command acting on the plant (link,
+    /// flight stack, ESCs); every loop is designed for it in whole samples, rounded up (0: none)
+    VR_COMMAND_DELAY = 145 "command_delay": Real parameter fixed ["s"] in(COMMAND_DELAY)
+        field("command_delay")
+        via get {
+            match s.config.command_delay {
+                CommandDelay::Seconds(v) => v,
+                CommandDelay::Auto => 0.0,
+            }
+        }
+        set |v| { s.config.command_delay = CommandDelay::Seconds(v) };
 }

@@ -249,5 +249,9 @@ fmi2::declare! {
     /// air velocity along z (world frame); the translational drag acts on the airspeed (v - wind)
     VR_WIND_Z = 62 "wind_z": Real input continuous ["m/s"] in(VELOCITY)
         => s.wind[2];
+    /// each PWM command acts this long after it is given (link, flight stack, ESCs), from the
+    /// first communication step that starts then; hover until the first arrives (0: at once)
+    VR_COMMAND_DELAY = 63 "command_delay": Real parameter fixed ["s"] in(COMMAND_DELAY)
+        => s.config.command_delay;
 
 }

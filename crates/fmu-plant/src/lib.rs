@@ -178,7 +178,7 @@ mod tests {
         assert_eq!(get("start_in_hover"), Some(Value::Boolean(false)));
         assert_eq!(get("T3_0"), Some(Value::Real(3.0)));
         assert_eq!(get("u1"), None, "inputs are not parameters");
-        assert_eq!(p.len(), 39);
+        assert_eq!(p.len(), 40);
     }
 
     #[test]

@@ -257,4 +257,10 @@ where
     fn acknowledge_operator(&mut self, accepted: bool) {
         self.inner.acknowledge_operator(accepted)
     }
+    fn probe_round_trip(&mut self) -> Result<bool, VehicleError> {
+        self.inner.probe_round_trip()
+    }
+    fn take_round_trip(&mut self) -> Option<f64> {
+        self.inner.take_round_trip()
+    }
 }
