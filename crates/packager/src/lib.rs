@@ -10,6 +10,12 @@ use fmi2_description::model::{Causality, ModelDescription, StartValue};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
+/// Whether `name` can name a file in a directory and nothing else: not empty, not `.` or `..`,
+/// no separator (`/` or `\`) and no NUL. System, component and model names become file names.
+pub fn plain_file_name(name: &str) -> bool {
+    !name.is_empty() && name != "." && name != ".." && !name.contains(['/', '\\', '\0'])
+}
+
 /// A platform an FMU ships a binary for (FMI 2.0 section 2.1: `binaries/<platform>/`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Platform {
@@ -137,6 +143,13 @@ pub fn package_fmu(spec: &FmuSpec, out: &Path) -> Result<PathBuf, String> {
             spec.model_description.display()
         )
     })?;
+    // The identifier names the .fmu and its binaries: it must not reach outside `out`.
+    if !plain_file_name(id) {
+        return Err(format!(
+            "{}: model identifier '{id}' is not a plain file name",
+            spec.model_description.display()
+        ));
+    }
     let read = |p: &Path| std::fs::read(p).map_err(|e| format!("{}: {e}", p.display()));
     let xml = read(&spec.model_description)?;
     let platforms: Vec<_> = spec.libraries.iter().map(|(p, _)| p.folder()).collect();

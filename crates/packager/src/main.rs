@@ -71,6 +71,12 @@ struct Packaged {
 
 fn run() -> Result<(), String> {
     let o = options()?;
+    // Every declaration is read (and its names checked) before anything is written.
+    let mut specs = Vec::new();
+    for file in system_files_in(&o.systems)? {
+        let spec = SystemSpec::read(&file)?;
+        specs.push((file, spec));
+    }
     std::fs::create_dir_all(&o.out).map_err(|e| format!("{}: {e}", o.out.display()))?;
     let mut packaged = Vec::new();
     for xml in model_descriptions_in(&o.models)? {
@@ -97,8 +103,7 @@ fn run() -> Result<(), String> {
         println!("packaged {}", fmu.display());
         packaged.push(Packaged { id, md, fmu });
     }
-    for file in system_files_in(&o.systems)? {
-        let spec = SystemSpec::read(&file)?;
+    for (file, spec) in &specs {
         let mut elements = Vec::new();
         for c in &spec.components {
             let p = packaged.iter().find(|p| p.id == c.model).ok_or_else(|| {

@@ -57,10 +57,24 @@ impl SystemSpec {
         if !(self.step_size.is_finite() && self.step_size > 0.0) {
             return Err(format!("step_size = {}: must be > 0", self.step_size));
         }
+        // The system's name is its SSP's file name, a component's the name its FMU is
+        // extracted under: neither may reach outside the directory it is written to.
+        if !crate::plain_file_name(&self.name) {
+            return Err(format!(
+                "system name '{}' is not a plain file name",
+                self.name
+            ));
+        }
         if self.components.is_empty() {
             return Err("a system needs at least one component".into());
         }
         for (i, c) in self.components.iter().enumerate() {
+            if !crate::plain_file_name(&c.name) {
+                return Err(format!(
+                    "component name '{}' is not a plain file name",
+                    c.name
+                ));
+            }
             if self.components[..i].iter().any(|d| d.name == c.name) {
                 return Err(format!("component name '{}' is used twice", c.name));
             }
