@@ -91,7 +91,12 @@ def _sweep(args):
     fixed = list(args.set)
     if getattr(args, "wind", None):
         fixed = [f"wind.turbulence_level={WIND_LEVELS[args.wind]}"] + fixed
+    from . import flight
+
     base = sweep.describe_base(ssp_path, args.master, args.step, args.stop_time, fixed)
+    roles = flight.Roles(ssp_path)
+    settings = [("the --wind preset" if getattr(args, "wind", None) and i == 0 else f"--set {item}", item)
+                for i, item in enumerate(fixed)]
     if args.command == "sweep":
         axes = [sp.parse_axis(g) for g in args.grid]
         sampled = [(m, sp.parse_bounds(b, f"--{m}")) for m in ("random", "sobol", "lhs") for b in getattr(args, m)]
@@ -99,15 +104,18 @@ def _sweep(args):
             raise UserError("use one of --random, --sobol, --lhs per sweep (their points are joint samples)")
         method = sampled[0][0] if sampled else "random"
         seeds = sp.parse_seeds(args.seeds) if args.seeds else (None,)
+        settings += [(f"--grid {n}", n) for a in axes for n in a.names]
+        settings += [(f"--{m} {n}", n) for m, b in sampled for n in b[0]]
+        sweep.check_settings(roles, settings, args.seeds is not None)
         runs = sp.expand(base, axes, [b for _, b in sampled], method, args.samples, args.sample_seed, seeds)
-        sweep.check_names(ssp_path, runs)
         out = args.out
     else:
         import numpy as np
 
-        from . import flight, robustness
+        from . import robustness
 
-        roles = flight.Roles(ssp_path)
+        settings += [("the robustness map", n) for n in robustness.swept_names(roles.plant, roles.controller)]
+        sweep.check_settings(roles, settings, True)
         grid = np.linspace(1.0, 50.0, args.points)
         runs = robustness.runs(base, grid, sp.parse_seeds(args.seeds), roles.plant, roles.controller)
         suffix = f"_{args.wind}" if args.wind else ""
@@ -185,7 +193,7 @@ def _true_inertias(models, overrides):
 
 def _models(system, args):
     """Component name -> fmpy ModelDescription of the FMU the run uses."""
-    from fmpy import read_model_description
+    from .archive import model_description as read_model_description
 
     paths = dict(system.fmu_paths)
     if args.controller_fmu or args.plant_fmu:
@@ -196,12 +204,7 @@ def _models(system, args):
             paths[_plant(first)] = args.plant_fmu
     models = {}
     for name, path in paths.items():
-        if not os.path.isfile(path):
-            raise UserError(f"FMU not found: {path}")
-        try:
-            models[name] = read_model_description(path)
-        except Exception as e:  # fmpy raises plain Exceptions for bad archives
-            raise UserError(f"{path}: not a readable FMU ({e})")
+        models[name] = read_model_description(path)
     return paths, models
 
 
@@ -209,7 +212,13 @@ def _run_one(args, mode):
     from . import csv_out, metrics, plots, ssp
 
     ssp_path = args.ssp or ("dist/PaperExperimentWind.ssp" if args.wind else "dist/PaperExperiment.ssp")
-    system = ssp.load(ssp_path)
+    with ssp.load(ssp_path) as system:
+        return _run_loaded(args, mode, ssp_path, system)
+
+
+def _run_loaded(args, mode, ssp_path, system):
+    from . import csv_out, metrics, plots
+
     paths, models = _models(system, args)
     overrides = list(args.set)
     if args.wind:
@@ -279,5 +288,15 @@ def main(argv=None):
     return 0
 
 
+def _main():
+    """main, with Ctrl-C as one line and status 130 (the temporary files are gone by then:
+    each is removed by the block or the object that made it)."""
+    try:
+        return main()
+    except KeyboardInterrupt:
+        print("cosim: interrupted", file=sys.stderr)
+        return 130
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(_main())

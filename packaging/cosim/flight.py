@@ -2,8 +2,10 @@
 are cached on the worker by content hash, and the flight's metrics come back as one row. Nothing
 here assumes a shared filesystem, and nothing raises: a run that fails is a row with its error."""
 
+import atexit
 import os
 import socket
+import stat
 import subprocess
 import tempfile
 import time
@@ -11,7 +13,7 @@ import time
 import numpy as np
 
 from . import UserError, metrics
-from .sweep_spec import SEED_PARAMETERS
+from .sweep_spec import SEED_PARAMETERS, sha256
 
 # What the metrics read (see metrics.flight_metrics), by master column name.
 SIGNALS = {
@@ -20,19 +22,83 @@ SIGNALS = {
 }
 
 
-def cached(data, digest, suffix, executable=False):
-    """Path of `data` in this machine's cache, written once (atomically) per content hash."""
-    root = os.path.join(tempfile.gettempdir(), "cosim-sweep-cache")
-    os.makedirs(root, exist_ok=True)
-    path = os.path.join(root, digest + suffix)
-    if not os.path.exists(path):
-        fd, tmp = tempfile.mkstemp(dir=root)
+def cache_dir():
+    """This user's sweep cache: <temp dir>/cosim-sweep-cache-<uid>, a directory of mode 0700.
+    A link there, or a directory of another user, is refused: nothing in it could be trusted."""
+    root = os.path.join(tempfile.gettempdir(), f"cosim-sweep-cache-{os.getuid()}")
+    try:
+        os.mkdir(root, 0o700)
+    except FileExistsError:
+        pass
+    st = os.lstat(root)
+    if not stat.S_ISDIR(st.st_mode) or st.st_uid != os.getuid():
+        raise UserError(f"sweep cache {root} is a link or not this user's directory: refusing to use it")
+    if stat.S_IMODE(st.st_mode) != 0o700:
+        os.chmod(root, 0o700)
+    return root
+
+
+def _holds(path, digest):
+    """Whether `path` is a regular file of this user whose content has the sha256 `digest`."""
+    try:
+        st = os.lstat(path)
+        if not stat.S_ISREG(st.st_mode) or st.st_uid != os.getuid():
+            return False
+        with open(path, "rb") as f:
+            return sha256(f.read()) == digest
+    except OSError:
+        return False
+
+
+def _write(root, data, prefix, suffix, mode):
+    fd, tmp = tempfile.mkstemp(dir=root, prefix=prefix, suffix=suffix)
+    try:
         with os.fdopen(fd, "wb") as f:
             f.write(data)
-        if executable:
-            os.chmod(tmp, 0o755)
-        os.replace(tmp, path)
+        os.chmod(tmp, mode)
+    except BaseException:
+        os.remove(tmp)
+        raise
+    return tmp
+
+
+def _verified(data, digest, what):
+    if sha256(data) != digest:
+        raise UserError(f"the {what} shipped to the worker does not have the sha256 {digest} its run names")
+
+
+def cached(data, digest, suffix):
+    """Path of `data` in this user's cache, under its content hash: a file found there is
+    re-hashed before each use and rewritten (atomically) when it does not match."""
+    _verified(data, digest, "SSP")
+    root = cache_dir()
+    path = os.path.join(root, digest + suffix)
+    if not _holds(path, digest):
+        os.replace(_write(root, data, ".", suffix, 0o600), path)
     return path
+
+
+_OWN_PROGRAMS = {}  # digest -> the copy of the program this process wrote
+
+
+def own_program(data, digest):
+    """A copy of the program `data` that this process wrote itself (a new, randomly named file in
+    this user's cache, removed at exit), re-hashed before each use: a file someone else left in
+    the cache, even under the right name, is never run."""
+    _verified(data, digest, "native master")
+    path = _OWN_PROGRAMS.get(digest)
+    if path is None or not _holds(path, digest):
+        path = _write(cache_dir(), data, digest[:16] + "-", "-cosim-native", 0o700)
+        _OWN_PROGRAMS[digest] = path
+        atexit.register(_remove, path)
+    return path
+
+
+def _remove(path):
+    try:
+        os.remove(path)
+    except OSError:
+        pass
 
 
 class Roles:
@@ -40,12 +106,11 @@ class Roles:
     the system's model descriptions by their variables (any SSP with these FMUs)."""
 
     def __init__(self, ssp_path):
-        from fmpy import read_model_description
-
         from . import ssp
+        from .archive import model_description
 
         system = ssp.load(ssp_path)
-        models = {n: read_model_description(p) for n, p in system.fmu_paths.items()}
+        models = {n: model_description(p) for n, p in system.fmu_paths.items()}
         self.system = system
 
         def with_var(name, causality):
@@ -77,8 +142,18 @@ def effective(roles, overrides):
 
 
 def all_overrides(roles, desc):
-    """The seed's settings, then the description's overrides (later ones win)."""
+    """The seed's settings, then the description's overrides. Nothing is set twice: a value
+    that another would replace is refused, so the description says what flies."""
     seeded = [] if desc.seed is None else [f"{p}={desc.seed}" for p in roles.seeds]
+    seen = {}
+    for item in desc.overrides:
+        key = item.partition("=")[0]
+        if desc.seed is not None and key in roles.seeds:
+            raise UserError(f"override '{item}' sets {key}, which the run's seed ({desc.seed}, --seeds) sets too: "
+                            "give the seed one way")
+        if key in seen:
+            raise UserError(f"{key} is set twice ('{seen[key]}' and '{item}'): one would silently replace the other")
+        seen[key] = item
     return seeded + list(desc.overrides)
 
 
@@ -105,7 +180,7 @@ def run_flight(desc, ssp_bytes, native_bytes=None, native_digest=None):
         if desc.master == "native":
             if native_bytes is None:
                 raise UserError("the native master was not shipped to the worker")
-            binary = cached(native_bytes, native_digest, "-cosim-native", executable=True)
+            binary = own_program(native_bytes, native_digest)
             row["master_version"] = f"cosim-native sha256:{native_digest[:16]}"
             signals, stopped, error = _native(binary, ssp_path, desc, overrides, roles)
         elif desc.master == "fmpy":

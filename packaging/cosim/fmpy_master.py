@@ -16,7 +16,7 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-from fmpy import read_model_description, extract
+from fmpy import read_model_description
 from fmpy.fmi2 import (
     FMU2Slave,
     fmi2CallbackFunctions,
@@ -27,7 +27,7 @@ from fmpy.fmi2 import (
 from fmpy.fmi1 import FMICallException
 import fmpy
 
-from . import UserError, overrides as override_text, ssp
+from . import UserError, archive, overrides as override_text, ssp
 
 
 @dataclass
@@ -46,21 +46,34 @@ class _Fmu:
     """One FMU instance with its variables by name and a logger that keeps the messages."""
 
     def __init__(self, path, instance_name):
+        self.path = path
         if not os.path.isfile(path):
             raise UserError(f"FMU not found: {path} (build it with packaging/build_fmus.sh)")
+        self.unzipdir = archive.extract_fmu(path)
         try:
-            self.md = read_model_description(path)
-        except Exception as e:  # fmpy raises plain Exceptions for bad archives
-            raise UserError(f"{path}: not a readable FMU ({e})")
+            self._open(instance_name)
+        except BaseException:
+            shutil.rmtree(self.unzipdir, ignore_errors=True)
+            raise
+
+    def _open(self, instance_name):
+        try:
+            self.md = read_model_description(self.unzipdir)
+        except Exception as e:  # fmpy raises plain Exceptions for bad descriptions
+            raise UserError(f"{self.path}: not a readable FMU ({e})")
+        if self.md.coSimulation is None:
+            raise UserError(f"{self.path}: the FMU has no co-simulation interface")
         self.vars = {v.name: v for v in self.md.modelVariables}
         self.messages = []
-        self.unzipdir = extract(path)
-        self.slave = FMU2Slave(
-            guid=self.md.guid,
-            unzipDirectory=self.unzipdir,
-            modelIdentifier=self.md.coSimulation.modelIdentifier,
-            instanceName=instance_name,
-        )
+        try:
+            self.slave = FMU2Slave(
+                guid=self.md.guid,
+                unzipDirectory=self.unzipdir,
+                modelIdentifier=self.md.coSimulation.modelIdentifier,
+                instanceName=instance_name,
+            )
+        except Exception as e:  # fmpy raises plain Exceptions for a missing or unloadable binary
+            raise UserError(f"{self.path}: cannot load the FMU's binary ({e})")
         # Keep references to the callbacks: ctypes must not free them while the FMU lives.
         self._logger = fmi2CallbackLoggerTYPE(self._log)
         self.callbacks = fmi2CallbackFunctions()
@@ -73,7 +86,10 @@ class _Fmu:
             addLoggerProxy(ctypes.byref(self.callbacks))  # formats "%s", msg as printf would
         except Exception:
             pass
-        self.slave.instantiate(callbacks=self.callbacks)
+        try:
+            self.slave.instantiate(callbacks=self.callbacks)
+        except Exception as e:
+            raise UserError(f"{self.path}: fmi2Instantiate failed ({e}; {self.last_error()})")
 
     def _log(self, env, instance, status, category, message):
         self.messages.append(message.decode("utf-8", "replace"))
@@ -90,20 +106,16 @@ class _Fmu:
             raise UserError(f"{what.partition('.')[0]} has no variable '{name}'")
         if v.causality not in ("parameter", "input"):
             raise UserError(f"'{what}' is not a parameter or input")
+        if v.type not in ("Real", "Integer", "Boolean"):
+            raise UserError(f"'{what}' is of type {v.type}, which the tools do not set")
+        x = override_text.value(v.type, text, what)
         try:
             if v.type == "Real":
-                self.slave.setReal([v.valueReference], [float(text)])
+                self.slave.setReal([v.valueReference], [x])
             elif v.type == "Integer":
-                self.slave.setInteger([v.valueReference], [int(text)])
-            elif v.type == "Boolean":
-                flag = {"true": True, "1": True, "false": False, "0": False}.get(str(text).lower())  # as the native master
-                if flag is None:
-                    raise ValueError
-                self.slave.setBoolean([v.valueReference], [flag])
+                self.slave.setInteger([v.valueReference], [x])
             else:
-                raise UserError(f"'{what}' is of type {v.type}, which the tools do not set")
-        except ValueError:
-            raise UserError(f"'{what}': '{text}' is not a valid {v.type} value")
+                self.slave.setBoolean([v.valueReference], [x])
         except FMICallException:
             raise UserError(f"'{what}' = {text} refused by {self.md.modelName}: {self.last_error()}")
 
@@ -151,6 +163,8 @@ def run(system, step=0.001, stop_time=None, overrides=None, fmu_paths=None, prof
             raise UserError(f"no component '{name}' in {system.name} to take the FMU {path}")
         paths[name] = path
     sets = override_text.group(overrides, list(system.components))
+    for text in overrides or []:
+        override_text.connected(text, system)
     fmus = {}
     try:
         for name in system.components:

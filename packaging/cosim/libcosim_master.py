@@ -4,11 +4,12 @@ transferred after the step, so the plant sees the controller's output one commun
 later than in the Gauss-Seidel masters; compare it with `fmpy_master.run(..., algorithm="jacobi")`."""
 
 import os
+import tempfile
 import time
 
 import numpy as np
 
-from . import UserError, ssp
+from . import UserError, overrides, ssp
 from .fmpy_master import Result, column_names
 
 
@@ -16,9 +17,6 @@ def run(ssp_path, step=None, stop_time=None):
     """`step` in seconds (None: the SSP's own FixedStepAlgorithm annotation); `stop_time` in
     seconds (None: the SSP's DefaultExperiment). Records every Real output of every component,
     in the SSD's component order, named as the fmpy master names them."""
-    from libcosimpy.CosimEnums import CosimVariableType
-    from libcosimpy.CosimExecution import CosimExecution
-    from libcosimpy.CosimObserver import CosimObserver
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
 
     log_output_level(CosimLogLevel.WARNING)  # libcosim's trace output would drown the summary
@@ -34,11 +32,36 @@ def run(ssp_path, step=None, stop_time=None):
     h = step if step is not None else system.step_size
     if h is None:
         raise UserError(f"{ssp_path} declares no FixedStepAlgorithm step; pass step=")
+    # The bindings as the other masters read them: libcosim would take what they refuse.
+    for name, comp in system.components.items():
+        for pname, (kind, text) in comp.parameters.items():
+            if kind in ("Real", "Integer", "Boolean"):
+                overrides.value(kind, text, f"{name}.{pname}")
+    # libcosim unpacks the archive it is given by itself: it gets a copy rebuilt from checked
+    # entries, and its own temporary files go under the same directory, removed at the end.
+    with tempfile.TemporaryDirectory(prefix="libcosim-") as work:
+        clean = ssp.sanitised_copy(ssp_path, work)
+        saved = os.environ.get("TMPDIR")
+        os.environ["TMPDIR"] = work
+        try:
+            return _run(clean, ssp_path, system, step, stop_time, h)
+        finally:
+            if saved is None:
+                del os.environ["TMPDIR"]
+            else:
+                os.environ["TMPDIR"] = saved
+
+
+def _run(clean, ssp_path, system, step, stop_time, h):
+    from libcosimpy.CosimEnums import CosimVariableType
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimObserver import CosimObserver
+
     try:
         if step is None:
-            execution = CosimExecution.from_ssp_file(ssp_path=os.path.abspath(ssp_path))
+            execution = CosimExecution.from_ssp_file(ssp_path=clean)
         else:
-            execution = CosimExecution.from_ssp_file(ssp_path=os.path.abspath(ssp_path), step_size=int(round(step * 1e9)))
+            execution = CosimExecution.from_ssp_file(ssp_path=clean, step_size=int(round(step * 1e9)))
     except AssertionError as e:
         raise UserError(f"libcosim could not load {ssp_path}: {e}")
     slaves = {s.name.decode(): s.index for s in execution.slave_infos()}

@@ -27,3 +27,44 @@ def group(overrides, components):
             )
         out[component][variable] = value
     return out
+
+
+_BOOLEANS = {"true": True, "1": True, "false": False, "0": False}  # case-insensitive, as the native master
+
+
+def value(type_name, text, what):
+    """The value of `text` as an FMI `type_name` (Real, Integer, Boolean), read as the native
+    master reads it (Rust's f64 and i32 parsers): an Integer is decimal digits with an optional
+    sign and must fit 32 bits; nothing wraps. `what` ("plant.Jx") names it in the error."""
+    bad = UserError(f"'{what}': '{text}' is not a valid {type_name} value")
+    text = str(text)
+    if type_name == "Integer":
+        digits = text[1:] if text[:1] in "+-" else text
+        if not (digits.isascii() and digits.isdigit()):
+            raise bad
+        number = int(text)
+        if not -(2**31) <= number < 2**31:
+            raise bad
+        return number
+    if type_name == "Real":
+        if not text.isascii() or text != text.strip() or "_" in text:
+            raise bad
+        try:
+            return float(text)
+        except ValueError:
+            raise bad
+    if type_name == "Boolean":
+        flag = _BOOLEANS.get(text.lower())
+        if flag is None:
+            raise bad
+        return flag
+    raise UserError(f"'{what}' is of type {type_name}, which the tools do not set")
+
+
+def connected(text, system):
+    """Refuses an override of an input that a connection sets every step (it would be ignored)."""
+    component, variable, _ = parse(text)
+    c = system.connection_into(component, variable)
+    if c is not None:
+        raise UserError(f"override '{text}': {component}.{variable} is an input fed by the connection "
+                        f"{c.start_element}.{c.start_connector} -> {c.end_element}.{c.end_connector}, which sets it every step")

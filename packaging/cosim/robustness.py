@@ -19,6 +19,12 @@ def controller_overrides(name, controller="controller"):
     return [f"{controller}.adaptive=false", f"{controller}.fixed_candidate={name.split()[1]}"]
 
 
+def swept_names(plant="plant", controller="controller"):
+    """Every parameter the map sets itself (no other setting may name them)."""
+    return ([f"{plant}.{k}" for k in NOISE] + [f"{plant}.Jx", f"{plant}.Jy", f"{controller}.adaptive",
+                                                f"{controller}.fixed_candidate"])
+
+
 def runs(base, inverse_inertias, seeds, plant="plant", controller="controller"):
     """Every (1/J, controller, seed) as a run description; Jx = Jy = 1/(1/J)."""
     out = []

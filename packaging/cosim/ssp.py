@@ -4,12 +4,14 @@ Python; the Rust one (crates/packager/src/ssp.rs) must read the same structure f
 (tests/python/test_ssp_readers.py). Every master takes its wiring from here."""
 
 import os
+import shutil
 import tempfile
+import weakref
 import xml.etree.ElementTree as ET
 import zipfile
 from dataclasses import dataclass, field
 
-from . import UserError
+from . import UserError, archive
 
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
@@ -41,6 +43,25 @@ class System:
     stop_time: float | None  # None: the SSD gives none
     step_size: float | None
     fmu_paths: dict  # component name -> extracted .fmu path
+    _finalizer: object = field(default=None, repr=False, compare=False)
+
+    def close(self):
+        """Removes the extracted FMUs (load's temporary directory)."""
+        if self._finalizer is not None:
+            self._finalizer()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def connection_into(self, component, variable):
+        """The connection that feeds `component.variable`, or None."""
+        for c in self.connections:
+            if c.end_element == component and c.end_connector == variable:
+                return c
+        return None
 
     def inputs_of(self, component):
         """Connections ending at `component`, in file order."""
@@ -52,14 +73,14 @@ def _parse_ssd(text):
     system = root.find("ssd:System", NS)
     if system is None:
         raise UserError("SystemStructure.ssd has no ssd:System element")
-    components = {}
+    components = []
     for comp in system.iterfind("ssd:Elements/ssd:Component", NS):
         params = {}
         for p in comp.iterfind(".//ssv:Parameter", NS):
             for child in p:
                 tag = child.tag.split("}")[1]
                 params[p.get("name")] = (tag, child.get("value"))
-        components[comp.get("name")] = Component(comp.get("name"), comp.get("source"), params)
+        components.append(Component(comp.get("name"), comp.get("source"), params))
     connections = [
         Connection(c.get("startElement"), c.get("startConnector"), c.get("endElement"), c.get("endConnector"))
         for c in system.iterfind("ssd:Connections/ssd:Connection", NS)
@@ -116,43 +137,112 @@ def _open(ssp_path):
     if not os.path.isfile(ssp_path):
         raise UserError(f"system description not found: {ssp_path} (build it with packaging/build_fmus.sh)")
     try:
-        return zipfile.ZipFile(ssp_path)
-    except zipfile.BadZipFile:
-        raise UserError(f"{ssp_path} is not an SSP archive (not a zip file)")
+        return archive.Archive(ssp_path)
+    except UserError as e:
+        if "not a zip archive" in str(e):
+            raise UserError(f"{ssp_path} is not an SSP archive (not a zip file)")
+        raise
 
 
-def _read(archive, ssp_path):
+def plain_file_name(name):
+    """Whether `name` can name a file in a directory and nothing else: not empty, not . or ..,
+    no separator or NUL (component names become file names when FMUs are extracted)."""
+    return bool(name) and name not in (".", "..") and not any(c in name for c in "/\\\0")
+
+
+def _check_components(ssp_path, components):
+    seen = set()
+    for comp in components:
+        if comp.name is None or not plain_file_name(comp.name):
+            raise UserError(f"{ssp_path}: component name '{comp.name}' is not a plain file name")
+        if comp.name in seen:
+            raise UserError(f"{ssp_path}: component name '{comp.name}' is used twice")
+        seen.add(comp.name)
+        if comp.source is None:
+            raise UserError(f"{ssp_path}: component '{comp.name}' names no source FMU")
+
+
+def _read(archive_, ssp_path):
     try:
-        text = archive.read("SystemStructure.ssd")
+        text = archive_.read_text("SystemStructure.ssd")
     except KeyError:
         raise UserError(f"{ssp_path} has no SystemStructure.ssd")
     try:
-        return _parse_ssd(text)
+        name, components, connections, stop, step = _parse_ssd(text)
     except ET.ParseError as e:
         raise UserError(f"{ssp_path}: SystemStructure.ssd is not well-formed XML ({e})")
+    _check_components(ssp_path, components)
+    return name, {c.name: c for c in components}, connections, stop, step
 
 
 def describe(ssp_path):
     """The System of an .ssp archive without extracting its FMUs (fmu_paths is empty)."""
-    with _open(ssp_path) as archive:
-        name, components, connections, stop, step = _read(archive, ssp_path)
+    with _open(ssp_path) as a:
+        name, components, connections, stop, step = _read(a, ssp_path)
     return System(name, components, connections, stop, step, {})
 
 
-def load(ssp_path, workdir=None):
-    """Opens an .ssp archive, extracts its FMUs to `workdir` (a temporary directory by default)
-    and returns the System."""
-    with _open(ssp_path) as archive:
-        name, components, connections, stop, step = _read(archive, ssp_path)
-        workdir = workdir or tempfile.mkdtemp(prefix="ssp-")
-        fmu_paths = {}
-        for comp in components.values():
-            target = os.path.join(workdir, os.path.basename(comp.source))
-            try:
-                data = archive.read(comp.source)
-            except KeyError:
-                raise UserError(f"{ssp_path}: component '{comp.name}' names {comp.source}, which the archive does not hold")
-            with open(target, "wb") as f:
-                f.write(data)
-            fmu_paths[comp.name] = target
-    return System(name, components, connections, stop, step, fmu_paths)
+def load(ssp_path):
+    """Opens an .ssp archive, extracts each component's FMU to <component>.fmu in a new
+    temporary directory and returns the System. The directory goes with the System: `close()`
+    or a `with` block removes it, and so does garbage collection or the interpreter's exit
+    (also after Ctrl-C)."""
+    with _open(ssp_path) as a:
+        name, components, connections, stop, step = _read(a, ssp_path)
+        workdir = tempfile.mkdtemp(prefix="ssp-")
+        system = System(name, components, connections, stop, step, {})
+        system._finalizer = weakref.finalize(system, shutil.rmtree, workdir, True)
+        try:
+            for comp in components.values():
+                # Under the component's own name: two FMUs may share a file name in the SSP.
+                target = os.path.join(workdir, comp.name + ".fmu")
+                if not a.has(comp.source):
+                    raise UserError(f"{ssp_path}: component '{comp.name}' names {comp.source}, which the archive does not hold")
+                a.extract(comp.source, target)
+                # The FMU's own entries pass the same checks now, before any master unpacks it.
+                archive.Archive(target, f"{ssp_path}: {comp.source}").close()
+                system.fmu_paths[comp.name] = target
+        except BaseException:
+            system.close()
+            raise
+    return system
+
+
+def sanitised_copy(ssp_path, directory):
+    """A copy of the SSP for a tool that unpacks archives by itself (libcosim): the SSD as it is,
+    and each component's FMU rebuilt from its checked entries, at its source path. Nothing else
+    of the user's archive is copied. Returns the copy's path, inside `directory`."""
+    with _open(ssp_path) as a:
+        _read(a, ssp_path)
+        ssd = a.read_text("SystemStructure.ssd")
+    system = load(ssp_path)
+    try:
+        out = os.path.join(directory, os.path.basename(ssp_path))
+        sources = {}
+        for name, comp in system.components.items():
+            sources.setdefault(comp.source, system.fmu_paths[name])
+        with zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as z:
+            z.writestr("SystemStructure.ssd", ssd)
+            for source, path in sources.items():
+                rebuilt = os.path.join(directory, "fmu-" + str(len(os.listdir(directory))))
+                _rebuild(path, rebuilt, f"{ssp_path}: {source}")
+                z.write(rebuilt, source)
+                os.remove(rebuilt)
+    finally:
+        system.close()
+    return out
+
+
+def _rebuild(fmu_path, out, label):
+    """The FMU's entries, checked, written into a new zip of regular files and directories only."""
+    with archive.Archive(fmu_path, label) as src, zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as dst:
+        for info in src.zip.infolist():
+            clean = zipfile.ZipInfo(info.filename, date_time=info.date_time)
+            clean.compress_type = zipfile.ZIP_DEFLATED
+            if info.is_dir():
+                clean.external_attr = (0o40755 << 16) | 0x10
+                dst.writestr(clean, b"")
+                continue
+            clean.external_attr = 0o100644 << 16 if not (info.external_attr >> 16) & 0o111 else 0o100755 << 16
+            with dst.open(clean, "w") as f:
+                src._stream(info, f, archive.ENTRY_LIMIT)

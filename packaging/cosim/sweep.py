@@ -82,6 +82,23 @@ def done_ids(path):
     return set(read_results(path).column("run_id").to_pylist())
 
 
+def _resumable(path, runs):
+    """The run ids already in `path`, which must hold results of this SSP through this master
+    (a resumed sweep appends to it: rows of another system would mix in unnoticed)."""
+    try:
+        table = read_results(path)
+    except Exception as e:  # pyarrow: not Parquet, or another schema
+        raise UserError(f"--resume: {path} is not a dataset of sweep results ({type(e).__name__}: {e})")
+    theirs = set(zip(table.column("ssp_sha256").to_pylist(), table.column("master").to_pylist()))
+    ours = (runs[0].ssp_sha256, runs[0].master)
+    foreign = theirs - {ours}
+    if foreign:
+        sha, master = sorted(foreign, key=str)[0]
+        raise UserError(f"--resume: {path} holds runs of another SSP or master (sha256 {str(sha)[:16]}..., {master}), "
+                        f"not of this one ({ours[0][:16]}..., {ours[1]}): choose another --out")
+    return set(table.column("run_id").to_pylist())
+
+
 def describe_base(ssp_path, master, step=0.001, stop_time=None, overrides=()):
     """The description every run of a sweep starts from: the SSP by name and content hash."""
     if not os.path.isfile(ssp_path):
@@ -104,6 +121,27 @@ def check_names(ssp_path, runs):
             if key not in roles.types:
                 raise UserError(f"override '{item}': the system has no parameter or input '{key}'")
     return roles
+
+
+def check_settings(roles, settings, seeded):
+    """Refuses, before any run, settings whose value would not be the one flown. `settings`:
+    (where it comes from, "component.name=value" or "component.name") for every parameter a
+    sweep sets, fixed or swept; `seeded`: whether --seeds sets the seed parameters. Refused: a
+    name the system lacks, an input a connection sets every step, one name set twice, and a
+    seed parameter beside --seeds."""
+    from . import overrides
+
+    first = {}
+    for origin, text in settings:
+        key = text.partition("=")[0]
+        if key not in roles.types:
+            raise UserError(f"override '{text}': the system has no parameter or input '{key}'")
+        overrides.connected(key + "=" + text.partition("=")[2], roles.system)
+        if seeded and key in roles.seeds:
+            raise UserError(f"{origin} sets {key}, which --seeds sets for every run: give the seed one way")
+        if key in first:
+            raise UserError(f"{key} is set twice ({first[key]} and {origin}): one would silently replace the other")
+        first[key] = origin
 
 
 def _payload(ssp_path, master, native):
@@ -137,7 +175,7 @@ def run_sweep(ssp_path, runs, out, scheduler=None, workers=None, native=DEFAULT_
         raise UserError("one sweep runs one SSP through one master")
     if not resume and os.path.isdir(out) and done_ids(out):
         raise UserError(f"{out} already holds results: pass --resume to continue it, or choose another --out")
-    skip = done_ids(out) if resume else set()
+    skip = _resumable(out, runs) if resume else set()
     todo = [r for r in runs if r.run_id not in skip]
     ids = [r.run_id for r in todo]
     if len(set(ids)) != len(ids):
@@ -187,12 +225,14 @@ def _upload_package(client):
     from distributed.diagnostics.plugin import UploadFile
 
     here = os.path.dirname(os.path.abspath(__file__))
-    path = os.path.join(tempfile.mkdtemp(prefix="cosim-upload-"), "cosim.zip")
-    with zipfile.ZipFile(path, "w") as z:
-        for name in sorted(os.listdir(here)):
-            if name.endswith(".py"):
-                z.write(os.path.join(here, name), f"cosim/{name}")
-    client.register_plugin(UploadFile(path), name="cosim-package")
+    with tempfile.TemporaryDirectory(prefix="cosim-upload-") as d:
+        path = os.path.join(d, "cosim.zip")
+        with zipfile.ZipFile(path, "w") as z:
+            for name in sorted(os.listdir(here)):
+                if name.endswith(".py"):
+                    z.write(os.path.join(here, name), f"cosim/{name}")
+        plugin = UploadFile(path)  # holds the bytes: the file may go
+    client.register_plugin(plugin, name="cosim-package")
 
 
 def _submit(client, todo, ssp_bytes, native_bytes, native_digest, writer, progress):

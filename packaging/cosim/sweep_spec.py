@@ -13,6 +13,7 @@ import numpy as np
 from . import UserError
 
 SEED_PARAMETERS = ("noise_seed", "seed")  # Integer parameters the run's seed sets
+MAX_RUNS = 100_000  # runs in one sweep: the list is built in memory (about 0.5 KB a run)
 
 
 @dataclass(frozen=True)
@@ -51,6 +52,10 @@ def parse_range(text, what):
         raise UserError(f"{what} '{text}': give values a,b,c or lo:hi:n[:log]")
     if n < 1 or (len(parts) == 4 and parts[3] != "log") or len(parts) > 4:
         raise UserError(f"{what} '{text}': give values a,b,c or lo:hi:n[:log] with n >= 1")
+    if len(parts) == 4 and not (lo * hi > 0):
+        raise UserError(f"{what} '{text}': a :log range needs lo and hi of one sign, neither 0")
+    if n > MAX_RUNS:
+        raise UserError(f"{what} '{text}': {n} values, more than a sweep runs ({MAX_RUNS})")
     values = np.geomspace(lo, hi, n) if len(parts) == 4 else np.linspace(lo, hi, n)
     return tuple(repr(float(v)) for v in values)
 
@@ -102,6 +107,11 @@ def expand(base, axes=(), sampled=(), method="random", n_samples=0, sample_seed=
     come first (the fixed settings); `fixed`: more overrides applied to every run."""
     if sampled and n_samples < 1:
         raise UserError("random or quasi-random bounds need --samples N (N >= 1)")
+    count = len(seeds) * (n_samples if sampled else 1)
+    for a in axes:
+        count *= len(a.values)
+    if count > MAX_RUNS:
+        raise UserError(f"the sweep would list {count} runs, more than {MAX_RUNS}: split it into several sweeps")
     points = samples(method, list(sampled), n_samples, sample_seed)
     runs = []
     for combo in itertools.product(*[a.values for a in axes]):
@@ -122,6 +132,8 @@ def parse_seeds(text):
     try:
         if ":" in text:
             lo, hi = (int(x) for x in text.split(":"))
+            if hi - lo >= MAX_RUNS:
+                raise UserError(f"--seeds '{text}': more seeds than a sweep runs ({MAX_RUNS})")
             return tuple(range(lo, hi + 1))
         return tuple(int(x) for x in text.split(","))
     except ValueError:

@@ -4,12 +4,37 @@
 
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::traits::FmiImport;
 use fmi2_description::model::{Causality, ModelDescription, VarType};
 use packager::ssp::{read_system_structure, SystemDescription};
-use std::io::Read;
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, OnceLock};
 
+pub mod archive;
 mod fmu_log;
+
+/// The error of a run stopped by SIGINT or SIGTERM (the temporary files are removed by then).
+pub const INTERRUPTED_MESSAGE: &str = "interrupted";
+
+static STOP: OnceLock<Arc<AtomicBool>> = OnceLock::new();
+
+/// From now on SIGINT and SIGTERM stop a run at its next step or extraction chunk, as an
+/// error, so every temporary directory is removed on the way out (the default action would
+/// end the process on the spot and leave them).
+pub fn stop_on_signals() -> Result<(), String> {
+    let flag = STOP.get_or_init(|| Arc::new(AtomicBool::new(false)));
+    for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register(signal, Arc::clone(flag))
+            .map_err(|e| format!("cannot handle signal {signal}: {e}"))?;
+    }
+    Ok(())
+}
+
+/// Whether a SIGINT or SIGTERM arrived (after [`stop_on_signals`]).
+pub fn interrupted() -> bool {
+    STOP.get().is_some_and(|f| f.load(Ordering::Relaxed))
+}
 
 /// "<component> refused <what>: <the message the FMU logged>" (its status when it logged none).
 fn refused(component: &str, what: &str, status: &dyn std::fmt::Debug) -> String {
@@ -191,29 +216,49 @@ pub struct System {
     fmu_paths: Vec<(String, std::path::PathBuf)>,
 }
 
+/// Opens an SSP: checks the archive, reads its SSD, and extracts each component's FMU to
+/// `<component>.fmu` in a new temporary directory (removed when the System is dropped). Two
+/// components may have FMUs of one file name in different folders.
 pub fn open_ssp(path: &Path) -> Result<System, String> {
-    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-    let file = std::fs::File::open(path).map_err(|e| err(&e))?;
-    let mut zip = zip::ZipArchive::new(file).map_err(|e| err(&e))?;
-    let mut text = String::new();
-    zip.by_name("SystemStructure.ssd")
-        .map_err(|e| err(&e))?
-        .read_to_string(&mut text)
-        .map_err(|e| err(&e))?;
+    let label = path.display().to_string();
+    let err = |e: &dyn std::fmt::Display| format!("{label}: {e}");
+    let mut zip = archive::Archive::open(path, &label)?;
+    if !zip.has("SystemStructure.ssd") {
+        return Err(format!("{label} has no SystemStructure.ssd"));
+    }
+    let text = zip.read_text("SystemStructure.ssd")?;
     let description = read_system_structure(&text)?;
-    let dir = tempfile::tempdir().map_err(|e| err(&e))?;
+    let mut names = std::collections::HashSet::new();
+    for c in &description.components {
+        if !packager::plain_file_name(&c.name) {
+            return Err(format!(
+                "{label}: component name '{}' is not a plain file name",
+                c.name
+            ));
+        }
+        if !names.insert(c.name.as_str()) {
+            return Err(format!(
+                "{label}: component name '{}' is used twice",
+                c.name
+            ));
+        }
+    }
+    let dir = tempfile::Builder::new()
+        .prefix("ssp-")
+        .tempdir()
+        .map_err(|e| err(&e))?;
     let mut fmu_paths = Vec::new();
     for c in &description.components {
         let (name, source) = (&c.name, &c.source);
-        let target = dir
-            .path()
-            .join(Path::new(source).file_name().unwrap_or_default());
-        let mut data = Vec::new();
-        zip.by_name(source)
-            .map_err(|e| err(&e))?
-            .read_to_end(&mut data)
-            .map_err(|e| err(&e))?;
-        std::fs::write(&target, data).map_err(|e| err(&e))?;
+        if !zip.has(source) {
+            return Err(format!(
+                "{label}: component '{name}' names {source}, which the archive does not hold"
+            ));
+        }
+        let target = dir.path().join(format!("{name}.fmu"));
+        zip.extract(source, &target, &interrupted)?;
+        // The FMU's own entries pass the same checks now, before it is unpacked.
+        archive::Archive::open(&target, &format!("{label}: {source}"))?;
         fmu_paths.push((name.clone(), target));
     }
     Ok(System {
@@ -223,18 +268,24 @@ pub fn open_ssp(path: &Path) -> Result<System, String> {
     })
 }
 
-/// Loads an FMU through the `fmi` crate and instantiates it for co-simulation as `name`.
+/// Loads an FMU through the `fmi` crate and instantiates it for co-simulation as `name`. The
+/// archive is unpacked here, through the checks of [`archive`], into a temporary directory
+/// that the import owns and removes.
 pub fn load(name: &str, path: &Path) -> Result<Unit, String> {
-    let err = |e: &dyn std::fmt::Debug| format!("{}: {e:?}", path.display());
+    let label = path.display().to_string();
+    let err = |e: &dyn std::fmt::Debug| format!("{label}: {e:?}");
     fmu_log::install();
-    let import: Fmi2Import = fmi::import::from_path(path).map_err(|e| err(&e))?;
-    let file = std::fs::File::open(path).map_err(|e| err(&e))?;
-    let mut zip = zip::ZipArchive::new(file).map_err(|e| err(&e))?;
-    let mut text = String::new();
-    zip.by_name("modelDescription.xml")
-        .map_err(|e| err(&e))?
-        .read_to_string(&mut text)
-        .map_err(|e| err(&e))?;
+    let mut zip = archive::Archive::open(path, &label)?;
+    if !zip.has("modelDescription.xml") {
+        return Err(format!("{label}: not an FMU (no modelDescription.xml)"));
+    }
+    let text = zip.read_text("modelDescription.xml")?;
+    let dir = tempfile::Builder::new()
+        .prefix("fmu-")
+        .tempdir()
+        .map_err(|e| format!("{label}: {e}"))?;
+    zip.extract_all(dir.path(), &interrupted)?;
+    let import = <Fmi2Import as FmiImport>::new(dir, &text).map_err(|e| err(&e))?;
     let md = fmi2_description::parse(&text).map_err(|e| err(&e))?;
     let instance = import
         .instantiate_cs(name, false, false)
@@ -455,6 +506,20 @@ pub fn run(system: &System, case: &Case) -> Result<Run, String> {
     if !(stop.is_finite() && stop > 0.0) {
         return Err(format!("stop time must be positive, got {stop}"));
     }
+    // An input a connection sets every step would ignore its override: refused before loading.
+    for o in &case.overrides {
+        let fed = system
+            .description
+            .connections
+            .iter()
+            .find(|c| c.to_element == o.component && c.to_connector == o.variable);
+        if let Some(c) = fed {
+            return Err(format!(
+                "override '{o}': {}.{} is an input fed by the connection {}.{} -> {}.{}, which sets it every step",
+                o.component, o.variable, c.from_element, c.from_connector, c.to_element, c.to_connector
+            ));
+        }
+    }
     let mut units = Vec::new();
     for (name, path) in &system.fmu_paths {
         units.push(load(name, path)?);
@@ -524,6 +589,9 @@ pub fn run(system: &System, case: &Case) -> Result<Run, String> {
     let mut stopped = None;
     let started = std::time::Instant::now();
     for (k, row) in data.chunks_mut(width).enumerate() {
+        if interrupted() {
+            return Err(INTERRUPTED_MESSAGE.into());
+        }
         let t = k as f64 * h;
         row[0] = t;
         if let Err(e) =

@@ -126,8 +126,16 @@ fn write_run(r: &Run, out: Option<PathBuf>, binary: bool) -> Result<(), String> 
 }
 
 fn main() -> ExitCode {
+    if let Err(e) = cosim_native::stop_on_signals() {
+        eprintln!("cosim-native: error: {e}");
+        return ExitCode::from(2);
+    }
     match main_inner() {
         Ok(()) => ExitCode::SUCCESS,
+        Err(_) if cosim_native::interrupted() => {
+            eprintln!("cosim-native: {}", cosim_native::INTERRUPTED_MESSAGE);
+            ExitCode::from(130)
+        }
         Err(e) => {
             eprintln!("cosim-native: error: {e}");
             ExitCode::from(2)
