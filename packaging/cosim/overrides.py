@@ -61,10 +61,20 @@ def value(type_name, text, what):
     raise UserError(f"'{what}' is of type {type_name}, which the tools do not set")
 
 
+def fed(key, system):
+    """"plant.wind_x" -> why an override of it would be ignored (a connection sets it every
+    step), or None."""
+    component, _, variable = key.partition(".")
+    c = system.connection_into(component, variable)
+    if c is None:
+        return None
+    return (f"{key} is an input fed by the connection {c.start_element}.{c.start_connector} -> "
+            f"{c.end_element}.{c.end_connector}, which sets it every step")
+
+
 def connected(text, system):
     """Refuses an override of an input that a connection sets every step (it would be ignored)."""
     component, variable, _ = parse(text)
-    c = system.connection_into(component, variable)
-    if c is not None:
-        raise UserError(f"override '{text}': {component}.{variable} is an input fed by the connection "
-                        f"{c.start_element}.{c.start_connector} -> {c.end_element}.{c.end_connector}, which sets it every step")
+    why = fed(f"{component}.{variable}", system)
+    if why:
+        raise UserError(f"override '{text}': {why}")

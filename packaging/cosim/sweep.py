@@ -136,7 +136,9 @@ def check_settings(roles, settings, seeded):
         key = text.partition("=")[0]
         if key not in roles.types:
             raise UserError(f"override '{text}': the system has no parameter or input '{key}'")
-        overrides.connected(key + "=" + text.partition("=")[2], roles.system)
+        why = overrides.fed(key, roles.system)
+        if why:
+            raise UserError(f"{origin}: {why}")
         if seeded and key in roles.seeds:
             raise UserError(f"{origin} sets {key}, which --seeds sets for every run: give the seed one way")
         if key in first:

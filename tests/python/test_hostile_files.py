@@ -326,3 +326,16 @@ def test_component_names_that_are_not_plain_file_names_are_refused(tmp_path):
     for master in ("fmpy", "native"):
         p, errors = run_master(master, path, tmp_path)
         assert_refused(p, errors, "component name '../plant' is not a plain file name")
+
+
+def test_an_fmu_without_its_binary_is_a_one_line_error(tmp_path):
+    from conftest import CONTROLLER_FMU
+
+    bare = tmp_path / "NoBinary.fmu"
+    with zipfile.ZipFile(CONTROLLER_FMU) as zin, zipfile.ZipFile(bare, "w", zipfile.ZIP_DEFLATED) as zout:
+        for item in zin.infolist():
+            if not item.filename.startswith("binaries/"):
+                zout.writestr(item, zin.read(item.filename))
+    p = cosim_run("--controller-fmu", str(bare), "--stop-time", "0.01", "--no-plots", "--out", str(tmp_path / "out"))
+    errors = [line for line in p.stderr.splitlines() if "error:" in line]
+    assert_refused(p, errors, str(bare), "binary")

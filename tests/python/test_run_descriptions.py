@@ -182,3 +182,49 @@ def test_a_cache_directory_that_is_a_link_or_not_private_is_refused(private_tmp)
     row = flight.run_flight(_desc(), ssp_bytes, native, digest)
     assert row["status"] == "failed" and str(cache) in row["error"], row["error"]
     assert os.listdir(elsewhere) == []
+
+
+# --- Smaller ones: a :log range through 0, a foreign dataset to resume, too many runs. ---
+
+def test_a_log_range_through_zero_is_a_clear_error():
+    from cosim import UserError
+
+    for text in ("0:1:3:log", "-1:1:3:log"):
+        with pytest.raises(UserError, match="one sign, neither 0"):
+            sp.parse_range(text, "--grid")
+    assert sp.parse_range("1:100:3:log", "--grid") == ("1.0", "10.0", "100.0")
+    p = cosim("sweep", "--ssp", SSP, "--grid", "plant.Jx=0:0.05:3:log", "--out", "/nonexistent/x")
+    assert p.returncode == 2 and "Traceback" not in p.stderr and "neither 0" in p.stderr, p.stderr
+
+
+def test_resume_into_a_dataset_of_another_ssp_is_refused(tmp_path):
+    from cosim import UserError
+
+    out = str(tmp_path / "theirs.parquet")
+    theirs = _desc(ssp=WIND_SSP)
+    writer = sweep.ResultsWriter(out)
+    writer.add({"run_id": theirs.run_id, "ssp": theirs.ssp_name, "ssp_sha256": theirs.ssp_sha256, "seed": 1,
+                "master": "native", "status": "ok"})
+    writer.flush()
+    with pytest.raises(UserError, match="another SSP or master"):
+        sweep.run_sweep(SSP, [_desc()], out, resume=True, progress=False)
+    assert len(sweep.read_results(out)) == 1
+    (tmp_path / "junk.parquet").mkdir()
+    (tmp_path / "junk.parquet" / "part-0.parquet").write_bytes(b"not parquet")
+    with pytest.raises(UserError, match="not a dataset of sweep results"):
+        sweep.run_sweep(SSP, [_desc()], str(tmp_path / "junk.parquet"), resume=True, progress=False)
+
+
+def test_a_sweep_of_more_runs_than_the_cap_is_refused_before_its_list_is_built():
+    import time
+
+    from cosim import UserError
+
+    base = _desc(seed=None)
+    axes = [sp.parse_axis("plant.Jx=0.02:0.05:1000"), sp.parse_axis("plant.Jy=0.02:0.05:1000")]
+    started = time.perf_counter()
+    with pytest.raises(UserError, match=f"1000000 runs, more than {sp.MAX_RUNS}"):
+        sp.expand(base, axes)
+    assert time.perf_counter() - started < 1.0
+    with pytest.raises(UserError, match="more seeds than a sweep runs"):
+        sp.parse_seeds("1:10000000")
