@@ -574,3 +574,55 @@ fn item10_do_step_that_cannot_advance_time_at_1e17_is_refused() {
         );
     }
 }
+
+// --- The wind's turbulence filter: what follows from the parameters is re-derived on restore. ---
+
+/// An initialised wind FMU in Dryden turbulence (W20 = 12.3 m/s, seed 4), stepped a little, and
+/// its serialized state, with the position of σ_w (0.1 W20) in the payload.
+fn saved_wind() -> (Instance, Vec<u8>) {
+    let i = Instance::new(fmu("WindDisturbance"));
+    i.expect(i.set_real_named("w20", 12.3), OK, "fmi2SetReal(w20)");
+    i.expect(i.set_integer_named("seed", 4), OK, "fmi2SetInteger(seed)");
+    i.init();
+    for k in 0..5 {
+        i.expect(i.set_real_named("z", 0.45), OK, "fmi2SetReal(z)");
+        i.expect(i.step(k as f64 * H, H), OK, "fmi2DoStep");
+    }
+    let s = i.get_state();
+    let bytes = i.serialize(s);
+    i.free_state(s);
+    (i, bytes)
+}
+
+/// Scales the doubles at `at` (payload offsets) by `factor`.
+fn scale_doubles(p: &mut [u8], at: &[usize], factor: f64) {
+    for &q in at {
+        let v = f64::from_le_bytes(p[q..q + 8].try_into().unwrap());
+        p[q..q + 8].copy_from_slice(&(v * factor).to_le_bytes());
+    }
+}
+
+#[test]
+fn wind_saved_state_whose_turbulence_filter_disagrees_with_its_parameters_is_refused() {
+    // σ_w = 0.1 W20 (MIL-F-8785C's low-altitude form); the Dryden state serialises σ_u, σ_v,
+    // σ_w, then the transition: a, b, Φ (2×2×2), and the Cholesky factors (2×2×2; the second
+    // pair of rows drives the vertical component).
+    let sigma_w: f64 = 0.1 * 12.3;
+    // Offsets of the doubles to scale, from σ_w's.
+    let vertical_gain: fn(usize) -> Vec<usize> =
+        |s| (0..4).map(|k| s + 8 + 8 * (2 + 8 + 4 + k)).collect();
+    let sigma: fn(usize) -> Vec<usize> = |s| vec![s];
+    let cases = [
+        ("the vertical noise gain ×20", vertical_gain),
+        ("σ_w ×20", sigma),
+    ];
+    for (what, offsets) in cases {
+        let (i, bytes) = saved_wind();
+        let bytes = tampered(&bytes, |p| {
+            let at = positions(p, &sigma_w.to_le_bytes());
+            assert_eq!(at.len(), 1, "σ_w must appear once in the payload");
+            scale_doubles(p, &offsets(at[0]), 20.0);
+        });
+        assert_refused_and_usable(i, bytes, "turbulence", what.to_string());
+    }
+}

@@ -172,6 +172,27 @@ impl Dryden {
     pub fn is_finite(&self) -> bool {
         self.u.is_finite() && self.vw.iter().flatten().all(|v| v.is_finite())
     }
+
+    /// Checks a restored generator's cached values against what its parameters give: built for
+    /// this W20 and sample period, at an altitude in the forms' range, with the intensities and
+    /// the filter transition recomputed from these (both are cached only to spare the work).
+    pub fn check_derived(&self, w20: f64, sample_period: f64) -> Result<(), &'static str> {
+        if self.w20 != w20 || self.sample_period != sample_period {
+            return Err("built for another W20 or sample period than the configuration's");
+        }
+        if !(H_MIN_FT * FT..=H_MAX_FT * FT).contains(&self.altitude) {
+            return Err("altitude outside the forms' range [10, 1000] ft");
+        }
+        let scales = Scales::low_altitude(self.altitude, w20);
+        if self.sigma != scales.sigma {
+            return Err("intensities differ from the ones its parameters give");
+        }
+        let transition = Transition::new(&scales, Self::advection(w20), sample_period);
+        if self.transition != transition {
+            return Err("filter transition differs from the one its parameters give");
+        }
+        Ok(())
+    }
 }
 
 #[cfg(test)]
@@ -247,6 +268,28 @@ mod tests {
                 rho[0]
             );
             assert!(rho[1].abs() < 0.02, "{component}: ρ(2T) = {}", rho[1]);
+        }
+    }
+
+    #[test]
+    fn cached_values_that_disagree_with_the_parameters_are_refused() {
+        let mut d = Dryden::new(12.3, 1e-3, 4, 1.0);
+        for k in 0..50 {
+            d.step(k as f64 * 2.0); // climbing: the scales follow
+            assert_eq!(d.check_derived(12.3, 1e-3), Ok(()));
+        }
+        assert!(d.check_derived(12.4, 1e-3).is_err());
+        assert!(d.check_derived(12.3, 2e-3).is_err());
+        let edits: [fn(&mut Dryden); 4] = [
+            |d| d.sigma[2] *= 20.0,
+            |d| d.transition.chol[1][1][1] *= 20.0,
+            |d| d.transition.a *= 0.5,
+            |d| d.altitude = 1e6,
+        ];
+        for edit in edits {
+            let mut bad = d.clone();
+            edit(&mut bad);
+            assert!(bad.check_derived(12.3, 1e-3).is_err(), "{bad:?}");
         }
     }
 

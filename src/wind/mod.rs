@@ -178,7 +178,8 @@ impl Wind {
     }
 
     /// Checks a restored generator: a valid configuration, turbulence present exactly when
-    /// W20 > 0, finite states and the velocity its state gives. The error names the field.
+    /// W20 > 0, its cached intensities and filter transition as the configuration gives them,
+    /// finite states and the velocity its state gives. The error names the field.
     pub fn validate(&self) -> Result<(), ConfigError> {
         let fail = |field: &str, message: &str| {
             Err(ConfigError {
@@ -190,8 +191,13 @@ impl Wind {
         if self.turbulence.is_some() != (self.config.effective_w20() > 0.0) {
             return fail("turbulence", "does not match w20");
         }
-        if self.turbulence.as_ref().is_some_and(|d| !d.is_finite()) {
-            return fail("turbulence", "state must be finite");
+        if let Some(d) = &self.turbulence {
+            if !d.is_finite() {
+                return fail("turbulence", "state must be finite");
+            }
+            let c = &self.config;
+            d.check_derived(c.effective_w20(), c.sample_period)
+                .or_else(|m| fail("turbulence", m))?;
         }
         if self.velocity != self.compose() {
             return fail("velocity", "differs from the one the state gives");
