@@ -339,3 +339,35 @@ def test_an_fmu_without_its_binary_is_a_one_line_error(tmp_path):
     p = cosim_run("--controller-fmu", str(bare), "--stop-time", "0.01", "--no-plots", "--out", str(tmp_path / "out"))
     errors = [line for line in p.stderr.splitlines() if "error:" in line]
     assert_refused(p, errors, str(bare), "binary")
+
+
+def _hostile(case, tmp_path):
+    import warnings
+
+    path = tmp_path / f"{case.replace(' ', '_')}.ssp"
+    if case == "climbs out":
+        return rewrite_zip(SSP, path, extra=[("resources/../../x", b"x")])
+    if case == "absolute":
+        return rewrite_zip(SSP, path, extra=[("/x", b"x")])
+    if case == "backslash":
+        return rewrite_zip(SSP, path, extra=[("..\\x", b"x")])
+    if case == "link":
+        return rewrite_zip(SSP, path, extra=[("resources/l", b"/etc/passwd", as_symlink)])
+    if case == "twice":
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return rewrite_zip(SSP, path, extra=[("SystemStructure.ssd", b"<x/>")])
+    return ssp_with_a_bomb(tmp_path)
+
+
+@pytest.mark.parametrize("case", ["climbs out", "absolute", "backslash", "link", "twice", "too big"])
+def test_the_two_readers_refuse_alike_in_the_same_words(case, tmp_path):
+    from cosim import UserError, ssp
+
+    path = _hostile(case, tmp_path)
+    with pytest.raises(UserError) as e:
+        ssp.describe(path)
+    p = native("--describe", "--ssp", path)
+    assert p.returncode == 2, p.stderr
+    assert p.stderr.strip() == f"cosim-native: error: {e.value}"
+    assert str(e.value).startswith(f"{path}: entry '")

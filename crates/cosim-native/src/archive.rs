@@ -58,11 +58,38 @@ impl Archive {
             zip,
             label: label.to_string(),
         };
-        a.check()?;
+        a.check(path)?;
         Ok(a)
     }
 
-    fn check(&mut self) -> Result<(), String> {
+    /// The zip crate keeps one entry per name: a second one is only seen in the central
+    /// directory itself, read here header by header (signature, then the name at 46, its
+    /// length at 28 and the extra field's and comment's lengths at 30 and 32).
+    fn duplicate_name(&self, path: &Path) -> Result<Option<String>, String> {
+        use std::io::{Seek, SeekFrom};
+        let err = |e: std::io::Error| format!("{}: {e}", self.label);
+        let start = self.zip.central_directory_start();
+        let mut file = std::io::BufReader::new(File::open(path).map_err(err)?);
+        file.seek(SeekFrom::Start(start)).map_err(err)?;
+        let mut seen = HashSet::new();
+        let mut head = [0u8; 46];
+        while file.read_exact(&mut head).is_ok() && head[..4] == *b"PK\x01\x02" {
+            let len = |at: usize| u16::from_le_bytes([head[at], head[at + 1]]) as usize;
+            let mut name = vec![0u8; len(28)];
+            file.read_exact(&mut name).map_err(err)?;
+            file.seek_relative((len(30) + len(32)) as i64)
+                .map_err(err)?;
+            if !seen.insert(name.clone()) {
+                return Ok(Some(String::from_utf8_lossy(&name).into_owned()));
+            }
+        }
+        Ok(None)
+    }
+
+    fn check(&mut self, path: &Path) -> Result<(), String> {
+        if let Some(name) = self.duplicate_name(path)? {
+            return Err(format!("{}: entry '{name}' appears twice", self.label));
+        }
         let mut seen = HashSet::new();
         let mut total: u64 = 0;
         for i in 0..self.zip.len() {
