@@ -100,7 +100,7 @@ def test_controller_fmu_override_is_used(tmp_path):
     with open(tmp_path / "paper_experiment_summary.json") as f:
         case = json.load(f)["case"]
     assert case["fmus"]["controller"] == str(copy)
-    assert case["fmus"]["plant"].endswith("QuadrotorPlant.fmu")
+    assert os.path.basename(case["fmus"]["plant"]) == "plant.fmu"  # the SSP's, extracted under its component name
     # A broken file at that path is what fails: the override is really read.
     copy.write_bytes(b"not a zip")
     p = cosim("--controller-fmu", str(copy), "--stop-time", "2", "--no-plots", "--out", str(tmp_path))
