@@ -113,9 +113,9 @@ def write_bundle(dist, out, native_bin, root):
 
 
 def _hover_pwm(dist):
-    from fmpy import read_model_description
+    from .archive import model_description
 
-    md = read_model_description(os.path.join(dist, "QuadrotorPlant.fmu"))
+    md = model_description(os.path.join(dist, "QuadrotorPlant.fmu"))
     return float(next(v.start for v in md.modelVariables if v.name == "u1"))
 
 

@@ -173,7 +173,7 @@ def test_bytes_that_do_not_match_their_hash_are_refused(private_tmp):
     assert row["status"] == "failed" and "sha256" in row["error"], row["error"]
 
 
-def test_a_cache_directory_that_is_a_link_or_not_private_is_refused(private_tmp):
+def test_a_cache_directory_that_is_a_link_or_another_users_is_refused_and_an_open_one_closed(private_tmp):
     ssp_bytes, native, digest = _payload()
     elsewhere = private_tmp / "elsewhere"
     elsewhere.mkdir(mode=0o777)
@@ -182,6 +182,19 @@ def test_a_cache_directory_that_is_a_link_or_not_private_is_refused(private_tmp)
     row = flight.run_flight(_desc(), ssp_bytes, native, digest)
     assert row["status"] == "failed" and str(cache) in row["error"], row["error"]
     assert os.listdir(elsewhere) == []
+    cache.unlink()
+    cache.mkdir()
+    os.chmod(cache, 0o777)
+    if os.getuid() == 0:  # only root can give a directory to another user
+        os.chown(cache, 12345, 12345)
+        row = flight.run_flight(_desc(), ssp_bytes, native, digest)
+        assert row["status"] == "failed" and str(cache) in row["error"], row["error"]
+        assert os.listdir(cache) == []
+        os.chown(cache, 0, 0)
+    # This user's own directory, left open to all: closed to 0700 before anything goes in.
+    row = flight.run_flight(_desc(), ssp_bytes, native, digest)
+    assert row["status"] == "ok", row["error"]
+    assert stat.S_IMODE(os.lstat(cache).st_mode) == 0o700
 
 
 # --- Smaller ones: a :log range through 0, a foreign dataset to resume, too many runs. ---
