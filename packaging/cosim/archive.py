@@ -92,7 +92,7 @@ class Archive:
             raise KeyError(name)
         return info
 
-    def _stream(self, info, dst, limit):
+    def stream(self, info, dst, limit):
         """Copies the entry into the open file `dst`, counting what it inflates to."""
         written = 0
         try:
@@ -111,14 +111,14 @@ class Archive:
         self._check_size(name, info.file_size, limit)
 
         sink = io.BytesIO()
-        self._stream(info, sink, limit)
+        self.stream(info, sink, limit)
         return sink.getvalue()
 
     def extract(self, name, target):
         """Writes the entry `name` to the new file `target`."""
         info = self._info(name)
         with open(target, "xb") as dst:
-            self._stream(info, dst, ENTRY_LIMIT)
+            self.stream(info, dst, ENTRY_LIMIT)
 
     def extract_all(self, directory):
         """Every entry under `directory` (an FMU for the masters that need its files)."""
@@ -132,7 +132,7 @@ class Archive:
                 continue
             os.makedirs(os.path.dirname(target), exist_ok=True)
             with open(target, "xb") as dst:
-                self._stream(info, dst, ENTRY_LIMIT)
+                self.stream(info, dst, ENTRY_LIMIT)
 
 
 def extract_fmu(path, label=None):

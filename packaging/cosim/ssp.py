@@ -209,27 +209,27 @@ def load(ssp_path):
 
 
 def sanitised_copy(ssp_path, directory):
-    """A copy of the SSP for a tool that unpacks archives by itself (libcosim): the SSD as it is,
-    and each component's FMU rebuilt from its checked entries, at its source path. Nothing else
-    of the user's archive is copied. Returns the copy's path, inside `directory`."""
-    with _open(ssp_path) as a:
-        _read(a, ssp_path)
-        ssd = a.read_text("SystemStructure.ssd")
-    system = load(ssp_path)
-    try:
-        out = os.path.join(directory, os.path.basename(ssp_path))
-        sources = {}
-        for name, comp in system.components.items():
-            sources.setdefault(comp.source, system.fmu_paths[name])
-        with zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as z:
-            z.writestr("SystemStructure.ssd", ssd)
-            for source, path in sources.items():
-                rebuilt = os.path.join(directory, "fmu-" + str(len(os.listdir(directory))))
-                _rebuild(path, rebuilt, f"{ssp_path}: {source}")
-                z.write(rebuilt, source)
+    """A copy of the SSP for a tool that unpacks archives by itself (libcosim), rebuilt from
+    checked entries: every FMU in it (entries ending in .fmu) is rebuilt from its own checked
+    entries, every other file is copied through the same checks. Returns the copy's path,
+    inside `directory`."""
+    out = os.path.join(directory, os.path.basename(ssp_path))
+    scratch = os.path.join(directory, "scratch.fmu")
+    with _open(ssp_path) as a, zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as z:
+        _read(a, ssp_path)  # a system the other masters accept
+        for info in a.zip.infolist():
+            if info.is_dir():
+                continue
+            if info.filename.lower().endswith(".fmu"):
+                a.extract(info.filename, scratch)
+                rebuilt = scratch + ".clean"
+                _rebuild(scratch, rebuilt, f"{ssp_path}: {info.filename}")
+                z.write(rebuilt, info.filename)
+                os.remove(scratch)
                 os.remove(rebuilt)
-    finally:
-        system.close()
+                continue
+            with z.open(zipfile.ZipInfo(info.filename, date_time=info.date_time), "w") as f:
+                a.stream(info, f, archive.ENTRY_LIMIT)
     return out
 
 
@@ -245,4 +245,4 @@ def _rebuild(fmu_path, out, label):
                 continue
             clean.external_attr = 0o100644 << 16 if not (info.external_attr >> 16) & 0o111 else 0o100755 << 16
             with dst.open(clean, "w") as f:
-                src._stream(info, f, archive.ENTRY_LIMIT)
+                src.stream(info, f, archive.ENTRY_LIMIT)
