@@ -47,7 +47,9 @@ class Archive:
         self.label = label or str(path)
         try:
             self.zip = zipfile.ZipFile(path)
-        except (zipfile.BadZipFile, OSError, ValueError) as e:
+        except OSError as e:
+            raise UserError(f"{self.label}: {e.strerror or e}")
+        except (zipfile.BadZipFile, ValueError) as e:
             raise UserError(f"{self.label}: not a zip archive ({e})")
         try:
             self._check()
