@@ -2,8 +2,10 @@
 //! section is the core's `ControllerConfig` as-is; every other section is the adapter's. Unknown keys are errors, and
 //! every error names its dotted field path (core errors are passed through under `controller.`).
 
+use crate::authority::AuthorityConfig;
 use crate::frames::GeoOrigin;
 use crate::motors::MotorConfig;
+use crate::signing::SigningConfig;
 use mixing_adaptive::{ConfigError, Controller, ControllerConfig, Plant, PlantConfig};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
@@ -330,6 +332,10 @@ pub struct MavlinkConfig {
     pub max_time_jump_s: f64,
     /// This many consecutive, mutually consistent samples re-base the clock (reboot, jump).
     pub rebase_after_samples: u32,
+    /// Who may arm, re-arm, disarm or kill ([`crate::authority`]).
+    pub authority: AuthorityConfig,
+    /// MAVLink 2 message signing ([`crate::signing`]); none = off.
+    pub signing: Option<SigningConfig>,
 }
 
 /// MAVLink's component id of a companion computer.
@@ -361,6 +367,8 @@ impl Default for MavlinkConfig {
             drain_max_s: 2e-4,
             max_time_jump_s: 1.0,
             rebase_after_samples: 5,
+            authority: AuthorityConfig::default(),
+            signing: None,
         }
     }
 }
@@ -617,6 +625,10 @@ impl AdapterConfig {
         positive("vehicle.mavlink.max_time_jump_s", m.max_time_jump_s)?;
         if m.rebase_after_samples == 0 {
             return err("vehicle.mavlink.rebase_after_samples", "must be ≥ 1");
+        }
+        m.authority.validate("vehicle.mavlink.authority")?;
+        if let Some(s) = &m.signing {
+            s.validate("vehicle.mavlink.signing")?;
         }
         self.vehicle.motors.validate("vehicle.motors")?;
         if self.vehicle.kind == VehicleKind::Serial {

@@ -9,11 +9,13 @@
 //! - [`rt_loop`]: the loop over one tick; [`pacing`]: deadlines or lockstep; [`run_report`]
 //! - [`clock`]: deadlines and real-time requests; [`stats`]: histograms
 //! - [`safety`]: arming/watchdog/failsafe; [`state_rate`]: no arming on state slower than Ts; [`flight_log`]: SPSC queue → CSV writer thread
+//! - [`authority`]: who may arm, disarm or kill; [`signing`]: MAVLink 2 message signing
 //! - [`config`]: the TOML file; [`cli`]: the command line and the binary's main
 //!
 //! The simulated vehicle (in process or mac-sim-vehicle) is the crate mac-adapter-sim: the flight
 //! binary links none of it.
 
+pub mod authority;
 pub mod bandwidth;
 pub mod cli;
 pub mod clock;
@@ -30,6 +32,7 @@ pub mod run_report;
 pub mod safety;
 pub mod sample_clock;
 pub mod serial_link;
+pub mod signing;
 pub mod state_rate;
 pub mod stats;
 pub mod stream_framer;

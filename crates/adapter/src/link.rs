@@ -1,7 +1,10 @@
 //! MAVLink 2 over one UDP socket, one message per datagram, shared by the adapter's vehicle and
 //! the simulated vehicle. Encoding and decoding work on stack buffers: nothing allocates per
-//! message. A datagram that is not a whole, CRC-valid MAVLink 2 frame is counted and dropped.
+//! message. A datagram that is not a whole, CRC-valid MAVLink 2 frame is counted and dropped;
+//! with [`Signing`] on, so is a signed frame whose signature fails (the verdict on the frames
+//! let through is [`MavSocket::last_auth`]).
 
+use crate::signing::{Auth, SignatureError, Signing, SIGNATURE_LEN};
 use mavlink::dialects::common::MavMessage;
 use mavlink::{MAVLinkV2MessageRaw, MavHeader, MavlinkVersion, Message};
 use std::io;
@@ -12,6 +15,8 @@ const STX_V2: u8 = 0xFD;
 /// STX + 9 header bytes.
 const HEADER_LEN: usize = 10;
 const CRC_LEN: usize = 2;
+/// MAVLink 2's "signed" incompatibility flag.
+const IFLAG_SIGNED: u8 = 0x01;
 
 /// Counters of one link end.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -23,6 +28,8 @@ pub struct LinkCounters {
     /// Valid datagrams from an address other than the peer.
     pub foreign: u64,
     pub send_errors: u64,
+    /// Signed frames refused: wrong key, replayed or stale timestamp.
+    pub bad_signatures: u64,
     /// Receives interrupted by a signal (EINTR), retried.
     pub interrupted: u64,
     /// Stream links (serial): bytes skipped between frames.
@@ -50,18 +57,41 @@ pub enum DecodeError {
     Unsupported,
     BadCrc,
     Unparsable,
+    /// A signed frame whose signature does not hold.
+    Signature(SignatureError),
 }
 
-/// Parses exactly one MAVLink 2 frame from `data`.
+/// The length of the frame that starts `data` (its first 3 bytes), signature included.
+pub fn frame_len(data: &[u8]) -> usize {
+    let signature = if data.get(2).is_some_and(|f| f & IFLAG_SIGNED != 0) {
+        SIGNATURE_LEN
+    } else {
+        0
+    };
+    HEADER_LEN + data.get(1).map_or(0, |&n| n as usize) + CRC_LEN + signature
+}
+
+/// Parses exactly one unsigned MAVLink 2 frame from `data`.
 pub fn decode(data: &[u8]) -> Result<(MavHeader, MavMessage), DecodeError> {
+    decode_frame(data, None).map(|(h, m, _)| (h, m))
+}
+
+/// Parses exactly one MAVLink 2 frame from `data`. With `signing`, a signed frame must verify;
+/// without, a signed frame is not understood (Unsupported).
+pub fn decode_frame(
+    data: &[u8],
+    signing: Option<&mut Signing>,
+) -> Result<(MavHeader, MavMessage, Auth), DecodeError> {
     if data.len() < HEADER_LEN + CRC_LEN || data[0] != STX_V2 {
         return Err(DecodeError::NotMavlink2);
     }
-    // Incompatibility flags (signing, 32-bit system ids) are not used on this link.
-    if data[2] != 0 {
-        return Err(DecodeError::Unsupported);
-    }
-    let len = HEADER_LEN + data[1] as usize + CRC_LEN;
+    // Of the incompatibility flags only signing is used on this link (no 32-bit system ids).
+    let signed = match (data[2], signing.is_some()) {
+        (0, _) => false,
+        (IFLAG_SIGNED, true) => true,
+        _ => return Err(DecodeError::Unsupported),
+    };
+    let len = frame_len(data);
     if data.len() != len {
         return Err(DecodeError::Truncated);
     }
@@ -70,13 +100,20 @@ pub fn decode(data: &[u8]) -> Result<(MavHeader, MavMessage), DecodeError> {
     if !raw.has_valid_crc::<MavMessage>() {
         return Err(DecodeError::BadCrc);
     }
+    let auth = match signing {
+        Some(s) if signed => {
+            s.verify(&raw).map_err(DecodeError::Signature)?;
+            Auth::Signed
+        }
+        _ => Auth::Unsigned,
+    };
     let header = MavHeader {
         system_id: raw.system_id(),
         component_id: raw.component_id(),
         sequence: raw.sequence(),
     };
     MavMessage::parse(MavlinkVersion::V2, raw.message_id(), raw.payload())
-        .map(|m| (header, m))
+        .map(|m| (header, m, auth))
         .map_err(|_| DecodeError::Unparsable)
 }
 
@@ -93,6 +130,8 @@ pub struct Outgoing {
     component_id: u8,
     sequence: u8,
     tx: [u8; 280],
+    /// Signs every frame sent and checks every signed frame received.
+    pub signing: Option<Signing>,
 }
 
 impl Outgoing {
@@ -102,6 +141,7 @@ impl Outgoing {
             component_id,
             sequence: 0,
             tx: [0; 280],
+            signing: None,
         }
     }
 
@@ -113,7 +153,10 @@ impl Outgoing {
             sequence: self.sequence,
         };
         self.sequence = self.sequence.wrapping_add(1);
-        let n = encode(&mut self.tx, header, msg);
+        let n = match self.signing.as_mut() {
+            Some(s) => s.encode(&mut self.tx, header, msg),
+            None => encode(&mut self.tx, header, msg),
+        };
         (self.tx, n)
     }
 }
@@ -125,6 +168,7 @@ pub struct MavSocket {
     out: Outgoing,
     pub counters: LinkCounters,
     rx: [u8; 512],
+    last_auth: Auth,
 }
 
 impl MavSocket {
@@ -142,6 +186,7 @@ impl MavSocket {
             out: Outgoing::new(system_id, component_id),
             counters: LinkCounters::default(),
             rx: [0; 512],
+            last_auth: Auth::Unsigned,
         })
     }
 
@@ -167,6 +212,20 @@ impl MavSocket {
     /// Encodes `msg` with this end's header (no send): for fault injection on the raw bytes.
     pub fn frame(&mut self, msg: &MavMessage) -> ([u8; 280], usize) {
         self.out.frame(msg)
+    }
+
+    /// Signs what is sent and checks what is received from now on.
+    pub fn set_signing(&mut self, signing: Signing) {
+        self.out.signing = Some(signing);
+    }
+
+    pub fn signing(&self) -> Option<&Signing> {
+        self.out.signing.as_ref()
+    }
+
+    /// Whether the last [`Received::Message`] was signed.
+    pub fn last_auth(&self) -> Auth {
+        self.last_auth
     }
 
     /// Sends raw bytes to the peer (silently nothing while the peer is unknown).
@@ -204,22 +263,35 @@ impl MavSocket {
                 Err(e) => return Err(e),
             }
         };
-        match decode(&self.rx[..n]) {
+        // A datagram from another address is dropped before its signature is checked: it
+        // must not move the timestamps of the peer's streams.
+        if self.peer.is_some_and(|p| p != from) {
+            return Ok(match decode_frame(&self.rx[..n], None) {
+                Err(DecodeError::Unsupported) | Ok(_) => {
+                    self.counters.foreign += 1;
+                    Received::Dropped
+                }
+                Err(_) => {
+                    self.counters.corrupt += 1;
+                    Received::Dropped
+                }
+            });
+        }
+        match decode_frame(&self.rx[..n], self.out.signing.as_mut()) {
+            Err(DecodeError::Signature(_)) => {
+                self.counters.bad_signatures += 1;
+                Ok(Received::Dropped)
+            }
             Err(_) => {
                 self.counters.corrupt += 1;
                 Ok(Received::Dropped)
             }
-            Ok((h, m)) => match self.peer {
-                Some(p) if p != from => {
-                    self.counters.foreign += 1;
-                    Ok(Received::Dropped)
-                }
-                _ => {
-                    self.peer = Some(from);
-                    self.counters.received += 1;
-                    Ok(Received::Message(h, m))
-                }
-            },
+            Ok((h, m, auth)) => {
+                self.peer = Some(from);
+                self.counters.received += 1;
+                self.last_auth = auth;
+                Ok(Received::Message(h, m))
+            }
         }
     }
 }

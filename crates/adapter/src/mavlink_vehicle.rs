@@ -3,6 +3,7 @@
 //! COMMAND_LONG MAV_CMD_COMPONENT_ARM_DISARM answered by COMMAND_ACK. Frame conversion is
 //! entirely in [`crate::frames`].
 
+use crate::authority::{Authority, Refusal};
 use crate::clock::now_ns;
 use crate::config::{MavlinkConfig, MeasurementSource, SerialConfig};
 use crate::frames;
@@ -10,6 +11,7 @@ use crate::link::{MavSocket, Received};
 use crate::motors::MotorConfig;
 use crate::sample_clock::{SampleClock, Verdict};
 use crate::serial_link::SerialLink;
+use crate::signing::{Auth, Signing};
 use crate::transport::Transport;
 use crate::vehicle::{
     LinkStats, OperatorCommand, ReadMode, ReadOutcome, Sample, Vehicle, VehicleError,
@@ -62,6 +64,8 @@ pub struct MavlinkVehicle {
     pending_ack: Option<(MavCmd, u8, u8)>,
     arm_refusal: Option<u8>,
     stats: LinkStats,
+    /// Who may arm, re-arm, disarm or kill.
+    authority: Authority,
 }
 
 impl MavlinkVehicle {
@@ -87,6 +91,11 @@ impl MavlinkVehicle {
             pending_ack: None,
             arm_refusal: None,
             stats: LinkStats::default(),
+            authority: Authority::new(
+                &cfg.authority,
+                (cfg.target_system, cfg.target_component),
+                cfg.signing.is_some(),
+            ),
         }
     }
 
@@ -111,6 +120,19 @@ impl MavlinkVehicle {
     }
 
     fn open(&self) -> Result<Transport, VehicleError> {
+        let mut t = self.open_link()?;
+        if let Some(sc) = &self.cfg.signing {
+            let s =
+                Signing::open(sc, "vehicle.mavlink.signing").map_err(|e| VehicleError::Config {
+                    field: e.field,
+                    message: e.message,
+                })?;
+            t.set_signing(s);
+        }
+        Ok(t)
+    }
+
+    fn open_link(&self) -> Result<Transport, VehicleError> {
         let (sys, comp) = self.cfg.own_ids();
         match &self.serial {
             None => MavSocket::bind(self.cfg.local, Some(self.cfg.remote), sys, comp)
@@ -175,7 +197,7 @@ impl MavlinkVehicle {
 
     /// A COMMAND_LONG addressed to this adapter (or broadcast), from any system on the link
     /// (a GCS is routed through the vehicle).
-    fn command(&mut self, from: MavHeader, c: &COMMAND_LONG_DATA) {
+    fn command(&mut self, from: MavHeader, c: &COMMAND_LONG_DATA, auth: Auth) {
         let sender = (c.command, from.system_id as u8, from.component_id);
         let (sys, comp) = self.cfg.own_ids();
         let to_us = (c.target_system == 0 || c.target_system == sys)
@@ -185,6 +207,17 @@ impl MavlinkVehicle {
             return;
         }
         self.stats.commands_received += 1;
+        if let Err(why) = self
+            .authority
+            .judge(from.system_id, from.component_id, auth)
+        {
+            match why {
+                Refusal::Foreign => self.stats.foreign_commands += 1,
+                Refusal::Unsigned => self.stats.unsigned += 1,
+            }
+            self.send_ack(sender, MavResult::MAV_RESULT_DENIED);
+            return;
+        }
         if c.command != MavCmd::MAV_CMD_COMPONENT_ARM_DISARM {
             self.send_ack(sender, MavResult::MAV_RESULT_UNSUPPORTED);
             return;
@@ -205,8 +238,22 @@ impl MavlinkVehicle {
 
     /// Handles one message from the vehicle's address.
     fn handle(&mut self, header: MavHeader, msg: MavMessage) -> Handled {
+        let auth = self
+            .socket
+            .as_ref()
+            .map_or(Auth::Unsigned, Transport::last_auth);
         if let MavMessage::COMMAND_LONG(c) = &msg {
-            self.command(header, c);
+            self.command(header, c, auth);
+            return Handled::Other;
+        }
+        if auth == Auth::Unsigned
+            && self
+                .cfg
+                .signing
+                .as_ref()
+                .is_some_and(|s| !s.accept_unsigned_telemetry)
+        {
+            self.stats.unsigned += 1;
             return Handled::Other;
         }
         // Everything else must come from the configured vehicle (system and component).
@@ -365,6 +412,12 @@ impl Vehicle for MavlinkVehicle {
     fn on_deactivate(&mut self) -> Result<(), VehicleError> {
         self.active = false;
         self.heartbeat();
+        // The next run's timestamps start after this run's.
+        if let Some(s) = self.socket.as_ref().and_then(Transport::signing) {
+            s.persist().map_err(|e| {
+                VehicleError::Io(format!("cannot keep the signing timestamps: {e}"))
+            })?;
+        }
         Ok(())
     }
 

@@ -109,6 +109,11 @@ impl fmt::Display for RunReport {
             l.drain_limited,
             l.link.skipped_bytes
         )?;
+        writeln!(
+            f,
+            "authority: foreign-commands {} unsigned {} bad-signatures {} foreign-writers {}",
+            l.foreign_commands, l.unsigned, l.link.bad_signatures, l.foreign_writers
+        )?;
         let c = &l.clock;
         writeln!(
             f,

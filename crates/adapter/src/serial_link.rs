@@ -3,7 +3,8 @@
 //! descriptor with poll(2), so a period neither allocates (the crate's timeout errors would)
 //! nor blocks longer than asked. Frames come out of a [`StreamFramer`].
 
-use crate::link::{LinkCounters, Outgoing, Received};
+use crate::link::{DecodeError, LinkCounters, Outgoing, Received};
+use crate::signing::{Auth, Signing};
 use crate::stream_framer::StreamFramer;
 use mavlink::dialects::common::MavMessage;
 use serialport::TTYPort;
@@ -23,6 +24,7 @@ pub struct SerialLink {
     framer: StreamFramer,
     out: Outgoing,
     pub counters: LinkCounters,
+    last_auth: Auth,
 }
 
 impl SerialLink {
@@ -51,6 +53,7 @@ impl SerialLink {
             framer: StreamFramer::default(),
             out: Outgoing::new(system_id, component_id),
             counters: LinkCounters::default(),
+            last_auth: Auth::Unsigned,
         })
     }
 
@@ -65,6 +68,20 @@ impl SerialLink {
 
     pub fn frame(&mut self, msg: &MavMessage) -> ([u8; 280], usize) {
         self.out.frame(msg)
+    }
+
+    /// Signs what is sent and checks what is received from now on.
+    pub fn set_signing(&mut self, signing: Signing) {
+        self.out.signing = Some(signing);
+    }
+
+    pub fn signing(&self) -> Option<&Signing> {
+        self.out.signing.as_ref()
+    }
+
+    /// Whether the last [`Received::Message`] was signed.
+    pub fn last_auth(&self) -> Auth {
+        self.last_auth
     }
 
     pub fn send(&mut self, msg: &MavMessage) {
@@ -125,10 +142,15 @@ impl SerialLink {
     pub fn recv(&mut self) -> io::Result<Received> {
         let mut read = false;
         loop {
-            match self.framer.next_frame() {
-                Some(Ok((h, m))) => {
+            match self.framer.next_frame_signed(self.out.signing.as_mut()) {
+                Some(Ok((h, m, auth))) => {
                     self.counters.received += 1;
+                    self.last_auth = auth;
                     return Ok(Received::Message(h, m));
+                }
+                Some(Err(DecodeError::Signature(_))) => {
+                    self.counters.bad_signatures += 1;
+                    return Ok(Received::Dropped);
                 }
                 Some(Err(_)) => {
                     self.counters.corrupt += 1;

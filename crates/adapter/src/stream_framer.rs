@@ -3,14 +3,14 @@
 //! counted. A candidate frame that fails its CRC is dropped one byte at a time, so a false start
 //! byte inside garbage cannot hide the real frame behind it. Fixed buffer, no allocation.
 
-use crate::link::{decode, DecodeError};
+use crate::link::{decode_frame, frame_len, DecodeError};
+use crate::signing::{Auth, Signing};
 use mavlink::dialects::common::MavMessage;
 use mavlink::MavHeader;
 
 const STX_V2: u8 = 0xFD;
 /// STX + 9 header bytes.
 const HEADER_LEN: usize = 10;
-const CRC_LEN: usize = 2;
 /// Four of the largest frames (280 bytes).
 const CAPACITY: usize = 1120;
 
@@ -65,6 +65,15 @@ impl StreamFramer {
     /// The next frame in the buffer: `None` until a whole one is there; `Some(Err)` for a
     /// candidate that was not a valid frame (its start byte is dropped, the rest rescanned).
     pub fn next_frame(&mut self) -> Option<Result<(MavHeader, MavMessage), DecodeError>> {
+        self.next_frame_signed(None)
+            .map(|r| r.map(|(h, m, _)| (h, m)))
+    }
+
+    /// [`StreamFramer::next_frame`], with signed frames checked by `signing`.
+    pub fn next_frame_signed(
+        &mut self,
+        signing: Option<&mut Signing>,
+    ) -> Option<Result<(MavHeader, MavMessage, Auth), DecodeError>> {
         while self.start < self.end && self.buf[self.start] != STX_V2 {
             self.start += 1;
             self.skipped_bytes += 1;
@@ -73,14 +82,19 @@ impl StreamFramer {
         if avail < HEADER_LEN {
             return None;
         }
-        let len = HEADER_LEN + self.buf[self.start + 1] as usize + CRC_LEN;
+        let len = frame_len(&self.buf[self.start..self.end]);
         if avail < len {
             return None;
         }
-        match decode(&self.buf[self.start..self.start + len]) {
+        match decode_frame(&self.buf[self.start..self.start + len], signing) {
             Ok(frame) => {
                 self.start += len;
                 Some(Ok(frame))
+            }
+            // A whole, CRC-valid frame that is not authentic: gone as a whole.
+            Err(e @ DecodeError::Signature(_)) => {
+                self.start += len;
+                Some(Err(e))
             }
             Err(e) => {
                 self.start += 1;

@@ -4,6 +4,7 @@
 
 use crate::link::{LinkCounters, MavSocket, Received};
 use crate::serial_link::SerialLink;
+use crate::signing::{Auth, Signing};
 use mavlink::dialects::common::MavMessage;
 use std::io;
 use std::time::Duration;
@@ -53,6 +54,29 @@ impl Transport {
         match self {
             Transport::Udp(s) => s.send_raw(bytes),
             Transport::Serial(s) => s.send_raw(bytes),
+        }
+    }
+
+    /// Signs what is sent and checks what is received from now on.
+    pub fn set_signing(&mut self, signing: Signing) {
+        match self {
+            Transport::Udp(s) => s.set_signing(signing),
+            Transport::Serial(s) => s.set_signing(signing),
+        }
+    }
+
+    pub fn signing(&self) -> Option<&Signing> {
+        match self {
+            Transport::Udp(s) => s.signing(),
+            Transport::Serial(s) => s.signing(),
+        }
+    }
+
+    /// Whether the last message received was signed (with the key, in time).
+    pub fn last_auth(&self) -> Auth {
+        match self {
+            Transport::Udp(s) => s.last_auth(),
+            Transport::Serial(s) => s.last_auth(),
         }
     }
 

@@ -67,6 +67,13 @@ pub struct LinkStats {
     pub heartbeats_received: u64,
     /// COMMAND_LONGs addressed to the adapter (answered with COMMAND_ACK).
     pub commands_received: u64,
+    /// Commands refused because their sender is not an operator (answered DENIED).
+    pub foreign_commands: u64,
+    /// Messages refused because signing is on and they were not signed (commands always;
+    /// telemetry unless unsigned telemetry is accepted).
+    pub unsigned: u64,
+    /// Writers on a topic the adapter reads other than the one pinned (DDS).
+    pub foreign_writers: u64,
 }
 
 #[derive(Debug, Clone, PartialEq)]

@@ -1,0 +1,505 @@
+//! MAVLink 2 message signing (mavlink.io/en/guide/message_signing.html): the secret key, the
+//! signature timestamps, and the check of every signed frame that arrives.
+//!
+//! The frame work (marking a frame signed, SHA-256/48 over key and frame, the signature fields)
+//! is the `mavlink` crate's (`mav2-message-signing`). Its `SigningData` is not used: it keeps
+//! its stream table in a `HashMap` behind a `Mutex` and forgets it at exit, and this state is
+//! touched for every frame of the loop's period. Here the table is a fixed array, and the
+//! timestamps survive a restart in a file.
+//!
+//! Timestamps (10 µs since 2015-01-01): ours are the wall clock or one more than the last one
+//! used or accepted, whichever is later. A signed frame is accepted when its signature is right
+//! and its timestamp is newer than the last one of its stream (link id, system, component); a
+//! stream not seen before may be at most one minute behind our timestamp. Both the timestamp
+//! and the stream table are kept in the timestamp file: read at start, written again at once
+//! with the timestamp moved [`RESERVE`] ahead (so a run that is killed cannot make the next one
+//! reuse its timestamps), and written at the end of the run.
+
+use crate::config::AdapterConfigError;
+use mavlink::dialects::common::MavMessage;
+use mavlink::{MAVLinkV2MessageRaw, MavHeader};
+use serde::{Deserialize, Serialize};
+use std::io::Write;
+use std::os::unix::fs::{MetadataExt, OpenOptionsExt};
+use std::path::{Path, PathBuf};
+use std::time::{SystemTime, UNIX_EPOCH};
+
+/// SETUP_SIGNING's secret key.
+pub const KEY_LEN: usize = 32;
+/// Link id, timestamp (6 bytes) and signature (6 bytes) after the CRC.
+pub const SIGNATURE_LEN: usize = 13;
+/// A stream not seen before may be this far behind our timestamp: one minute (the spec's).
+const NEW_STREAM_WINDOW: u64 = 6_000_000;
+/// The timestamp written at start is this far ahead of the one in use: ten minutes of wall
+/// clock, or six million frames on a clock that does not run.
+pub const RESERVE: u64 = 60_000_000;
+/// Streams remembered; a valid frame of a new stream beyond these is refused (counted). Only a
+/// holder of the key can make a stream, so this bounds nothing an attacker controls.
+const MAX_STREAMS: usize = 32;
+/// 2015-01-01T00:00:00Z in Unix seconds.
+const EPOCH_2015_S: u64 = 1_420_070_400;
+
+/// `[vehicle.mavlink.signing]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SigningConfig {
+    /// The 32-byte secret key (raw, or 64 hex digits); readable by its owner only.
+    pub key_file: PathBuf,
+    /// Link id of our signatures (the link's number on this system).
+    #[serde(default)]
+    pub link_id: u8,
+    /// Still take unsigned telemetry (state, heartbeats, acks) from the vehicle. Commands are
+    /// never taken unsigned.
+    #[serde(default)]
+    pub accept_unsigned_telemetry: bool,
+    /// Where the timestamps are kept; default: the key file's path + ".timestamp".
+    #[serde(default)]
+    pub timestamp_file: Option<PathBuf>,
+}
+
+impl SigningConfig {
+    pub fn timestamp_path(&self) -> PathBuf {
+        self.timestamp_file.clone().unwrap_or_else(|| {
+            let mut p = self.key_file.clone().into_os_string();
+            p.push(".timestamp");
+            PathBuf::from(p)
+        })
+    }
+
+    pub fn validate(&self, prefix: &str) -> Result<(), AdapterConfigError> {
+        if self.key_file.as_os_str().is_empty() {
+            return crate::config::err(&format!("{prefix}.key_file"), "must name the key file");
+        }
+        Ok(())
+    }
+}
+
+/// Whether a frame that was let through was signed (with our key, in time) or not signed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Auth {
+    #[default]
+    Unsigned,
+    Signed,
+}
+
+/// Why a signed frame was refused.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SignatureError {
+    /// Not our key (or the frame was altered).
+    Mismatch,
+    /// Not newer than the last frame of its stream: a replay.
+    Replayed,
+    /// A new stream more than a minute behind our timestamp.
+    Stale,
+    /// A new stream when the table is full.
+    TooManyStreams,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+struct Stream {
+    link_id: u8,
+    system: u8,
+    component: u8,
+    last: u64,
+}
+
+/// The key and timestamps of one link.
+pub struct Signing {
+    key: [u8; KEY_LEN],
+    link_id: u8,
+    /// The next timestamp we sign with is at least this.
+    timestamp: u64,
+    streams: [Stream; MAX_STREAMS],
+    used: usize,
+    state_file: PathBuf,
+}
+
+impl std::fmt::Debug for Signing {
+    // Never print the key.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Signing")
+            .field("link_id", &self.link_id)
+            .field("timestamp", &self.timestamp)
+            .field("streams", &self.used)
+            .finish()
+    }
+}
+
+/// The wall clock in signature units (0 before 2015: such a clock leaves the timestamps to
+/// the file and the +1 per frame).
+pub fn wall_timestamp() -> u64 {
+    SystemTime::now().duration_since(UNIX_EPOCH).map_or(0, |d| {
+        (d.as_micros() as u64).saturating_sub(EPOCH_2015_S * 1_000_000) / 10
+    })
+}
+
+fn field_err(field: &str, message: String) -> AdapterConfigError {
+    AdapterConfigError {
+        field: field.into(),
+        message,
+    }
+}
+
+/// Reads a key file: exactly 32 bytes, or 64 hex digits (a trailing newline allowed). Refused
+/// if anyone but its owner may read or write it.
+pub fn read_key(path: &Path, field: &str) -> Result<[u8; KEY_LEN], AdapterConfigError> {
+    let shown = path.display();
+    let meta = std::fs::metadata(path).map_err(|e| field_err(field, format!("{shown}: {e}")))?;
+    if !meta.is_file() {
+        return Err(field_err(field, format!("{shown} is not a regular file")));
+    }
+    if meta.mode() & 0o077 != 0 {
+        return Err(field_err(
+            field,
+            format!(
+                "{shown} is accessible to group or others (mode {:o}): the key signs motor commands; chmod 600 it",
+                meta.mode() & 0o777
+            ),
+        ));
+    }
+    let bytes = std::fs::read(path).map_err(|e| field_err(field, format!("{shown}: {e}")))?;
+    if bytes.len() == KEY_LEN {
+        let mut key = [0u8; KEY_LEN];
+        key.copy_from_slice(&bytes);
+        return Ok(key);
+    }
+    let text = std::str::from_utf8(&bytes).unwrap_or("").trim_end();
+    if text.len() == 2 * KEY_LEN && text.bytes().all(|b| b.is_ascii_hexdigit()) {
+        let mut key = [0u8; KEY_LEN];
+        for (i, k) in key.iter_mut().enumerate() {
+            *k = u8::from_str_radix(&text[2 * i..2 * i + 2], 16).unwrap_or(0);
+        }
+        return Ok(key);
+    }
+    Err(field_err(
+        field,
+        format!(
+            "{shown} holds {} bytes: the key is 32 bytes (raw) or 64 hex digits",
+            bytes.len()
+        ),
+    ))
+}
+
+impl Signing {
+    /// Key and timestamps straight from values (tests, and the simulated peer).
+    pub fn new(key: [u8; KEY_LEN], link_id: u8, timestamp: u64, state_file: PathBuf) -> Self {
+        Signing {
+            key,
+            link_id,
+            timestamp,
+            streams: [Stream::default(); MAX_STREAMS],
+            used: 0,
+            state_file,
+        }
+    }
+
+    /// Reads the key and the timestamp file (none yet: a first run), then writes the file
+    /// back with the timestamp [`RESERVE`] ahead, before any frame is signed.
+    pub fn open(cfg: &SigningConfig, prefix: &str) -> Result<Self, AdapterConfigError> {
+        let key = read_key(&cfg.key_file, &format!("{prefix}.key_file"))?;
+        let path = cfg.timestamp_path();
+        let field = format!("{prefix}.timestamp_file");
+        let mut s = Signing::new(key, cfg.link_id, 0, path.clone());
+        match std::fs::read_to_string(&path) {
+            Ok(text) => s
+                .load(&text)
+                .map_err(|m| field_err(&field, format!("{}: {m}", path.display())))?,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => return Err(field_err(&field, format!("{}: {e}", path.display()))),
+        }
+        s.timestamp = s.timestamp.max(wall_timestamp());
+        s.write_state(s.timestamp.saturating_add(RESERVE))
+            .map_err(|e| field_err(&field, format!("cannot write {}: {e}", path.display())))?;
+        Ok(s)
+    }
+
+    /// The timestamp the next signed frame gets at least.
+    pub fn timestamp(&self) -> u64 {
+        self.timestamp
+    }
+
+    fn load(&mut self, text: &str) -> Result<(), String> {
+        let mut timestamp = None;
+        for (n, line) in text.lines().enumerate() {
+            let words: Vec<&str> = line.split_whitespace().collect();
+            let bad = || {
+                format!("line {}: {line:?} is not \"timestamp T\" or \"stream LINK SYSTEM COMPONENT T\"", n + 1)
+            };
+            match words.as_slice() {
+                [] => {}
+                [w, ..] if w.starts_with('#') => {}
+                ["timestamp", t] => timestamp = Some(t.parse::<u64>().map_err(|_| bad())?),
+                ["stream", l, sy, c, t] => {
+                    let s = Stream {
+                        link_id: l.parse().map_err(|_| bad())?,
+                        system: sy.parse().map_err(|_| bad())?,
+                        component: c.parse().map_err(|_| bad())?,
+                        last: t.parse().map_err(|_| bad())?,
+                    };
+                    if self.used == MAX_STREAMS {
+                        return Err(format!("more than {MAX_STREAMS} streams"));
+                    }
+                    self.streams[self.used] = s;
+                    self.used += 1;
+                }
+                _ => return Err(bad()),
+            }
+        }
+        // An empty or cut file must not start the timestamps over.
+        let t = timestamp.ok_or("no \"timestamp\" line: refusing to start the timestamps over")?;
+        self.timestamp = self.timestamp.max(t);
+        Ok(())
+    }
+
+    /// Writes the timestamps (at the end of a run): owner-only, whole or not at all.
+    pub fn persist(&self) -> std::io::Result<()> {
+        self.write_state(self.timestamp)
+    }
+
+    fn write_state(&self, timestamp: u64) -> std::io::Result<()> {
+        let mut text = format!(
+            "# mac-adapter MAVLink signing timestamps (10 us since 2015)\ntimestamp {timestamp}\n"
+        );
+        for s in &self.streams[..self.used] {
+            text.push_str(&format!(
+                "stream {} {} {} {}\n",
+                s.link_id, s.system, s.component, s.last
+            ));
+        }
+        let mut tmp = self.state_file.clone().into_os_string();
+        tmp.push(".tmp");
+        let tmp = PathBuf::from(tmp);
+        let mut f = std::fs::OpenOptions::new()
+            .write(true)
+            .create(true)
+            .truncate(true)
+            .mode(0o600)
+            .open(&tmp)?;
+        f.write_all(text.as_bytes())?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, &self.state_file)
+    }
+
+    /// Encodes `msg` as a signed frame into `out`; returns its length.
+    pub fn encode(&mut self, out: &mut [u8; 280], header: MavHeader, msg: &MavMessage) -> usize {
+        let mut raw = MAVLinkV2MessageRaw::new();
+        raw.serialize_message_for_signing(header, msg);
+        self.timestamp = self.timestamp.max(wall_timestamp());
+        let ts = self.timestamp.to_le_bytes();
+        raw.signature_timestamp_bytes_mut()
+            .copy_from_slice(&ts[..6]);
+        *raw.signature_link_id_mut() = self.link_id;
+        let mut sig = [0u8; 6];
+        raw.calculate_signature(&self.key, &mut sig);
+        raw.signature_value_mut().copy_from_slice(&sig);
+        self.timestamp += 1;
+        let bytes = raw.raw_bytes();
+        out[..bytes.len()].copy_from_slice(bytes);
+        bytes.len()
+    }
+
+    /// Checks a signed frame (its CRC already checked); on success its timestamp becomes the
+    /// last of its stream.
+    pub fn verify(&mut self, raw: &MAVLinkV2MessageRaw) -> Result<(), SignatureError> {
+        let mut sig = [0u8; 6];
+        raw.calculate_signature(&self.key, &mut sig);
+        // Compared without an early exit, so the time taken says nothing about the bytes.
+        let diff = sig
+            .iter()
+            .zip(raw.signature_value())
+            .fold(0u8, |d, (a, b)| d | (a ^ b));
+        if diff != 0 {
+            return Err(SignatureError::Mismatch);
+        }
+        let t = raw.signature_timestamp();
+        let (link_id, system, component) = (
+            raw.signature_link_id(),
+            raw.system_id() as u8,
+            raw.component_id(),
+        );
+        self.timestamp = self.timestamp.max(wall_timestamp());
+        let known = self.streams[..self.used]
+            .iter()
+            .position(|s| (s.link_id, s.system, s.component) == (link_id, system, component));
+        match known {
+            Some(i) if t <= self.streams[i].last => return Err(SignatureError::Replayed),
+            Some(i) => self.streams[i].last = t,
+            None if t.saturating_add(NEW_STREAM_WINDOW) < self.timestamp => {
+                return Err(SignatureError::Stale)
+            }
+            None if self.used == MAX_STREAMS => return Err(SignatureError::TooManyStreams),
+            None => {
+                self.streams[self.used] = Stream {
+                    link_id,
+                    system,
+                    component,
+                    last: t,
+                };
+                self.used += 1;
+            }
+        }
+        self.timestamp = self.timestamp.max(t);
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::link::decode_frame;
+    use mavlink::dialects::common::HEARTBEAT_DATA;
+
+    fn signing(dir: &Path) -> Signing {
+        Signing::new([7; KEY_LEN], 3, 1000, dir.join("ts"))
+    }
+
+    fn heartbeat(s: &mut Signing, system: u32) -> Vec<u8> {
+        let mut buf = [0u8; 280];
+        let h = MavHeader {
+            system_id: system,
+            component_id: 1,
+            sequence: 0,
+        };
+        let n = s.encode(
+            &mut buf,
+            h,
+            &MavMessage::HEARTBEAT(HEARTBEAT_DATA::default()),
+        );
+        buf[..n].to_vec()
+    }
+
+    fn tmp() -> PathBuf {
+        let d = std::env::temp_dir().join(format!(
+            "mac-signing-{}-{:?}",
+            std::process::id(),
+            std::thread::current().id()
+        ));
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    #[test]
+    fn our_frames_verify_once_and_a_replay_or_another_key_is_refused() {
+        let d = tmp();
+        let mut tx = signing(&d);
+        let mut rx = signing(&d);
+        let f1 = heartbeat(&mut tx, 1);
+        let f2 = heartbeat(&mut tx, 1);
+        assert!(decode_frame(&f1, Some(&mut rx)).is_ok());
+        assert!(decode_frame(&f2, Some(&mut rx)).is_ok());
+        assert_eq!(
+            decode_frame(&f1, Some(&mut rx)).err(),
+            Some(crate::link::DecodeError::Signature(
+                SignatureError::Replayed
+            ))
+        );
+        let mut other = Signing::new([8; KEY_LEN], 3, 1000, d.join("x"));
+        let f3 = heartbeat(&mut other, 1);
+        assert_eq!(
+            decode_frame(&f3, Some(&mut rx)).err(),
+            Some(crate::link::DecodeError::Signature(
+                SignatureError::Mismatch
+            ))
+        );
+        // Without a key a signed frame is not understood at all.
+        assert!(decode_frame(&f2, None).is_err());
+    }
+
+    #[test]
+    fn a_new_stream_more_than_a_minute_old_is_stale() {
+        let d = tmp();
+        let mut old = Signing::new([7; KEY_LEN], 0, 0, d.join("a"));
+        // A frame stamped at 0 (1 Jan 2015): far behind a receiver on the wall clock.
+        let mut rx = Signing::new([7; KEY_LEN], 0, wall_timestamp(), d.join("b"));
+        let f = {
+            let mut buf = [0u8; 280];
+            let h = MavHeader {
+                system_id: 9,
+                component_id: 9,
+                sequence: 0,
+            };
+            // encode() moves to the wall clock; stamp the frame by hand at timestamp 5.
+            let mut raw = MAVLinkV2MessageRaw::new();
+            raw.serialize_message_for_signing(h, &MavMessage::HEARTBEAT(HEARTBEAT_DATA::default()));
+            raw.signature_timestamp_bytes_mut()
+                .copy_from_slice(&5u64.to_le_bytes()[..6]);
+            let mut sig = [0u8; 6];
+            raw.calculate_signature(&old.key, &mut sig);
+            raw.signature_value_mut().copy_from_slice(&sig);
+            let b = raw.raw_bytes();
+            buf[..b.len()].copy_from_slice(b);
+            old.timestamp += 1;
+            buf[..b.len()].to_vec()
+        };
+        assert_eq!(rx.verify_bytes(&f), Err(SignatureError::Stale));
+    }
+
+    impl Signing {
+        fn verify_bytes(&mut self, f: &[u8]) -> Result<(), SignatureError> {
+            let mut raw = MAVLinkV2MessageRaw::new();
+            raw.as_mut_slice()[..f.len()].copy_from_slice(f);
+            self.verify(&raw)
+        }
+    }
+
+    #[test]
+    fn timestamps_and_streams_survive_a_restart() {
+        let d = tmp();
+        let key = d.join("key");
+        std::fs::write(&key, [5u8; KEY_LEN]).unwrap();
+        std::fs::set_permissions(&key, std::os::unix::fs::PermissionsExt::from_mode(0o600))
+            .unwrap();
+        let cfg = SigningConfig {
+            key_file: key.clone(),
+            link_id: 1,
+            accept_unsigned_telemetry: false,
+            timestamp_file: None,
+        };
+        let _ = std::fs::remove_file(cfg.timestamp_path());
+        let mut peer = Signing::new([5; KEY_LEN], 0, 0, d.join("peer"));
+        let f = heartbeat(&mut peer, 42);
+        let mut a = Signing::open(&cfg, "s").unwrap();
+        let first = a.timestamp();
+        a.verify_bytes(&f).unwrap();
+        a.persist().unwrap();
+        let b_text = std::fs::read_to_string(cfg.timestamp_path()).unwrap();
+        assert!(b_text.contains("stream 0 42 1 "), "{b_text}");
+        let mut b = Signing::open(&cfg, "s").unwrap();
+        assert!(b.timestamp() >= first);
+        let reserved = b.timestamp() + RESERVE;
+        // The frame accepted before the restart is a replay after it.
+        assert_eq!(b.verify_bytes(&f), Err(SignatureError::Replayed));
+        // Killed after the start: the next start is past the reservation.
+        let c = Signing::open(&cfg, "s").unwrap();
+        assert!(c.timestamp() >= reserved);
+        // A cut file is refused, not taken as "start over".
+        std::fs::write(cfg.timestamp_path(), "").unwrap();
+        let e = Signing::open(&cfg, "s").unwrap_err();
+        assert_eq!(e.field, "s.timestamp_file");
+    }
+
+    #[test]
+    fn a_key_others_can_read_or_of_the_wrong_size_is_refused() {
+        let d = tmp();
+        let key = d.join("key2");
+        std::fs::write(&key, [5u8; KEY_LEN]).unwrap();
+        let mode = |m| {
+            std::fs::set_permissions(&key, std::os::unix::fs::PermissionsExt::from_mode(m)).unwrap()
+        };
+        mode(0o644);
+        let e = read_key(&key, "k").unwrap_err();
+        assert!(e.message.contains("chmod 600"), "{}", e.message);
+        mode(0o640);
+        assert!(read_key(&key, "k").is_err());
+        mode(0o400);
+        assert_eq!(read_key(&key, "k").unwrap(), [5u8; KEY_LEN]);
+        mode(0o600);
+        std::fs::write(&key, [5u8; 31]).unwrap();
+        assert!(read_key(&key, "k")
+            .unwrap_err()
+            .message
+            .contains("31 bytes"));
+        std::fs::write(&key, format!("{}\n", "0a".repeat(32))).unwrap();
+        assert_eq!(read_key(&key, "k").unwrap(), [10u8; KEY_LEN]);
+    }
+}
