@@ -14,15 +14,16 @@ use crate::msgs::{
     VEHICLE_CMD_DO_SET_MODE,
 };
 use crate::topics::{reader_qos, writer_qos, TopicNames};
+use crate::trust::{Trust, Verdict, TOPICS};
 use mac_adapter::clock::now_ns;
 use mac_adapter::vehicle::VehicleError;
 use rustdds::mio1::{Events, Interest, Poll, Token, Waker};
 use rustdds::no_key::{DataReader, DataWriter};
 use rustdds::{
     CDRDeserializerAdapter, CDRSerializerAdapter, DomainParticipant, DomainParticipantBuilder,
-    TopicKind,
+    TopicKind, GUID,
 };
-use std::sync::atomic::{AtomicBool, AtomicI64, AtomicU64, AtomicU8, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicI64, AtomicU32, AtomicU64, AtomicU8, Ordering};
 use std::sync::{mpsc, Arc};
 use std::thread::JoinHandle;
 use std::time::{Duration, SystemTime, UNIX_EPOCH};
@@ -44,6 +45,12 @@ const WAKE: Token = Token(0);
 const ODOMETRY: Token = Token(1);
 const STATUS: Token = Token(2);
 const ACKS: [Token; 2] = [Token(3), Token(4)];
+/// Read topics in [`Trust`]'s numbering.
+const T_ODOMETRY: usize = 0;
+const T_STATUS: usize = 1;
+const T_ACKS: [usize; 2] = [2, 3];
+/// How often the writers DDS discovery knows are looked at.
+const DISCOVERY_PERIOD_NS: i64 = 50_000_000;
 
 /// The last answer to one of our arming commands, in one atomic word so the loop never sees a
 /// command of one ack with the result of another: a sequence number (bits 32..), the command
@@ -97,6 +104,13 @@ pub struct Shared {
     pub arming_ack: AtomicU64,
     /// Acks of any command addressed to another system or component: counted, else ignored.
     pub foreign_acks: AtomicU64,
+    /// Set by the loop from its arm request to its disarm: the pinned writers stay put.
+    pub holding: AtomicBool,
+    /// Writers other than the pinned ones on the read topics now: arming is refused.
+    pub foreign_present: AtomicU32,
+    /// Distinct foreign writers met, and the samples of theirs dropped.
+    pub foreign_writers: AtomicU64,
+    pub foreign_samples: AtomicU64,
 }
 
 /// The loop's end of the bridge.
@@ -176,7 +190,10 @@ struct Endpoints {
     offboard: Writer<OffboardControlMode>,
     motors: Writer<ActuatorMotors>,
     command: Writer<VehicleCommand>,
-    _participant: DomainParticipant,
+    /// The read topics' names, in [`Trust`]'s numbering (discovery reports writers by name).
+    read_names: [String; TOPICS],
+    trust: Trust,
+    participant: DomainParticipant,
 }
 
 fn dds_error(what: &str, e: impl std::fmt::Debug) -> VehicleError {
@@ -261,6 +278,7 @@ impl Endpoints {
             .map_err(|e| dds_error("vehicle_command writer", e))?;
         let poll = Poll::new()?;
         let waker = Arc::new(Waker::new(poll.registry(), WAKE)?);
+        let [ack0, ack1] = names.vehicle_command_ack.clone();
         let mut ends = Endpoints {
             odometry,
             status,
@@ -268,7 +286,9 @@ impl Endpoints {
             offboard,
             motors,
             command,
-            _participant: participant,
+            read_names: [names.vehicle_odometry, names.vehicle_status, ack0, ack1],
+            trust: Trust::default(),
+            participant,
         };
         poll.registry()
             .register(&mut ends.odometry, ODOMETRY, Interest::READABLE)?;
@@ -293,13 +313,22 @@ impl Endpoints {
         let alive_ns = (cfg.loop_alive_s * 1e9) as i64;
         let mut events = Events::with_capacity(8);
         let mut next_proof = now_ns();
+        let mut next_discovery = now_ns();
         while !sh.stop.load(Ordering::Relaxed) {
-            let wait = (next_proof - now_ns()).clamp(0, period_ns);
+            let next = next_proof.min(next_discovery);
+            let wait = (next - now_ns()).clamp(0, period_ns);
             // EINTR and the like: just go round again.
             let _ = poll.poll(&mut events, Some(Duration::from_nanos(wait as u64)));
+            self.trust.set_holding(sh.holding.load(Ordering::Relaxed));
+            if now_ns() >= next_discovery {
+                self.look_at_discovery(sh);
+                next_discovery = now_ns() + DISCOVERY_PERIOD_NS;
+            }
             // Edge-triggered sources: drain everything on any wake-up.
             loop {
                 match self.odometry.take_next_sample() {
+                    Ok(Some(s)) if !self.trusted(sh, T_ODOMETRY, s.sample_info().writer_guid()) => {
+                    }
                     Ok(Some(s)) => {
                         sh.odometry_received.fetch_add(1, Ordering::Relaxed);
                         if odo_tx.push(s.into_value()).is_err() {
@@ -316,6 +345,7 @@ impl Endpoints {
             }
             loop {
                 match self.status.take_next_sample() {
+                    Ok(Some(s)) if !self.trusted(sh, T_STATUS, s.sample_info().writer_guid()) => {}
                     Ok(Some(s)) => {
                         let s = s.into_value();
                         sh.arming_state.store(s.arming_state, Ordering::Relaxed);
@@ -360,9 +390,10 @@ impl Endpoints {
     /// Acks of our arming commands go to the loop ([`ArmingAck`]); an ack for anybody else is
     /// only counted (a GCS's arm being refused says nothing about ours).
     fn take_acks(&mut self, cfg: &Px4Config, sh: &Shared) {
-        for reader in &mut self.acks {
+        for (i, topic) in T_ACKS.into_iter().enumerate() {
             loop {
-                match reader.take_next_sample() {
+                match self.acks[i].take_next_sample() {
+                    Ok(Some(s)) if !self.trusted(sh, topic, s.sample_info().writer_guid()) => {}
                     Ok(Some(s)) => {
                         let a = s.into_value();
                         let ours = a.target_system == cfg.system_id
@@ -394,6 +425,55 @@ impl Endpoints {
                 }
             }
         }
+    }
+
+    /// Whether a sample of `writer` on read topic `topic` may be used; a foreign writer's is
+    /// counted and dropped (and the writer told about the first time).
+    fn trusted(&mut self, sh: &Shared, topic: usize, writer: GUID) -> bool {
+        match self.trust.sample(topic, writer) {
+            Verdict::Pinned => true,
+            Verdict::Foreign { new } => {
+                sh.foreign_samples.fetch_add(1, Ordering::Relaxed);
+                if new {
+                    self.tell_foreign(topic, writer);
+                }
+                self.publish_trust(sh);
+                false
+            }
+        }
+    }
+
+    /// Pins the read topics' writers from discovery, and tells about any other writer.
+    fn look_at_discovery(&mut self, sh: &Shared) {
+        let mut found: [Vec<GUID>; TOPICS] = Default::default();
+        for w in self.participant.discovered_writers() {
+            let p = &w.publication_topic_data;
+            if let Some(t) = self.read_names.iter().position(|n| *n == p.topic_name) {
+                found[t].push(p.key);
+            }
+        }
+        for (topic, writer) in self.trust.discovered(found) {
+            self.tell_foreign(topic, writer);
+        }
+        self.publish_trust(sh);
+    }
+
+    fn publish_trust(&self, sh: &Shared) {
+        sh.foreign_present
+            .store(self.trust.foreign_present(), Ordering::Relaxed);
+        sh.foreign_writers
+            .store(self.trust.foreign_writers, Ordering::Relaxed);
+    }
+
+    fn tell_foreign(&self, topic: usize, writer: GUID) {
+        let pinned = match self.trust.pinned(topic) {
+            Some(p) => format!("{p:?}"),
+            None => "none yet".into(),
+        };
+        eprintln!(
+            "mac-px4: a second writer on {}: {writer:?} (pinned: {pinned}); its samples are dropped, and arming is refused while it is there",
+            self.read_names[topic]
+        );
     }
 
     fn write(&mut self, sh: &Shared, out: Outgoing) {

@@ -4,6 +4,7 @@
 //! - [`msgs`]: px4_msgs layouts (pinned version); [`topics`]: names and QoS of the bridge
 //! - [`convert`]: odometry → core measurements, PWM → ActuatorMotors
 //! - [`bridge`]: the DDS thread (lock-free hand-over to the loop, the proof of life)
+//! - [`trust`]: the one writer taken on each topic read; any other is refused
 //! - [`vehicle`]: [`Px4Vehicle`], the `mac_adapter::vehicle::Vehicle`; [`config`]: `[px4]`
 //! - [`file`]: the mac-px4 binary's configuration file (the adapter's sections plus `[px4]`)
 
@@ -13,6 +14,7 @@ pub mod convert;
 pub mod file;
 pub mod msgs;
 pub mod topics;
+pub mod trust;
 pub mod vehicle;
 
 pub use config::Px4Config;

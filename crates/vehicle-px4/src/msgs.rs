@@ -33,6 +33,7 @@ pub const PX4_CUSTOM_MAIN_MODE_OFFBOARD: f32 = 6.0;
 
 /// `VehicleCommandAck.result` values (MAVLink's MAV_RESULT numbers) that are not a refusal.
 pub const VEHICLE_CMD_RESULT_ACCEPTED: u8 = 0;
+pub const VEHICLE_CMD_RESULT_DENIED: u8 = 2;
 pub const VEHICLE_CMD_RESULT_IN_PROGRESS: u8 = 5;
 
 /// ActuatorMotors.NUM_CONTROLS.

@@ -15,7 +15,8 @@ use crate::convert::{from_odometry, px4_motors, to_controls};
 use crate::msgs::{
     VehicleCommand, VehicleOdometry, ARMING_STATE_ARMED, MODE_FLAG_CUSTOM_MODE_ENABLED,
     NAVIGATION_STATE_OFFBOARD, PX4_CUSTOM_MAIN_MODE_OFFBOARD, VEHICLE_CMD_COMPONENT_ARM_DISARM,
-    VEHICLE_CMD_DO_SET_MODE, VEHICLE_CMD_RESULT_ACCEPTED, VEHICLE_CMD_RESULT_IN_PROGRESS,
+    VEHICLE_CMD_DO_SET_MODE, VEHICLE_CMD_RESULT_ACCEPTED, VEHICLE_CMD_RESULT_DENIED,
+    VEHICLE_CMD_RESULT_IN_PROGRESS,
 };
 use mac_adapter::clock::now_ns;
 use mac_adapter::motors::MotorConfig;
@@ -47,6 +48,8 @@ pub struct Px4Vehicle {
     arm_pending: bool,
     /// Sequence number of the last [`ArmingAck`] looked at.
     ack_seen: u32,
+    /// An arm request refused here: another writer than the vehicle's on a topic read.
+    refused_untrusted: bool,
     /// timestamp_sample of the last odometry received: the motors answer it.
     answer_time_usec: u64,
     lockstep: bool,
@@ -72,6 +75,7 @@ impl Px4Vehicle {
             disarm_requested: false,
             arm_pending: false,
             ack_seen: 0,
+            refused_untrusted: false,
             answer_time_usec: 0,
             lockstep: false,
             last_motors: None,
@@ -224,6 +228,17 @@ impl Vehicle for Px4Vehicle {
     }
 
     fn request_arm(&mut self, arm: bool) -> Result<(), VehicleError> {
+        let shared = &self.bridge()?.shared;
+        if arm {
+            // Never arm while someone besides the vehicle publishes what the loop reads.
+            let others = shared.foreign_present.load(Ordering::Relaxed);
+            if others > 0 {
+                eprintln!("mac-px4: arm refused: {others} writer(s) besides the vehicle's on the topics read (see above); motors stay off until they are gone and the operator re-arms (SIGUSR1)");
+                self.refused_untrusted = true;
+                return Ok(());
+            }
+        }
+        shared.holding.store(arm, Ordering::Relaxed);
         if arm {
             // Offboard first: PX4 arms in offboard only with the proof of life already flowing.
             let mode = self.command(
@@ -251,6 +266,9 @@ impl Vehicle for Px4Vehicle {
     /// PX4's refusal of our arm request: of the switch to offboard (which would leave the
     /// vehicle armed in another mode) or of the arm itself. The MAV_RESULT code, once.
     fn take_arm_refusal(&mut self) -> Option<u8> {
+        if std::mem::take(&mut self.refused_untrusted) {
+            return Some(VEHICLE_CMD_RESULT_DENIED);
+        }
         let word = self
             .bridge
             .as_ref()?
@@ -297,6 +315,9 @@ impl Vehicle for Px4Vehicle {
             st.heartbeats_received = get(&s.status_received);
             // Acks addressed to another system or component (a GCS's, a second companion's).
             st.wrong_ids = get(&s.foreign_acks);
+            // Writers other than the vehicle's on a topic read, and their samples (dropped).
+            st.foreign_writers = get(&s.foreign_writers);
+            st.link.foreign = get(&s.foreign_samples);
         }
         st
     }
