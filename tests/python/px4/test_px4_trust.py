@@ -84,15 +84,23 @@ def test_a_foreign_participant_in_flight_changes_no_motor_command(setup):
 
 
 def test_the_adapter_refuses_to_arm_while_a_second_writer_is_there(setup):
+    # Both participants are there before the adapter starts. Whichever discovery shows first,
+    # the adapter never arms: with the vehicle's writers pinned the arm request is refused;
+    # with both contending for a topic nothing is pinned, no state is taken, and no arm is
+    # requested at all.
     v, a, _, intruder = setup(intruder_first=True)
     events = {0.1 + 0.05 * i: lambda v: intruder.publish() for i in range(40)}
     events[2.5] = lambda v: a.signal()
     v.realtime(3.0, events=events, stop_when=a.exited)
     rc = a.finish()
     assert rc == 0, a.err
-    assert "arm refused" in a.err and "besides the vehicle's" in a.err, a.err
-    assert a.count("arm refusals") == 1, a.out
     assert not arm_commands(v, 1.0), f"arm sent with a second writer on the domain: {v.commands}"
     assert not [c for c in v.commands if c[1] == px.CMD_DO_SET_MODE], v.commands
     assert not any(finite(c) for _, c in v.motor_log), "motors commanded"
+    assert "a second writer on rt/fmu/out/vehicle_status_v1" in a.err, a.err
     assert v.arming_state == px.ARMING_STATE_DISARMED
+    refusals = a.count("arm refusals")
+    assert refusals <= 1, a.out
+    if refusals:
+        assert "arm refused" in a.err and "besides the vehicle's" in a.err, a.err
+    assert a.count("foreign") >= 1 and a.count("foreign-writers") >= 2, a.out
