@@ -262,3 +262,66 @@ fn the_binary_refuses_a_serial_line_too_slow_for_the_stream_before_opening_it() 
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn the_example_file_with_operators_parses() {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/adapter.toml");
+    let c = AdapterConfig::from_file(&p).unwrap();
+    let a = &c.vehicle.mavlink.authority;
+    assert_eq!(
+        (a.operators[0].system, a.operators[0].component, a.autopilot),
+        (255, 190, true)
+    );
+    assert!(c.vehicle.mavlink.signing.is_none());
+}
+
+#[test]
+fn authority_and_signing_errors_are_named() {
+    let m = "[loop]\nmode = \"lockstep\"\n[vehicle]\nkind = \"mavlink\"\n[vehicle.mavlink]\nremote = \"127.0.0.1:9\"\n";
+    assert_eq!(
+        field(&format!(
+            "{m}[vehicle.mavlink.authority]\noperators = [{{ system = 0, component = 190 }}]\n"
+        ))
+        .0,
+        "vehicle.mavlink.authority.operators[0]"
+    );
+    assert_eq!(
+        field(&format!(
+            "{m}[vehicle.mavlink.authority]\noperators = [{{ system = 255 }}]\n"
+        ))
+        .0,
+        "vehicle.mavlink.authority.operators[0]"
+    );
+    assert_eq!(
+        field(&format!("{m}[vehicle.mavlink.signing]\nlink_id = 1\n")).0,
+        "vehicle.mavlink.signing"
+    );
+    assert_eq!(
+        field(&format!(
+            "{m}[vehicle.mavlink.signing]\nkey_file = \"k\"\nlinkid = 1\n"
+        ))
+        .0,
+        "vehicle.mavlink.signing.linkid"
+    );
+}
+
+#[test]
+fn a_missing_or_open_key_file_stops_the_binary_naming_the_field() {
+    let dir = std::env::temp_dir().join(format!("mac-cfg-key-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let key = dir.join("key");
+    let toml = format!(
+        "{BASE}[vehicle.mavlink]\nremote = \"127.0.0.1:9\"\n[vehicle.mavlink.signing]\nkey_file = \"{}\"\n",
+        key.display()
+    );
+    let (code, err) = run_binary(&dir, &toml);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("vehicle.mavlink.signing.key_file"), "{err}");
+    std::fs::write(&key, [1u8; 32]).unwrap();
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(&key, std::fs::Permissions::from_mode(0o604)).unwrap();
+    let (code, err) = run_binary(&dir, &toml);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("chmod 600"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
