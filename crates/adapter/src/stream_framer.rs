@@ -176,6 +176,44 @@ mod tests {
     }
 
     #[test]
+    fn a_signed_frame_split_at_every_byte_is_verified_once() {
+        let key = [9u8; 32];
+        let mut tx = Signing::new(key, 0, 1000, std::env::temp_dir().join("unused"));
+        let mut buf = [0u8; 280];
+        let h = MavHeader {
+            system_id: 1,
+            component_id: 1,
+            sequence: 4,
+        };
+        let n = tx.encode(
+            &mut buf,
+            h,
+            &MavMessage::HEARTBEAT(HEARTBEAT_DATA::default()),
+        );
+        let frame = &buf[..n];
+        for cut in 1..n {
+            let mut rx = Signing::new(key, 0, 1000, std::env::temp_dir().join("unused"));
+            let mut f = StreamFramer::default();
+            f.push(&frame[..cut]);
+            assert!(f.next_frame_signed(Some(&mut rx)).is_none(), "cut at {cut}");
+            f.push(&frame[cut..]);
+            let got = f.next_frame_signed(Some(&mut rx));
+            assert!(
+                matches!(got, Some(Ok((_, _, Auth::Signed)))),
+                "cut at {cut}: {got:?}"
+            );
+            // The same bytes again: a replay, dropped as a whole frame.
+            f.push(frame);
+            assert!(matches!(
+                f.next_frame_signed(Some(&mut rx)),
+                Some(Err(DecodeError::Signature(_)))
+            ));
+            assert!(f.next_frame_signed(Some(&mut rx)).is_none());
+            assert_eq!(f.skipped_bytes, 0);
+        }
+    }
+
+    #[test]
     fn a_long_stream_through_a_small_window_keeps_every_frame() {
         let mut stream = Vec::new();
         for s in 0..100u8 {
