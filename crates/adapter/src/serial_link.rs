@@ -89,7 +89,7 @@ impl SerialLink {
         self.send_raw(&buf[..n]);
     }
 
-    /// Writes all of `bytes`, waiting up to [`WRITE_WAIT_MS`] whenever the output is full.
+    /// Writes all of `bytes`, waiting up to `WRITE_WAIT_MS` whenever the output is full.
     pub fn send_raw(&mut self, bytes: &[u8]) {
         let mut off = 0;
         while off < bytes.len() {

@@ -1,8 +1,9 @@
 //! The vehicle interface, shaped like a ros2_control hardware interface:
 //! configure → activate → periodic read(t, dt) / write(t, dt) → deactivate.
 //!
-//! Implementations ([`crate::mavlink_vehicle`], [`crate::sim_vehicle`]) only move data; the
-//! lifecycle and the "no thrust unless active and armed" rule live once, in [`Hardware`].
+//! Implementations ([`crate::mavlink_vehicle`], mac-adapter-sim's `sim_vehicle`) only move
+//! data; the lifecycle and the "no thrust unless active and armed" rule live once, in
+//! [`Hardware`].
 
 use crate::link::LinkCounters;
 use crate::sample_clock::ClockCounters;

@@ -6,7 +6,7 @@
 //! - [`bridge`]: the DDS thread (lock-free hand-over to the loop, the proof of life)
 //! - [`trust`]: the one writer taken on each topic read; any other is refused
 //! - [`vehicle`]: [`Px4Vehicle`], the `mac_adapter::vehicle::Vehicle`; [`config`]: `[px4]`
-//! - [`file`]: the mac-px4 binary's configuration file (the adapter's sections plus `[px4]`)
+//! - [`file`](mod@file): the mac-px4 binary's configuration file (the adapter's sections plus `[px4]`)
 
 pub mod bridge;
 pub mod config;
