@@ -27,7 +27,7 @@ class Adapter(Child):
     """mac-px4 as a child process, configured for one test."""
 
     def __init__(self, binary, tmp, domain, mode, reference=(-0.5, -0.5, 0.45), max_run_s=30.0, extra="",
-                 layout="px4_quad_plus"):
+                 layout="px4_quad_plus", safety=""):
         config = os.path.join(tmp, "px4.toml")
         x, y, z = reference
         # The stand-in publishes odometry at 1 kHz in real time (a Python peer cannot hold
@@ -50,7 +50,7 @@ fifo_priority = 0
 lock_memory = false
 [safety]
 stale_after_periods = 1000
-[px4]
+{safety}[px4]
 domain_id = {domain}
 layout = "{layout}"
 only_networks = ["127.0.0.1"]

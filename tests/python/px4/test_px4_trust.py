@@ -83,6 +83,29 @@ def test_a_foreign_participant_in_flight_changes_no_motor_command(setup):
     assert v.arming_state == px.ARMING_STATE_DISARMED  # the shutdown's disarm, nobody else's
 
 
+def test_a_second_writer_after_the_vehicles_refuses_the_arm(setup):
+    # The vehicle's writers are pinned first; the intruder joins at 1 s, before the arm (2 s
+    # of healthy state are asked for): the arm request is refused, nothing is sent to PX4.
+    v, a, domain, _ = setup(safety="arm_after_healthy_s = 2.0\n")
+    intruder = {}
+
+    def join(v):
+        intruder["i"] = Intruder(domain)
+
+    events = {1.0: join}
+    events.update({1.2 + 0.05 * i: lambda v: intruder["i"].publish() for i in range(40)})
+    events[3.5] = lambda v: a.signal()
+    v.realtime(4.0, events=events, stop_when=a.exited)
+    rc = a.finish()
+    assert rc == 0, a.err
+    assert not arm_commands(v, 1.0), f"arm sent with a second writer on the domain: {v.commands}"
+    assert not [c for c in v.commands if c[1] == px.CMD_DO_SET_MODE], v.commands
+    assert not any(finite(c) for _, c in v.motor_log), "motors commanded"
+    assert a.count("arm refusals") == 1, a.out
+    assert "arm refused" in a.err and "besides the vehicle's" in a.err, a.err
+    assert "a second writer on rt/fmu/out/vehicle_odometry" in a.err, a.err
+
+
 def test_the_adapter_refuses_to_arm_while_a_second_writer_is_there(setup):
     # Both participants are there before the adapter starts. Whichever discovery shows first,
     # the adapter never arms: with the vehicle's writers pinned the arm request is refused;
