@@ -12,7 +12,8 @@ use mavlink::MessageData;
 
 /// Bits on the line per byte: start, 8 data, stop.
 pub const BITS_PER_BYTE: f64 = 10.0;
-/// MAVLink 2 header (with STX) and CRC around the payload; no signature on this link.
+/// MAVLink 2 header (with STX) and CRC around the payload; a signature, when signing is on,
+/// adds [`crate::signing::SIGNATURE_LEN`].
 const FRAME_OVERHEAD: usize = 12;
 /// The vehicle's heartbeat rate assumed for the inbound direction, Hz.
 const VEHICLE_HEARTBEAT_HZ: f64 = 1.0;
@@ -73,7 +74,17 @@ pub fn streams(cfg: &AdapterConfig) -> ([Stream; 2], [Stream; 2]) {
             frame_bytes: heartbeat,
         },
     ];
-    (inbound, outbound)
+    // Signed, every frame is longer (counted both ways: the vehicle should sign too).
+    let signature = if cfg.vehicle.mavlink.signing.is_some() {
+        crate::signing::SIGNATURE_LEN
+    } else {
+        0
+    };
+    let signed = |s: Stream| Stream {
+        frame_bytes: s.frame_bytes + signature,
+        ..s
+    };
+    (inbound.map(signed), outbound.map(signed))
 }
 
 /// Refuses a serial configuration whose traffic does not fit, naming the direction, the
@@ -129,5 +140,26 @@ mod tests {
         assert_eq!(frame_bytes::<HIL_STATE_QUATERNION_DATA>(), 76);
         assert_eq!(frame_bytes::<HIL_ACTUATOR_CONTROLS_DATA>(), 93);
         assert_eq!(frame_bytes::<HEARTBEAT_DATA>(), 21);
+    }
+
+    #[test]
+    fn signed_frames_count_their_13_signature_bytes() {
+        let mut cfg = AdapterConfig::default();
+        let plain = streams(&cfg);
+        cfg.vehicle.mavlink.signing = Some(crate::signing::SigningConfig {
+            key_file: "k".into(),
+            link_id: 0,
+            accept_unsigned_telemetry: false,
+            timestamp_file: None,
+        });
+        let signed = streams(&cfg);
+        for (p, s) in plain
+            .0
+            .iter()
+            .chain(&plain.1)
+            .zip(signed.0.iter().chain(&signed.1))
+        {
+            assert_eq!(s.frame_bytes, p.frame_bytes + 13, "{}", p.name);
+        }
     }
 }
