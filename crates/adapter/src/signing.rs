@@ -13,7 +13,10 @@
 //! stream not seen before may be at most one minute behind our timestamp. Both the timestamp
 //! and the stream table are kept in the timestamp file: read at start, written again at once
 //! with the timestamp moved [`RESERVE`] ahead (so a run that is killed cannot make the next one
-//! reuse its timestamps), and written at the end of the run.
+//! reuse its timestamps), and written at the end of the run. The table of a run that did not
+//! reach its end is older than what that run accepted, so it is not restored: every stream is
+//! new again, and a frame recorded in that run must then be within a minute of our timestamp,
+//! which the reservation has moved ahead.
 
 use crate::config::AdapterConfigError;
 use mavlink::dialects::common::MavMessage;
@@ -208,7 +211,7 @@ impl Signing {
             Err(e) => return Err(field_err(&field, format!("{}: {e}", path.display()))),
         }
         s.timestamp = s.timestamp.max(wall_timestamp());
-        s.write_state(s.timestamp.saturating_add(RESERVE))
+        s.write_state(s.timestamp.saturating_add(RESERVE), false)
             .map_err(|e| field_err(&field, format!("cannot write {}: {e}", path.display())))?;
         Ok(s)
     }
@@ -220,15 +223,17 @@ impl Signing {
 
     fn load(&mut self, text: &str) -> Result<(), String> {
         let mut timestamp = None;
+        let mut ended = false;
         for (n, line) in text.lines().enumerate() {
             let words: Vec<&str> = line.split_whitespace().collect();
             let bad = || {
-                format!("line {}: {line:?} is not \"timestamp T\" or \"stream LINK SYSTEM COMPONENT T\"", n + 1)
+                format!("line {}: {line:?} is not \"timestamp T\", \"ended\" or \"stream LINK SYSTEM COMPONENT T\"", n + 1)
             };
             match words.as_slice() {
                 [] => {}
                 [w, ..] if w.starts_with('#') => {}
                 ["timestamp", t] => timestamp = Some(t.parse::<u64>().map_err(|_| bad())?),
+                ["ended"] => ended = true,
                 ["stream", l, sy, c, t] => {
                     let s = Stream {
                         link_id: l.parse().map_err(|_| bad())?,
@@ -248,18 +253,25 @@ impl Signing {
         // An empty or cut file must not start the timestamps over.
         let t = timestamp.ok_or("no \"timestamp\" line: refusing to start the timestamps over")?;
         self.timestamp = self.timestamp.max(t);
+        if !ended {
+            self.used = 0;
+        }
         Ok(())
     }
 
     /// Writes the timestamps (at the end of a run): owner-only, whole or not at all.
     pub fn persist(&self) -> std::io::Result<()> {
-        self.write_state(self.timestamp)
+        self.write_state(self.timestamp, true)
     }
 
-    fn write_state(&self, timestamp: u64) -> std::io::Result<()> {
+    /// `ended`: the run is over (its stream table is complete).
+    fn write_state(&self, timestamp: u64, ended: bool) -> std::io::Result<()> {
         let mut text = format!(
             "# mac-adapter MAVLink signing timestamps (10 us since 2015)\ntimestamp {timestamp}\n"
         );
+        if ended {
+            text.push_str("ended\n");
+        }
         for s in &self.streams[..self.used] {
             text.push_str(&format!(
                 "stream {} {} {} {}\n",
@@ -469,9 +481,12 @@ mod tests {
         let reserved = b.timestamp() + RESERVE;
         // The frame accepted before the restart is a replay after it.
         assert_eq!(b.verify_bytes(&f), Err(SignatureError::Replayed));
-        // Killed after the start: the next start is past the reservation.
-        let c = Signing::open(&cfg, "s").unwrap();
+        // Killed after the start: the next start is past the reservation, and a frame of the
+        // killed run (here the same one) is a minute behind it, whatever the table said.
+        let mut c = Signing::open(&cfg, "s").unwrap();
         assert!(c.timestamp() >= reserved);
+        assert_eq!(c.used, 0);
+        assert_eq!(c.verify_bytes(&f), Err(SignatureError::Stale));
         // A cut file is refused, not taken as "start over".
         std::fs::write(cfg.timestamp_path(), "").unwrap();
         let e = Signing::open(&cfg, "s").unwrap_err();
