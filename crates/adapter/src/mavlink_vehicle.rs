@@ -120,19 +120,6 @@ impl MavlinkVehicle {
     }
 
     fn open(&self) -> Result<Transport, VehicleError> {
-        let mut t = self.open_link()?;
-        if let Some(sc) = &self.cfg.signing {
-            let s =
-                Signing::open(sc, "vehicle.mavlink.signing").map_err(|e| VehicleError::Config {
-                    field: e.field,
-                    message: e.message,
-                })?;
-            t.set_signing(s);
-        }
-        Ok(t)
-    }
-
-    fn open_link(&self) -> Result<Transport, VehicleError> {
         let (sys, comp) = self.cfg.own_ids();
         match &self.serial {
             None => MavSocket::bind(self.cfg.local, Some(self.cfg.remote), sys, comp)
@@ -148,6 +135,19 @@ impl MavlinkVehicle {
                     message: format!("cannot open {} at {} baud: {e}", sc.device, sc.baud),
                 }),
         }
+    }
+
+    /// The key and timestamps of `[vehicle.mavlink.signing]`, if it is there.
+    fn open_signing(&self) -> Result<Option<Signing>, VehicleError> {
+        let Some(sc) = &self.cfg.signing else {
+            return Ok(None);
+        };
+        Signing::open(sc, "vehicle.mavlink.signing")
+            .map(Some)
+            .map_err(|e| VehicleError::Config {
+                field: e.field,
+                message: e.message,
+            })
     }
 
     fn heartbeat(&mut self) {
@@ -397,6 +397,9 @@ impl MavlinkVehicle {
 impl Vehicle for MavlinkVehicle {
     fn on_configure(&mut self, lockstep: bool) -> Result<(), VehicleError> {
         let mut socket = self.open()?;
+        if let Some(s) = self.open_signing()? {
+            socket.set_signing(s);
+        }
         socket.set_wait(if lockstep { Some(WAIT_SLICE) } else { None })?;
         self.lockstep = lockstep;
         self.socket = Some(socket);
