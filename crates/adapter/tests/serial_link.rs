@@ -77,6 +77,71 @@ fn a_lockstep_flight_over_a_pty_survives_garbage_and_split_frames() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+#[test]
+fn a_signed_lockstep_flight_over_a_pty_verifies_every_frame_both_ways() {
+    use mac_adapter::signing::{wall_timestamp, Signing, SigningConfig};
+    use std::os::unix::fs::PermissionsExt;
+    let dir = temp_dir("serial-signed");
+    let key = [0x5Au8; 32];
+    let key_file = dir.join("signing.key");
+    std::fs::write(&key_file, key).unwrap();
+    std::fs::set_permissions(&key_file, std::fs::Permissions::from_mode(0o600)).unwrap();
+    let (master, slave) = TTYPort::pair().expect("no pseudo-terminal pair");
+    let device = slave.name().expect("the slave end has a path");
+
+    // The simulated vehicle signs with the same key and drops frames that do not verify.
+    let mut sim = sim_config(Clocking::Lockstep);
+    sim.message = SimMessage::HilStateQuaternion;
+    sim.faults.seed = 11;
+    sim.faults.garbage_rate = 0.05;
+    sim.faults.garbage_max_bytes = 16;
+    sim.faults.split_rate = 0.05;
+    let mut link = SerialLink::from_port(master, sim.system_id, sim.component_id).unwrap();
+    link.set_signing(Signing::new(key, 1, wall_timestamp(), dir.join("sim.ts")));
+    let running = RunningSim::serve(SimServer::over(&sim, Transport::Serial(link)).unwrap());
+
+    let mut cfg = adapter_config(Clocking::Lockstep, &dir.join("log.csv"));
+    cfg.vehicle.kind = VehicleKind::Serial;
+    cfg.vehicle.mavlink.source = MeasurementSource::HilStateQuaternion;
+    cfg.vehicle.mavlink.signing = Some(SigningConfig {
+        key_file: key_file.clone(),
+        link_id: 0,
+        accept_unsigned_telemetry: false,
+        timestamp_file: None,
+    });
+    cfg.vehicle.serial.device = device;
+    cfg.vehicle.serial.baud = 4_000_000;
+    cfg.clock.flight_s = Some(2.0);
+    cfg.validate().unwrap();
+    let report = mac_adapter::run(
+        &cfg,
+        MavlinkVehicle::serial(&cfg.vehicle.mavlink, &cfg.vehicle.serial),
+        &AtomicBool::new(false),
+        |_| {},
+    )
+    .unwrap();
+    let (_, status) = running.finish();
+    println!("{report}\n{status:?}");
+    // Every state sample was signed and verified (unsigned state would not be flown on).
+    assert_eq!(report.flight_periods, 4000);
+    assert_eq!(report.failsafes, 0);
+    assert_eq!(
+        (report.link.unsigned, report.link.link.bad_signatures),
+        (0, 0)
+    );
+    assert_eq!(report.link.link.corrupt, 0);
+    // And the vehicle took the adapter's signed commands: armed, flown, and disarmed at the end.
+    assert_eq!(status.last_command, [0.0; 4]);
+    assert!(!status.armed);
+    let kept = std::fs::read_to_string(dir.join("signing.key.timestamp")).unwrap();
+    assert!(
+        kept.contains("ended\n") && kept.contains("stream 1 "),
+        "{kept}"
+    );
+    drop(slave);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 const SERIAL: &str = "[loop]\nmode = \"realtime\"\n[vehicle]\nkind = \"serial\"\n\
                       [vehicle.serial]\ndevice = \"/dev/ttyUSB0\"\n";
 
