@@ -432,12 +432,14 @@ impl Endpoints {
     fn trusted(&mut self, sh: &Shared, topic: usize, writer: GUID) -> bool {
         match self.trust.sample(topic, writer) {
             Verdict::Pinned => true,
-            Verdict::Foreign { new } => {
+            Verdict::Foreign { new, listed } => {
                 sh.foreign_samples.fetch_add(1, Ordering::Relaxed);
                 if new {
                     self.tell_foreign(topic, writer);
                 }
-                self.publish_trust(sh);
+                if listed {
+                    self.publish_trust(sh);
+                }
                 false
             }
         }

@@ -33,8 +33,9 @@ fn participant(w: &GUID) -> [u8; 12] {
 pub enum Verdict {
     /// The pinned writer (possibly pinned just now): the sample is used.
     Pinned,
-    /// Another writer: the sample is dropped. `new`: not told about before.
-    Foreign { new: bool },
+    /// Another writer: the sample is dropped. `new`: not told about before; `listed`: not seen
+    /// since the last discovery poll (the count of foreign writers present may have grown).
+    Foreign { new: bool, listed: bool },
 }
 
 #[derive(Debug, Default)]
@@ -130,11 +131,13 @@ impl Trust {
             self.pin(topic, w);
             return Verdict::Pinned;
         }
-        if !self.sampled[topic].contains(&w) {
+        let listed = !self.sampled[topic].contains(&w);
+        if listed {
             self.sampled[topic].push(w);
         }
         Verdict::Foreign {
             new: self.foreign(topic, w),
+            listed,
         }
     }
 
@@ -191,7 +194,13 @@ mod tests {
         ]));
         assert_eq!(new, vec![(0, w(9, 1)), (1, w(9, 2))]);
         assert_eq!(tr.foreign_present(), 2);
-        assert_eq!(tr.sample(1, w(9, 2)), Verdict::Foreign { new: false });
+        assert_eq!(
+            tr.sample(1, w(9, 2)),
+            Verdict::Foreign {
+                new: false,
+                listed: true
+            }
+        );
         assert_eq!(tr.sample(1, w(1, 2)), Verdict::Pinned);
         // Gone again: clear to arm.
         tr.discovered(topics(&[(0, w(1, 1)), (1, w(1, 2))]));
@@ -223,7 +232,20 @@ mod tests {
     fn a_first_sample_pins_like_discovery_and_a_stranger_sample_does_not() {
         let mut tr = Trust::default();
         assert_eq!(tr.sample(0, w(1, 1)), Verdict::Pinned);
-        assert_eq!(tr.sample(1, w(9, 2)), Verdict::Foreign { new: true });
+        assert_eq!(
+            tr.sample(1, w(9, 2)),
+            Verdict::Foreign {
+                new: true,
+                listed: true
+            }
+        );
+        assert_eq!(
+            tr.sample(1, w(9, 2)),
+            Verdict::Foreign {
+                new: false,
+                listed: false
+            }
+        );
         // Seen by its samples only (discovery lags): still there for the arm check.
         assert_eq!(tr.foreign_present(), 1);
     }
@@ -237,7 +259,13 @@ mod tests {
         let new = tr.discovered(topics(&[(0, w(1, 1)), (1, w(9, 2))]));
         assert_eq!(new, vec![(1, w(9, 2))]);
         assert_eq!(tr.pinned(1), Some(w(1, 2)));
-        assert_eq!(tr.sample(1, w(9, 2)), Verdict::Foreign { new: false });
+        assert_eq!(
+            tr.sample(1, w(9, 2)),
+            Verdict::Foreign {
+                new: false,
+                listed: true
+            }
+        );
         // Disarmed: a restarted bridge (new GUIDs, same participant rule) is pinned again.
         tr.set_holding(false);
         tr.discovered(topics(&[(0, w(2, 1)), (1, w(2, 2))]));
