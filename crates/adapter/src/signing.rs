@@ -417,33 +417,43 @@ mod tests {
         assert!(decode_frame(&f2, None).is_err());
     }
 
-    #[test]
-    fn a_new_stream_more_than_a_minute_old_is_stale() {
-        let d = tmp();
-        let mut old = Signing::new([7; KEY_LEN], 0, 0, d.join("a"));
-        // A frame stamped at 0 (1 Jan 2015): far behind a receiver on the wall clock.
-        let mut rx = Signing::new([7; KEY_LEN], 0, wall_timestamp(), d.join("b"));
-        let f = {
-            let mut buf = [0u8; 280];
-            let h = MavHeader {
-                system_id: 9,
-                component_id: 9,
-                sequence: 0,
-            };
-            // encode() moves to the wall clock; stamp the frame by hand at timestamp 5.
-            let mut raw = MAVLinkV2MessageRaw::new();
-            raw.serialize_message_for_signing(h, &MavMessage::HEARTBEAT(HEARTBEAT_DATA::default()));
-            raw.signature_timestamp_bytes_mut()
-                .copy_from_slice(&5u64.to_le_bytes()[..6]);
-            let mut sig = [0u8; 6];
-            raw.calculate_signature(&old.key, &mut sig);
-            raw.signature_value_mut().copy_from_slice(&sig);
-            let b = raw.raw_bytes();
-            buf[..b.len()].copy_from_slice(b);
-            old.timestamp += 1;
-            buf[..b.len()].to_vec()
+    /// A heartbeat signed with `key` at signature timestamp `t` (encode() would take the
+    /// wall clock).
+    fn stamped(key: &[u8; KEY_LEN], t: u64) -> MAVLinkV2MessageRaw {
+        let h = MavHeader {
+            system_id: 9,
+            component_id: 9,
+            sequence: 0,
         };
-        assert_eq!(rx.verify_bytes(&f), Err(SignatureError::Stale));
+        let mut raw = MAVLinkV2MessageRaw::new();
+        raw.serialize_message_for_signing(h, &MavMessage::HEARTBEAT(HEARTBEAT_DATA::default()));
+        raw.signature_timestamp_bytes_mut()
+            .copy_from_slice(&t.to_le_bytes()[..6]);
+        let mut sig = [0u8; 6];
+        raw.calculate_signature(key, &mut sig);
+        raw.signature_value_mut().copy_from_slice(&sig);
+        raw
+    }
+
+    #[test]
+    fn a_new_stream_more_than_a_minute_behind_is_stale_and_within_it_is_taken() {
+        let d = tmp();
+        let key = [7; KEY_LEN];
+        let now = wall_timestamp();
+        let mut rx = Signing::new(key, 0, now, d.join("b"));
+        assert_eq!(
+            rx.verify(&stamped(&key, now - NEW_STREAM_WINDOW - 1000)),
+            Err(SignatureError::Stale)
+        );
+        assert_eq!(
+            rx.verify(&stamped(&key, now - NEW_STREAM_WINDOW / 2)),
+            Ok(())
+        );
+        // Known now: only newer frames of it count, however close to our time.
+        assert_eq!(
+            rx.verify(&stamped(&key, now - NEW_STREAM_WINDOW / 2)),
+            Err(SignatureError::Replayed)
+        );
     }
 
     impl Signing {
