@@ -3,6 +3,8 @@ and namespace, publishing on the topics the adapter reads (`vehicle_status`, `ve
 the command ack), as a stray `ros2 topic pub` or `ros2 bag play` would. Each test is bounded in
 time."""
 
+import signal
+
 import pytest
 
 import px4_types as px
@@ -21,6 +23,12 @@ class Intruder:
     def __init__(self, domain):
         self.ends = Endpoints(domain)
         self.stamp = 10**9
+
+    def leave(self):
+        """Deletes the participant and its entities (children first), as a process exit would."""
+        e = self.ends
+        for entity in (e.offboard, e.motors, e.command, e.odometry, e.status, e.ack, e.dp):
+            entity.__del__()
 
     def publish(self, v=None):
         """A "disarmed, position mode" status, a wild odometry and a refused arm ack addressed to
@@ -127,3 +135,23 @@ def test_the_adapter_refuses_to_arm_while_a_second_writer_is_there(setup):
     if refusals:
         assert "arm refused" in a.err and "besides the vehicle's" in a.err, a.err
     assert a.count("foreign") >= 1 and a.count("foreign-writers") >= 2, a.out
+
+
+def test_once_the_second_writer_is_gone_the_adapter_arms_again(setup):
+    # Present from the start, gone at 1 s. If the vehicle's writers were pinned first, the arm
+    # was refused and only the operator's re-arm (SIGUSR1 at 2.5 s) arms; if the two contended
+    # for a topic, no state was taken until the intruder left, and the arm follows it.
+    v, a, _, intruder = setup(intruder_first=True)
+    events = {0.1 + 0.05 * i: lambda v: intruder.publish() for i in range(16)}
+    events[1.0] = lambda v: intruder.leave()
+    events[2.5] = lambda v: a.signal(signal.SIGUSR1)
+    events[5.0] = lambda v: a.signal()
+    v.realtime(5.5, events=events, stop_when=a.exited)
+    rc = a.finish()
+    assert_clean_shutdown(v, a, rc)
+    arms = [c[0] for c in v.commands if c[1] == px.CMD_ARM_DISARM and c[2] == 1.0]
+    assert arms and min(arms) >= 1.0, f"armed while the intruder was there: {v.commands}\n{a.err}"
+    if a.count("arm refusals") == 1:
+        assert min(arms) >= 2.5, f"re-armed without the operator: {v.commands}"
+    flying = motors(v, 4.0, 4.9)
+    assert flying and all(finite(c) for c in flying), f"not flying\n{a.err}"
