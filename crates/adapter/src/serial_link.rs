@@ -3,7 +3,8 @@
 //! descriptor with poll(2), so a period neither allocates (the crate's timeout errors would)
 //! nor blocks longer than asked. Frames come out of a [`StreamFramer`].
 
-use crate::link::{LinkCounters, Outgoing, Received};
+use crate::link::{DecodeError, LinkCounters, Outgoing, Received};
+use crate::signing::{Auth, Signing};
 use crate::stream_framer::StreamFramer;
 use mavlink::dialects::common::MavMessage;
 use serialport::TTYPort;
@@ -23,6 +24,7 @@ pub struct SerialLink {
     framer: StreamFramer,
     out: Outgoing,
     pub counters: LinkCounters,
+    last_auth: Auth,
 }
 
 impl SerialLink {
@@ -51,6 +53,7 @@ impl SerialLink {
             framer: StreamFramer::default(),
             out: Outgoing::new(system_id, component_id),
             counters: LinkCounters::default(),
+            last_auth: Auth::Unsigned,
         })
     }
 
@@ -67,12 +70,26 @@ impl SerialLink {
         self.out.frame(msg)
     }
 
+    /// Signs what is sent and checks what is received from now on.
+    pub fn set_signing(&mut self, signing: Signing) {
+        self.out.signing = Some(signing);
+    }
+
+    pub fn signing(&self) -> Option<&Signing> {
+        self.out.signing.as_ref()
+    }
+
+    /// Whether the last [`Received::Message`] was signed.
+    pub fn last_auth(&self) -> Auth {
+        self.last_auth
+    }
+
     pub fn send(&mut self, msg: &MavMessage) {
         let (buf, n) = self.frame(msg);
         self.send_raw(&buf[..n]);
     }
 
-    /// Writes all of `bytes`, waiting up to [`WRITE_WAIT_MS`] whenever the output is full.
+    /// Writes all of `bytes`, waiting up to `WRITE_WAIT_MS` whenever the output is full.
     pub fn send_raw(&mut self, bytes: &[u8]) {
         let mut off = 0;
         while off < bytes.len() {
@@ -125,10 +142,15 @@ impl SerialLink {
     pub fn recv(&mut self) -> io::Result<Received> {
         let mut read = false;
         loop {
-            match self.framer.next_frame() {
-                Some(Ok((h, m))) => {
+            match self.framer.next_frame_signed(self.out.signing.as_mut()) {
+                Some(Ok((h, m, auth))) => {
                     self.counters.received += 1;
+                    self.last_auth = auth;
                     return Ok(Received::Message(h, m));
+                }
+                Some(Err(DecodeError::Signature(_))) => {
+                    self.counters.bad_signatures += 1;
+                    return Ok(Received::Dropped);
                 }
                 Some(Err(_)) => {
                     self.counters.corrupt += 1;

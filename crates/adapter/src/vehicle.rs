@@ -1,8 +1,9 @@
 //! The vehicle interface, shaped like a ros2_control hardware interface:
 //! configure → activate → periodic read(t, dt) / write(t, dt) → deactivate.
 //!
-//! Implementations ([`crate::mavlink_vehicle`], [`crate::sim_vehicle`]) only move data; the
-//! lifecycle and the "no thrust unless active and armed" rule live once, in [`Hardware`].
+//! Implementations ([`crate::mavlink_vehicle`], mac-adapter-sim's `sim_vehicle`) only move
+//! data; the lifecycle and the "no thrust unless active and armed" rule live once, in
+//! [`Hardware`].
 
 use crate::link::LinkCounters;
 use crate::sample_clock::ClockCounters;
@@ -67,6 +68,13 @@ pub struct LinkStats {
     pub heartbeats_received: u64,
     /// COMMAND_LONGs addressed to the adapter (answered with COMMAND_ACK).
     pub commands_received: u64,
+    /// Commands refused because their sender is not an operator (answered DENIED).
+    pub foreign_commands: u64,
+    /// Messages refused because signing is on and they were not signed (commands always;
+    /// telemetry unless unsigned telemetry is accepted).
+    pub unsigned: u64,
+    /// Writers on a topic the adapter reads other than the one pinned (DDS).
+    pub foreign_writers: u64,
 }
 
 #[derive(Debug, Clone, PartialEq)]
