@@ -161,7 +161,7 @@ fn main() -> ExitCode {
 /// The delay-aware designs against the delay they were designed for and the delays around it.
 fn delay_aware_table(config: &dyn Fn(f64, GainDesign, usize) -> ClosedLoopConfig) {
     println!("\nDelay-aware design (`command_delay`): each row is designed for one delay and flown with every actual delay from 0 up; it flies where x-y RMS < {MARGIN_XY_MM} mm with no saturated sample. Tracking and the estimate are for the actual delay equal to the design's.\n");
-    println!("| state rate | design | designed for | actual delays that fly | x-y RMS (mm) | z RMS (mm) | 1/J estimate error at the end, pitch / roll |\n|---:|---|---:|---:|---:|---:|---:|");
+    println!("| state rate | design | designed for | yaw R × | actual delays that fly | x-y RMS (mm) | z RMS (mm) | 1/J estimate error at the end, pitch / roll |\n|---:|---|---:|---:|---:|---:|---:|---:|");
     let mut refusals = Vec::new();
     for (rate, design, delay) in DELAY_ROWS {
         let name = design.name().trim_matches('"');
@@ -182,8 +182,11 @@ fn delay_aware_table(config: &dyn Fn(f64, GainDesign, usize) -> ClosedLoopConfig
             Ok((s, cfg)) => {
                 let v = &cfg.plant.vehicle;
                 let error = |hat: f64, j: f64| 100.0 * (hat * j - 1.0);
+                // The softening the design needed to stand a wrong delay (the yaw loop's).
+                let softened = Controller::new(&cfg.controller)
+                    .map_or(f64::NAN, |c| c.design().yaw_delayed.r_scale);
                 println!(
-                    "| {rate:.0} Hz | {name} | {d} ({:.1} ms) | {span} | {:.2} | {:.3} | {:+.2} % / {:+.2} % |",
+                    "| {rate:.0} Hz | {name} | {d} ({:.1} ms) | {softened:.0} | {span} | {:.2} | {:.3} | {:+.2} % / {:+.2} % |",
                     ms(d),
                     1e3 * s.xy_rms,
                     1e3 * s.z_rms,
@@ -193,7 +196,7 @@ fn delay_aware_table(config: &dyn Fn(f64, GainDesign, usize) -> ClosedLoopConfig
             }
             Err(e) => {
                 println!(
-                    "| {rate:.0} Hz | {name} | {d} ({:.1} ms) | refused | | | |",
+                    "| {rate:.0} Hz | {name} | {d} ({:.1} ms) | | refused | | | |",
                     ms(d)
                 );
                 refusals.push(format!("- {rate:.0} Hz, {name}, {d} samples: {e}"));

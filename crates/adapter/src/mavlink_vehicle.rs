@@ -358,7 +358,11 @@ impl MavlinkVehicle {
         } else {
             now_ns().saturating_sub(t.ts1)
         };
-        if rtt_ns >= 0 {
+        // In lockstep both ends are the vehicle's clock: across its jump or reboot the
+        // difference is no round trip (negative, or longer than a jump the clock believes).
+        let believable =
+            rtt_ns >= 0 && !(self.lockstep && rtt_ns as f64 > self.cfg.max_time_jump_s * 1e9);
+        if believable {
             self.round_trip = Some(rtt_ns as f64 * 1e-9);
         } else {
             self.stats.ignored += 1;

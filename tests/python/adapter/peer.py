@@ -1,7 +1,8 @@
 """An independent MAVLink vehicle for the mac-adapter tests: pymavlink on the wire and its own
 rigid-body quadrotor (quaternion attitude, NED world, FRD body, first-order rotors), no project
 code. It speaks what a PX4/ArduPilot-style HIL vehicle speaks: ODOMETRY out, HIL_ACTUATOR_CONTROLS
-in, HEARTBEAT both ways, COMMAND_LONG arm/disarm answered by COMMAND_ACK.
+in, HEARTBEAT both ways, COMMAND_LONG arm/disarm answered by COMMAND_ACK, TIMESYNC answered at
+once with the vehicle's clock.
 
 Rotor layout (the paper's): T1 − T2 pitches the nose down (about −y FRD), T3 − T4 rolls right
 (about +x FRD), (T1 + T2) − (T3 + T4) yaws left (about −z FRD)."""
@@ -113,6 +114,7 @@ class Vehicle:
         self.fake = None  # function(state dict) -> state dict, for wrong readings
         self.running = False  # on the stand until the first armed command
         self.deny_arm = False  # answer arm requests with MAV_RESULT_DENIED
+        self.answer_timesync = True
         self.trace = []  # (vehicle time s, NED position, NED velocity) after each step
 
     # --- wire -------------------------------------------------------------------------------
@@ -173,6 +175,9 @@ class Vehicle:
                     self.heartbeat()
                 elif kind == "COMMAND_ACK":
                     self.acks.append((m.command, m.result))
+                elif kind == "TIMESYNC" and m.tc1 == 0 and self.answer_timesync:
+                    # As PX4 and ArduPilot answer: tc1 is our clock (ns), ts1 theirs, echoed.
+                    self.send(self.mav.timesync_encode(max(1, self.time_usec * 1000), m.ts1))
 
     # --- physics ----------------------------------------------------------------------------
     def advance(self, dt):
