@@ -3,11 +3,12 @@ before it acts, the controller FMU's `command_delay` designs every loop for it. 
 12 ms both masters fly the square on the same doubles; the undelayed design on the same plant
 does not."""
 
+import hashlib
 import subprocess
 
 import numpy as np
 
-from conftest import NATIVE_BIN, SSP
+from conftest import CLOSED_LOOP_BIN, NATIVE_BIN, SSP
 from cosim import fmpy_master, ssp
 
 RATE = ["controller.design=1", "controller.sample_period=0.004"]
@@ -62,3 +63,14 @@ def test_the_delay_reaches_the_plant_exactly_three_steps_late():
     hover = t1p[0]
     first = lambda t1: int(np.argmax(np.abs(t1 - hover) > 1e-12))
     assert first(t1l) == first(t1p) + 3, (first(t1p), first(t1l))
+
+
+# sha256 of `closed-loop --out` (the paper's 93 s flight in process, defaults) written by the
+# build before command_delay existed (commit 450b103).
+PREVIOUS_BUILDS_FLIGHT = "2184ecd522b99ef657a9719ca243a89e1decbdc6b4c75032fb22af622ffdf1d8"
+
+
+def test_without_delay_the_in_process_flight_is_the_previous_builds_bit_for_bit(tmp_path):
+    out = tmp_path / "closed_loop.csv"
+    subprocess.run([CLOSED_LOOP_BIN, "--out", str(out)], check=True, capture_output=True)
+    assert hashlib.sha256(out.read_bytes()).hexdigest() == PREVIOUS_BUILDS_FLIGHT

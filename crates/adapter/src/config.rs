@@ -269,8 +269,8 @@ impl Default for DelayConfig {
             actuation_s: 0.0,
             probe_hz: 50.0,
             percentile: 0.95,
-            min_replies: 10,
-            late_replies_for_failsafe: 3,
+            min_replies: 5,
+            late_replies_for_failsafe: 5,
         }
     }
 }
@@ -770,5 +770,12 @@ mod tests {
         assert_eq!(c.clock.mode, Clocking::Lockstep);
         assert!(c.vehicle.simulation.hold_until_armed.0);
         assert!(c.envelope.enabled);
+        // A file measures its link unless it gives the delay.
+        assert_eq!(c.controller.command_delay, CommandDelay::Auto);
+        let given = AdapterConfig::from_toml(
+            "[controller]\ncommand_delay = 0.001\n[loop]\nmode = \"lockstep\"\n[vehicle]\nkind = \"simulation\"\n",
+        )
+        .unwrap();
+        assert_eq!(given.controller.command_delay, CommandDelay::Seconds(0.001));
     }
 }

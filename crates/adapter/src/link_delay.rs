@@ -192,15 +192,16 @@ impl LinkDelay {
             (None, None) => Err(if answers {
                 format!(
                     "controller.command_delay = \"auto\" needs {} round-trip replies before \
-                     arming and the vehicle answered {} of {} TIMESYNC probes: lengthen \
-                     safety.arm_after_healthy_s, or give controller.command_delay in seconds",
+                     arming and the vehicle answered {} of {} probes (MAVLink TIMESYNC, PX4 \
+                     timesync_status): lengthen safety.arm_after_healthy_s, or give \
+                     controller.command_delay in seconds",
                     self.cfg.min_replies,
                     self.waiting.len(),
                     self.probes
                 )
             } else {
                 "controller.command_delay = \"auto\" measures the link's round trip, but this \
-                 vehicle does not answer round-trip probes (MAVLink TIMESYNC): give \
+                 vehicle does not answer round-trip probes: give \
                  controller.command_delay in seconds (the link, flight stack and ESC delay)"
                     .into()
             }),
@@ -299,6 +300,7 @@ mod tests {
     #[test]
     fn late_replies_in_a_row_make_the_link_too_slow_and_a_good_one_clears_it() {
         let mut m = monitor(0.004);
+        m.cfg.late_replies_for_failsafe = 3;
         m.fly_with(4); // 16 ms
         for _ in 0..2 {
             m.reply(0.030, true);

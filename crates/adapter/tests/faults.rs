@@ -143,10 +143,9 @@ fn five_percent_loss_with_delay_still_hovers() {
     cfg.clock.max_run_s = Some(5.0);
     // 1 ms each way is 2–3 samples at 2 kHz, more than the undelayed design stands (the
     // adapter would fail safe on it): design for what the link measures, as a file does by
-    // default, with the wait long enough for the probes.
+    // default.
     cfg.controller.command_delay = mixing_adaptive::config::CommandDelay::Auto;
     cfg.controller.design = mixing_adaptive::config::GainDesign::Discrete;
-    cfg.safety.arm_after_healthy_s = 0.5;
     let mut sim = sim_config(Clocking::Realtime);
     sim.faults.loss_rate = 0.05;
     sim.faults.delay_s = 0.001;

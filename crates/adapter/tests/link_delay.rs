@@ -65,8 +65,16 @@ fn fly_with_delay(
 #[test]
 fn lockstep_12_ms_at_250_hz_is_measured_and_flown() {
     let sim = delayed_vehicle(Clocking::Lockstep, 250.0, 0.012);
-    let (mut c, log) = adapter("delay-ls-250", Clocking::Lockstep, 250.0, 20.0);
+    let (mut c, log) = adapter("delay-ls-250", Clocking::Lockstep, 250.0, 93.0);
     let (report, log) = fly_with_delay(&sim, &mut c, &log);
+    // The README's MAVLink row (auto, 12 ms): 8.38 mm x-y RMS, 0.048 mm z RMS, α̂ −0.11 %.
+    let s = mixing_adaptive::closed_loop::summarise(&log.flight_records(), 0.0);
+    assert!((s.xy_rms - 8.38e-3).abs() < 0.05e-3, "{s:?}");
+    assert!((s.z_rms - 0.048e-3).abs() < 0.005e-3, "{s:?}");
+    let truth = 1.0 / 0.03;
+    for a in [s.final_alpha_hat_pitch, s.final_alpha_hat_roll] {
+        assert!((a / truth - 1.0).abs() < 0.01, "α̂ = {a}");
+    }
     assert_eq!(report.stopped_by, StopReason::FlightDone, "{report}");
     assert_eq!(report.failsafes, 0, "{report}");
     assert_eq!(report.link_delay.design_samples, 3, "{report}");
@@ -176,7 +184,7 @@ fn a_round_trip_that_grows_in_flight_is_a_failsafe() {
     let (mut c, log) = adapter("delay-grows", Clocking::Lockstep, 250.0, 8.0);
     let (report, log) = fly_with_delay(&sim, &mut c, &log);
     assert_eq!(report.failsafes, 1, "{report}");
-    assert!(report.link_delay.late_replies >= 3, "{report}");
+    assert!(report.link_delay.late_replies >= 5, "{report}");
     assert!(report.link_delay.longest_in_flight_s > 0.05, "{report}");
     let events = log.values("event");
     let fired = events

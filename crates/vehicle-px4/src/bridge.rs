@@ -9,9 +9,9 @@
 
 use crate::config::Px4Config;
 use crate::msgs::{
-    type_names, ActuatorMotors, OffboardControlMode, VehicleCommand, VehicleCommandAck,
-    VehicleOdometry, VehicleStatusHead, NUM_CONTROLS, VEHICLE_CMD_COMPONENT_ARM_DISARM,
-    VEHICLE_CMD_DO_SET_MODE,
+    type_names, ActuatorMotors, OffboardControlMode, TimesyncStatus, VehicleCommand,
+    VehicleCommandAck, VehicleOdometry, VehicleStatusHead, NUM_CONTROLS,
+    VEHICLE_CMD_COMPONENT_ARM_DISARM, VEHICLE_CMD_DO_SET_MODE,
 };
 use crate::topics::{reader_qos, writer_qos, TopicNames};
 use crate::trust::{Trust, Verdict, TOPICS};
@@ -45,10 +45,12 @@ const WAKE: Token = Token(0);
 const ODOMETRY: Token = Token(1);
 const STATUS: Token = Token(2);
 const ACKS: [Token; 2] = [Token(3), Token(4)];
+const TIMESYNC: Token = Token(5);
 /// Read topics in [`Trust`]'s numbering.
 const T_ODOMETRY: usize = 0;
 const T_STATUS: usize = 1;
 const T_ACKS: [usize; 2] = [2, 3];
+const T_TIMESYNC: usize = 4;
 /// How often the writers DDS discovery knows are looked at.
 const DISCOVERY_PERIOD_NS: i64 = 50_000_000;
 
@@ -104,6 +106,9 @@ pub struct Shared {
     pub arming_ack: AtomicU64,
     /// Acks of any command addressed to another system or component: counted, else ignored.
     pub foreign_acks: AtomicU64,
+    /// PX4's timesync round trip (µs) of its latest TimesyncStatus, and how many came.
+    pub round_trip_us: AtomicU64,
+    pub timesync_received: AtomicU64,
     /// Set by the loop from its arm request to its disarm: the pinned writers stay put.
     pub holding: AtomicBool,
     /// Writers other than the pinned ones on the read topics now: arming is refused.
@@ -187,6 +192,7 @@ struct Endpoints {
     odometry: Reader<VehicleOdometry>,
     status: Reader<VehicleStatusHead>,
     acks: [Reader<VehicleCommandAck>; 2],
+    timesync: Reader<TimesyncStatus>,
     offboard: Writer<OffboardControlMode>,
     motors: Writer<ActuatorMotors>,
     command: Writer<VehicleCommand>,
@@ -255,6 +261,12 @@ impl Endpoints {
         let acks: [Reader<VehicleCommandAck>; 2] = acks
             .try_into()
             .map_err(|_| dds_error("vehicle_command_ack readers", "not two"))?;
+        let timesync = subscriber
+            .create_datareader_no_key_cdr::<TimesyncStatus>(
+                &topic(&names.timesync_status, type_names::TIMESYNC_STATUS)?,
+                Some(reader_qos(4)),
+            )
+            .map_err(|e| dds_error("timesync_status reader", e))?;
         let offboard = publisher
             .create_datawriter_no_key_cdr::<OffboardControlMode>(
                 &topic(
@@ -283,10 +295,17 @@ impl Endpoints {
             odometry,
             status,
             acks,
+            timesync,
             offboard,
             motors,
             command,
-            read_names: [names.vehicle_odometry, names.vehicle_status, ack0, ack1],
+            read_names: [
+                names.vehicle_odometry,
+                names.vehicle_status,
+                ack0,
+                ack1,
+                names.timesync_status,
+            ],
             trust: Trust::default(),
             participant,
         };
@@ -298,6 +317,8 @@ impl Endpoints {
             poll.registry()
                 .register(reader, token, Interest::READABLE)?;
         }
+        poll.registry()
+            .register(&mut ends.timesync, TIMESYNC, Interest::READABLE)?;
         Ok((ends, poll, waker))
     }
 
@@ -361,6 +382,7 @@ impl Endpoints {
                 }
             }
             self.take_acks(cfg, sh);
+            self.take_timesync(sh);
             while let Ok(out) = cmd_rx.pop() {
                 self.write(sh, out);
             }
@@ -422,6 +444,26 @@ impl Endpoints {
                         sh.corrupt.fetch_add(1, Ordering::Relaxed);
                         break;
                     }
+                }
+            }
+        }
+    }
+
+    /// PX4's timesync round trip, for the loop's delay measurement.
+    fn take_timesync(&mut self, sh: &Shared) {
+        loop {
+            match self.timesync.take_next_sample() {
+                Ok(Some(s)) if !self.trusted(sh, T_TIMESYNC, s.sample_info().writer_guid()) => {}
+                Ok(Some(s)) => {
+                    let t = s.into_value();
+                    sh.round_trip_us
+                        .store(u64::from(t.round_trip_time), Ordering::Relaxed);
+                    sh.timesync_received.fetch_add(1, Ordering::Release);
+                }
+                Ok(None) => break,
+                Err(_) => {
+                    sh.corrupt.fetch_add(1, Ordering::Relaxed);
+                    break;
                 }
             }
         }

@@ -129,6 +129,19 @@ pub struct VehicleStatusHead {
     pub nav_state: u8,
 }
 
+/// msg/TimesyncStatus.msg (no MESSAGE_VERSION: topic `fmu/out/timesync_status`): PX4's own
+/// measurement of its timesync with the agent side, published by the uXRCE-DDS client.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct TimesyncStatus {
+    pub timestamp: u64,
+    pub source_protocol: u8,
+    pub remote_timestamp: u64,
+    pub observed_offset: i64,
+    pub estimated_offset: i64,
+    /// µs.
+    pub round_trip_time: u32,
+}
+
 /// DDS type names, as the bridge registers them.
 pub mod type_names {
     pub const OFFBOARD_CONTROL_MODE: &str = "px4_msgs::msg::dds_::OffboardControlMode_";
@@ -137,6 +150,7 @@ pub mod type_names {
     pub const VEHICLE_COMMAND_ACK: &str = "px4_msgs::msg::dds_::VehicleCommandAck_";
     pub const VEHICLE_ODOMETRY: &str = "px4_msgs::msg::dds_::VehicleOdometry_";
     pub const VEHICLE_STATUS: &str = "px4_msgs::msg::dds_::VehicleStatus_";
+    pub const TIMESYNC_STATUS: &str = "px4_msgs::msg::dds_::TimesyncStatus_";
 }
 
 #[cfg(test)]
@@ -260,5 +274,18 @@ mod tests {
         assert_eq!(s.arming_state, ARMING_STATE_ARMED);
         assert_eq!(s.nav_state_timestamp, 77);
         assert_eq!((s.nav_state_user_intention, s.nav_state), (2, 14));
+    }
+
+    #[test]
+    fn timesync_status_has_its_round_trip_on_byte_40() {
+        // u64 @0, u8 @8, u64 @16 (padded), i64 @24, i64 @32, u32 @40.
+        let t = TimesyncStatus {
+            round_trip_time: 0x0102_0304,
+            ..Default::default()
+        };
+        let b = bytes(&t);
+        assert_eq!(b.len(), 44);
+        assert_eq!(&b[40..44], &[4, 3, 2, 1]);
+        assert_eq!(decode::<TimesyncStatus>(&b), t);
     }
 }

@@ -23,6 +23,8 @@ pub struct TopicNames {
     /// VehicleCommandAck under both of its names: `vehicle_command_ack` (MESSAGE_VERSION 0, up
     /// to PX4 v1.17) and `vehicle_command_ack_v1` (main). A PX4 publishes one of them.
     pub vehicle_command_ack: [String; 2],
+    /// PX4's timesync with the agent side (its round trip).
+    pub timesync_status: String,
 }
 
 fn name(namespace: &str, direction: &str, topic: &str, version: u32) -> String {
@@ -48,6 +50,7 @@ impl TopicNames {
             vehicle_odometry: name(namespace, "out", "vehicle_odometry", 0),
             vehicle_status: name(namespace, "out", "vehicle_status", vehicle_status_version),
             vehicle_command_ack: [0, 1].map(|v| name(namespace, "out", "vehicle_command_ack", v)),
+            timesync_status: name(namespace, "out", "timesync_status", 0),
         }
     }
 }

@@ -16,8 +16,8 @@
 
 use rustdds::GUID;
 
-/// Read topics: odometry, status, and the two names of the command ack.
-pub const TOPICS: usize = 4;
+/// Read topics: odometry, status, the two names of the command ack, and the timesync status.
+pub const TOPICS: usize = 5;
 /// Foreign writers remembered (to tell about each once); more are still refused and counted.
 const MAX_REPORTED: usize = 64;
 

@@ -57,6 +57,8 @@ pub struct Px4Vehicle {
     /// answer was lost: DDS here is best effort).
     last_motors: Option<Outgoing>,
     pub resent_commands: u64,
+    /// `Shared::timesync_received` when the loop last took a round trip.
+    timesync_seen: u64,
     stats: LinkStats,
 }
 
@@ -80,6 +82,7 @@ impl Px4Vehicle {
             lockstep: false,
             last_motors: None,
             resent_commands: 0,
+            timesync_seen: 0,
             stats: LinkStats::default(),
         })
     }
@@ -288,6 +291,22 @@ impl Vehicle for Px4Vehicle {
             self.arm_pending = false;
             ack.result
         })
+    }
+
+    /// PX4 measures its own timesync round trip and publishes it (`timesync_status`): there is
+    /// nothing to send, and each new status is one measurement.
+    fn probe_round_trip(&mut self) -> Result<bool, VehicleError> {
+        Ok(true)
+    }
+
+    fn take_round_trip(&mut self) -> Option<f64> {
+        let s = &self.bridge.as_ref()?.shared;
+        let received = s.timesync_received.load(Ordering::Acquire);
+        if received == self.timesync_seen {
+            return None;
+        }
+        self.timesync_seen = received;
+        Some(s.round_trip_us.load(Ordering::Relaxed) as f64 * 1e-6)
     }
 
     fn is_armed(&self) -> bool {

@@ -73,14 +73,17 @@ class Endpoints:
         self.status = DataWriter(self.dp, topic("out", "vehicle_status_v1", px.VehicleStatus), qos=OUT_QOS)
         ack = "vehicle_command_ack" + (f"_v{ack_version}" if ack_version else "")
         self.ack = DataWriter(self.dp, topic("out", ack, px.VehicleCommandAck), qos=OUT_QOS)
+        self.timesync = DataWriter(self.dp, topic("out", "timesync_status", px.TimesyncStatus), qos=OUT_QOS)
 
 
 class Px4Peer:
     """The vehicle; `altitude` and `start` (core x, y) place it on its stand."""
 
     def __init__(self, domain, namespace="", altitude=0.45, start=(-0.5, -0.5), sysid=1, ack_version=0,
-                 deny_arm=False, foreign_ack=False):
+                 deny_arm=False, foreign_ack=False, round_trip_us=None):
         self.ends = Endpoints(domain, namespace, ack_version)
+        # PX4's uXRCE-DDS client publishes its timesync round trip; None: this stand-in does not.
+        self.round_trip_us = round_trip_us
         self.deny_arm = deny_arm
         self.foreign_ack = foreign_ack
         self.sysid = sysid
@@ -181,6 +184,11 @@ class Px4Peer:
         )
         self.last_status = self.now()
 
+    def publish_timesync(self):
+        if self.round_trip_us is not None:
+            self.ends.timesync.write(px.TimesyncStatus(timestamp=self.time_usec, source_protocol=2,
+                                                       round_trip_time=self.round_trip_us))
+
     def publish_odometry(self, time_usec=None):
         t = self.time_usec if time_usec is None else time_usec
         b = self.body
@@ -227,6 +235,7 @@ class Px4Peer:
             self.failsafe()
             self.advance(dt)
             self.publish_odometry()
+            self.publish_timesync()
             if self.now() - self.last_status >= status_period:
                 self.publish_status()
 
@@ -244,6 +253,7 @@ class Px4Peer:
             if now - self.last_status >= status_period:
                 self.publish_status()
             want = self.time_usec
+            self.publish_timesync()
             self.publish_odometry()
             sent = time.monotonic()
             while True:

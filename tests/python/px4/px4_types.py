@@ -66,6 +66,16 @@ class VehicleCommandAck(IdlStruct, typename="px4_msgs::msg::dds_::VehicleCommand
 
 
 @dataclass
+class TimesyncStatus(IdlStruct, typename="px4_msgs::msg::dds_::TimesyncStatus_"):
+    timestamp: t.uint64 = 0
+    source_protocol: t.uint8 = 0
+    remote_timestamp: t.uint64 = 0
+    observed_offset: t.int64 = 0
+    estimated_offset: t.int64 = 0
+    round_trip_time: t.uint32 = 0
+
+
+@dataclass
 class VehicleOdometry(IdlStruct, typename="px4_msgs::msg::dds_::VehicleOdometry_"):
     timestamp: t.uint64 = 0
     timestamp_sample: t.uint64 = 0

@@ -27,7 +27,7 @@ class Adapter(Child):
     """mac-px4 as a child process, configured for one test."""
 
     def __init__(self, binary, tmp, domain, mode, reference=(-0.5, -0.5, 0.45), max_run_s=30.0, extra="",
-                 layout="px4_quad_plus", safety=""):
+                 layout="px4_quad_plus", safety="", controller=""):
         config = os.path.join(tmp, "px4.toml")
         x, y, z = reference
         # The stand-in publishes odometry at 1 kHz in real time (a Python peer cannot hold
@@ -38,7 +38,7 @@ class Adapter(Child):
             f.write(
                 f"""[controller]
 reference = "inputs"
-{rate}[reference]
+{rate}{controller}[reference]
 x = {x}
 y = {y}
 z = {z}
@@ -124,6 +124,28 @@ def test_a_step_flies_over_dds_in_lockstep(fly):
     # It moved: 0.3 m in x, 0.1 m or more in z.
     x1, _, z1 = [p for t, p in v.trace if t >= 1.0][0]
     assert x1 > -0.3 and -z1 < 0.5, (x1, z1)
+
+
+def test_auto_designs_for_px4s_own_timesync_round_trip(fly):
+    # The stand-in's timesync_status says 1.5 ms: three samples at 2 kHz (lockstep); the paper's
+    # gains do not stand that, the discrete design does.
+    peer = {"round_trip_us": 1500}
+    v, a, _ = fly("lockstep", peer=peer, safety="arm_after_healthy_s = 0.5\n",
+                  controller='command_delay = "auto"\ndesign = "discrete"\n')
+    v.lockstep(3.0, events={2.5: lambda v: a.signal()}, stop_when=a.exited, wall_limit=60.0)
+    rc = a.finish()
+    assert_clean_shutdown(v, a, rc)
+    assert "round trip: before arming 1.5 ms designed for 3 samples" in a.out, a.out
+    assert a.count("failsafes") == 0, a.out
+
+
+def test_auto_without_px4s_timesync_refuses_to_arm(fly):
+    v, a, _ = fly("lockstep", controller='command_delay = "auto"\n')
+    v.lockstep(2.0, stop_when=a.exited, wall_limit=60.0)
+    rc = a.finish()
+    assert rc != 0 and "arming refused" in a.err, (rc, a.err)
+    assert "round-trip" in a.err, a.err
+    assert not arm_commands(v, 1.0), v.commands
 
 
 def test_a_refused_arm_is_not_retried_and_the_adapter_says_why(fly):

@@ -62,6 +62,10 @@ fn main() -> ExitCode {
                 eprintln!("mac-px4: stopped by an error after a clean shutdown: {e}");
                 return ExitCode::FAILURE;
             }
+            if let StopReason::ArmRefused(e) = &report.stopped_by {
+                eprintln!("mac-px4: arming refused: {e}");
+                return ExitCode::FAILURE;
+            }
             ExitCode::SUCCESS
         }
         Err(AdapterError::Config(e)) => {
