@@ -1,7 +1,7 @@
 //! The unified per-axis linear model (eq. 6) and its sampled-data closed loop.
 //!
-//! State x = [∫(η−ηd), η−ηd, η̇, v]; ẋ = A x + B u with A = [[0,1,0,0],[0,0,1,0],[0,0,0,σ],[0,0,0,−w]],
-//! B = [0,0,0,w]ᵀ. The controller runs u = −kᵀx at a sample period Ts with a forward-Euler integrator
+//! State x = [∫(η−ηd), η−ηd, η̇, v]; ẋ = A x + B u with A = `[[0,1,0,0],[0,0,1,0],[0,0,0,σ],[0,0,0,−w]]`,
+//! B = `[0,0,0,w]ᵀ`. The controller runs u = −kᵀx at a sample period Ts with a forward-Euler integrator
 //! and a zero-order hold, which is what [`sampled_axis`] models exactly.
 
 use super::lqr::{lqr, LqrError, LqrSolution};

@@ -21,7 +21,7 @@ pub const MAX_DELAY_SAMPLES: usize = 32;
 /// Gains on the commands in flight, oldest first (b₁ … b_d), zero beyond d.
 pub type InFlightGain = [f64; MAX_DELAY_SAMPLES];
 
-/// One loop's gain on the augmented state: u = −(state·x + Σᵢ in_flight[i]·bᵢ₊₁).
+/// One loop's gain on the augmented state: u = −(state·x + Σᵢ `in_flight[i]`·bᵢ₊₁).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DelayedGain {
     pub state: Gain,

@@ -564,7 +564,7 @@ fn has_key(text: &str, key: &str) -> bool {
 }
 
 impl AdapterConfig {
-    /// Parses and validates an adapter file; keys in [`REQUIRED`] must be there.
+    /// Parses and validates an adapter file; the keys every file must set (`REQUIRED`) must be there.
     pub fn from_toml(text: &str) -> Result<Self, AdapterConfigError> {
         let mut c: AdapterConfig = parse_toml(text)?;
         // A real link has a delay: unless the file gives one, the adapter measures it.

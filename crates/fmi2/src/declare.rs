@@ -1,4 +1,4 @@
-//! One declaration per variable. A binding crate lists its variables once with [`declare!`]
+//! One declaration per variable. A binding crate lists its variables once with [`crate::declare!`]
 //! (name, value reference, type, causality, variability, unit, range, description, and the
 //! accessor into the binding struct) and gets from it:
 //!
@@ -91,7 +91,7 @@ impl ModelInfo {
     }
 }
 
-/// A model whose variables are declared with [`declare!`] (implemented by the macro).
+/// A model whose variables are declared with [`crate::declare!`] (implemented by the macro).
 pub trait Declared: FmuModel {
     const MODEL: ModelInfo;
     /// In declaration order, which is the order of the model description (its indices).

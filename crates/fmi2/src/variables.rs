@@ -97,7 +97,7 @@ impl Initial {
 }
 
 /// What the layer needs to know of a variable to check a call (its declaration, see
-/// [`crate::declare`], holds the rest).
+/// [`crate::declare!`], holds the rest).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VariableInfo {
     pub name: &'static str,
