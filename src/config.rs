@@ -166,11 +166,21 @@ impl Default for CommandDelay {
     }
 }
 
+/// The form of [`CommandDelay`] in formats that are not self-describing (an FMU's saved state):
+/// a plain enum.
+#[derive(Serialize, Deserialize)]
+enum CompactDelay {
+    Seconds(f64),
+    Auto,
+}
+
 impl Serialize for CommandDelay {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        match self {
-            CommandDelay::Seconds(v) => s.serialize_f64(*v),
-            CommandDelay::Auto => s.serialize_str("auto"),
+        match (s.is_human_readable(), self) {
+            (true, CommandDelay::Seconds(v)) => s.serialize_f64(*v),
+            (true, CommandDelay::Auto) => s.serialize_str("auto"),
+            (false, CommandDelay::Seconds(v)) => CompactDelay::Seconds(*v).serialize(s),
+            (false, CommandDelay::Auto) => CompactDelay::Auto.serialize(s),
         }
     }
 }
@@ -201,6 +211,12 @@ impl<'de> Deserialize<'de> for CommandDelay {
                     )))
                 }
             }
+        }
+        if !d.is_human_readable() {
+            return Ok(match CompactDelay::deserialize(d)? {
+                CompactDelay::Seconds(v) => CommandDelay::Seconds(v),
+                CompactDelay::Auto => CommandDelay::Auto,
+            });
         }
         d.deserialize_any(Visitor)
     }

@@ -84,42 +84,9 @@ TOML
 echo "| state rate | design | x-y RMS (mm) | z RMS (mm) | max tilt (deg) | saturated |"
 echo "|---:|---|---:|---:|---:|---:|"
 for HZ in 100 250 500 1000; do
-  TS=$(python3 -c "print(1 / $HZ)")
-  cat > "$WORK/sim.toml" <<TOML
-bind = "127.0.0.1:0"
-mode = "lockstep"
-sample_period = $TS
-idle_timeout_s = 1.0
-max_run_s = 300
-TOML
-  start_sim_vehicle "$BIN/mac-sim-vehicle" "$WORK/sim.toml" "$WORK/sim.out"
-  cat > "$WORK/adapter.toml" <<TOML
-[controller]
-reference = "paper_square"
-sample_period = $TS
-design = "discrete"
-[vehicle]
-kind = "mavlink"
-[vehicle.mavlink]
-remote = "$SIM_ADDR"
-[loop]
-mode = "lockstep"
-flight_s = 93.0
-[realtime]
-fifo_priority = 0
-lock_memory = false
-[safety]
-arm_after_healthy_s = 0.2
-[log]
-path = "$WORK/flight.csv"
-TOML
-  "$BIN/mac-adapter" "$WORK/adapter.toml" > "$WORK/adapter.out" 2>&1 \
-    || { cat "$WORK/adapter.out" >&2; exit 1; }
-  wait "$SIM_PID" 2>/dev/null || true
-  SIM_PID=
+  fly "$HZ" 0 "command_delay = 0" || { cat "$WORK/adapter.out" >&2; exit 1; }
   echo "| $HZ Hz | discrete | $(summarise "$WORK/flight.csv") |"
 done
-
 echo
 echo "| state rate | designed for | vehicle's delay | x-y RMS (mm) | z RMS (mm) | 1/J estimate error at the end, pitch / roll |"
 echo "|---:|---:|---:|---:|---:|---:|"

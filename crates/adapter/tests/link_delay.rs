@@ -104,15 +104,17 @@ fn lockstep_30_ms_at_100_hz_is_measured_and_flown() {
     assert!(z < 0.1 && xy < 0.1, "z {z}, x-y {xy}");
 }
 
-#[test]
-fn real_time_12_ms_at_250_hz_flies_with_the_defaults() {
+/// The square in real time against a vehicle `delay` late, with the adapter's defaults plus
+/// the design and the sample period: no failsafe, |z − 0.45| and the x-y error under 0.1 m
+/// over the first 20 s.
+fn flies_in_real_time(name: &str, rate_hz: f64, delay: f64) {
     let _one_at_a_time = serial();
-    let sim = delayed_vehicle(Clocking::Realtime, 250.0, 0.012);
-    let (mut c, log) = adapter("delay-rt-250", Clocking::Realtime, 250.0, 20.0);
+    let sim = delayed_vehicle(Clocking::Realtime, rate_hz, delay);
+    let (mut c, log) = adapter(name, Clocking::Realtime, rate_hz, 20.0);
     let (report, log) = fly_with_delay(&sim, &mut c, &log);
     assert_eq!(report.stopped_by, StopReason::FlightDone, "{report}");
     assert_eq!(report.failsafes, 0, "{report}");
-    // Read once a period: a reply comes back 12 ms plus up to two periods later.
+    // Read once a period: a reply comes back the delay plus up to two periods later.
     let d = report.link_delay.design_samples;
     assert!((3..=5).contains(&d), "{report}");
     let (z, xy) = worst_errors(&log, 20.0);
@@ -120,17 +122,13 @@ fn real_time_12_ms_at_250_hz_flies_with_the_defaults() {
 }
 
 #[test]
+fn real_time_12_ms_at_250_hz_flies_with_the_defaults() {
+    flies_in_real_time("delay-rt-250", 250.0, 0.012);
+}
+
+#[test]
 fn real_time_30_ms_at_100_hz_flies_with_the_defaults() {
-    let _one_at_a_time = serial();
-    let sim = delayed_vehicle(Clocking::Realtime, 100.0, 0.03);
-    let (mut c, log) = adapter("delay-rt-100", Clocking::Realtime, 100.0, 20.0);
-    let (report, log) = fly_with_delay(&sim, &mut c, &log);
-    assert_eq!(report.stopped_by, StopReason::FlightDone, "{report}");
-    assert_eq!(report.failsafes, 0, "{report}");
-    let d = report.link_delay.design_samples;
-    assert!((3..=5).contains(&d), "{report}");
-    let (z, xy) = worst_errors(&log, 20.0);
-    assert!(z < 0.1 && xy < 0.1, "z {z}, x-y {xy}");
+    flies_in_real_time("delay-rt-100", 100.0, 0.03);
 }
 
 #[test]
