@@ -60,7 +60,7 @@ pub enum CandidateDesign {
     Lqr,
 }
 
-/// How the loop gains are designed for the sample period (issue 13).
+/// How the loop gains are designed for the sample period.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum GainDesign {
@@ -335,25 +335,58 @@ impl Design {
     /// least d + 1 (with the damping margin, `sampled_design::design_axis_delayed`).
     pub fn delay_margin_samples(&self, scan: usize) -> usize {
         let c = &self.config;
-        let v = &c.vehicle;
-        let (ts, d) = (c.sample_period, self.delay_samples);
-        let mut loops = vec![
-            (v.sigma_altitude(), self.altitude_delayed),
-            (v.sigma_yaw(), self.yaw_delayed),
-        ];
-        for j in 0..self.candidates.len() {
-            let sigma = v.sigma_per_alpha() * self.candidates.centre(j);
-            loops.push((sigma, *self.candidates.delayed(j)));
-        }
+        let (w, ts, d) = (c.vehicle.w, c.sample_period, self.delay_samples);
         let stable = |actual| {
-            loops
-                .iter()
-                .all(|(sigma, k)| stable_with_delay(*sigma, v.w, k, ts, d, actual))
+            self.loops()
+                .all(|(_, sigma, k)| stable_with_delay(sigma, w, k, ts, d, actual))
         };
         (1..=d + scan)
             .take_while(|&actual| stable(actual))
             .last()
             .unwrap_or(0)
+    }
+
+    /// Every loop the controller flies, as it is checked: the fixed loops, and each candidate
+    /// on the axis at its subset's centre; with its axis gain σ and its gain on the state
+    /// augmented with the commands in flight.
+    pub fn loops(&self) -> impl Iterator<Item = (LoopName, f64, &DelayedGain)> {
+        let v = &self.config.vehicle;
+        let fixed = [
+            (
+                LoopName::Altitude,
+                v.sigma_altitude(),
+                &self.altitude_delayed,
+            ),
+            (LoopName::Yaw, v.sigma_yaw(), &self.yaw_delayed),
+        ];
+        let candidates = (0..self.candidates.len()).map(move |j| {
+            let sigma = v.sigma_per_alpha() * self.candidates.centre(j);
+            (
+                LoopName::Candidate(j + 1),
+                sigma,
+                self.candidates.delayed(j),
+            )
+        });
+        fixed.into_iter().chain(candidates)
+    }
+}
+
+/// A loop of [`Design::loops`], as refusals name it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LoopName {
+    Altitude,
+    Yaw,
+    /// 1-based.
+    Candidate(usize),
+}
+
+impl fmt::Display for LoopName {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            LoopName::Altitude => f.write_str("altitude"),
+            LoopName::Yaw => f.write_str("yaw"),
+            LoopName::Candidate(j) => write!(f, "pitch/roll candidate {j}"),
+        }
     }
 }
 
@@ -670,20 +703,8 @@ impl ControllerConfig {
                 _ => Ok(()),
             }
         };
-        check(
-            "altitude".into(),
-            v.sigma_altitude(),
-            &design.altitude_delayed,
-        )?;
-        check("yaw".into(), v.sigma_yaw(), &design.yaw_delayed)?;
-        let candidates = &design.candidates;
-        for j in 0..candidates.len() {
-            let sigma = v.sigma_per_alpha() * candidates.centre(j);
-            check(
-                format!("pitch/roll candidate {}", j + 1),
-                sigma,
-                candidates.delayed(j),
-            )?;
+        for (name, sigma, k) in design.loops() {
+            check(name.to_string(), sigma, k)?;
         }
         Ok(())
     }
