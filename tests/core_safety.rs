@@ -1,4 +1,4 @@
-//! Issue 8 in the core (which the FMUs and the hardware adapter share): refused parameters,
+//! Bad input to the core (which the FMUs and the hardware adapter share): refused parameters,
 //! conditioned inputs, the bounded covariance, and `Controller::validate` / `Plant::validate`
 //! on restored (here: edited serialised) states.
 

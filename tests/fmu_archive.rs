@@ -1,4 +1,4 @@
-//! The packaged archives and what is inside them (checklist items 1-11, static part): zip
+//! The packaged archives and what is inside them (the archive's static structure): zip
 //! layout, deterministic packaging, the binary's exports and runtime dependencies, and the
 //! model description shipped in the archive.
 

@@ -308,7 +308,7 @@ fn plant_tiny_max_substep_does_not_hang_do_step() {
 
 #[test]
 fn plant_step_that_produces_non_finite_outputs_is_not_ok() {
-    // Beyond the declared ranges these are refused at fmi2SetReal (issue 8).
+    // Beyond the declared ranges these are refused at fmi2SetReal.
     for (name, v) in [("d_x", 1e30), ("w", 1e30)] {
         let i = Instance::new(plant());
         i.expect(i.set_real_named(name, v), ERROR, name);

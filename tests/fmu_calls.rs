@@ -1,5 +1,5 @@
-//! The FMI 2.0 calls of both packaged FMUs, driven as an importer drives them (checklist items
-//! 12-20): instantiation, logging, call sequence, value access, stepping, reset, FMU state.
+//! The FMI 2.0 calls of both packaged FMUs, driven as an importer drives them:
+//! instantiation, logging, call sequence, value access, stepping, reset, FMU state.
 
 mod fmu_support;
 

@@ -1,6 +1,6 @@
-//! Thousands of instantiate/free cycles leak no memory, file descriptors or threads
-//! (checklist item 22), and fmi2FreeInstance frees the FMU states the importer never freed
-//! (checklist item 29, issue 8 item 9). In their own test binary so that no other test's
+//! Thousands of instantiate/free cycles leak no memory, file descriptors or threads,
+//! and fmi2FreeInstance frees the FMU states the importer never freed (the FMU owns them).
+//! In their own test binary so that no other test's
 //! allocations or files disturb the process-wide measurements; they take turns.
 
 mod fmu_support;

@@ -1,5 +1,5 @@
-//! Several instances and both FMUs in one process, threads, and the resource location URI
-//! (checklist items 21, 23, 24). Leaks (item 22) are in fmu_leaks.rs, alone in their process.
+//! Several instances and both FMUs in one process, threads, and the resource location URI.
+//! Leaks are in fmu_leaks.rs, alone in their process.
 
 mod fmu_support;
 

@@ -1,5 +1,5 @@
-//! Issue 8 against the packaged FMUs: one regression test per numbered item (1-8, and of item
-//! 10 the all-or-nothing fmi2SetReal and the step that cannot advance time), and the one
+//! Hostile input against the packaged FMUs: one regression test per defect found (refused
+//! values, the all-or-nothing fmi2SetReal, the step that cannot advance time), and the one
 //! validation that exitInitializationMode, fmi2SetFMUstate and fmi2DeSerializeFMUstate share
 //! (tampered saved states).
 

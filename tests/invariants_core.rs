@@ -1,4 +1,4 @@
-//! Property test (b) of issue 8: the core's safety invariants (README, "Safety invariants")
+//! Property test of the core's safety invariants (README, "Safety invariants")
 //! hold for random accepted configurations and random finite inputs, extreme ones included
 //! (±1e308, ±f64::MAX, subnormals).
 //!

@@ -1,4 +1,4 @@
-//! Rate-aware design (issue 13 item 1): the controller runs at the rate state arrives.
+//! Rate-aware design: the controller runs at the rate state arrives.
 //! `design = "discrete"` flies the paper's square at 100 Hz to 1 kHz; `design = "paper"` is
 //! refused where its sampled loops fail, saying why. (That the refused loops really diverge is
 //! shown in src/closed_loop.rs, which can fly a design without its validation.)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The MAVLink half of the README's rate table (issue 13): the paper's 93 s square in lockstep
+# The MAVLink half of the README's rate table: the paper's 93 s square in lockstep
 # over MAVLink/UDP on loopback against mac-sim-vehicle, with the vehicle's state period = the
 # controller's sample_period (100, 250, 500, 1000 Hz), design = "discrete". Prints a Markdown
 # table of x-y RMS, z RMS, max tilt and saturation, read from each flight log's flying rows

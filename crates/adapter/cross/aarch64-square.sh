@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The companion-computer build (issue 13): cross-compiles mac-adapter for aarch64-unknown-linux-gnu
+# The companion-computer build: cross-compiles mac-adapter for aarch64-unknown-linux-gnu
 # (release), flies the paper's lockstep square with it under qemu-aarch64 against the x86_64
 # simulated vehicle over loopback, flies the same square with the x86_64 mac-adapter, and
 # compares the two flight logs column by column (all but the timing columns).

@@ -1,5 +1,5 @@
 //! The period at which fresh state arrives, measured from the vehicle's own timestamps before
-//! arming, and the check that refuses to control faster than that (issue 13). A controller
+//! arming, and the check that refuses to control faster than that. A controller
 //! stepped at Ts on state that is new only every k·Ts runs its estimator and integrators on
 //! held values and is designed for the wrong Ts: the in-process flights at 500 Hz state with
 //! the 2 kHz controller already limit-cycle.

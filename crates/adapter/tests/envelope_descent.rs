@@ -1,4 +1,4 @@
-//! Implausible states (issue 9 item 6) and the descent failsafe (item 8), against the plant in
+//! Implausible states and the descent failsafe, against the plant in
 //! this process in lockstep: a wrapper vehicle alters some samples and records the true state,
 //! so the touchdown speed is the plant's, not the adapter's view of it.
 

@@ -1,4 +1,4 @@
-//! The flight binary links no simulator (issue 10): mac-adapter's normal dependency tree holds
+//! The flight binary links no simulator: mac-adapter's normal dependency tree holds
 //! neither the simulated vehicle's crate nor, through its FMU plant, the FMI importer, zip,
 //! tempfile or the packager. The simulator reaches the adapter's tests only as a dev-dependency.
 

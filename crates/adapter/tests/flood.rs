@@ -1,4 +1,4 @@
-//! Issue 9 item 1 on loopback in real time: a 50k datagram/s garbage flood and 5k/s valid
+//! A hostile link on loopback in real time: a 50k datagram/s garbage flood and 5k/s valid
 //! heartbeats from a foreign port, for 1.5 s, while the adapter hovers against the simulated
 //! vehicle. Every datagram must be read (and counted as dropped), and the flight and the log
 //! must stay intact.

@@ -1,5 +1,5 @@
 //! The MAVLink vehicle against a raw UDP peer on loopback, one message at a time: draining past
-//! dropped datagrams (issue 9 item 1), accepting only the configured system/component (item 4),
+//! dropped datagrams, accepting only the configured system/component,
 //! timestamps that jump (item 5), GCS commands (disarm, kill, the operator's re-arm, unsupported
 //! ones) with their COMMAND_ACK (items 3 and 7) and the confirmation count of repeated commands
 //! (item 10).
@@ -310,7 +310,7 @@ fn expect_with_header(p: &mut Pair, want: impl Fn(&MavMessage) -> bool) -> (MavH
 
 #[test]
 fn the_adapter_speaks_as_the_vehicles_companion_computer() {
-    // Issue 13 item 6: the vehicle's system id (target_system = 1) with component 191
+    // A companion computer's identity: the vehicle's system id (target_system = 1) with component 191
     // (MAV_COMP_ID_ONBOARD_COMPUTER), not a GCS's system 255.
     let mut p = Pair::new();
     p.v.request_arm(true).unwrap();
@@ -340,7 +340,7 @@ fn arm_ack(result: MavResult) -> MavMessage {
 
 #[test]
 fn an_arm_ack_from_another_system_or_component_does_not_arm() {
-    // Issue 9 item 4: a camera (1, 100) or a relayed GCS (255, 190) answering our arm request.
+    // Acks from other ids: a camera (1, 100) or a relayed GCS (255, 190) answering our arm request.
     let mut p = Pair::new();
     p.v.request_arm(true).unwrap();
     p.send_as(1, 100, &arm_ack(MavResult::MAV_RESULT_ACCEPTED));
@@ -381,7 +381,7 @@ fn an_arm_denied_from_another_system_or_component_is_no_refusal() {
 
 #[test]
 fn a_gcs_arm_command_is_the_operators_rearm() {
-    // Issue 9 items 3 and 7: after a vehicle-side disarm only the operator re-arms; a GCS
+    // Re-arming: after a vehicle-side disarm only the operator re-arms; a GCS
     // COMMAND_LONG ARM_DISARM with param1 = 1 is that operator command.
     let mut p = Pair::new();
     p.send_as(

@@ -1,5 +1,5 @@
 //! The paper's 93 s square with state at 250 Hz over MAVLink/UDP, lockstep against
-//! mac-sim-vehicle: controller.sample_period = 0.004, design = "discrete" (issue 13).
+//! mac-sim-vehicle: controller.sample_period = 0.004, design = "discrete".
 //!
 //! Bound: the in-process loop flies this square at 250 Hz with 7.88 mm x-y RMS (README,
 //! "Rate-aware design", from `rate-table`). Lockstep over MAVLink is the same sampled loop (one

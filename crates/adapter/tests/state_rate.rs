@@ -1,4 +1,4 @@
-//! The adapter at the rate state arrives (issue 13): lockstep over MAVLink/UDP against
+//! The adapter at the rate state arrives: lockstep over MAVLink/UDP against
 //! mac-sim-vehicle sending state every 4 ms (250 Hz). With the default 2 kHz controller it
 //! refuses to arm, naming both rates and the fix; with the fix applied it flies. In real time,
 //! state slower than the staleness limit (50 Hz against 20 periods of 0.5 ms) never becomes

@@ -1,7 +1,7 @@
 //! The interface GUID: a name-based UUID (v5) of what an importer binds to.
 //!
 //! Anything that changes how an importer addresses the FMU changes the GUID;
-//! documentation (descriptions) and start values do not (checklist item 10).
+//! documentation (descriptions) and start values do not: they change no interface an importer binds to.
 
 use std::fmt::Write;
 

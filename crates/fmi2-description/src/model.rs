@@ -2,7 +2,7 @@
 //!
 //! Attributes carry quick-xml's `@` prefix; absent optional attributes are `None`
 //! so that validation can tell "absent" from "empty" (this matters for
-//! `dependencies`, see checklist item 8).
+//! `dependencies`, which an importer uses to order its calls).
 
 use serde::Deserialize;
 

@@ -70,7 +70,8 @@ pub const ENTER_INITIALIZATION_MODE: Call = call("fmi2EnterInitializationMode", 
 pub const EXIT_INITIALIZATION_MODE: Call = call("fmi2ExitInitializationMode", INIT);
 pub const TERMINATE: Call = call("fmi2Terminate", STEP);
 pub const RESET: Call = call("fmi2Reset", NOT_FATAL);
-/// Reads in `Instantiated` return start values (lenient; checklist item 18).
+/// Reads in `Instantiated` return start values (lenient: some importers read before they
+/// enter initialisation).
 pub const GET_REAL: Call = call("fmi2GetReal", NOT_FATAL);
 pub const GET_INTEGER: Call = call("fmi2GetInteger", NOT_FATAL);
 pub const GET_BOOLEAN: Call = call("fmi2GetBoolean", NOT_FATAL);

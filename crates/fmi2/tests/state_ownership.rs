@@ -1,5 +1,5 @@
 //! FMU states belong to their instance: fmi2FreeInstance frees those the importer never freed
-//! (FMI 2.0: it frees all memory the FMU allocated; issue 8 item 9). Own test binary: it counts
+//! (FMI 2.0: it frees all memory the FMU allocated). Own test binary: it counts
 //! the live heap bytes of the whole process, so it holds exactly one test.
 
 mod common;

@@ -1,4 +1,4 @@
-//! Packaging: the `.fmu` archive of every model in modelDescription/ (checklist items 1-2) and
+//! Packaging: the `.fmu` archive of every model in modelDescription/ (its layout and description, as FMI 2.0 lays them out) and
 //! the SSP of every system declared in packaging/systems/. Both are deterministic (sorted
 //! entries, fixed timestamps and permissions), so the same inputs give the same bytes.
 

@@ -1,5 +1,5 @@
 """mac-adapter against an independent pymavlink vehicle (peer.py) on 127.0.0.1: a clean flight,
-then the defects of issue 9 as a real link shows them. Each test is bounded in time."""
+then the defects a real link shows. Each test is bounded in time."""
 
 import multiprocessing
 import os
@@ -91,7 +91,7 @@ def test_flood_and_foreign_heartbeats_in_real_time(adapter):
     v, a = start(adapter, mode="realtime", extra="[safety]\narm_after_healthy_s = 0.05\nstale_after_periods = 400\n")
     q = multiprocessing.Queue()
     flood = multiprocessing.Process(target=_flood, args=(a.port, 1.5, q))
-    # State at the adapter's 2 kHz: slower state is refused at arming (issue 13).
+    # State at the adapter's 2 kHz: slower state is refused at arming.
     v.realtime(4.0, dt=5e-4, events={1.0: lambda v: flood.start()})
     garbage, foreign = q.get(timeout=10)
     flood.join(5)
