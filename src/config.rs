@@ -84,10 +84,26 @@ pub struct LoopWeights {
     pub r: f64,
 }
 
-/// Least-squares estimator settings (eqs. 22–23).
+/// Which estimator of α = 1/J the adaptive controller runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EstimatorMethod {
+    /// The paper's least squares with projection (eqs. 21–23). Sensor noise on the rate biases
+    /// it high (`crate::control::instrumental` says why).
+    #[default]
+    LeastSquares,
+    /// The same model and filters, with instruments from a noise-free shadow of the loop that
+    /// flies the reference: unbiased under sensor noise, as long as the reference does not
+    /// depend on the measurements.
+    InstrumentalVariable,
+}
+
+/// Estimator settings (eqs. 22–23).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct EstimatorConfig {
+    /// The estimator (the FMU's Integer `estimator`: 0 least squares, 1 instrumental variable).
+    pub method: EstimatorMethod,
     /// Pole λ of the stable filter 1/(s+λ).
     pub lambda: f64,
     /// Initial covariance p(0); must be large because μ is of order 1e-4.
@@ -107,6 +123,7 @@ pub struct EstimatorConfig {
 impl Default for EstimatorConfig {
     fn default() -> Self {
         EstimatorConfig {
+            method: EstimatorMethod::LeastSquares,
             lambda: 15.0,
             p0: 1e9,
             alpha_hat0: 25.0,
@@ -459,6 +476,7 @@ impl ControllerConfig {
             p_max: e.p_max,
             alpha_hat0: e.alpha_hat0,
             exact_sampling: self.design == GainDesign::Discrete,
+            method: e.method,
         };
         Ok(Design {
             config: self.clone(),

@@ -181,7 +181,7 @@ fn items4_and_5_validate_refuses_a_restored_controller_with_bad_fields_naming_th
         ),
         (
             Box::new(|t| {
-                let est = table(t, &["pitch_estimator"]);
+                let est = table(t, &["pitch_estimator", "LeastSquares"]);
                 est.insert("p".into(), f64::INFINITY.into());
             }),
             "pitch_estimator",

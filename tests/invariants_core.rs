@@ -12,7 +12,7 @@
 //! `INVARIANT_SEED=<seed> cargo test --test invariants_core`). packaging/fuzz_core.sh runs it
 //! for a given number of minutes.
 
-use mixing_adaptive::config::{CandidateDesign, GainDesign, ReferenceSource};
+use mixing_adaptive::config::{CandidateDesign, EstimatorMethod, GainDesign, ReferenceSource};
 use mixing_adaptive::limits;
 use mixing_adaptive::{Controller, ControllerConfig, Measurements, References};
 use proptest::prelude::*;
@@ -109,6 +109,10 @@ fn configuration() -> impl Strategy<Value = ControllerConfig> {
             3 => Just(None),
             1 => log_range(1e-5, 2e-2).prop_map(Some),
         ],
+        prop_oneof![
+            Just(EstimatorMethod::LeastSquares),
+            Just(EstimatorMethod::InstrumentalVariable)
+        ],
     );
     (vehicle, estimator, outer, modes).prop_map(|(v, e, o, m)| {
         let mut c = ControllerConfig::default();
@@ -138,6 +142,7 @@ fn configuration() -> impl Strategy<Value = ControllerConfig> {
             c.design = GainDesign::Discrete;
             c.sample_period = ts;
         }
+        c.estimator.method = m.7;
         c.pwm_min = m.5 .0;
         c.pwm_max = m.5 .1;
         c

@@ -6,14 +6,27 @@ use mixing_adaptive::{Controller, ControllerConfig, Measurements, Plant, PlantCo
 #[path = "support/counting_allocator.rs"]
 mod counting_allocator;
 use counting_allocator::allocations_in;
+use mixing_adaptive::config::EstimatorMethod;
 
 #[test]
 fn controller_and_plant_steps_do_not_allocate() {
-    let cfg = ControllerConfig {
-        reference: mixing_adaptive::config::ReferenceSource::PaperSquare,
-        ..Default::default()
-    };
-    let mut controller = Controller::new(&cfg).unwrap();
+    for method in [
+        EstimatorMethod::LeastSquares,
+        EstimatorMethod::InstrumentalVariable,
+    ] {
+        let mut cfg = ControllerConfig {
+            reference: mixing_adaptive::config::ReferenceSource::PaperSquare,
+            ..Default::default()
+        };
+        cfg.estimator.method = method;
+        steps_of(&cfg);
+    }
+    // The counter works: an allocation outside the step path is seen.
+    assert_eq!(allocations_in(|| drop(vec![1u8; 16])).0, 1);
+}
+
+fn steps_of(cfg: &ControllerConfig) {
+    let mut controller = Controller::new(cfg).unwrap();
     let mut plant_cfg = PlantConfig::default();
     plant_cfg.noise.seed = 3;
     plant_cfg.noise.position_std = 1e-3;
@@ -30,8 +43,6 @@ fn controller_and_plant_steps_do_not_allocate() {
     });
     assert_eq!(steps, 20_000);
     assert_eq!(allocations, 0, "{allocations} allocations in the step path");
-    // The counter works: an allocation outside the step path is seen.
-    assert_eq!(allocations_in(|| drop(vec![1u8; 16])).0, 1);
 }
 
 #[test]

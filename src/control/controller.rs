@@ -11,12 +11,13 @@
 //! conditions its inputs into the envelope of `crate::limits` first, which bounds every
 //! product; [`Controller::validate`] checks a restored controller against the same invariants.
 
+use super::axis_estimator::{AxisEstimator, EstimatorInputs};
 use super::axis_model::Gain;
 use super::delay::MAX_DELAY_SAMPLES;
-use super::estimator::LeastSquaresEstimator;
 use super::mixing::MAX_CANDIDATES;
 use super::outer_loop::attitude_references;
 use super::pwm::{mix, unmix};
+use super::reference_shadow::{ReferenceShadow, ShadowModel};
 use crate::config::{ConfigError, ControllerConfig, Design, ReferenceSource};
 use crate::limits::{self, Range};
 use crate::reference::References;
@@ -37,6 +38,22 @@ fn wrap_angle(a: f64) -> f64 {
         PI
     } else {
         w
+    }
+}
+
+/// The loop the reference shadow imitates: the fixed candidate's gain on the vehicle of its
+/// subset's centre (the design's own nominal loop).
+fn shadow_model(design: &Design) -> ShadowModel {
+    let c = &design.config;
+    let j = c.fixed_candidate - 1;
+    ShadowModel {
+        sigma: c.vehicle.sigma_per_alpha() * design.candidates.centre(j),
+        gain: *design.candidates.gain(j),
+        actuator_bandwidth: c.vehicle.w,
+        outer: c.outer,
+        g: c.vehicle.g,
+        sample_period: c.sample_period,
+        pwm_span: c.pwm_max - c.pwm_min,
     }
 }
 
@@ -61,8 +78,14 @@ pub struct Controller {
     /// them, a ring with the oldest, the one acting now, at `in_flight_head`).
     in_flight: [[f64; 4]; MAX_DELAY_SAMPLES],
     in_flight_head: usize,
-    pitch_estimator: LeastSquaresEstimator,
-    roll_estimator: LeastSquaresEstimator,
+    pitch_estimator: AxisEstimator,
+    roll_estimator: AxisEstimator,
+    /// The noise-free loop on the reference whose actuator gives the instrumental estimator
+    /// its instruments (stepped only for that estimator).
+    shadow: ReferenceShadow,
+    /// The conditioned measurement of the last sample: the instrumental estimator waits for a
+    /// fresh one (a master may hold one measurement over several samples).
+    last_measured: Option<Measurements>,
     output: ControllerOutput,
     /// The reference the last sample used (hosts report it without computing it again).
     reference_used: References,
@@ -133,8 +156,10 @@ impl Controller {
         let config = &design.config;
         let ts = config.sample_period;
         let mut c = Controller {
-            pitch_estimator: LeastSquaresEstimator::new(design.pitch_estimator, ts),
-            roll_estimator: LeastSquaresEstimator::new(design.roll_estimator, ts),
+            pitch_estimator: AxisEstimator::new(design.pitch_estimator, ts, config.vehicle.w),
+            roll_estimator: AxisEstimator::new(design.roll_estimator, ts, config.vehicle.w),
+            shadow: ReferenceShadow::new(&shadow_model(&design)),
+            last_measured: None,
             actuator_decay: (-config.vehicle.w * ts).exp(),
             in_flight: [[0.0; 4]; MAX_DELAY_SAMPLES],
             in_flight_head: 0,
@@ -171,8 +196,11 @@ impl Controller {
         };
         let preset = limits::INTEGRAL.condition(preset, 0.0);
         self.integral = [0.0, 0.0, preset, 0.0];
-        self.pitch_estimator = LeastSquaresEstimator::new(d.pitch_estimator, ts);
-        self.roll_estimator = LeastSquaresEstimator::new(d.roll_estimator, ts);
+        let w = d.config.vehicle.w;
+        self.pitch_estimator = AxisEstimator::new(d.pitch_estimator, ts, w);
+        self.roll_estimator = AxisEstimator::new(d.roll_estimator, ts, w);
+        self.last_measured = None;
+        self.shadow.reset();
         self.output = ControllerOutput {
             pwm: [hover; 4],
             u_z: hover,
@@ -260,8 +288,16 @@ impl Controller {
         let (v_theta, v_phi, v_z, v_psi) = unmix(&self.v_hat);
         let out = &mut self.output;
         if cfg.adaptive {
-            out.alpha_hat_pitch = self.pitch_estimator.update(m.theta_dot, v_theta);
-            out.alpha_hat_roll = self.roll_estimator.update(m.phi_dot, v_phi);
+            let fresh = match self.pitch_estimator.inputs() {
+                EstimatorInputs::CommandAndShadow => {
+                    let fresh = self.last_measured != Some(*m);
+                    self.last_measured = Some(*m);
+                    fresh
+                }
+                _ => true,
+            };
+            out.alpha_hat_pitch = self.pitch_estimator.update(m.theta_dot, v_theta, fresh);
+            out.alpha_hat_roll = self.roll_estimator.update(m.phi_dot, v_phi, fresh);
             if self.pitch_estimator.covariance_at_bound()
                 || self.roll_estimator.covariance_at_bound()
             {
@@ -324,16 +360,26 @@ impl Controller {
         };
         // The rotor model follows the acting (saturated) commands, exactly discretised.
         let a = self.actuator_decay;
-        if cfg.adaptive && d.pitch_estimator.exact_sampling {
-            // ∫v dt over the coming sample, v relaxing from v̂ to the held command u.
-            let relax = (1.0 - a) / cfg.vehicle.w;
-            let mut integral = [0.0; 4];
-            for ((i, v), u) in integral.iter_mut().zip(self.v_hat).zip(acting) {
-                *i = ts * u + relax * (v - u);
+        match self.pitch_estimator.inputs() {
+            _ if !cfg.adaptive => {}
+            EstimatorInputs::None => {}
+            EstimatorInputs::ActuatorIntegral => {
+                // ∫v dt over the coming sample, v relaxing from v̂ to the held command u.
+                let relax = (1.0 - a) / cfg.vehicle.w;
+                let mut integral = [0.0; 4];
+                for ((i, v), u) in integral.iter_mut().zip(self.v_hat).zip(acting) {
+                    *i = ts * u + relax * (v - u);
+                }
+                let (i_theta, i_phi, _, _) = unmix(&integral);
+                self.pitch_estimator.advance(i_theta);
+                self.roll_estimator.advance(i_phi);
             }
-            let (i_theta, i_phi, _, _) = unmix(&integral);
-            self.pitch_estimator.advance(i_theta);
-            self.roll_estimator.advance(i_phi);
+            EstimatorInputs::CommandAndShadow => {
+                let (s_theta, s_phi) = self.shadow.step(&r);
+                let (u_theta, u_phi, _, _) = unmix(&acting);
+                self.pitch_estimator.issue(u_theta, s_theta);
+                self.roll_estimator.issue(u_phi, s_phi);
+            }
         }
         for (v, u) in self.v_hat.iter_mut().zip(acting) {
             *v = a * *v + (1.0 - a) * u;
@@ -377,7 +423,7 @@ impl Controller {
     }
 
     /// The (pitch, roll) estimators.
-    pub fn estimators(&self) -> (&LeastSquaresEstimator, &LeastSquaresEstimator) {
+    pub fn estimators(&self) -> (&AxisEstimator, &AxisEstimator) {
         (&self.pitch_estimator, &self.roll_estimator)
     }
 
@@ -442,9 +488,21 @@ impl Controller {
                 &design.roll_estimator,
             ),
         ];
+        let shadow_bound = self.shadow.v_integral_bound();
         for (name, est, params) in estimators {
-            if let Err(what) = est.check(params, ts, limits::RATE.max, v_bound) {
+            if let Err(what) = est.check(params, ts, limits::RATE.max, v_bound, shadow_bound) {
                 return fail(name, what.to_string());
+            }
+        }
+        if *self.shadow.params() != *ReferenceShadow::new(&shadow_model(&design)).params() {
+            return fail("shadow", "parameters (differ from the design)".into());
+        }
+        if let Err(what) = self.shadow.check() {
+            return fail("shadow", what.to_string());
+        }
+        if let Some(m) = &self.last_measured {
+            if conditioned_measurements(m) != *m {
+                return fail("last_measured", "outside the signal envelope".into());
             }
         }
         self.validate_output(&pwm)?;

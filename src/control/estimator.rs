@@ -34,6 +34,8 @@ pub struct EstimatorParams {
     /// The parametric model of the sampled plant (see the module text), not the continuous
     /// filters on held inputs.
     pub exact_sampling: bool,
+    /// The estimator this axis runs (the instrumental one always samples exactly).
+    pub method: crate::config::EstimatorMethod,
 }
 
 /// State of one estimator; plain data so it can be copied into an FMU state.
@@ -74,16 +76,6 @@ impl LeastSquaresEstimator {
             pending_input: 0.0,
             alpha_hat: params.alpha_hat0,
             p: params.p0,
-        }
-    }
-
-    /// Restarts the filters with η̇ at rest-consistent values (z = 0 for a steady rate).
-    pub fn preset_rate(&mut self, eta_dot: f64) {
-        let rate = crate::limits::RATE.condition(eta_dot, 0.0);
-        if self.params.exact_sampling {
-            self.last_rate = rate;
-        } else {
-            self.zeta = rate / self.params.lambda;
         }
     }
 
@@ -220,6 +212,7 @@ mod tests {
             p_max: 1e12,
             alpha_hat0: 25.0,
             exact_sampling: false,
+            method: crate::config::EstimatorMethod::LeastSquares,
         }
     }
 
