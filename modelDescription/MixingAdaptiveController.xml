@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MixingAdaptiveController" guid="{fc235f4f-cd6f-5f8c-a9a2-8a92044a7cdc}"
+<fmiModelDescription fmiVersion="2.0" modelName="MixingAdaptiveController" guid="{6de7b6cf-b4a8-5b64-b785-f0412f60bdb2}"
   description="Mixing adaptive controller for the Quanser Qball-X4 quadrotor (Büyükkabasakal et al., ECC 2015): seven LQR candidate pitch/roll controllers blended by bump functions of a least-squares estimate of 1/J, fixed LQR altitude and yaw loops, an outer position loop, PWM outputs u1..u4 (eq. 5). Sample-and-hold on the grid startTime + k*sample_period: a communication step runs every sample inside it on the inputs held at its start. trajectory = 1 flies the paper's square."
   generationTool="mixing-adaptive (written by crates/fmi2-description from the declarations of the FMU crate; do not edit)"
   variableNamingConvention="flat" numberOfEventIndicators="0">
@@ -461,6 +461,9 @@
     </ScalarVariable>
     <!-- 145 --><ScalarVariable name="command_delay" valueReference="145" description="time from the measurement a command answers to the command acting on the plant (link, flight stack, ESCs); every loop is designed for it in whole samples, rounded up (0: none)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="1" unit="s" start="0.0"/>
+    </ScalarVariable>
+    <!-- 146 --><ScalarVariable name="estimator" valueReference="146" description="0: the paper's least squares (eqs. 21-23); 1: instrumental variables, unbiased under sensor noise (instruments from a noise-free model loop on the reference, which must not depend on the measurements)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -2,7 +2,9 @@
 //! `modelDescription/MixingAdaptiveController.xml` is written from these declarations
 //! (`fmi2-description`, checked by the test `committed_model_description_is_current`).
 
-use mixing_adaptive::config::{CandidateDesign, CommandDelay, GainDesign, ReferenceSource};
+use mixing_adaptive::config::{
+    CandidateDesign, CommandDelay, EstimatorMethod, GainDesign, ReferenceSource,
+};
 use mixing_adaptive::limits::*;
 
 use super::ControllerFmu;
@@ -559,4 +561,17 @@ fmi2::declare! {
             }
         }
         set |v| { s.config.command_delay = CommandDelay::Seconds(v) };
+    /// 0: the paper's least squares (eqs. 21-23); 1: instrumental variables, unbiased under
+    /// sensor noise (instruments from a noise-free model loop on the reference, which must not
+    /// depend on the measurements)
+    VR_ESTIMATOR = 146 "estimator": Integer parameter fixed in(0..=1)
+        field("estimator.method")
+        via get { (s.config.estimator.method == EstimatorMethod::InstrumentalVariable) as i32 }
+        set |v| {
+            s.config.estimator.method = if v == 0 {
+                EstimatorMethod::LeastSquares
+            } else {
+                EstimatorMethod::InstrumentalVariable
+            }
+        };
 }
