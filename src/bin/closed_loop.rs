@@ -27,7 +27,8 @@ fn parse_number(flag: &str, value: Option<String>) -> Result<f64, String> {
         .map_err(|_| format!("{flag}: '{v}' is not a number"))
 }
 
-fn parse_args() -> Result<Options, String> {
+/// The options, or `None` when the user asked for the usage text.
+fn parse_args() -> Result<Option<Options>, String> {
     let mut args = std::env::args().skip(1);
     let mut config = ClosedLoopConfig::default();
     let mut out = "out/closed_loop.csv".to_string();
@@ -67,13 +68,7 @@ fn parse_args() -> Result<Options, String> {
                 c.controller.reference = ReferenceSource::PaperSquare
             })),
             "--out" => out = args.next().ok_or("--out needs a file")?,
-            "-h" | "--help" => {
-                return Err(
-                    "usage: closed-loop [--config FILE.toml] [--jx V] [--jy V] [--fixed N] \
-                     [--step H] [--builtin-reference] [--out FILE.csv]"
-                        .into(),
-                )
-            }
+            "-h" | "--help" => return Ok(None),
             other => return Err(format!("unknown option '{other}' (see --help)")),
         }
     }
@@ -81,8 +76,24 @@ fn parse_args() -> Result<Options, String> {
     for edit in edits {
         edit(&mut config);
     }
-    Ok(Options { config, out })
+    Ok(Some(Options { config, out }))
 }
+
+const USAGE: &str = "\
+Usage: closed-loop [--config FILE.toml] [--jx V] [--jy V] [--fixed N] [--step H]
+                   [--builtin-reference] [--out FILE.csv]
+
+Flies the paper's experiment in one process (control core and plant, no FMI) and writes one CSV
+row per communication step.
+
+  --config FILE.toml   a closed-loop configuration ([controller], [plant], communication_step,
+                       duration, command_delay_steps); defaults otherwise
+  --jx V, --jy V       the plant's true pitch and roll inertia (kg m^2)
+  --fixed N            fly fixed candidate N instead of the adaptive controller
+  --step H             communication step in s (default: the controller's sample period)
+  --builtin-reference  the controller flies its own square (as the FMU's trajectory = 1)
+  --out FILE.csv       where to write (default: out/closed_loop.csv)
+  -h, --help           this text";
 
 fn write_row(w: &mut impl Write, r: &Record) -> std::io::Result<()> {
     let m = r.measured.to_array();
@@ -118,7 +129,11 @@ fn write_row(w: &mut impl Write, r: &Record) -> std::io::Result<()> {
 
 fn main() -> ExitCode {
     let opts = match parse_args() {
-        Ok(o) => o,
+        Ok(Some(o)) => o,
+        Ok(None) => {
+            println!("{USAGE}");
+            return ExitCode::SUCCESS;
+        }
         Err(e) => {
             eprintln!("closed-loop: {e}");
             return ExitCode::from(2);

@@ -35,7 +35,18 @@ const DELAY_ROWS: [(f64, GainDesign, f64); 8] = [
 /// How far past the design delay the scan looks, in samples.
 const SCAN_PAST_DESIGN: usize = 12;
 
-fn parse_args() -> Result<(Option<f64>, bool), String> {
+const USAGE: &str = "\
+Usage: rate-table [--duration SECONDS] [--delay-only]
+
+Flies the paper's square in process at each state rate and gain design, and prints the Markdown
+tables of the rate-aware and delay-aware designs.
+
+  --duration SECONDS  length of each flight (default: the square's 93 s)
+  --delay-only        only the table of flights with command delay
+  -h, --help          this text";
+
+/// (duration, delay only), or `None` when the user asked for the usage text.
+fn parse_args() -> Result<Option<(Option<f64>, bool)>, String> {
     let mut args = std::env::args().skip(1);
     let mut duration = None;
     let mut delay_only = false;
@@ -52,13 +63,11 @@ fn parse_args() -> Result<(Option<f64>, bool), String> {
                 duration = Some(d);
             }
             "--delay-only" => delay_only = true,
-            "-h" | "--help" => {
-                return Err("usage: rate-table [--duration SECONDS] [--delay-only]".into())
-            }
+            "-h" | "--help" => return Ok(None),
             other => return Err(format!("unknown option '{other}' (see --help)")),
         }
     }
-    Ok((duration, delay_only))
+    Ok(Some((duration, delay_only)))
 }
 
 const HEADER: &str = "| state rate | design | x-y RMS (mm) | z RMS (mm) | max tilt (deg) | saturated | 1/J estimate at the end, pitch / roll (error) |\n|---:|---|---:|---:|---:|---:|---:|";
@@ -84,7 +93,11 @@ fn row(cfg: &ClosedLoopConfig, rate: f64, name: &str) -> Result<String, String> 
 
 fn main() -> ExitCode {
     let (duration, delay_only) = match parse_args() {
-        Ok(d) => d,
+        Ok(Some(d)) => d,
+        Ok(None) => {
+            println!("{USAGE}");
+            return ExitCode::SUCCESS;
+        }
         Err(e) => {
             eprintln!("rate-table: {e}");
             return ExitCode::from(2);
