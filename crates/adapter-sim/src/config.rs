@@ -3,7 +3,7 @@
 
 use mac_adapter::config::{err, non_negative, parse_toml, positive, prefixed, MeasurementSource};
 pub use mac_adapter::config::{
-    AdapterConfigError, Clocking, HoldUntilArmed, PlantBackendKind, SerialConfig, SimPhysics,
+    Clocking, FieldError, HoldUntilArmed, PlantBackendKind, SerialConfig, SimPhysics,
 };
 use mac_adapter::frames::GeoOrigin;
 use mac_adapter::motors::MotorConfig;
@@ -96,13 +96,13 @@ impl Default for SimServerConfig {
 }
 
 impl SimServerConfig {
-    pub fn from_toml(text: &str) -> Result<Self, AdapterConfigError> {
+    pub fn from_toml(text: &str) -> Result<Self, FieldError> {
         let c: SimServerConfig = parse_toml(text)?;
         c.validate()?;
         Ok(c)
     }
 
-    pub fn validate(&self) -> Result<(), AdapterConfigError> {
+    pub fn validate(&self) -> Result<(), FieldError> {
         positive("sample_period", self.sample_period)?;
         positive("idle_timeout_s", self.idle_timeout_s)?;
         positive("resend_after_s", self.resend_after_s)?;

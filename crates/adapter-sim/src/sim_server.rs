@@ -2,7 +2,7 @@
 //! then wait for the command that answers it) or real time (fixed rate, latest command held),
 //! through [`Faults`]. The peer is learned from its first datagram.
 
-use crate::config::{AdapterConfigError, Clocking, SimMessage, SimServerConfig};
+use crate::config::{Clocking, FieldError, SimMessage, SimServerConfig};
 use crate::faults::{FaultCounters, Faults};
 use crate::sim_vehicle::SimCore;
 use mac_adapter::clock::{now_ns, sleep_until};
@@ -65,19 +65,19 @@ pub struct SimServer {
 
 impl SimServer {
     /// Binds `cfg.bind` (UDP) or opens `cfg.serial`.
-    pub fn new(cfg: &SimServerConfig) -> Result<Self, AdapterConfigError> {
+    pub fn new(cfg: &SimServerConfig) -> Result<Self, FieldError> {
         cfg.validate()?;
         let (sys, comp) = (cfg.system_id, cfg.component_id);
         let sock = match &cfg.serial {
             None => MavSocket::bind(cfg.bind, None, sys, comp)
                 .map(Transport::Udp)
-                .map_err(|e| AdapterConfigError {
+                .map_err(|e| FieldError {
                     field: "bind".into(),
                     message: format!("{}: {e}", cfg.bind),
                 })?,
             Some(s) => SerialLink::open(&s.device, s.baud, sys, comp)
                 .map(Transport::Serial)
-                .map_err(|e| AdapterConfigError {
+                .map_err(|e| FieldError {
                     field: "serial.device".into(),
                     message: format!("{}: {e}", s.device),
                 })?,
@@ -86,13 +86,12 @@ impl SimServer {
     }
 
     /// Serves over a link that is already open (e.g. one end of a pseudo-terminal pair).
-    pub fn over(cfg: &SimServerConfig, sock: Transport) -> Result<Self, AdapterConfigError> {
+    pub fn over(cfg: &SimServerConfig, sock: Transport) -> Result<Self, FieldError> {
         cfg.validate()?;
-        let core =
-            SimCore::new(&cfg.physics, cfg.sample_period).map_err(|e| AdapterConfigError {
-                field: format!("physics.{}", e.field),
-                message: e.message,
-            })?;
+        let core = SimCore::new(&cfg.physics, cfg.sample_period).map_err(|e| FieldError {
+            field: format!("physics.{}", e.field),
+            message: e.message,
+        })?;
         Ok(SimServer {
             faults: Faults::new(&cfg.faults),
             cfg: cfg.clone(),

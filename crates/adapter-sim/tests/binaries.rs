@@ -1,12 +1,9 @@
 //! The mac-sim-vehicle binary serves a lockstep flight to the adapter and stops by itself when
 //! the adapter goes silent.
 
-#[path = "../../adapter/tests/common/mod.rs"]
-mod common;
-
-use common::*;
 use mac_adapter::config::Clocking;
 use mac_adapter::mavlink_vehicle::MavlinkVehicle;
+use mac_test_support::adapter::*;
 use std::io::{BufRead, BufReader, Read};
 use std::process::{Command, Stdio};
 use std::sync::atomic::AtomicBool;
@@ -38,7 +35,7 @@ fn sim_vehicle_binary_flies_lockstep_and_exits_when_idle() {
 
     let mut cfg = adapter_config(Clocking::Lockstep, &dir.join("log.csv"));
     cfg.vehicle.mavlink.remote = addr;
-    cfg.clock.flight_s = Some(2.0);
+    cfg.loop_timing.flight_s = Some(2.0);
     let r = mac_adapter::run(
         &cfg,
         MavlinkVehicle::new(&cfg.vehicle.mavlink),

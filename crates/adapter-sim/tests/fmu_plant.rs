@@ -3,11 +3,8 @@
 //! binary validated in co-simulation is the one the adapter is tested against. Without dist/,
 //! the test builds and packages the FMU itself.
 
-#[path = "../../adapter/tests/common/mod.rs"]
-mod common;
-
-use common::*;
 use mac_adapter::config::{Clocking, PlantBackendKind};
+use mac_test_support::adapter::*;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
@@ -95,7 +92,7 @@ fn flight_log(backend: PlantBackendKind, name: &str) -> (Log, u64) {
     let dir = temp_dir(name);
     let log = dir.join("flight.csv");
     let mut cfg = adapter_config(Clocking::Lockstep, &log);
-    cfg.clock.flight_s = Some(12.0); // hover, then the whole first leg of the square
+    cfg.loop_timing.flight_s = Some(12.0); // hover, then the whole first leg of the square
     let mut sim = sim_config(Clocking::Lockstep);
     sim.physics.plant_backend = backend;
     sim.physics.plant_fmu = Some(plant_fmu());

@@ -8,7 +8,7 @@
 //! operator sees why nothing happened, and the answer tells a stranger nothing that our
 //! heartbeat does not.
 
-use crate::config::{err, AdapterConfigError};
+use crate::config::{err, FieldError};
 use crate::signing::Auth;
 use serde::{Deserialize, Serialize};
 
@@ -46,7 +46,7 @@ impl Default for AuthorityConfig {
 }
 
 impl AuthorityConfig {
-    pub fn validate(&self, prefix: &str) -> Result<(), AdapterConfigError> {
+    pub fn validate(&self, prefix: &str) -> Result<(), FieldError> {
         for (i, o) in self.operators.iter().enumerate() {
             // 0 is MAVLink's broadcast id: no sender has it.
             if o.system == 0 || o.component == 0 {

@@ -4,7 +4,7 @@
 //! (8N1), must fit within `vehicle.serial.max_load` of the baud rate. It refuses, with the
 //! numbers, rather than warns: a line that cannot carry the stream delivers stale state.
 
-use crate::config::{AdapterConfig, AdapterConfigError, MeasurementSource};
+use crate::config::{AdapterConfig, FieldError, MeasurementSource};
 use mavlink::dialects::common::{
     HEARTBEAT_DATA, HIL_ACTUATOR_CONTROLS_DATA, HIL_STATE_QUATERNION_DATA, ODOMETRY_DATA,
 };
@@ -89,7 +89,7 @@ pub fn streams(cfg: &AdapterConfig) -> ([Stream; 2], [Stream; 2]) {
 
 /// Refuses a serial configuration whose traffic does not fit, naming the direction, the
 /// streams, the load and what would fit.
-pub fn check(cfg: &AdapterConfig) -> Result<(), AdapterConfigError> {
+pub fn check(cfg: &AdapterConfig) -> Result<(), FieldError> {
     let baud = cfg.vehicle.serial.baud as f64;
     let max_load = cfg.vehicle.serial.max_load;
     let (inbound, outbound) = streams(cfg);
@@ -104,7 +104,7 @@ pub fn check(cfg: &AdapterConfig) -> Result<(), AdapterConfigError> {
             let room = max_load * baud - other.bits_per_s();
             let max_rate = (room / (main.frame_bytes as f64 * BITS_PER_BYTE)).floor();
             let min_baud = (bits / max_load).ceil();
-            return Err(AdapterConfigError {
+            return Err(FieldError {
                 field: "vehicle.serial.baud".into(),
                 message: format!(
                     "{baud} baud cannot carry {direction}: {} {} B at {} Hz + {} {} B at {} Hz \

@@ -1,11 +1,11 @@
 //! The command line the binaries share (`BINARY CONFIG.toml [--OPTION VALUE]`), and the body of
 //! mac-adapter's main, which mac-adapter-inprocess reuses with its own choice of vehicle.
 
-use crate::config::{AdapterConfig, AdapterConfigError, VehicleKind};
+use crate::config::{AdapterConfig, FieldError, ValidConfig, VehicleKind};
+use crate::flight_loop::{AdapterError, StopReason};
 use crate::mavlink_vehicle::MavlinkVehicle;
-use crate::rt_loop::{AdapterError, StopReason};
 use crate::vehicle::Vehicle;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
@@ -42,7 +42,7 @@ pub fn parse(usage: &str, option_flag: &str) -> Result<Args, ExitCode> {
 }
 
 /// A vehicle chosen by the file's `vehicle.kind`, or why this binary cannot fly that kind.
-pub type BuiltVehicle = Result<Box<dyn Vehicle>, AdapterConfigError>;
+pub type BuiltVehicle = Result<Box<dyn Vehicle>, FieldError>;
 
 /// The vehicles of the flight binary: the ones on a real link.
 pub fn flight_vehicle(cfg: &AdapterConfig) -> BuiltVehicle {
@@ -54,7 +54,7 @@ pub fn flight_vehicle(cfg: &AdapterConfig) -> BuiltVehicle {
             MavlinkVehicle::serial(&cfg.vehicle.mavlink, &cfg.vehicle.serial)
                 .with_motors(&cfg.vehicle.motors),
         )),
-        VehicleKind::Simulation => Err(AdapterConfigError {
+        VehicleKind::Simulation => Err(FieldError {
             field: "vehicle.kind".into(),
             message: "\"simulation\" is not built into the flight binary: run the file with \
                       mac-adapter-inprocess (crate mac-adapter-sim)"
@@ -63,33 +63,58 @@ pub fn flight_vehicle(cfg: &AdapterConfig) -> BuiltVehicle {
     }
 }
 
+/// The usage of a flight binary (mac-adapter, mac-adapter-inprocess, mac-px4): its file
+/// holds `what`.
+pub fn flight_usage(name: &str, what: &str) -> String {
+    format!(
+        "Usage: {name} CONFIG.toml [--log PATH]\n\
+         Flies the mixing adaptive controller against {what}.\n\
+         \n  --log PATH   write the flight log to PATH (instead of log.path)\
+         \n  -h, --help   print this help and exit\n\
+         \nSIGINT/SIGTERM stop through the shutdown; SIGUSR1 re-arms after a disarm.\
+         \nExit status: 0 done, 1 stopped by an error (after the shutdown), 2 configuration error."
+    )
+}
+
 /// `NAME CONFIG.toml [--log PATH]`: runs the loop until SIGINT/SIGTERM, the configured flight
 /// time or the run limit and prints the report. SIGUSR1 is the operator's re-arm. Exit status:
 /// 0 done, 1 stopped by an error (after the shutdown), 2 configuration error.
 pub fn adapter_main(name: &str, build: impl FnOnce(&AdapterConfig) -> BuiltVehicle) -> ExitCode {
-    let usage = format!("usage: {name} CONFIG.toml [--log PATH]");
+    let usage = flight_usage(name, "the vehicle CONFIG.toml names in [vehicle]");
     let args = match parse(&usage, "--log") {
         Ok(a) => a,
         Err(code) => return code,
     };
     let path = args.config;
-    let mut cfg = match AdapterConfig::from_file(&path) {
+    let valid = match AdapterConfig::from_file(&path) {
         Ok(c) => c,
         Err(e) => {
             eprintln!("{name}: {}: {e}", path.display());
             return ExitCode::from(2);
         }
     };
-    if let Some(log) = args.option {
-        cfg.log.path = Some(PathBuf::from(log));
-    }
-    let vehicle = match build(&cfg) {
+    let vehicle = match build(valid.config()) {
         Ok(v) => v,
         Err(e) => {
             eprintln!("{name}: {}: {e}", path.display());
             return ExitCode::from(2);
         }
     };
+    fly(name, &path, valid, args.option, vehicle)
+}
+
+/// Flies `vehicle` with `valid` (the log at `log` if given), with the signal handlers
+/// installed, and prints the report; the exit status as [`adapter_main`] documents it.
+pub fn fly(
+    name: &str,
+    path: &Path,
+    mut valid: ValidConfig,
+    log: Option<String>,
+    vehicle: impl Vehicle,
+) -> ExitCode {
+    if let Some(log) = log {
+        valid.log_to(PathBuf::from(log));
+    }
     // Signals only set a flag; the loop sends zero PWM before anything else on its way out.
     let stop = Arc::new(AtomicBool::new(false));
     let rearm = Arc::new(AtomicBool::new(false));
@@ -104,7 +129,7 @@ pub fn adapter_main(name: &str, build: impl FnOnce(&AdapterConfig) -> BuiltVehic
         Some(s) => eprintln!("{name}: real time: {s}"),
         None => eprintln!("{name}: lockstep (no real-time scheduling needed)"),
     };
-    match crate::rt_loop::run_with(&cfg, vehicle, &stop, &rearm, ready) {
+    match crate::flight_loop::run_valid(valid, vehicle, &stop, &rearm, ready) {
         Ok(report) => {
             println!("{report}");
             if let StopReason::Error(e) = &report.stopped_by {

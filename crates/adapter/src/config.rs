@@ -16,34 +16,41 @@ use std::path::{Path, PathBuf};
 
 /// A configuration problem, naming the field by its dotted path.
 #[derive(Debug, Clone, PartialEq)]
-pub struct AdapterConfigError {
+pub struct FieldError {
     pub field: String,
     pub message: String,
 }
 
-impl fmt::Display for AdapterConfigError {
+impl fmt::Display for FieldError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{}: {}", self.field, self.message)
     }
 }
 
-impl std::error::Error for AdapterConfigError {}
+impl std::error::Error for FieldError {}
 
-pub fn err<T>(field: &str, message: impl Into<String>) -> Result<T, AdapterConfigError> {
-    Err(AdapterConfigError {
-        field: field.into(),
-        message: message.into(),
-    })
+impl FieldError {
+    pub fn new(field: &str, message: impl Into<String>) -> Self {
+        FieldError {
+            field: field.into(),
+            message: message.into(),
+        }
+    }
 }
 
-pub fn prefixed(prefix: &str, e: ConfigError) -> AdapterConfigError {
-    AdapterConfigError {
+/// `Err` naming `field`: the one way the configuration's checks fail.
+pub fn err<T>(field: &str, message: impl Into<String>) -> Result<T, FieldError> {
+    Err(FieldError::new(field, message))
+}
+
+pub fn prefixed(prefix: &str, e: ConfigError) -> FieldError {
+    FieldError {
         field: format!("{prefix}.{}", e.field),
         message: e.message,
     }
 }
 
-pub fn positive(field: &str, v: f64) -> Result<(), AdapterConfigError> {
+pub fn positive(field: &str, v: f64) -> Result<(), FieldError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
@@ -51,7 +58,7 @@ pub fn positive(field: &str, v: f64) -> Result<(), AdapterConfigError> {
     }
 }
 
-pub fn non_negative(field: &str, v: f64) -> Result<(), AdapterConfigError> {
+pub fn non_negative(field: &str, v: f64) -> Result<(), FieldError> {
     if v.is_finite() && v >= 0.0 {
         Ok(())
     } else {
@@ -96,6 +103,30 @@ impl Default for LoopConfig {
     }
 }
 
+impl LoopConfig {
+    fn validate(&self, ts: f64) -> Result<(), FieldError> {
+        if let Some(rate) = self.rate_hz {
+            positive("loop.rate_hz", rate)?;
+            if (rate * ts - 1.0).abs() > 1e-9 {
+                return err(
+                    "loop.rate_hz",
+                    format!(
+                        "{rate} Hz does not match controller.sample_period = {ts} s ({} Hz)",
+                        1.0 / ts
+                    ),
+                );
+            }
+        }
+        if let Some(d) = self.flight_s {
+            positive("loop.flight_s", d)?;
+        }
+        if let Some(d) = self.max_run_s {
+            positive("loop.max_run_s", d)?;
+        }
+        positive("loop.lockstep_timeout_s", self.lockstep_timeout_s)
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct RealtimeConfig {
@@ -114,6 +145,18 @@ impl Default for RealtimeConfig {
             lock_memory: true,
             cpu: None,
         }
+    }
+}
+
+impl RealtimeConfig {
+    fn validate(&self) -> Result<(), FieldError> {
+        if !(0..=99).contains(&self.fifo_priority) {
+            return err(
+                "realtime.fifo_priority",
+                "must be in 0..=99 (0 = do not ask)",
+            );
+        }
+        Ok(())
     }
 }
 
@@ -180,6 +223,44 @@ impl Default for SafetyConfig {
     }
 }
 
+impl SafetyConfig {
+    /// `controller`: the open-loop descent's PWM is a fraction of its hover PWM.
+    fn validate(&self, controller: &ControllerConfig) -> Result<(), FieldError> {
+        non_negative("safety.arm_after_healthy_s", self.arm_after_healthy_s)?;
+        if self.stale_after_periods == 0 {
+            return err("safety.stale_after_periods", "must be ≥ 1");
+        }
+        let fraction = self.descend_pwm_fraction;
+        non_negative("safety.descend_pwm_fraction", fraction)?;
+        if fraction * controller.vehicle.hover_pwm() > controller.pwm_max {
+            return err(
+                "safety.descend_pwm_fraction",
+                format!("{fraction} × hover PWM exceeds pwm_max"),
+            );
+        }
+        if fraction >= 1.0 {
+            return err(
+                "safety.descend_pwm_fraction",
+                format!("{fraction} must be < 1 (below hover, or it would not descend)"),
+            );
+        }
+        positive("safety.descend_rate_mps", self.descend_rate_mps)?;
+        if !self.ground_z.is_finite() {
+            return err("safety.ground_z", "must be finite");
+        }
+        non_negative("safety.landed_height_m", self.landed_height_m)?;
+        non_negative(
+            "safety.recover_after_healthy_s",
+            self.recover_after_healthy_s,
+        )?;
+        positive("safety.arm_retry_s", self.arm_retry_s)?;
+        if self.arm_max_attempts == 0 {
+            return err("safety.arm_max_attempts", "must be ≥ 1");
+        }
+        Ok(())
+    }
+}
+
 /// The flight envelope: a sample outside it never reaches the controller, and in flight it
 /// starts the failsafe (a tilt beyond `max_tilt_rad` cuts the motors: equal thrust would drive
 /// a tipped-over vehicle into the ground).
@@ -210,6 +291,23 @@ impl Default for EnvelopeConfig {
             max_speed_mps: 5.0,
             max_rate_rad_s: 8.0,
         }
+    }
+}
+
+impl EnvelopeConfig {
+    fn validate(&self) -> Result<(), FieldError> {
+        for (name, [lo, hi]) in [
+            ("envelope.x", self.x),
+            ("envelope.y", self.y),
+            ("envelope.z", self.z),
+        ] {
+            if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+                return err(name, format!("[{lo}, {hi}] must be finite with min < max"));
+            }
+        }
+        positive("envelope.max_tilt_rad", self.max_tilt_rad)?;
+        positive("envelope.max_speed_mps", self.max_speed_mps)?;
+        positive("envelope.max_rate_rad_s", self.max_rate_rad_s)
     }
 }
 
@@ -245,6 +343,21 @@ impl Default for LogConfig {
     }
 }
 
+impl LogConfig {
+    fn validate(&self) -> Result<(), FieldError> {
+        if !(2..=MAX_QUEUE_CAPACITY).contains(&self.queue_capacity) {
+            return err(
+                "log.queue_capacity",
+                format!(
+                    "{} must be in 2..={MAX_QUEUE_CAPACITY} (records of ≈ 0.5 kB each)",
+                    self.queue_capacity
+                ),
+            );
+        }
+        positive("log.flush_interval_s", self.flush_interval_s)
+    }
+}
+
 /// The link's round trip, measured before arming and watched in flight (`crate::link_delay`).
 /// With `controller.command_delay = "auto"` (the default in a file) the controller is designed
 /// for what it measures.
@@ -276,7 +389,7 @@ impl Default for DelayConfig {
 }
 
 impl DelayConfig {
-    fn validate(&self, ts: f64) -> Result<(), AdapterConfigError> {
+    fn validate(&self, ts: f64) -> Result<(), FieldError> {
         if !(0.0..=1.0).contains(&self.actuation_s) {
             return err(
                 "delay.actuation_s",
@@ -366,6 +479,21 @@ impl Default for SerialConfig {
     }
 }
 
+impl SerialConfig {
+    fn validate(&self) -> Result<(), FieldError> {
+        if self.baud == 0 {
+            return err("vehicle.serial.baud", "must be > 0");
+        }
+        if !(self.max_load > 0.0 && self.max_load <= 1.0) {
+            return err(
+                "vehicle.serial.max_load",
+                format!("{} must be in (0, 1]", self.max_load),
+            );
+        }
+        Ok(())
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum MeasurementSource {
@@ -440,6 +568,28 @@ impl Default for MavlinkConfig {
     }
 }
 
+impl MavlinkConfig {
+    fn validate(&self) -> Result<(), FieldError> {
+        positive(
+            "vehicle.mavlink.heartbeat_period_s",
+            self.heartbeat_period_s,
+        )?;
+        if self.drain_max_datagrams == 0 {
+            return err("vehicle.mavlink.drain_max_datagrams", "must be ≥ 1");
+        }
+        positive("vehicle.mavlink.drain_max_s", self.drain_max_s)?;
+        positive("vehicle.mavlink.max_time_jump_s", self.max_time_jump_s)?;
+        if self.rebase_after_samples == 0 {
+            return err("vehicle.mavlink.rebase_after_samples", "must be ≥ 1");
+        }
+        self.authority.validate("vehicle.mavlink.authority")?;
+        if let Some(s) = &self.signing {
+            s.validate("vehicle.mavlink.signing")?;
+        }
+        Ok(())
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PlantBackendKind {
@@ -485,6 +635,22 @@ pub struct VehicleConfig {
     pub simulation: SimPhysics,
 }
 
+impl VehicleConfig {
+    fn validate(&self) -> Result<(), FieldError> {
+        self.mavlink.validate()?;
+        self.motors.validate("vehicle.motors")?;
+        match self.kind {
+            VehicleKind::Serial => self.serial.validate()?,
+            VehicleKind::Simulation => {
+                Plant::new(&self.simulation.plant)
+                    .map_err(|e| prefixed("vehicle.simulation.plant", e))?;
+            }
+            VehicleKind::Mavlink => {}
+        }
+        Ok(())
+    }
+}
+
 /// The adapter's whole file.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -492,7 +658,7 @@ pub struct AdapterConfig {
     pub controller: ControllerConfig,
     pub vehicle: VehicleConfig,
     #[serde(rename = "loop")]
-    pub clock: LoopConfig,
+    pub loop_timing: LoopConfig,
     pub realtime: RealtimeConfig,
     pub safety: SafetyConfig,
     pub envelope: EnvelopeConfig,
@@ -519,7 +685,7 @@ fn line_column(text: &str, offset: usize) -> (usize, usize) {
 }
 
 /// Parses TOML, naming the dotted path of the offending key and its line:column on failure.
-pub fn parse_toml<T: DeserializeOwned>(text: &str) -> Result<T, AdapterConfigError> {
+pub fn parse_toml<T: DeserializeOwned>(text: &str) -> Result<T, FieldError> {
     let de = toml::Deserializer::new(text);
     serde_path_to_error::deserialize(de).map_err(|e| {
         let path = e.path().to_string();
@@ -529,21 +695,21 @@ pub fn parse_toml<T: DeserializeOwned>(text: &str) -> Result<T, AdapterConfigErr
             Some((l, c)) => format!("line {l}, column {c}: {}", inner.message()),
             None => inner.message().to_string(),
         };
-        AdapterConfigError {
+        FieldError {
             field: if path == "." { "(file)".into() } else { path },
             message,
         }
     })
 }
 
-fn read_text(path: &Path) -> Result<String, AdapterConfigError> {
-    std::fs::read_to_string(path).map_err(|e| AdapterConfigError {
+fn read_text(path: &Path) -> Result<String, FieldError> {
+    std::fs::read_to_string(path).map_err(|e| FieldError {
         field: "(file)".into(),
         message: format!("{}: {e}", path.display()),
     })
 }
 
-pub fn read_file<T: DeserializeOwned>(path: &Path) -> Result<T, AdapterConfigError> {
+pub fn read_file<T: DeserializeOwned>(path: &Path) -> Result<T, FieldError> {
     parse_toml(&read_text(path)?)
 }
 
@@ -565,13 +731,13 @@ fn has_key(text: &str, key: &str) -> bool {
 
 impl AdapterConfig {
     /// Parses and validates an adapter file; the keys every file must set (`REQUIRED`) must be there.
-    pub fn from_toml(text: &str) -> Result<Self, AdapterConfigError> {
+    pub fn from_toml(text: &str) -> Result<ValidConfig, FieldError> {
         let mut c: AdapterConfig = parse_toml(text)?;
         // A real link has a delay: unless the file gives one, the adapter measures it.
         if !has_key(text, "controller.command_delay") {
             c.controller.command_delay = CommandDelay::Auto;
         }
-        c.validate()?;
+        let valid = c.validate()?;
         let mut required: Vec<&str> = REQUIRED.to_vec();
         match c.vehicle.kind {
             VehicleKind::Mavlink => required.push(REQUIRED_MAVLINK),
@@ -586,10 +752,10 @@ impl AdapterConfig {
                 );
             }
         }
-        Ok(c)
+        Ok(valid)
     }
 
-    pub fn from_file(path: &Path) -> Result<Self, AdapterConfigError> {
+    pub fn from_file(path: &Path) -> Result<ValidConfig, FieldError> {
         Self::from_toml(&read_text(path)?)
     }
 
@@ -608,7 +774,7 @@ impl AdapterConfig {
     }
 
     /// The configured design delay in samples; `None` for "auto" (measured before arming).
-    pub fn configured_delay_samples(&self) -> Result<Option<usize>, AdapterConfigError> {
+    pub fn configured_delay_samples(&self) -> Result<Option<usize>, FieldError> {
         match self.controller.command_delay {
             CommandDelay::Auto => Ok(None),
             CommandDelay::Seconds(_) => self
@@ -620,132 +786,71 @@ impl AdapterConfig {
     }
 
     pub fn on_full(&self) -> OnFull {
-        self.log.on_full.unwrap_or(match self.clock.mode {
+        self.log.on_full.unwrap_or(match self.loop_timing.mode {
             Clocking::Realtime => OnFull::Drop,
             Clocking::Lockstep => OnFull::Wait,
         })
     }
 
-    /// Everything the parser cannot see: ranges, consistency, and the core's own checks.
-    pub fn validate(&self) -> Result<(), AdapterConfigError> {
+    /// Everything the parser cannot see, section by section, and the core's own checks: the
+    /// controller is designed here, once, and the valid configuration holds it.
+    pub fn validate(&self) -> Result<ValidConfig, FieldError> {
         // "auto" is designed once measured; until then the undelayed design must hold.
-        let designed = self.configured_delay_samples()?.unwrap_or(0);
-        Controller::new(&self.controller_for(designed)).map_err(|e| prefixed("controller", e))?;
+        let design_samples = self.configured_delay_samples()?.unwrap_or(0);
+        let controller = Controller::new(&self.controller_for(design_samples))
+            .map_err(|e| prefixed("controller", e))?;
         let ts = self.controller.sample_period;
         self.delay.validate(ts)?;
-        if let Some(rate) = self.clock.rate_hz {
-            positive("loop.rate_hz", rate)?;
-            if (rate * ts - 1.0).abs() > 1e-9 {
-                return err(
-                    "loop.rate_hz",
-                    format!(
-                        "{rate} Hz does not match controller.sample_period = {ts} s ({} Hz)",
-                        1.0 / ts
-                    ),
-                );
-            }
-        }
-        if let Some(d) = self.clock.flight_s {
-            positive("loop.flight_s", d)?;
-        }
-        if let Some(d) = self.clock.max_run_s {
-            positive("loop.max_run_s", d)?;
-        }
-        positive("loop.lockstep_timeout_s", self.clock.lockstep_timeout_s)?;
-        if !(0..=99).contains(&self.realtime.fifo_priority) {
-            return err(
-                "realtime.fifo_priority",
-                "must be in 0..=99 (0 = do not ask)",
-            );
-        }
-        let s = &self.safety;
-        non_negative("safety.arm_after_healthy_s", s.arm_after_healthy_s)?;
-        if s.stale_after_periods == 0 {
-            return err("safety.stale_after_periods", "must be ≥ 1");
-        }
-        non_negative("safety.descend_pwm_fraction", s.descend_pwm_fraction)?;
-        let hover = self.controller.vehicle.hover_pwm();
-        if s.descend_pwm_fraction * hover > self.controller.pwm_max {
-            return err(
-                "safety.descend_pwm_fraction",
-                format!("{} × hover PWM exceeds pwm_max", s.descend_pwm_fraction),
-            );
-        }
-        if s.descend_pwm_fraction >= 1.0 {
-            return err(
-                "safety.descend_pwm_fraction",
-                format!(
-                    "{} must be < 1 (below hover, or it would not descend)",
-                    s.descend_pwm_fraction
-                ),
-            );
-        }
-        positive("safety.descend_rate_mps", s.descend_rate_mps)?;
-        if !s.ground_z.is_finite() {
-            return err("safety.ground_z", "must be finite");
-        }
-        non_negative("safety.landed_height_m", s.landed_height_m)?;
-        non_negative("safety.recover_after_healthy_s", s.recover_after_healthy_s)?;
-        positive("safety.arm_retry_s", s.arm_retry_s)?;
-        if s.arm_max_attempts == 0 {
-            return err("safety.arm_max_attempts", "must be ≥ 1");
-        }
-        let e = &self.envelope;
-        for (name, [lo, hi]) in [
-            ("envelope.x", e.x),
-            ("envelope.y", e.y),
-            ("envelope.z", e.z),
-        ] {
-            if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-                return err(name, format!("[{lo}, {hi}] must be finite with min < max"));
-            }
-        }
-        positive("envelope.max_tilt_rad", e.max_tilt_rad)?;
-        positive("envelope.max_speed_mps", e.max_speed_mps)?;
-        positive("envelope.max_rate_rad_s", e.max_rate_rad_s)?;
-        if !(2..=MAX_QUEUE_CAPACITY).contains(&self.log.queue_capacity) {
-            return err(
-                "log.queue_capacity",
-                format!(
-                    "{} must be in 2..={MAX_QUEUE_CAPACITY} (records of ≈ 0.5 kB each)",
-                    self.log.queue_capacity
-                ),
-            );
-        }
-        positive("log.flush_interval_s", self.log.flush_interval_s)?;
-        let m = &self.vehicle.mavlink;
-        positive("vehicle.mavlink.heartbeat_period_s", m.heartbeat_period_s)?;
-        if m.drain_max_datagrams == 0 {
-            return err("vehicle.mavlink.drain_max_datagrams", "must be ≥ 1");
-        }
-        positive("vehicle.mavlink.drain_max_s", m.drain_max_s)?;
-        positive("vehicle.mavlink.max_time_jump_s", m.max_time_jump_s)?;
-        if m.rebase_after_samples == 0 {
-            return err("vehicle.mavlink.rebase_after_samples", "must be ≥ 1");
-        }
-        m.authority.validate("vehicle.mavlink.authority")?;
-        if let Some(s) = &m.signing {
-            s.validate("vehicle.mavlink.signing")?;
-        }
-        self.vehicle.motors.validate("vehicle.motors")?;
+        self.loop_timing.validate(ts)?;
+        self.realtime.validate()?;
+        self.safety.validate(&self.controller)?;
+        self.envelope.validate()?;
+        self.log.validate()?;
+        self.vehicle.validate()?;
         if self.vehicle.kind == VehicleKind::Serial {
-            let sc = &self.vehicle.serial;
-            if sc.baud == 0 {
-                return err("vehicle.serial.baud", "must be > 0");
-            }
-            if !(sc.max_load > 0.0 && sc.max_load <= 1.0) {
-                return err(
-                    "vehicle.serial.max_load",
-                    format!("{} must be in (0, 1]", sc.max_load),
-                );
-            }
             crate::bandwidth::check(self)?;
         }
-        if self.vehicle.kind == VehicleKind::Simulation {
-            Plant::new(&self.vehicle.simulation.plant)
-                .map_err(|e| prefixed("vehicle.simulation.plant", e))?;
-        }
-        Ok(())
+        Ok(ValidConfig {
+            config: self.clone(),
+            controller,
+            design_samples,
+        })
+    }
+}
+
+/// A configuration that passed every check, and the controller it designs (built once, in
+/// [`AdapterConfig::validate`]).
+pub struct ValidConfig {
+    config: AdapterConfig,
+    controller: Controller,
+    design_samples: usize,
+}
+
+/// The controller has no `Debug`: the configuration it was designed from tells it.
+impl fmt::Debug for ValidConfig {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("ValidConfig")
+            .field("config", &self.config)
+            .field("design_samples", &self.design_samples)
+            .finish_non_exhaustive()
+    }
+}
+
+impl ValidConfig {
+    pub fn config(&self) -> &AdapterConfig {
+        &self.config
+    }
+
+    /// Writes the flight log to `path` instead of `log.path` (a file path is checked when the
+    /// log is created, not here).
+    pub fn log_to(&mut self, path: PathBuf) {
+        self.config.log.path = Some(path);
+    }
+
+    /// The configuration, the designed controller, and the command delay it is designed for
+    /// (samples; 0 for "auto" until the link is measured).
+    pub fn into_parts(self) -> (AdapterConfig, Controller, usize) {
+        (self.config, self.controller, self.design_samples)
     }
 }
 
@@ -767,7 +872,8 @@ mod tests {
             "[loop]\nmode = \"lockstep\"\n[vehicle]\nkind = \"simulation\"\n",
         )
         .unwrap();
-        assert_eq!(c.clock.mode, Clocking::Lockstep);
+        let c = c.config();
+        assert_eq!(c.loop_timing.mode, Clocking::Lockstep);
         assert!(c.vehicle.simulation.hold_until_armed.0);
         assert!(c.envelope.enabled);
         // A file measures its link unless it gives the delay.
@@ -776,6 +882,9 @@ mod tests {
             "[controller]\ncommand_delay = 0.001\n[loop]\nmode = \"lockstep\"\n[vehicle]\nkind = \"simulation\"\n",
         )
         .unwrap();
-        assert_eq!(given.controller.command_delay, CommandDelay::Seconds(0.001));
+        assert_eq!(
+            given.config().controller.command_delay,
+            CommandDelay::Seconds(0.001)
+        );
     }
 }

@@ -6,9 +6,10 @@
 //!   [`serial_link`] ([`stream_framer`]; [`bandwidth`]: the start-up check of the line)
 //! - [`frames`]: the one place where z-up (paper) meets NED/FRD (wire); [`motors`]: u1..u4 →
 //!   the target's motor order, thrust curve, idle and range
-//! - [`rt_loop`]: the loop over one tick; [`pacing`]: deadlines or lockstep; [`run_report`]
+//! - [`flight_loop`]: the loop over one tick; [`pacing`]: deadlines or lockstep; [`run_report`]
 //! - [`clock`]: deadlines and real-time requests; [`stats`]: histograms
-//! - [`safety`]: arming/watchdog/failsafe; [`state_rate`]: no arming on state slower than Ts; [`flight_log`]: SPSC queue → CSV writer thread
+//! - [`safety`]: arming/watchdog/failsafe, its descent and the state-rate check; [`flight_log`]:
+//!   the record and its columns, SPSC queue → CSV writer thread
 //! - [`authority`]: who may arm, disarm or kill; [`signing`]: MAVLink 2 message signing
 //! - [`config`]: the TOML file; [`cli`]: the command line and the binary's main
 //!
@@ -22,23 +23,23 @@ pub mod clock;
 pub mod config;
 pub mod envelope;
 pub mod flight_log;
+pub mod flight_loop;
 pub mod frames;
 pub mod link;
 pub mod link_delay;
 pub mod mavlink_vehicle;
 pub mod motors;
 pub mod pacing;
-pub mod rt_loop;
 pub mod run_report;
 pub mod safety;
 pub mod sample_clock;
+pub mod sample_gate;
 pub mod serial_link;
 pub mod signing;
-pub mod state_rate;
 pub mod stats;
 pub mod stream_framer;
 pub mod transport;
 pub mod vehicle;
 
 pub use config::AdapterConfig;
-pub use rt_loop::{run, run_with, RunReport};
+pub use flight_loop::{run, run_with, RunReport};

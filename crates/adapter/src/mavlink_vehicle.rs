@@ -9,13 +9,11 @@ use crate::config::{MavlinkConfig, MeasurementSource, SerialConfig};
 use crate::frames;
 use crate::link::{MavSocket, Received};
 use crate::motors::MotorConfig;
-use crate::sample_clock::{SampleClock, Verdict};
+use crate::sample_gate::{Gated, SampleGate};
 use crate::serial_link::SerialLink;
 use crate::signing::{Auth, Signing};
 use crate::transport::Transport;
-use crate::vehicle::{
-    LinkStats, OperatorCommand, ReadMode, ReadOutcome, Sample, Vehicle, VehicleError,
-};
+use crate::vehicle::{LinkStats, OperatorCommand, ReadMode, ReadOutcome, Vehicle, VehicleError};
 use mavlink::dialects::common::{
     MavAutopilot, MavCmd, MavMessage, MavModeFlag, MavResult, MavState, MavType, COMMAND_ACK_DATA,
     COMMAND_LONG_DATA, HEARTBEAT_DATA, TIMESYNC_DATA,
@@ -27,14 +25,6 @@ use std::time::Duration;
 const WAIT_SLICE: Duration = Duration::from_millis(5);
 /// MAV_CMD_COMPONENT_ARM_DISARM param2 that forces a disarm in flight (MAVLink's "kill").
 const FORCE_DISARM: f32 = 21196.0;
-
-/// What one message meant.
-enum Handled {
-    Sample(Sample),
-    /// A measurement that cannot be used (non-finite, timestamp out of line).
-    Unusable,
-    Other,
-}
 
 pub struct MavlinkVehicle {
     cfg: MavlinkConfig,
@@ -50,10 +40,8 @@ pub struct MavlinkVehicle {
     /// +1 per repeat of the same command, as MAVLink's command protocol wants).
     last_arm_command: Option<bool>,
     confirmation: u8,
-    clock: SampleClock,
-    /// Time of the last measurement received (used or not): commands answer it, so a lockstep
-    /// vehicle goes on even after a sample the adapter did not use.
-    answer_time_usec: u64,
+    /// The sample check; its answer time stamps our commands.
+    gate: SampleGate,
     last_heartbeat_ns: i64,
     /// Last actuator message, re-sent when a lockstep vehicle repeats its sample (our answer
     /// was lost).
@@ -84,8 +72,7 @@ impl MavlinkVehicle {
             requested_arm: None,
             last_arm_command: None,
             confirmation: 0,
-            clock: SampleClock::new(cfg.max_time_jump_s, cfg.rebase_after_samples),
-            answer_time_usec: 0,
+            gate: SampleGate::new(cfg.max_time_jump_s, cfg.rebase_after_samples),
             last_heartbeat_ns: i64::MIN / 2,
             last_command: None,
             resent_commands: 0,
@@ -127,15 +114,19 @@ impl MavlinkVehicle {
         match &self.serial {
             None => MavSocket::bind(self.cfg.local, Some(self.cfg.remote), sys, comp)
                 .map(Transport::Udp)
-                .map_err(|e| VehicleError::Config {
-                    field: "vehicle.mavlink.local".into(),
-                    message: format!("cannot bind {}: {e}", self.cfg.local),
+                .map_err(|e| {
+                    VehicleError::config(
+                        "vehicle.mavlink.local",
+                        format!("cannot bind {}: {e}", self.cfg.local),
+                    )
                 }),
             Some(sc) => SerialLink::open(&sc.device, sc.baud, sys, comp)
                 .map(Transport::Serial)
-                .map_err(|e| VehicleError::Config {
-                    field: "vehicle.serial.device".into(),
-                    message: format!("cannot open {} at {} baud: {e}", sc.device, sc.baud),
+                .map_err(|e| {
+                    VehicleError::config(
+                        "vehicle.serial.device",
+                        format!("cannot open {} at {} baud: {e}", sc.device, sc.baud),
+                    )
                 }),
         }
     }
@@ -147,10 +138,7 @@ impl MavlinkVehicle {
         };
         Signing::open(sc, "vehicle.mavlink.signing")
             .map(Some)
-            .map_err(|e| VehicleError::Config {
-                field: e.field,
-                message: e.message,
-            })
+            .map_err(VehicleError::Config)
     }
 
     fn heartbeat(&mut self) {
@@ -240,14 +228,14 @@ impl MavlinkVehicle {
     }
 
     /// Handles one message from the vehicle's address.
-    fn handle(&mut self, header: MavHeader, msg: MavMessage) -> Handled {
+    fn handle(&mut self, header: MavHeader, msg: MavMessage) -> Option<Gated> {
         let auth = self
             .socket
             .as_ref()
             .map_or(Auth::Unsigned, Transport::last_auth);
         if let MavMessage::COMMAND_LONG(c) = &msg {
             self.command(header, c, auth);
-            return Handled::Other;
+            return None;
         }
         if auth == Auth::Unsigned
             && self
@@ -257,14 +245,14 @@ impl MavlinkVehicle {
                 .is_some_and(|s| !s.accept_unsigned_telemetry)
         {
             self.stats.unsigned += 1;
-            return Handled::Other;
+            return None;
         }
         // Everything else must come from the configured vehicle (system and component).
         if header.system_id != self.cfg.target_system as u32
             || header.component_id != self.cfg.target_component
         {
-            self.stats.wrong_ids += 1;
-            return Handled::Other;
+            self.stats.misaddressed += 1;
+            return None;
         }
         let (time_usec, reset_counter, m) = match (&msg, self.cfg.source) {
             (MavMessage::ODOMETRY(o), MeasurementSource::Odometry) => {
@@ -272,7 +260,7 @@ impl MavlinkVehicle {
                     Ok(m) => (o.time_usec, Some(o.reset_counter), m),
                     Err(_) => {
                         self.stats.ignored += 1;
-                        return Handled::Other;
+                        return None;
                     }
                 }
             }
@@ -282,15 +270,15 @@ impl MavlinkVehicle {
                 frames::from_hil_state_quaternion(h, &self.cfg.origin),
             ),
             (MavMessage::HEARTBEAT(h), _) => {
-                self.stats.heartbeats_received += 1;
+                self.stats.status_received += 1;
                 self.armed = h
                     .base_mode
                     .contains(MavModeFlag::MAV_MODE_FLAG_SAFETY_ARMED);
-                return Handled::Other;
+                return None;
             }
             (MavMessage::TIMESYNC(t), _) if t.tc1 != 0 => {
                 self.timesync_answered(t);
-                return Handled::Other;
+                return None;
             }
             (MavMessage::COMMAND_ACK(a), _)
                 if a.command == MavCmd::MAV_CMD_COMPONENT_ARM_DISARM =>
@@ -308,44 +296,23 @@ impl MavlinkVehicle {
                         }
                     }
                 }
-                return Handled::Other;
+                return None;
             }
             _ => {
                 self.stats.ignored += 1;
-                return Handled::Other;
+                return None;
             }
         };
-        if m.first_non_finite().is_some() {
-            self.stats.non_finite += 1;
-            self.answer_time_usec = time_usec;
-            return Handled::Unusable;
-        }
-        match self.clock.judge(time_usec, reset_counter) {
-            Verdict::Fresh => {
-                self.answer_time_usec = time_usec;
-                Handled::Sample(Sample {
-                    time_usec,
-                    measurements: m,
-                })
-            }
-            Verdict::Duplicate => {
-                self.stats.stale_samples += 1;
-                if self.lockstep {
-                    if let Some(cmd) = self.last_command.clone() {
-                        self.resent_commands += 1;
-                        if let Some(s) = self.socket.as_mut() {
-                            s.send(&cmd);
-                        }
-                    }
+        let gated = self.gate.check(time_usec, reset_counter, m);
+        if gated == Gated::Repeat && self.lockstep {
+            if let Some(cmd) = self.last_command.clone() {
+                self.resent_commands += 1;
+                if let Some(s) = self.socket.as_mut() {
+                    s.send(&cmd);
                 }
-                Handled::Other
-            }
-            Verdict::Rejected => {
-                self.stats.stale_samples += 1;
-                self.answer_time_usec = time_usec;
-                Handled::Unusable
             }
         }
+        Some(gated)
     }
 
     /// The vehicle's answer to our TIMESYNC (tc1: its clock, ts1: our stamp echoed). In real
@@ -377,7 +344,7 @@ impl MavlinkVehicle {
         loop {
             match self.socket()?.recv()? {
                 Received::Message(h, msg) => {
-                    if let Handled::Sample(s) = self.handle(h, msg) {
+                    if let Some(Gated::Sample(s)) = self.handle(h, msg) {
                         newest = Some(s);
                     }
                 }
@@ -400,9 +367,9 @@ impl MavlinkVehicle {
         while now_ns() < deadline {
             if let Received::Message(h, msg) = self.socket()?.recv()? {
                 match self.handle(h, msg) {
-                    Handled::Sample(s) => return Ok(ReadOutcome::New(s)),
-                    Handled::Unusable => return Ok(ReadOutcome::Unusable),
-                    Handled::Other => {}
+                    Some(Gated::Sample(s)) => return Ok(ReadOutcome::New(s)),
+                    Some(Gated::Unusable) => return Ok(ReadOutcome::Unusable),
+                    Some(Gated::Repeat) | None => {}
                 }
             }
         }
@@ -467,7 +434,7 @@ impl Vehicle for MavlinkVehicle {
         armed: bool,
     ) -> Result<(), VehicleError> {
         // Stamped with the sample it answers, so a lockstep vehicle can match them.
-        let time_usec = self.answer_time_usec;
+        let time_usec = self.gate.answer_time_usec();
         let msg = MavMessage::HIL_ACTUATOR_CONTROLS(frames::to_actuator_controls(
             &self.motors.to_target(pwm, armed),
             time_usec,
@@ -516,7 +483,7 @@ impl Vehicle for MavlinkVehicle {
         if let Some(sock) = self.socket.as_ref() {
             s.link = sock.counters();
         }
-        s.clock = self.clock.counters;
+        self.gate.count_into(&mut s);
         s
     }
 
@@ -534,7 +501,7 @@ impl Vehicle for MavlinkVehicle {
 
     fn probe_round_trip(&mut self) -> Result<bool, VehicleError> {
         let ts1 = if self.lockstep {
-            (self.answer_time_usec as i64).saturating_mul(1000)
+            (self.gate.answer_time_usec() as i64).saturating_mul(1000)
         } else {
             now_ns()
         };

@@ -13,7 +13,7 @@
 //! command is the range's minimum (no idle). The defaults (paper layout, f = 0, idle 0, [0, 1])
 //! send u unchanged.
 
-use crate::config::AdapterConfigError;
+use crate::config::FieldError;
 use mixing_adaptive::control::pwm::{mix, unmix};
 use serde::{Deserialize, Serialize};
 
@@ -58,9 +58,9 @@ pub struct MotorConfig {
 const S: f64 = std::f64::consts::FRAC_1_SQRT_2;
 
 impl MotorConfig {
-    pub fn validate(&self, prefix: &str) -> Result<(), AdapterConfigError> {
+    pub fn validate(&self, prefix: &str) -> Result<(), FieldError> {
         let bad = |field: &str, message: String| {
-            Err(AdapterConfigError {
+            Err(FieldError {
                 field: format!("{prefix}.{field}"),
                 message,
             })

@@ -2,7 +2,7 @@
 //! that keep it from starting.
 
 use crate::clock::RealtimeStatus;
-use crate::config::AdapterConfigError;
+use crate::config::FieldError;
 use crate::flight_log::LogReport;
 use crate::safety::Mode;
 use crate::stats::StatsSummary;
@@ -11,7 +11,7 @@ use std::fmt;
 
 #[derive(Debug)]
 pub enum AdapterError {
-    Config(AdapterConfigError),
+    Config(FieldError),
     Vehicle(VehicleError),
     Log(std::io::Error),
 }
@@ -31,9 +31,7 @@ impl std::error::Error for AdapterError {}
 impl From<VehicleError> for AdapterError {
     fn from(e: VehicleError) -> Self {
         match e {
-            VehicleError::Config { field, message } => {
-                AdapterError::Config(AdapterConfigError { field, message })
-            }
+            VehicleError::Config(e) => AdapterError::Config(e),
             e => AdapterError::Vehicle(e),
         }
     }
@@ -98,9 +96,9 @@ impl fmt::Display for RunReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(
             f,
-            "stopped by {:?} in mode {:?}: {} periods ({:.3} s loop time, {} flying) in {:.3} s wall = {:.1}× real time",
+            "stopped by {:?} in mode {}: {} periods ({:.3} s loop time, {} flying) in {:.3} s wall = {:.1}× real time",
             self.stopped_by,
-            self.final_mode,
+            self.final_mode.name(),
             self.periods,
             self.loop_s,
             self.flight_periods,
@@ -116,10 +114,10 @@ impl fmt::Display for RunReport {
             l.link.received,
             l.link.corrupt,
             l.link.foreign,
-            l.wrong_ids,
+            l.misaddressed,
             l.stale_samples,
             l.ignored,
-            l.heartbeats_received,
+            l.status_received,
             l.commands_received,
             l.link.interrupted,
             l.drain_limited,

@@ -18,7 +18,7 @@
 //! new again, and a frame recorded in that run must then be within a minute of our timestamp,
 //! which the reservation has moved ahead.
 
-use crate::config::AdapterConfigError;
+use crate::config::FieldError;
 use mavlink::dialects::common::MavMessage;
 use mavlink::{MAVLinkV2MessageRaw, MavHeader};
 use serde::{Deserialize, Serialize};
@@ -69,7 +69,7 @@ impl SigningConfig {
         })
     }
 
-    pub fn validate(&self, prefix: &str) -> Result<(), AdapterConfigError> {
+    pub fn validate(&self, prefix: &str) -> Result<(), FieldError> {
         if self.key_file.as_os_str().is_empty() {
             return crate::config::err(&format!("{prefix}.key_file"), "must name the key file");
         }
@@ -136,23 +136,20 @@ pub fn wall_timestamp() -> u64 {
     })
 }
 
-fn field_err(field: &str, message: String) -> AdapterConfigError {
-    AdapterConfigError {
-        field: field.into(),
-        message,
-    }
-}
-
 /// Reads a key file: exactly 32 bytes, or 64 hex digits (a trailing newline allowed). Refused
 /// if anyone but its owner may read or write it.
-pub fn read_key(path: &Path, field: &str) -> Result<[u8; KEY_LEN], AdapterConfigError> {
+pub fn read_key(path: &Path, field: &str) -> Result<[u8; KEY_LEN], FieldError> {
     let shown = path.display();
-    let meta = std::fs::metadata(path).map_err(|e| field_err(field, format!("{shown}: {e}")))?;
+    let meta =
+        std::fs::metadata(path).map_err(|e| FieldError::new(field, format!("{shown}: {e}")))?;
     if !meta.is_file() {
-        return Err(field_err(field, format!("{shown} is not a regular file")));
+        return Err(FieldError::new(
+            field,
+            format!("{shown} is not a regular file"),
+        ));
     }
     if meta.mode() & 0o077 != 0 {
-        return Err(field_err(
+        return Err(FieldError::new(
             field,
             format!(
                 "{shown} is accessible to group or others (mode {:o}): the key signs motor commands; chmod 600 it",
@@ -160,7 +157,7 @@ pub fn read_key(path: &Path, field: &str) -> Result<[u8; KEY_LEN], AdapterConfig
             ),
         ));
     }
-    let bytes = std::fs::read(path).map_err(|e| field_err(field, format!("{shown}: {e}")))?;
+    let bytes = std::fs::read(path).map_err(|e| FieldError::new(field, format!("{shown}: {e}")))?;
     if bytes.len() == KEY_LEN {
         let mut key = [0u8; KEY_LEN];
         key.copy_from_slice(&bytes);
@@ -174,7 +171,7 @@ pub fn read_key(path: &Path, field: &str) -> Result<[u8; KEY_LEN], AdapterConfig
         }
         return Ok(key);
     }
-    Err(field_err(
+    Err(FieldError::new(
         field,
         format!(
             "{shown} holds {} bytes: the key is 32 bytes (raw) or 64 hex digits",
@@ -198,7 +195,7 @@ impl Signing {
 
     /// Reads the key and the timestamp file (none yet: a first run), then writes the file
     /// back with the timestamp [`RESERVE`] ahead, before any frame is signed.
-    pub fn open(cfg: &SigningConfig, prefix: &str) -> Result<Self, AdapterConfigError> {
+    pub fn open(cfg: &SigningConfig, prefix: &str) -> Result<Self, FieldError> {
         let key = read_key(&cfg.key_file, &format!("{prefix}.key_file"))?;
         let path = cfg.timestamp_path();
         let field = format!("{prefix}.timestamp_file");
@@ -206,13 +203,15 @@ impl Signing {
         match std::fs::read_to_string(&path) {
             Ok(text) => s
                 .load(&text)
-                .map_err(|m| field_err(&field, format!("{}: {m}", path.display())))?,
+                .map_err(|m| FieldError::new(&field, format!("{}: {m}", path.display())))?,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-            Err(e) => return Err(field_err(&field, format!("{}: {e}", path.display()))),
+            Err(e) => return Err(FieldError::new(&field, format!("{}: {e}", path.display()))),
         }
         s.timestamp = s.timestamp.max(wall_timestamp());
         s.write_state(s.timestamp.saturating_add(RESERVE), false)
-            .map_err(|e| field_err(&field, format!("cannot write {}: {e}", path.display())))?;
+            .map_err(|e| {
+                FieldError::new(&field, format!("cannot write {}: {e}", path.display()))
+            })?;
         Ok(s)
     }
 

@@ -3,8 +3,9 @@
 //!
 //! Implementations ([`crate::mavlink_vehicle`], mac-adapter-sim's `sim_vehicle`) only move
 //! data; the lifecycle and the "no thrust unless active and armed" rule live once, in
-//! [`Hardware`].
+//! [`VehicleSession`].
 
+use crate::config::FieldError;
 use crate::link::LinkCounters;
 use crate::sample_clock::ClockCounters;
 use mixing_adaptive::Measurements;
@@ -49,7 +50,7 @@ pub enum OperatorCommand {
     Rearm,
 }
 
-/// Link health as seen by the adapter: what was dropped, and why.
+/// Link health as seen by the adapter, for every backend: what was dropped, and why.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct LinkStats {
     pub link: LinkCounters,
@@ -61,11 +62,13 @@ pub struct LinkStats {
     pub non_finite: u64,
     /// Messages of a kind or frame the adapter does not use.
     pub ignored: u64,
-    /// Valid messages from the vehicle's address but another system/component id.
-    pub wrong_ids: u64,
+    /// Valid messages for or from another system/component than the configured pair
+    /// (MAVLink: telemetry with other ids; PX4: command acks addressed to someone else).
+    pub misaddressed: u64,
     /// Periods whose read stopped at the drain bound with datagrams left.
     pub drain_limited: u64,
-    pub heartbeats_received: u64,
+    /// Vehicle status messages (MAVLink HEARTBEAT, PX4 VehicleStatus).
+    pub status_received: u64,
     /// COMMAND_LONGs addressed to the adapter (answered with COMMAND_ACK).
     pub commands_received: u64,
     /// Commands refused because their sender is not an operator (answered DENIED).
@@ -81,10 +84,7 @@ pub struct LinkStats {
 pub enum VehicleError {
     Io(String),
     /// A configured resource that cannot be used (address in use, bad local IP): names the field.
-    Config {
-        field: String,
-        message: String,
-    },
+    Config(FieldError),
     /// A call that the lifecycle state does not allow, e.g. write before activate.
     Lifecycle {
         call: &'static str,
@@ -98,7 +98,7 @@ impl fmt::Display for VehicleError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             VehicleError::Io(e) => write!(f, "vehicle I/O: {e}"),
-            VehicleError::Config { field, message } => write!(f, "{field}: {message}"),
+            VehicleError::Config(e) => write!(f, "{e}"),
             VehicleError::Lifecycle { call, state } => {
                 write!(f, "{call} is not allowed while {state:?}")
             }
@@ -109,13 +109,20 @@ impl fmt::Display for VehicleError {
 
 impl std::error::Error for VehicleError {}
 
+impl VehicleError {
+    /// A [`VehicleError::Config`] naming `field`.
+    pub fn config(field: &str, message: impl Into<String>) -> Self {
+        VehicleError::Config(FieldError::new(field, message))
+    }
+}
+
 impl From<std::io::Error> for VehicleError {
     fn from(e: std::io::Error) -> Self {
         VehicleError::Io(e.to_string())
     }
 }
 
-/// The raw operations a vehicle implements; call them through [`Hardware`].
+/// The raw operations a vehicle implements; call them through [`VehicleSession`].
 pub trait Vehicle: Send {
     /// Open resources (sockets, files); no traffic yet.
     fn on_configure(&mut self, lockstep: bool) -> Result<(), VehicleError>;
@@ -174,7 +181,7 @@ pub enum Command {
 /// Wraps a [`Vehicle`] with its lifecycle state and the output guard: PWM is clamped to
 /// [pwm_min, pwm_max], a non-finite PWM becomes motors-off, and thrust is refused unless the
 /// interface is active and the vehicle armed. Motors-off is always allowed while active.
-pub struct Hardware<V> {
+pub struct VehicleSession<V> {
     vehicle: V,
     state: Lifecycle,
     pwm_min: f64,
@@ -185,9 +192,9 @@ pub struct Hardware<V> {
     pub last_sent: [f64; 4],
 }
 
-impl<V: Vehicle> Hardware<V> {
+impl<V: Vehicle> VehicleSession<V> {
     pub fn new(vehicle: V, pwm_min: f64, pwm_max: f64) -> Self {
-        Hardware {
+        VehicleSession {
             vehicle,
             state: Lifecycle::Unconfigured,
             pwm_min,

@@ -266,7 +266,8 @@ fn the_binary_refuses_a_serial_line_too_slow_for_the_stream_before_opening_it() 
 #[test]
 fn the_example_file_with_operators_parses() {
     let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/adapter.toml");
-    let c = AdapterConfig::from_file(&p).unwrap();
+    let valid = AdapterConfig::from_file(&p).unwrap();
+    let c = valid.config();
     let a = &c.vehicle.mavlink.authority;
     assert_eq!(
         (a.operators[0].system, a.operators[0].component, a.autopilot),

@@ -2,12 +2,10 @@
 //! this process in lockstep: a wrapper vehicle alters some samples and records the true state,
 //! so the touchdown speed is the plant's, not the adapter's view of it.
 
-mod common;
-
-use common::*;
 use mac_adapter::config::{AdapterConfig, Clocking, VehicleKind};
 use mac_adapter::vehicle::{ReadOutcome, VehicleError};
 use mac_adapter_sim::sim_vehicle::SimVehicle;
+use mac_test_support::adapter::*;
 use mixing_adaptive::config::ReferenceSource;
 use mixing_adaptive::Measurements;
 use std::sync::atomic::AtomicBool;
@@ -29,7 +27,7 @@ fn hover(
     c.controller.reference = ReferenceSource::Inputs;
     c.reference.z = z;
     c.vehicle.simulation.plant.initial.position = [-0.5, -0.5, z];
-    c.clock.max_run_s = Some(run_s);
+    c.loop_timing.max_run_s = Some(run_s);
     // Samples number `from..to` (counted from the first) altered with `alter`; the plant's true
     // state of each sample recorded.
     let truth = Arc::new(Mutex::new(Vec::new()));

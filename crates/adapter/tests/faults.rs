@@ -2,10 +2,8 @@
 //! corrupted datagrams, 5 % loss with added delay, and refusing to arm on a stale stream.
 //! The tests take a shared lock so only one real-time pair runs at a time on the 2 CI cores.
 
-mod common;
-
-use common::*;
 use mac_adapter::config::{Clocking, FailsafeAction, Recovery};
+use mac_test_support::adapter::*;
 use mixing_adaptive::config::ReferenceSource;
 
 const TS: f64 = 5e-4;
@@ -29,7 +27,7 @@ fn first_in_mode(l: &Log, mode: f64) -> Option<usize> {
 fn stall_triggers_failsafe_in_time_then_resumes() {
     let _g = serial();
     let (mut cfg, dir) = hover_config("stall-resume");
-    cfg.clock.max_run_s = Some(6.0); // the descent took the vehicle down a little: time to climb back
+    cfg.loop_timing.max_run_s = Some(6.0); // the descent took the vehicle down a little: time to climb back
     cfg.safety.failsafe = FailsafeAction::Descend;
     cfg.safety.recovery = Recovery::Resume;
     cfg.safety.recover_after_healthy_s = 0.2;
@@ -83,7 +81,7 @@ fn stall_triggers_failsafe_in_time_then_resumes() {
 fn stall_with_cut_latches_and_disarms() {
     let _g = serial();
     let (mut cfg, dir) = hover_config("stall-latch");
-    cfg.clock.max_run_s = Some(2.0);
+    cfg.loop_timing.max_run_s = Some(2.0);
     cfg.safety.failsafe = FailsafeAction::Cut;
     cfg.safety.recovery = Recovery::Latch;
     let mut sim = sim_config(Clocking::Realtime);
@@ -109,8 +107,8 @@ fn stall_with_cut_latches_and_disarms() {
 fn corrupted_datagrams_are_counted_and_ignored() {
     let _g = serial();
     let (mut cfg, dir) = hover_config("corrupt");
-    cfg.clock.flight_s = Some(2.0);
-    cfg.clock.max_run_s = Some(4.0);
+    cfg.loop_timing.flight_s = Some(2.0);
+    cfg.loop_timing.max_run_s = Some(4.0);
     let mut sim = sim_config(Clocking::Realtime);
     sim.faults.corrupt_rate = 0.05;
     sim.faults.seed = 7;
@@ -139,8 +137,8 @@ fn corrupted_datagrams_are_counted_and_ignored() {
 fn five_percent_loss_with_delay_still_hovers() {
     let _g = serial();
     let (mut cfg, dir) = hover_config("loss");
-    cfg.clock.flight_s = Some(3.0);
-    cfg.clock.max_run_s = Some(5.0);
+    cfg.loop_timing.flight_s = Some(3.0);
+    cfg.loop_timing.max_run_s = Some(5.0);
     // 1 ms each way is 2–3 samples at 2 kHz, more than the undelayed design stands (the
     // adapter would fail safe on it): design for what the link measures, as a file does by
     // default.
@@ -166,7 +164,7 @@ fn five_percent_loss_with_delay_still_hovers() {
 fn refuses_to_arm_on_a_stale_stream() {
     let _g = serial();
     let (mut cfg, dir) = hover_config("stale-arm");
-    cfg.clock.max_run_s = Some(1.5);
+    cfg.loop_timing.max_run_s = Some(1.5);
     cfg.safety.arm_after_healthy_s = 0.05;
     let mut sim = sim_config(Clocking::Realtime);
     cfg.safety.stale_after_periods = 20;

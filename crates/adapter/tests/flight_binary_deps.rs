@@ -43,6 +43,7 @@ fn the_flight_binary_links_no_simulator_and_no_fmi_importer() {
     }
     for absent in [
         "mac-adapter-sim",
+        "mac-test-support",
         "cosim-native",
         "fmu-plant",
         "fmi2",

@@ -3,12 +3,10 @@
 //! vehicle. Every datagram must be read (and counted as dropped), and the flight and the log
 //! must stay intact.
 
-mod common;
-
-use common::*;
 use mac_adapter::config::Clocking;
 use mac_adapter::link::encode;
 use mac_adapter::mavlink_vehicle::MavlinkVehicle;
+use mac_test_support::adapter::*;
 use mavlink::dialects::common::{MavMessage, HEARTBEAT_DATA};
 use mavlink::MavHeader;
 use mixing_adaptive::config::ReferenceSource;
@@ -78,7 +76,7 @@ fn a_garbage_flood_and_foreign_heartbeats_leave_the_flight_and_the_log_intact() 
     let mut cfg = adapter_config(Clocking::Realtime, &dir.join("log.csv"));
     cfg.controller.reference = ReferenceSource::Inputs;
     cfg.safety.stale_after_periods = 100; // shared CI cores: scheduling gaps are not the test
-    cfg.clock.max_run_s = Some(3.0);
+    cfg.loop_timing.max_run_s = Some(3.0);
     let port = free_port();
     cfg.vehicle.mavlink.local = format!("127.0.0.1:{port}").parse().unwrap();
     let sim = RunningSim::start(&sim_config(Clocking::Realtime));

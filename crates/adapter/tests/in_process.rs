@@ -1,12 +1,10 @@
 //! The adapter against the plant in this process (no sockets): determinism, NaN handling, and
 //! the output guard of the vehicle interface.
 
-mod common;
-
-use common::*;
 use mac_adapter::config::{AdapterConfig, Clocking, VehicleKind};
-use mac_adapter::vehicle::{Command, Hardware, ReadMode, ReadOutcome, Vehicle, VehicleError};
+use mac_adapter::vehicle::{Command, ReadMode, ReadOutcome, Vehicle, VehicleError, VehicleSession};
 use mac_adapter_sim::sim_vehicle::SimVehicle;
+use mac_test_support::adapter::*;
 use mixing_adaptive::config::ReferenceSource;
 use std::sync::atomic::AtomicBool;
 
@@ -14,7 +12,7 @@ fn config(name: &str, flight_s: f64) -> (AdapterConfig, std::path::PathBuf) {
     let dir = temp_dir(name);
     let mut c = adapter_config(Clocking::Lockstep, &dir.join("log.csv"));
     c.vehicle.kind = VehicleKind::Simulation;
-    c.clock.flight_s = Some(flight_s);
+    c.loop_timing.flight_s = Some(flight_s);
     (c, dir)
 }
 
@@ -73,7 +71,7 @@ fn nan_injector<V: Vehicle>(
 fn nan_in_a_measurement_never_reaches_a_motor() {
     let (mut c, dir) = config("nan", 3.0);
     c.controller.reference = ReferenceSource::Inputs;
-    c.clock.max_run_s = Some(5.0);
+    c.loop_timing.max_run_s = Some(5.0);
     c.safety.failsafe = mac_adapter::config::FailsafeAction::Cut;
     let dt = c.sample_period();
     // Every 50th sample bad: dropped, held, no failsafe.
@@ -102,7 +100,7 @@ fn nan_in_a_measurement_never_reaches_a_motor() {
 fn hardware_guard_enforces_lifecycle_arming_and_limits() {
     let c = AdapterConfig::default();
     let sim = SimVehicle::new(&c.vehicle.simulation, c.sample_period());
-    let mut hw = Hardware::new(sim, 0.0, 1.0);
+    let mut hw = VehicleSession::new(sim, 0.0, 1.0);
     let hover = Command::Pwm([0.03; 4]);
     assert!(matches!(
         hw.write(0.0, 5e-4, &Command::MotorsOff),
@@ -153,7 +151,7 @@ fn a_read_error_in_flight_still_goes_through_the_shutdown() {
     };
     let r = run_sim(&c, v);
     assert!(
-        matches!(&r.stopped_by, mac_adapter::rt_loop::StopReason::Error(e) if e.contains("unreachable")),
+        matches!(&r.stopped_by, mac_adapter::flight_loop::StopReason::Error(e) if e.contains("unreachable")),
         "{:?}",
         r.stopped_by
     );

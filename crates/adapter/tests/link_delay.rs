@@ -4,16 +4,14 @@
 //! configured delay the link exceeds and an "auto" it cannot measure, fails safe when the
 //! round trip grows in flight, and its failsafe descent comes down under the delay.
 
-mod common;
-
-use common::*;
 use mac_adapter::config::{Clocking, FailsafeAction};
+use mac_adapter::flight_loop::StopReason;
 use mac_adapter::mavlink_vehicle::MavlinkVehicle;
-use mac_adapter::rt_loop::StopReason;
 use mac_adapter::safety::Event;
 use mac_adapter::vehicle::{ReadOutcome, VehicleError};
 use mac_adapter::AdapterConfig;
 use mac_adapter_sim::config::SimServerConfig;
+use mac_test_support::adapter::*;
 use mixing_adaptive::config::{CommandDelay, GainDesign};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
@@ -36,7 +34,7 @@ fn adapter(name: &str, mode: Clocking, rate_hz: f64, flight_s: f64) -> (AdapterC
     c.controller.command_delay = CommandDelay::Auto;
     // The default wait: long enough for the round-trip probes.
     c.safety.arm_after_healthy_s = AdapterConfig::default().safety.arm_after_healthy_s;
-    c.clock.flight_s = Some(flight_s);
+    c.loop_timing.flight_s = Some(flight_s);
     (c, path)
 }
 
@@ -202,7 +200,7 @@ fn the_failsafe_descent_comes_down_under_the_delay_without_climbing() {
     let sim_cfg = delayed_vehicle(Clocking::Lockstep, 250.0, 0.012);
     let (mut c, path) = adapter("delay-descent", Clocking::Lockstep, 250.0, 60.0);
     c.safety.failsafe = FailsafeAction::Descend;
-    c.clock.max_run_s = Some(60.0);
+    c.loop_timing.max_run_s = Some(60.0);
     let sim = RunningSim::start(&sim_cfg);
     c.vehicle.mavlink.remote = sim.addr;
     let mut samples = 0u32;

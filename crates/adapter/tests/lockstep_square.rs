@@ -2,10 +2,8 @@
 //! the paper's 93 s square. Checks tracking and estimates from the flight log, that the log has
 //! every period and the two shutdown rows (speed is the benchmark's: bench/realtime.sh).
 
-mod common;
-
-use common::*;
 use mac_adapter::config::Clocking;
+use mac_test_support::adapter::*;
 use mixing_adaptive::closed_loop::summarise;
 
 #[test]
@@ -13,7 +11,7 @@ fn paper_square_in_lockstep_over_mavlink() {
     let dir = temp_dir("square");
     let log = dir.join("square.csv");
     let mut cfg = adapter_config(Clocking::Lockstep, &log);
-    cfg.clock.flight_s = Some(93.0);
+    cfg.loop_timing.flight_s = Some(93.0);
     let sim = sim_config(Clocking::Lockstep);
     let (report, status) = fly(&sim, &mut cfg);
     println!("{report}");

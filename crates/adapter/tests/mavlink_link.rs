@@ -4,14 +4,12 @@
 //! ones) with their COMMAND_ACK (items 3 and 7) and the confirmation count of repeated commands
 //! (item 10).
 
-mod common;
-
-use common::*;
 use mac_adapter::config::MavlinkConfig;
 use mac_adapter::frames;
 use mac_adapter::link::{decode, encode};
 use mac_adapter::mavlink_vehicle::MavlinkVehicle;
 use mac_adapter::vehicle::{OperatorCommand, ReadMode, ReadOutcome, Vehicle};
+use mac_test_support::adapter::*;
 use mavlink::dialects::common::{
     MavCmd, MavMessage, MavModeFlag, MavResult, COMMAND_ACK_DATA, COMMAND_LONG_DATA, HEARTBEAT_DATA,
 };
@@ -190,7 +188,7 @@ fn only_the_configured_system_and_component_count() {
     p.send(&heartbeat(false));
     p.poll();
     assert!(!p.v.is_armed());
-    assert_eq!(p.v.stats().wrong_ids, 3);
+    assert_eq!(p.v.stats().misaddressed, 3);
 }
 
 #[test]
@@ -348,12 +346,12 @@ fn an_arm_ack_from_another_system_or_component_does_not_arm() {
     p.poll();
     assert!(!p.v.is_armed(), "a foreign COMMAND_ACK armed the vehicle");
     assert_eq!(p.v.take_arm_refusal(), None);
-    assert_eq!(p.v.stats().wrong_ids, 2);
+    assert_eq!(p.v.stats().misaddressed, 2);
     // The request is still open: the configured vehicle's own ACK arms it.
     p.send(&arm_ack(MavResult::MAV_RESULT_ACCEPTED));
     p.poll();
     assert!(p.v.is_armed());
-    assert_eq!(p.v.stats().wrong_ids, 2);
+    assert_eq!(p.v.stats().misaddressed, 2);
 }
 
 #[test]
@@ -368,7 +366,7 @@ fn an_arm_denied_from_another_system_or_component_is_no_refusal() {
         None,
         "a foreign DENIED was a refusal"
     );
-    assert_eq!(p.v.stats().wrong_ids, 2);
+    assert_eq!(p.v.stats().misaddressed, 2);
     // The same DENIED from the configured vehicle is one.
     p.send(&arm_ack(MavResult::MAV_RESULT_DENIED));
     p.poll();

@@ -3,12 +3,10 @@
 //! with the same settings (`motors` in its file), lockstep over MAVLink/UDP. The same flight
 //! with the vehicle told the wrong order does not fly: the mapping is really applied.
 
-mod common;
-
-use common::*;
 use mac_adapter::config::Clocking;
 use mac_adapter::mavlink_vehicle::MavlinkVehicle;
 use mac_adapter::motors::{MotorConfig, MotorLayout, OutputRange};
+use mac_test_support::adapter::*;
 use std::sync::atomic::AtomicBool;
 
 /// Flies `flight_s` of the square; the adapter maps with `adapter`, the vehicle with `vehicle`.
@@ -21,8 +19,8 @@ fn fly_mapped(
     let dir = temp_dir(name);
     let log = dir.join("flight.csv");
     let mut cfg = adapter_config(Clocking::Lockstep, &log);
-    cfg.clock.flight_s = Some(flight_s);
-    cfg.clock.max_run_s = Some(flight_s + 2.0);
+    cfg.loop_timing.flight_s = Some(flight_s);
+    cfg.loop_timing.max_run_s = Some(flight_s + 2.0);
     cfg.vehicle.motors = adapter.clone();
     let mut sim = sim_config(Clocking::Lockstep);
     sim.motors = vehicle.clone();

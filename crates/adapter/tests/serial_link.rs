@@ -3,9 +3,6 @@
 //! crate) and flies with garbage between frames and frames written in two parts; and the
 //! start-up bandwidth check refuses a line too slow for the configured stream.
 
-mod common;
-
-use common::*;
 use mac_adapter::bandwidth;
 use mac_adapter::config::{AdapterConfig, Clocking, MeasurementSource, VehicleKind};
 use mac_adapter::mavlink_vehicle::MavlinkVehicle;
@@ -13,6 +10,7 @@ use mac_adapter::serial_link::SerialLink;
 use mac_adapter::transport::Transport;
 use mac_adapter_sim::config::SimMessage;
 use mac_adapter_sim::sim_server::SimServer;
+use mac_test_support::adapter::*;
 use serialport::{SerialPort, TTYPort};
 use std::sync::atomic::AtomicBool;
 
@@ -39,7 +37,7 @@ fn a_lockstep_flight_over_a_pty_survives_garbage_and_split_frames() {
     cfg.vehicle.serial.device = device;
     // 2 kHz HIL_STATE_QUATERNION (76 B) is 1.52 Mbit/s: 38 % of 4 Mbaud.
     cfg.vehicle.serial.baud = 4_000_000;
-    cfg.clock.flight_s = Some(3.0);
+    cfg.loop_timing.flight_s = Some(3.0);
     cfg.validate().unwrap();
     let report = mac_adapter::run(
         &cfg,
@@ -111,7 +109,7 @@ fn a_signed_lockstep_flight_over_a_pty_verifies_every_frame_both_ways() {
     });
     cfg.vehicle.serial.device = device;
     cfg.vehicle.serial.baud = 4_000_000;
-    cfg.clock.flight_s = Some(2.0);
+    cfg.loop_timing.flight_s = Some(2.0);
     cfg.validate().unwrap();
     let report = mac_adapter::run(
         &cfg,

@@ -7,9 +7,10 @@ use mac_adapter::signing::{wall_timestamp, Auth, Signing};
 use mavlink::dialects::common::{MavMessage, HIL_ACTUATOR_CONTROLS_DATA, ODOMETRY_DATA};
 use std::net::SocketAddr;
 
-#[path = "../../../tests/support/counting_allocator.rs"]
-mod counting_allocator;
-use counting_allocator::allocations_in;
+use mac_test_support::counting_allocator::{allocations_in, CountingAllocator};
+
+#[global_allocator]
+static ALLOCATOR: CountingAllocator = CountingAllocator;
 
 #[test]
 fn signed_sends_and_verified_receives_do_not_allocate() {

@@ -2,10 +2,8 @@
 //! first, disarm, and leave a complete flight log; in real time and in lockstep, where the
 //! signal lands in a blocking receive (EINTR) most of the time.
 
-mod common;
-
-use common::*;
 use mac_adapter::config::Clocking;
+use mac_test_support::adapter::*;
 use std::io::Read;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};

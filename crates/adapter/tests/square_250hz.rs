@@ -7,11 +7,9 @@
 //! (≈ 1e-7 m at these positions) and the plant is the simulated vehicle's: the RMS must be that
 //! of the in-process loop within 5 % (7.49 … 8.27 mm; measured: 7.876 mm).
 
-mod common;
-
-use common::*;
 use mac_adapter::config::Clocking;
-use mac_adapter::rt_loop::StopReason;
+use mac_adapter::flight_loop::StopReason;
+use mac_test_support::adapter::*;
 use mixing_adaptive::closed_loop::summarise;
 use mixing_adaptive::config::GainDesign;
 
@@ -24,7 +22,7 @@ fn paper_square_with_250_hz_state_over_mavlink() {
     let mut cfg = adapter_config(Clocking::Lockstep, &log);
     cfg.controller.sample_period = 0.004;
     cfg.controller.design = GainDesign::Discrete;
-    cfg.clock.flight_s = Some(93.0);
+    cfg.loop_timing.flight_s = Some(93.0);
     let mut sim = sim_config(Clocking::Lockstep);
     sim.sample_period = 0.004;
     let (report, _) = fly(&sim, &mut cfg);

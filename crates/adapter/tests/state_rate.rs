@@ -4,11 +4,9 @@
 //! state slower than the staleness limit (50 Hz against 20 periods of 0.5 ms) never becomes
 //! healthy; the adapter says so instead of waiting for ever.
 
-mod common;
-
-use common::*;
 use mac_adapter::config::Clocking;
-use mac_adapter::rt_loop::StopReason;
+use mac_adapter::flight_loop::StopReason;
+use mac_test_support::adapter::*;
 use mixing_adaptive::config::GainDesign;
 
 const STATE_PERIOD: f64 = 0.004;
@@ -17,7 +15,7 @@ const STATE_PERIOD: f64 = 0.004;
 fn refuses_to_arm_a_2_khz_controller_on_250_hz_state() {
     let dir = temp_dir("rate-refused");
     let mut cfg = adapter_config(Clocking::Lockstep, &dir.join("log.csv"));
-    cfg.clock.flight_s = Some(2.0);
+    cfg.loop_timing.flight_s = Some(2.0);
     let mut sim = sim_config(Clocking::Lockstep);
     sim.sample_period = STATE_PERIOD;
     let (report, status) = fly(&sim, &mut cfg);
@@ -41,7 +39,7 @@ fn flies_on_250_hz_state_at_the_state_period_with_the_discrete_design() {
     let mut cfg = adapter_config(Clocking::Lockstep, &dir.join("log.csv"));
     cfg.controller.sample_period = STATE_PERIOD;
     cfg.controller.design = GainDesign::Discrete;
-    cfg.clock.flight_s = Some(5.0);
+    cfg.loop_timing.flight_s = Some(5.0);
     let mut sim = sim_config(Clocking::Lockstep);
     sim.sample_period = STATE_PERIOD;
     let (report, _) = fly(&sim, &mut cfg);
@@ -57,7 +55,7 @@ fn flies_on_250_hz_state_at_the_state_period_with_the_discrete_design() {
 fn says_why_it_cannot_arm_on_state_too_slow_to_ever_be_healthy() {
     let dir = temp_dir("rate-never-healthy");
     let mut cfg = adapter_config(Clocking::Realtime, &dir.join("log.csv"));
-    cfg.clock.max_run_s = Some(10.0);
+    cfg.loop_timing.max_run_s = Some(10.0);
     let mut sim = sim_config(Clocking::Realtime);
     sim.sample_period = 0.02;
     let (report, status) = fly(&sim, &mut cfg);

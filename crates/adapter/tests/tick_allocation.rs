@@ -3,28 +3,27 @@
 //! global allocator, per thread: the log writer and the simulated vehicle's thread allocate on
 //! their own threads as they like).
 
-mod common;
-
-use common::*;
 use mac_adapter::config::{Clocking, VehicleKind};
+use mac_adapter::flight_loop::FlightLoop;
 use mac_adapter::mavlink_vehicle::MavlinkVehicle;
 use mac_adapter::pacing::{Lockstep, Pacer};
-use mac_adapter::rt_loop::FlightLoop;
 use mac_adapter::vehicle::Vehicle;
 use mac_adapter::AdapterConfig;
 use mac_adapter_sim::sim_vehicle::SimVehicle;
+use mac_test_support::adapter::*;
 use std::sync::atomic::AtomicBool;
 
-#[path = "../../../tests/support/counting_allocator.rs"]
-mod counting_allocator;
-use counting_allocator::allocations_in;
+use mac_test_support::counting_allocator::{allocations_in, CountingAllocator};
+
+#[global_allocator]
+static ALLOCATOR: CountingAllocator = CountingAllocator;
 
 /// Ticks `periods` times (arming, then flying the square) and counts this thread's allocations.
 fn allocations_in_ticks<V: Vehicle>(cfg: &AdapterConfig, vehicle: V, periods: u64) -> usize {
     let rearm = AtomicBool::new(false);
-    let mut fl = FlightLoop::new(cfg, vehicle, &rearm, true).unwrap();
+    let mut fl = FlightLoop::new(cfg.validate().unwrap(), vehicle, &rearm, true).unwrap();
     fl.activate().unwrap();
-    let mut pacer = Lockstep::new(cfg.clock.lockstep_timeout_s);
+    let mut pacer = Lockstep::new(cfg.loop_timing.lockstep_timeout_s);
     let mut tick = |k| {
         let lateness = pacer.next_period();
         fl.tick(k, lateness, &pacer).unwrap();

@@ -219,9 +219,11 @@ impl Endpoints {
         if !cfg.only_networks.is_empty() {
             builder = builder.with_only_networks(cfg.only_networks.iter().copied());
         }
-        let participant = builder.build().map_err(|e| VehicleError::Config {
-            field: "px4.domain_id".into(),
-            message: format!("cannot join DDS domain {}: {e:?}", cfg.domain_id),
+        let participant = builder.build().map_err(|e| {
+            VehicleError::config(
+                "px4.domain_id",
+                format!("cannot join DDS domain {}: {e:?}", cfg.domain_id),
+            )
         })?;
         let names = TopicNames::new(&cfg.namespace, cfg.vehicle_status_version);
         let wq = writer_qos();

@@ -1,6 +1,6 @@
 //! The `[px4]` section: which vehicle on which DDS domain, and the proof-of-life timing.
 
-use mac_adapter::config::AdapterConfigError;
+use mac_adapter::config::{err, FieldError};
 use mac_adapter::motors::MotorLayout;
 use serde::{Deserialize, Serialize};
 use std::net::IpAddr;
@@ -61,18 +61,11 @@ impl Default for Px4Config {
 /// Largest domain id whose RTPS ports (7400 + 250·id + …) fit in 16 bits.
 pub const MAX_DOMAIN_ID: u16 = 232;
 
-fn err(field: &str, message: String) -> Result<(), AdapterConfigError> {
-    Err(AdapterConfigError {
-        field: format!("px4.{field}"),
-        message,
-    })
-}
-
 impl Px4Config {
-    pub fn validate(&self) -> Result<(), AdapterConfigError> {
+    pub fn validate(&self) -> Result<(), FieldError> {
         if self.domain_id > MAX_DOMAIN_ID {
             return err(
-                "domain_id",
+                "px4.domain_id",
                 format!("{} must be at most {MAX_DOMAIN_ID}", self.domain_id),
             );
         }
@@ -82,21 +75,21 @@ impl Px4Config {
         });
         if !ns.is_empty() && !ok {
             return err(
-                "namespace",
+                "px4.namespace",
                 format!("{ns:?} must be names of letters, digits and '_', separated by single '/' (no leading or trailing '/')"),
             );
         }
         let r = self.offboard_rate_hz;
         if !(r.is_finite() && (2.0..=1000.0).contains(&r)) {
             return err(
-                "offboard_rate_hz",
+                "px4.offboard_rate_hz",
                 format!("{r} must be in [2, 1000] (PX4 needs the proof of life at 2 Hz or more)"),
             );
         }
         let a = self.loop_alive_s;
         if !(a.is_finite() && a > 0.0 && a <= 1.0) {
             return err(
-                "loop_alive_s",
+                "px4.loop_alive_s",
                 format!(
                     "{a} must be in (0, 1] s: below PX4's COM_OF_LOSS_T, so a hung loop is noticed"
                 ),
@@ -105,12 +98,12 @@ impl Px4Config {
         let j = self.max_time_jump_s;
         if !(j.is_finite() && j > 0.0) {
             return err(
-                "max_time_jump_s",
+                "px4.max_time_jump_s",
                 format!("{j} must be a finite number > 0"),
             );
         }
         if self.rebase_after_samples == 0 {
-            return err("rebase_after_samples", "0 must be at least 1".into());
+            return err("px4.rebase_after_samples", "0 must be at least 1");
         }
         Ok(())
     }

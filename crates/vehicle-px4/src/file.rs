@@ -2,20 +2,13 @@
 //! instead of `[vehicle]`.
 
 use crate::config::Px4Config;
-use mac_adapter::config::{parse_toml, AdapterConfig, AdapterConfigError};
+use mac_adapter::config::{err, parse_toml, AdapterConfig, FieldError, ValidConfig};
 
 /// What `px4.layout` may be; there is no default, since a wrong guess flips the vehicle.
 const LAYOUTS: &str = "the airframe's motor geometry, \"px4_quad_x\" or \"px4_quad_plus\" (PX4's motor numbering), or \"paper\" (motors 1..4 = the paper's u1..u4)";
 
-fn err<T>(field: &str, message: &str) -> Result<T, AdapterConfigError> {
-    Err(AdapterConfigError {
-        field: field.into(),
-        message: message.into(),
-    })
-}
-
 /// Parses and validates both parts; `loop.mode` is required as in mac-adapter's files.
-pub fn parse(text: &str) -> Result<(AdapterConfig, Px4Config), AdapterConfigError> {
+pub fn parse(text: &str) -> Result<(ValidConfig, Px4Config), FieldError> {
     let mut table: toml::Table = parse_toml(text)?;
     if table.contains_key("vehicle") {
         return err(
@@ -27,22 +20,20 @@ pub fn parse(text: &str) -> Result<(AdapterConfig, Px4Config), AdapterConfigErro
         Some(v) if v.get("motor_order").is_some() => {
             return err(
                 "px4.motor_order",
-                &format!("was replaced by px4.layout ({LAYOUTS})"),
+                format!("was replaced by px4.layout ({LAYOUTS})"),
             )
         }
         Some(v) if v.is_table() && v.get("layout").is_none() => {
-            return err("px4.layout", &format!("is required: {LAYOUTS}"))
+            return err("px4.layout", format!("is required: {LAYOUTS}"))
         }
         Some(v) => serde_path_to_error::deserialize(v).map_err(|e| {
             let path = e.path().to_string();
-            AdapterConfigError {
-                field: if path == "." {
-                    "px4".into()
-                } else {
-                    format!("px4.{path}")
-                },
-                message: e.into_inner().to_string(),
-            }
+            let field = if path == "." {
+                "px4".into()
+            } else {
+                format!("px4.{path}")
+            };
+            FieldError::new(&field, e.into_inner().to_string())
         })?,
         None => {
             return err(
@@ -59,13 +50,9 @@ pub fn parse(text: &str) -> Result<(AdapterConfig, Px4Config), AdapterConfigErro
             "is required (the file must say how the loop is clocked)",
         );
     }
-    let rest = toml::to_string(&table).map_err(|e| AdapterConfigError {
-        field: "(file)".into(),
-        message: e.to_string(),
-    })?;
+    let rest = toml::to_string(&table).map_err(|e| FieldError::new("(file)", e.to_string()))?;
     let adapter: AdapterConfig = parse_toml(&rest)?;
-    adapter.validate()?;
-    Ok((adapter, px4))
+    Ok((adapter.validate()?, px4))
 }
 
 #[cfg(test)]
@@ -80,7 +67,7 @@ mod tests {
             "[loop]\nmode = \"realtime\"\nmax_run_s = 3.0\n{PX4}"
         ))
         .unwrap();
-        assert_eq!(a.clock.max_run_s, Some(3.0));
+        assert_eq!(a.config().loop_timing.max_run_s, Some(3.0));
         assert_eq!((p.domain_id, p.namespace.as_str()), (7, "uav1"));
         assert_eq!(p.layout, mac_adapter::motors::MotorLayout::Px4QuadX);
     }

@@ -20,26 +20,20 @@ use crate::msgs::{
 };
 use mac_adapter::clock::now_ns;
 use mac_adapter::motors::MotorConfig;
-use mac_adapter::sample_clock::{SampleClock, Verdict};
-use mac_adapter::vehicle::{LinkStats, ReadMode, ReadOutcome, Sample, Vehicle, VehicleError};
+use mac_adapter::sample_gate::{Gated, SampleGate};
+use mac_adapter::vehicle::{LinkStats, ReadMode, ReadOutcome, Vehicle, VehicleError};
 use std::sync::atomic::Ordering;
 use std::time::Duration;
 
 /// Lockstep waits poll the queue this often.
 const WAIT_SLICE: Duration = Duration::from_micros(50);
 
-/// What one odometry sample meant.
-enum Judged {
-    Sample(Sample),
-    Unusable,
-    Other,
-}
-
 pub struct Px4Vehicle {
     cfg: Px4Config,
     motors: MotorConfig,
     bridge: Option<Bridge>,
-    clock: SampleClock,
+    /// The sample check; its answer time stamps the motor commands.
+    gate: SampleGate,
     /// Our own disarm request holds "not armed" until we ask to arm again (the vehicle's status
     /// may still say armed for a while).
     disarm_requested: bool,
@@ -50,8 +44,6 @@ pub struct Px4Vehicle {
     ack_seen: u32,
     /// An arm request refused here: another writer than the vehicle's on a topic read.
     refused_untrusted: bool,
-    /// timestamp_sample of the last odometry received: the motors answer it.
-    answer_time_usec: u64,
     lockstep: bool,
     /// Lockstep: the last motor command, re-sent when the vehicle repeats its sample (our
     /// answer was lost: DDS here is best effort).
@@ -65,20 +57,16 @@ pub struct Px4Vehicle {
 impl Px4Vehicle {
     /// Checks the configuration; DDS starts at configure.
     pub fn open(cfg: &Px4Config) -> Result<Self, VehicleError> {
-        cfg.validate().map_err(|e| VehicleError::Config {
-            field: e.field,
-            message: e.message,
-        })?;
+        cfg.validate().map_err(VehicleError::Config)?;
         Ok(Px4Vehicle {
             cfg: cfg.clone(),
             motors: px4_motors(cfg.layout),
             bridge: None,
-            clock: SampleClock::new(cfg.max_time_jump_s, cfg.rebase_after_samples),
+            gate: SampleGate::new(cfg.max_time_jump_s, cfg.rebase_after_samples),
             disarm_requested: false,
             arm_pending: false,
             ack_seen: 0,
             refused_untrusted: false,
-            answer_time_usec: 0,
             lockstep: false,
             last_motors: None,
             resent_commands: 0,
@@ -93,56 +81,34 @@ impl Px4Vehicle {
             .ok_or_else(|| VehicleError::Io("PX4 DDS bridge not configured".into()))
     }
 
-    fn judge(&mut self, o: &VehicleOdometry) -> Judged {
-        let m = match from_odometry(o) {
-            Ok(m) => m,
-            Err(_) => {
-                self.stats.ignored += 1;
-                return Judged::Other;
-            }
+    /// One odometry message through the sample check (`None`: not a state this backend reads).
+    fn judge(&mut self, o: &VehicleOdometry) -> Option<Gated> {
+        let Ok(m) = from_odometry(o) else {
+            self.stats.ignored += 1;
+            return None;
         };
         let time_usec = if o.timestamp_sample != 0 {
             o.timestamp_sample
         } else {
             o.timestamp
         };
-        if m.first_non_finite().is_some() {
-            self.stats.non_finite += 1;
-            // Answered all the same, so a lockstep vehicle goes on.
-            self.answer_time_usec = time_usec;
-            return Judged::Unusable;
-        }
-        match self.clock.judge(time_usec, Some(o.reset_counter)) {
-            Verdict::Fresh => {
-                self.answer_time_usec = time_usec;
-                Judged::Sample(Sample {
-                    time_usec,
-                    measurements: m,
-                })
-            }
-            Verdict::Duplicate => {
-                self.stats.stale_samples += 1;
-                if let (true, Some(m), Some(b)) =
-                    (self.lockstep, self.last_motors, self.bridge.as_mut())
-                {
-                    b.send(m);
-                    self.resent_commands += 1;
-                }
-                Judged::Other
-            }
-            Verdict::Rejected => {
-                self.stats.stale_samples += 1;
-                self.answer_time_usec = time_usec;
-                Judged::Unusable
+        let gated = self.gate.check(time_usec, Some(o.reset_counter), m);
+        if gated == Gated::Repeat {
+            if let (true, Some(m), Some(b)) =
+                (self.lockstep, self.last_motors, self.bridge.as_mut())
+            {
+                b.send(m);
+                self.resent_commands += 1;
             }
         }
+        Some(gated)
     }
 
     /// Real time: everything queued; the newest fresh sample wins.
     fn drain(&mut self) -> Result<ReadOutcome, VehicleError> {
         let mut newest = None;
         while let Ok(o) = self.bridge()?.odometry.pop() {
-            if let Judged::Sample(s) = self.judge(&o) {
+            if let Some(Gated::Sample(s)) = self.judge(&o) {
                 newest = Some(s);
             }
         }
@@ -155,9 +121,9 @@ impl Px4Vehicle {
         loop {
             while let Ok(o) = self.bridge()?.odometry.pop() {
                 match self.judge(&o) {
-                    Judged::Sample(s) => return Ok(ReadOutcome::New(s)),
-                    Judged::Unusable => return Ok(ReadOutcome::Unusable),
-                    Judged::Other => {}
+                    Some(Gated::Sample(s)) => return Ok(ReadOutcome::New(s)),
+                    Some(Gated::Unusable) => return Ok(ReadOutcome::Unusable),
+                    Some(Gated::Repeat) | None => {}
                 }
             }
             if now_ns() >= deadline {
@@ -216,7 +182,7 @@ impl Vehicle for Px4Vehicle {
         armed: bool,
     ) -> Result<(), VehicleError> {
         let control = to_controls(pwm, armed, &self.motors);
-        let timestamp_sample = self.answer_time_usec;
+        let timestamp_sample = self.gate.answer_time_usec();
         let out = Outgoing::Motors {
             control,
             timestamp_sample,
@@ -321,7 +287,7 @@ impl Vehicle for Px4Vehicle {
 
     fn stats(&self) -> LinkStats {
         let mut st = self.stats;
-        st.clock = self.clock.counters;
+        self.gate.count_into(&mut st);
         if let Some(b) = self.bridge.as_ref() {
             let s = &b.shared;
             let get = |c: &std::sync::atomic::AtomicU64| c.load(Ordering::Relaxed);
@@ -331,9 +297,9 @@ impl Vehicle for Px4Vehicle {
             st.link.send_errors = get(&s.send_errors) + get(&s.commands_dropped);
             // A full queue means the loop fell behind the stream: counted as a drain limit.
             st.drain_limited = get(&s.odometry_dropped);
-            st.heartbeats_received = get(&s.status_received);
+            st.status_received = get(&s.status_received);
             // Acks addressed to another system or component (a GCS's, a second companion's).
-            st.wrong_ids = get(&s.foreign_acks);
+            st.misaddressed = get(&s.foreign_acks);
             // Writers other than the vehicle's on a topic read, and their samples (dropped).
             st.foreign_writers = get(&s.foreign_writers);
             st.link.foreign = get(&s.foreign_samples);

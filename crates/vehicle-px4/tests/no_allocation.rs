@@ -10,9 +10,10 @@ use vehicle_px4::msgs::{type_names, VehicleOdometry, POSE_FRAME_NED, VELOCITY_FR
 use vehicle_px4::topics::{writer_qos, TopicNames};
 use vehicle_px4::{Px4Config, Px4Vehicle};
 
-#[path = "../../../tests/support/counting_allocator.rs"]
-mod counting_allocator;
-use counting_allocator::allocations_in;
+use mac_test_support::counting_allocator::{allocations_in, CountingAllocator};
+
+#[global_allocator]
+static ALLOCATOR: CountingAllocator = CountingAllocator;
 
 const LOOPBACK: IpAddr = IpAddr::V4(Ipv4Addr::LOCALHOST);
 

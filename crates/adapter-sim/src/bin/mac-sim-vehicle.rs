@@ -10,7 +10,12 @@ use std::process::ExitCode;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
-const USAGE: &str = "usage: mac-sim-vehicle CONFIG.toml [--bind ADDR]";
+const USAGE: &str = "Usage: mac-sim-vehicle CONFIG.toml [--bind ADDR]
+Serves the simulated quadrotor over MAVLink/UDP until SIGINT/SIGTERM, the run limit, or the
+adapter going silent.
+
+  --bind ADDR   listen on ADDR (instead of the file's bind)
+  -h, --help    print this help and exit";
 
 fn main() -> ExitCode {
     let args = match mac_adapter::cli::parse(USAGE, "--bind") {

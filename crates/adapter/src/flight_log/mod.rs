@@ -3,110 +3,20 @@
 //! thread does no file I/O and no allocation; a full queue either drops (counted) or, in
 //! lockstep, waits. Dropping the producer tells the writer to drain, flush and stop.
 
+mod read;
+mod record;
+
+pub use read::{read_csv, read_log, CsvLog};
+pub use record::{column_names, header, LogRecord};
+
 use crate::config::OnFull;
 use crate::safety::Event;
-use mixing_adaptive::{ControllerOutput, Measurements, References};
+use record::write_row;
 use std::fs::File;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
-
-/// One period, everything the loop knew.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct LogRecord {
-    pub k: u64,
-    /// Loop time k·Ts, s.
-    pub t: f64,
-    /// Controller clock (flight time), s.
-    pub t_ctrl: f64,
-    pub mode: u8,
-    pub fresh: bool,
-    pub stale_periods: u32,
-    pub sample_time_usec: u64,
-    pub lateness_us: f32,
-    pub compute_us: f32,
-    pub measured: Measurements,
-    pub reference: References,
-    pub output: ControllerOutput,
-    /// What the vehicle was sent (zeros = motors off).
-    pub pwm_sent: [f64; 4],
-    /// A [`crate::safety::Event`] code (0 = none); the writer also prints it.
-    pub event: u8,
-    /// 1 = arm request sent this period, −1 = disarm request, 0 = none.
-    pub arm_request: i8,
-    /// The link's last measured round trip, ms (0 before the first reply).
-    pub round_trip_ms: f32,
-}
-
-/// CSV column names for `n` candidates.
-pub fn header(n: usize) -> String {
-    let mut h =
-        String::from("k,t,t_ctrl,mode,fresh,stale_periods,sample_time_usec,lateness_us,compute_us");
-    for name in Measurements::NAMES {
-        h.push_str(",m_");
-        h.push_str(name);
-    }
-    for name in ["x", "y", "z", "psi", "vx", "vy", "ax", "ay"] {
-        h.push_str(",ref_");
-        h.push_str(name);
-    }
-    h.push_str(",theta_ref,phi_ref,alpha_hat_pitch,alpha_hat_roll");
-    for axis in ["pitch", "roll"] {
-        for j in 1..=n {
-            h.push_str(&format!(",beta_{axis}_{j}"));
-        }
-    }
-    h.push_str(",u_theta,u_phi,u_z,u_psi,saturated");
-    for j in 1..=4 {
-        h.push_str(&format!(",pwm_ctrl_{j}"));
-    }
-    for j in 1..=4 {
-        h.push_str(&format!(",pwm_sent_{j}"));
-    }
-    h.push_str(",event,arm_request,round_trip_ms");
-    h
-}
-
-fn write_row(w: &mut impl Write, r: &LogRecord, n: usize) -> io::Result<()> {
-    // f32 precision is ample for a log and halves the file; times keep f64.
-    let f = |w: &mut dyn Write, v: f64| write!(w, ",{}", v as f32);
-    write!(
-        w,
-        "{},{},{},{},{},{},{},{},{}",
-        r.k,
-        r.t,
-        r.t_ctrl,
-        r.mode,
-        r.fresh as u8,
-        r.stale_periods,
-        r.sample_time_usec,
-        r.lateness_us,
-        r.compute_us
-    )?;
-    for v in r.measured.to_array() {
-        f(w, v)?;
-    }
-    let rf = &r.reference;
-    for v in [rf.x, rf.y, rf.z, rf.psi, rf.vx, rf.vy, rf.ax, rf.ay] {
-        f(w, v)?;
-    }
-    let o = &r.output;
-    for v in [o.theta_ref, o.phi_ref, o.alpha_hat_pitch, o.alpha_hat_roll] {
-        f(w, v)?;
-    }
-    for v in o.beta_pitch[..n].iter().chain(&o.beta_roll[..n]) {
-        f(w, *v)?;
-    }
-    for v in [o.u_theta, o.u_phi, o.u_z, o.u_psi] {
-        f(w, v)?;
-    }
-    write!(w, ",{}", o.saturated as u8)?;
-    for v in o.pwm.iter().chain(&r.pwm_sent) {
-        f(w, *v)?;
-    }
-    writeln!(w, ",{},{},{}", r.event, r.arm_request, r.round_trip_ms)
-}
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct LogReport {
@@ -166,9 +76,9 @@ impl FlightLog {
                 loop {
                     let mut got = false;
                     while let Ok(r) = consumer.pop() {
-                        if r.event != 0 {
+                        if r.event != Event::None {
                             // Told here, off the control thread.
-                            eprintln!("{program}: t = {:.4} s: {}", r.t, Event::text(r.event));
+                            eprintln!("{program}: t = {:.4} s: {}", r.t, r.event.text());
                         }
                         if let Some(out) = out.as_mut() {
                             write_row(out, &r, candidates)?;
@@ -211,7 +121,7 @@ impl FlightLog {
         let Some(p) = self.producer.as_mut() else {
             return;
         };
-        if self.path.is_none() && r.event == 0 {
+        if self.path.is_none() && r.event == Event::None {
             return; // no file: only events are told
         }
         let mut rec = *r;
@@ -258,57 +168,6 @@ fn program_name() -> String {
         .unwrap_or_else(|| "adapter".into())
 }
 
-/// A flight log read back (for tests and tools).
-#[derive(Debug, Clone, PartialEq)]
-pub struct CsvLog {
-    pub header: Vec<String>,
-    pub rows: Vec<Vec<f64>>,
-    /// The last line, if it was cut short (a log whose writer was stopped mid-line):
-    /// its line number and text. Every full row before it is in `rows`.
-    pub torn: Option<(usize, String)>,
-}
-
-/// Reads a flight log: every full row; a torn last line is reported, not an error. A bad line
-/// anywhere else is an error naming it.
-pub fn read_log(path: &Path) -> io::Result<CsvLog> {
-    let text = std::fs::read_to_string(path)?;
-    let ends_whole = text.ends_with('\n');
-    let lines: Vec<&str> = text.lines().collect();
-    let header: Vec<String> = lines
-        .first()
-        .copied()
-        .unwrap_or("")
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let mut rows = Vec::new();
-    let mut torn = None;
-    let body = lines.len().saturating_sub(1);
-    for (i, line) in lines.iter().skip(1).enumerate() {
-        let row: Result<Vec<f64>, _> = line.split(',').map(str::parse::<f64>).collect();
-        let problem = match row {
-            Ok(r) if r.len() == header.len() => {
-                rows.push(r);
-                continue;
-            }
-            Ok(r) => format!("{} fields, header has {}", r.len(), header.len()),
-            Err(e) => e.to_string(),
-        };
-        if i + 1 == body && !ends_whole {
-            torn = Some((i + 2, line.to_string()));
-        } else {
-            return Err(io::Error::other(format!("line {}: {problem}", i + 2)));
-        }
-    }
-    Ok(CsvLog { header, rows, torn })
-}
-
-/// Column names and full rows of a flight log (a torn last line is left out; see [`read_log`]).
-pub fn read_csv(path: &Path) -> io::Result<(Vec<String>, Vec<Vec<f64>>)> {
-    let l = read_log(path)?;
-    Ok((l.header, l.rows))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -334,23 +193,6 @@ mod tests {
         assert_eq!(h.len(), header(7).split(',').count());
         assert_eq!(rows.len(), 5000);
         assert!(rows.iter().enumerate().all(|(i, r)| r[0] == i as f64));
-        std::fs::remove_dir_all(&dir).ok();
-    }
-
-    #[test]
-    fn a_torn_last_line_is_reported_and_the_full_rows_kept() {
-        let dir = std::env::temp_dir().join(format!("mac-log-torn-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let path = dir.join("log.csv");
-        std::fs::write(&path, "a,b,c\n1,2,3\n4,5,6\n7,8").unwrap();
-        let l = read_log(&path).unwrap();
-        assert_eq!(l.rows, vec![vec![1.0, 2.0, 3.0], vec![4.0, 5.0, 6.0]]);
-        assert_eq!(l.torn, Some((4, "7,8".to_string())));
-        assert_eq!(read_csv(&path).unwrap().1.len(), 2);
-        // A short line in the middle is damage, not a torn end.
-        std::fs::write(&path, "a,b,c\n1,2\n4,5,6\n").unwrap();
-        let e = read_log(&path).unwrap_err().to_string();
-        assert!(e.contains("line 2"), "{e}");
         std::fs::remove_dir_all(&dir).ok();
     }
 

@@ -1,5 +1,4 @@
 //! Shared set-up for the integration tests: loopback only, ephemeral ports, bounded runs.
-#![allow(dead_code)]
 
 use mac_adapter::config::{AdapterConfig, Clocking, VehicleKind};
 use mac_adapter::flight_log::read_csv;
@@ -51,8 +50,8 @@ pub fn sim_config(mode: Clocking) -> SimServerConfig {
 
 pub fn adapter_config(mode: Clocking, log: &Path) -> AdapterConfig {
     let mut c = AdapterConfig::default();
-    c.clock.mode = mode;
-    c.clock.max_run_s = Some(200.0);
+    c.loop_timing.mode = mode;
+    c.loop_timing.max_run_s = Some(200.0);
     c.vehicle.kind = VehicleKind::Mavlink;
     c.vehicle.mavlink.local = "127.0.0.1:0".parse().unwrap();
     c.log.path = Some(log.to_path_buf());

@@ -6,16 +6,15 @@
 //! the log is drained.
 
 use crate::clock::{enter_realtime, now_ns, RealtimeRequest, RealtimeStatus};
-use crate::config::{AdapterConfig, AdapterConfigError, Clocking};
+use crate::config::{AdapterConfig, Clocking, FieldError, ValidConfig};
 use crate::envelope::{self, Violation};
 use crate::flight_log::{FlightLog, LogRecord};
 use crate::link_delay::LinkDelay;
 use crate::pacing::{Deadlines, Lockstep, Pacer};
-use crate::safety::{Action, Event, Input, Mode, Output, Safety, State};
-use crate::state_rate::{refusal_message, SlowStream, StateRate};
+use crate::safety::{descent, Action, Event, Input, Mode, Output, Safety, State};
 use crate::stats::LoopStats;
 use crate::vehicle::{
-    Command, Hardware, OperatorCommand, ReadMode, ReadOutcome, Vehicle, VehicleError,
+    Command, OperatorCommand, ReadMode, ReadOutcome, Vehicle, VehicleError, VehicleSession,
 };
 use mixing_adaptive::config::ReferenceSource;
 use mixing_adaptive::{Controller, Measurements, References};
@@ -23,10 +22,6 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
 pub use crate::run_report::{AdapterError, LinkDelayReport, RunReport, StopReason};
-
-/// Closed-loop descent: collective = hover·(1 + gain·(vz_ref − vz)); with thrust ∝ PWM the
-/// vertical speed settles with a time constant 1/(g·gain) ≈ 0.2 s.
-const DESCENT_SPEED_GAIN: f64 = 0.5;
 
 /// How far past its own delay a design's margin is looked for, in samples.
 const MARGIN_SCAN: usize = 8;
@@ -60,26 +55,85 @@ pub fn run_with<V: Vehicle>(
     rearm: &AtomicBool,
     on_ready: impl FnOnce(&Option<RealtimeStatus>),
 ) -> Result<RunReport, AdapterError> {
-    cfg.validate().map_err(AdapterError::Config)?;
-    let lockstep = cfg.clock.mode == Clocking::Lockstep;
-    let mut fl = FlightLoop::new(cfg, vehicle, rearm, lockstep)?;
-    let rt = (!lockstep).then(|| {
-        enter_realtime(&RealtimeRequest {
-            fifo_priority: cfg.realtime.fifo_priority,
-            lock_memory: cfg.realtime.lock_memory,
-            cpu: cfg.realtime.cpu,
-        })
-    });
+    let valid = cfg.validate().map_err(AdapterError::Config)?;
+    run_valid(valid, vehicle, stop, rearm, on_ready)
+}
+
+/// [`run_with`] for a configuration validated already: its controller is the one flown.
+pub fn run_valid<V: Vehicle>(
+    valid: ValidConfig,
+    vehicle: V,
+    stop: &AtomicBool,
+    rearm: &AtomicBool,
+    on_ready: impl FnOnce(&Option<RealtimeStatus>),
+) -> Result<RunReport, AdapterError> {
+    let cfg = valid.config();
+    let lockstep = cfg.loop_timing.mode == Clocking::Lockstep;
+    let realtime = RealtimeRequest {
+        fifo_priority: cfg.realtime.fifo_priority,
+        lock_memory: cfg.realtime.lock_memory,
+        cpu: cfg.realtime.cpu,
+    };
+    let (timeout_s, ts) = (cfg.loop_timing.lockstep_timeout_s, cfg.sample_period());
+    let mut fl = FlightLoop::new(valid, vehicle, rearm, lockstep)?;
+    let rt = (!lockstep).then(|| enter_realtime(&realtime));
     fl.activate()?;
     on_ready(&rt);
     let start = now_ns();
     let (stopped_by, periods) = if lockstep {
-        fl.fly(&mut Lockstep::new(cfg.clock.lockstep_timeout_s), stop)
+        fl.fly(&mut Lockstep::new(timeout_s), stop)
     } else {
-        fl.fly(&mut Deadlines::new(cfg.sample_period(), start), stop)
+        fl.fly(&mut Deadlines::new(ts, start), stop)
     };
     let wall_s = (now_ns() - start) as f64 * 1e-9;
     fl.shutdown(periods, stopped_by, wall_s, rt)
+}
+
+/// The link's round trip (probes, replies) and the design delay decided at the first arm.
+struct DelayDesign {
+    link: LinkDelay,
+    /// The most delay the flying design stands, samples (computed with the design, not in a
+    /// tick: it allocates).
+    margin: usize,
+    probes_answered: bool,
+    last_round_trip: f64,
+    report: LinkDelayReport,
+    designed_for_link: bool,
+}
+
+impl DelayDesign {
+    /// Decides the delay the controller flies with from the round trip measured while
+    /// waiting (`link_delay`). At the first arm with "auto" the controller is designed for it:
+    /// the one period of a run that allocates, before any motor turns. Later arms keep that
+    /// design and only check the link against it. `Err`: the refusal, with the numbers.
+    fn for_the_link(
+        &mut self,
+        cfg: &AdapterConfig,
+        ts: f64,
+        ctrl: &mut Controller,
+    ) -> Result<(), String> {
+        let configured = cfg.configured_delay_samples().map_err(|e| e.to_string())?;
+        let configured =
+            configured.or(self.designed_for_link.then_some(self.report.design_samples));
+        let configured = configured.map(|d| (d, self.margin));
+        let decision = self.link.decide(configured, self.probes_answered)?;
+        let d = decision.design_samples;
+        if d != ctrl.design().delay_samples {
+            *ctrl = Controller::new(&cfg.controller_for(d)).map_err(|e| {
+                format!(
+                    "the design for the measured command delay of {d} samples ({:.1} ms) is \
+                     refused: controller.{e}",
+                    1e3 * d as f64 * ts
+                )
+            })?;
+            self.margin = ctrl.design().delay_margin_samples(MARGIN_SCAN);
+        }
+        self.designed_for_link = true;
+        self.link.fly_with(self.margin);
+        self.report.round_trip_s = decision.round_trip;
+        self.report.design_samples = d;
+        Ok(())
+    }
 }
 
 /// What one period's read brought.
@@ -89,6 +143,8 @@ struct Reading {
     fresh: bool,
     /// A new sample that passed the checks: it is now `meas`.
     fresh_valid: bool,
+    /// The vehicle's running count of accepted samples, with that sample.
+    produced: u64,
     /// Lockstep: the wait ended without a sample.
     timed_out: bool,
     violation: Option<Violation>,
@@ -97,8 +153,8 @@ struct Reading {
 /// Everything the loop carries from one period to the next; built once, before the first
 /// period, so a tick only reads and writes fields.
 pub struct FlightLoop<'a, V> {
-    cfg: &'a AdapterConfig,
-    hw: Hardware<V>,
+    cfg: AdapterConfig,
+    session: VehicleSession<V>,
     ctrl: Controller,
     safety: Safety,
     log: FlightLog,
@@ -115,51 +171,27 @@ pub struct FlightLoop<'a, V> {
     bad: u64,
     /// Periods flown under the controller.
     flight: u64,
-    /// The fresh-state period measured before arming, and the one found too slow to arm on.
-    state_rate: StateRate,
-    /// While waiting: a stream too slow to ever become healthy, i.e. with every interval
-    /// longer than `stale_limit_us` (the staleness limit, `stale_after_periods` + 1 periods).
-    slow_stream: SlowStream,
-    stale_limit_us: u64,
-    /// The link's round trip: probes, replies, and the design delay decided at the first arm.
-    link: LinkDelay,
-    /// The most delay the flying design stands, samples (computed with the design, not in a
-    /// tick: it allocates).
-    margin: usize,
-    probes_answered: bool,
-    last_round_trip: f64,
-    link_report: LinkDelayReport,
-    designed_for_link: bool,
-    /// Why arming was refused; `fly` stops with it after this period.
-    refusal: Option<String>,
+    /// The link's round trip and the delay the controller is designed for.
+    delay: DelayDesign,
 }
 
 impl<'a, V: Vehicle> FlightLoop<'a, V> {
-    /// Builds the controller, configures the vehicle and opens the log (in that order: a bad
-    /// controller section touches no resource).
+    /// Configures the vehicle and opens the log, with the controller the valid configuration
+    /// designed (for the configured delay; for "auto", undelayed until the link is measured
+    /// before the first arm).
     pub fn new(
-        cfg: &'a AdapterConfig,
+        valid: ValidConfig,
         vehicle: V,
         rearm: &'a AtomicBool,
         lockstep: bool,
     ) -> Result<Self, AdapterError> {
+        let (cfg, ctrl, designed) = valid.into_parts();
         let ts = cfg.sample_period();
-        // Designed for the configured delay now; for "auto", undelayed until the link is
-        // measured before the first arm.
-        let designed = cfg
-            .configured_delay_samples()
-            .map_err(AdapterError::Config)?
-            .unwrap_or(0);
-        let ctrl = Controller::new(&cfg.controller_for(designed)).map_err(|e| {
-            AdapterError::Config(AdapterConfigError {
-                field: format!("controller.{}", e.field),
-                message: e.message,
-            })
-        })?;
         let candidates = ctrl.design().candidates.len();
         let margin = ctrl.design().delay_margin_samples(MARGIN_SCAN);
-        let mut hw = Hardware::new(vehicle, cfg.controller.pwm_min, cfg.controller.pwm_max);
-        hw.configure(lockstep)?;
+        let mut session =
+            VehicleSession::new(vehicle, cfg.controller.pwm_min, cfg.controller.pwm_max);
+        session.configure(lockstep)?;
         let log = match &cfg.log.path {
             Some(p) => FlightLog::create(
                 p,
@@ -169,7 +201,7 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
                 cfg.on_full(),
             )
             .map_err(|e| {
-                AdapterError::Config(AdapterConfigError {
+                AdapterError::Config(FieldError {
                     field: "log.path".into(),
                     message: format!("cannot create {}: {e}", p.display()),
                 })
@@ -180,8 +212,7 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
         let vp = &cfg.controller.vehicle;
         let h = cfg.reference;
         Ok(FlightLoop {
-            cfg,
-            hw,
+            session,
             ctrl,
             safety: Safety::new(&cfg.safety, ts, vp.hover_pwm(), vp.g),
             log,
@@ -200,30 +231,29 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
             sample_time: 0,
             bad: 0,
             flight: 0,
-            state_rate: StateRate::default(),
-            slow_stream: SlowStream::default(),
-            stale_limit_us: ((cfg.safety.stale_after_periods as f64 + 1.0) * ts * 1e6) as u64,
-            link: LinkDelay::new(&cfg.delay, ts),
-            margin,
-            probes_answered: false,
-            last_round_trip: 0.0,
-            link_report: LinkDelayReport {
-                design_samples: designed,
-                ..LinkDelayReport::default()
+            delay: DelayDesign {
+                link: LinkDelay::new(&cfg.delay, ts),
+                margin,
+                probes_answered: false,
+                last_round_trip: 0.0,
+                report: LinkDelayReport {
+                    design_samples: designed,
+                    ..LinkDelayReport::default()
+                },
+                designed_for_link: false,
             },
-            designed_for_link: false,
-            refusal: None,
+            cfg,
         })
     }
 
     /// Activates the vehicle interface (the last step before the first tick).
     pub fn activate(&mut self) -> Result<(), VehicleError> {
-        self.hw.activate()
+        self.session.activate()
     }
 
     /// Ticks until a stop condition or an error; returns why, and the periods run.
     fn fly<P: Pacer>(&mut self, pacer: &mut P, stop: &AtomicBool) -> (StopReason, u64) {
-        let clock = &self.cfg.clock;
+        let clock = &self.cfg.loop_timing;
         let max_k = clock.max_run_s.map(|s| (s / self.ts).round() as u64);
         let flight_k = clock.flight_s.map(|s| (s / self.ts).round() as u64);
         let mut k = 0u64;
@@ -242,7 +272,7 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
                 break StopReason::Error(e.to_string());
             }
             k += 1;
-            if let Some(why) = self.refusal.take() {
+            if let Some(why) = self.safety.take_refusal() {
                 break StopReason::ArmRefused(why);
             }
         };
@@ -260,8 +290,8 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
         let t_ctrl = self.ctrl.time();
         // Before the command: a lockstep vehicle then takes the probe while it waits for the
         // command, at the time of the sample it answers.
-        if self.link.probe_due(out.mode == Mode::Flying) {
-            self.probes_answered |= self.hw.probe_round_trip()?;
+        if self.delay.link.probe_due(matches!(out.mode, Mode::Flying)) {
+            self.delay.probes_answered |= self.session.probe_round_trip()?;
         }
         self.write(t, &cmd)?;
         let work_end = now_ns();
@@ -274,7 +304,7 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
             k,
             t,
             t_ctrl,
-            mode: out.mode as u8,
+            mode: out.mode,
             fresh: reading.fresh,
             stale_periods: out.stale_periods,
             sample_time_usec: self.sample_time,
@@ -283,10 +313,10 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
             measured: self.meas,
             reference,
             output: *self.ctrl.output(),
-            pwm_sent: self.hw.last_sent,
-            event: out.event as u8,
-            arm_request: out.arm_request.map_or(0, |a| if a { 1 } else { -1 }),
-            round_trip_ms: (1e3 * self.last_round_trip) as f32,
+            pwm_sent: self.session.last_sent,
+            event: out.event,
+            arm_request: out.arm_request,
+            round_trip_ms: (1e3 * self.delay.last_round_trip) as f32,
         });
         Ok(())
     }
@@ -295,7 +325,7 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
     /// counts as missing; so does a sample outside the envelope.
     fn read(&mut self, t: f64, mode: ReadMode, timeout: bool) -> Result<Reading, VehicleError> {
         let mut r = Reading::default();
-        match self.hw.read(t, self.ts, mode)? {
+        match self.session.read(t, self.ts, mode)? {
             ReadOutcome::New(s) => {
                 r.fresh = true;
                 if s.measurements.first_non_finite().is_some() {
@@ -305,22 +335,17 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
                 } else {
                     self.meas = s.measurements;
                     self.sample_time = s.time_usec;
-                    if matches!(self.safety.mode(), Mode::Waiting | Mode::Arming) {
-                        let produced = self.hw.stats().clock.fresh;
-                        self.state_rate.sample(s.time_usec, produced);
-                        self.slow_stream
-                            .sample(s.time_usec, produced, self.stale_limit_us);
-                    }
+                    r.produced = self.session.stats().clock.fresh;
                     r.fresh_valid = true;
                 }
             }
             ReadOutcome::Unusable => {}
             ReadOutcome::Nothing => r.timed_out = timeout,
         }
-        if let Some(rtt) = self.hw.take_round_trip() {
-            let flying = self.safety.mode() == Mode::Flying;
-            self.link.reply(rtt, flying);
-            self.last_round_trip = rtt;
+        if let Some(rtt) = self.session.take_round_trip() {
+            let flying = matches!(self.safety.mode(), Mode::Flying);
+            self.delay.link.reply(rtt, flying);
+            self.delay.last_round_trip = rtt;
         }
         Ok(r)
     }
@@ -328,21 +353,23 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
     /// Advances the safety state machine with this period's reading and operator input, and
     /// passes on its answers (ACK to the GCS, arm requests).
     fn safety_step(&mut self, r: &Reading) -> Result<Output, VehicleError> {
-        let from_gcs = self.hw.take_operator_command();
+        let from_gcs = self.session.take_operator_command();
         let operator = from_gcs.or_else(|| {
             self.rearm
                 .swap(false, Ordering::Relaxed)
                 .then_some(OperatorCommand::Rearm)
         });
         let m = &self.meas;
-        let out = self.safety.tick(Input {
+        let input = Input {
             fresh_valid: r.fresh_valid,
+            sample_time_usec: self.sample_time,
+            samples_produced: r.produced,
             timed_out: r.timed_out,
-            vehicle_armed: self.hw.is_armed(),
+            vehicle_armed: self.session.is_armed(),
             violation: r.violation,
             operator,
-            arm_refused: self.hw.take_arm_refusal(),
-            link_too_slow: self.link.too_slow(),
+            arm_refused: self.session.take_arm_refusal(),
+            link_too_slow: self.delay.link.too_slow(),
             state: State {
                 x: m.x,
                 y: m.y,
@@ -350,81 +377,18 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
                 psi: m.psi,
                 vz: m.vz,
             },
+        };
+        // Never arm on a link slower than the design stands, or one "auto" cannot measure.
+        let out = self.safety.step(input, || {
+            self.delay.for_the_link(&self.cfg, self.ts, &mut self.ctrl)
         });
         if let (Some(_), Some(accepted)) = (from_gcs, out.operator_accepted) {
-            self.hw.acknowledge_operator(accepted);
-        }
-        // The state period is measured over the healthy stream before arming only.
-        let stale = out.stale_periods > self.cfg.safety.stale_after_periods || r.timed_out;
-        if stale || !matches!(out.mode, Mode::Waiting | Mode::Arming) {
-            self.state_rate = StateRate::default();
-        }
-        if !matches!(out.mode, Mode::Waiting | Mode::Arming) {
-            self.slow_stream = SlowStream::default();
-        } else if let Some(p) = self.slow_stream.steady_period() {
-            // Too slow to ever be healthy, so no arm request would come: stop and say why.
-            return Ok(self.refuse_to_arm(refusal_message(p, self.ts), out));
-        }
-        if out.arm_request == Some(true) {
-            // Never arm on state slower than the controller: the loop stops with the reason.
-            if let Some(p) = self.state_rate.too_slow_for(self.ts) {
-                return Ok(self.refuse_to_arm(refusal_message(p, self.ts), out));
-            }
-        }
-        if out.event == Event::ArmRequested {
-            // Never arm on a link slower than the design stands, or one "auto" cannot measure.
-            if let Err(why) = self.design_for_the_link() {
-                return Ok(self.refuse_to_arm(why, out));
-            }
+            self.session.acknowledge_operator(accepted);
         }
         if let Some(arm) = out.arm_request {
-            self.hw.request_arm(arm)?;
+            self.session.request_arm(arm)?;
         }
         Ok(out)
-    }
-
-    /// Decides the delay the controller flies with from the round trip measured while
-    /// waiting (`link_delay`). At the first arm with "auto" the controller is designed for it:
-    /// the one period of a run that allocates, before any motor turns. Later arms keep that
-    /// design and only check the link against it. `Err`: the refusal, with the numbers.
-    fn design_for_the_link(&mut self) -> Result<(), String> {
-        let configured = match self.cfg.configured_delay_samples() {
-            Ok(c) => c,
-            Err(e) => return Err(e.to_string()),
-        };
-        let configured = configured.or(self
-            .designed_for_link
-            .then_some(self.link_report.design_samples));
-        let configured = configured.map(|d| (d, self.margin));
-        let decision = self.link.decide(configured, self.probes_answered)?;
-        let d = decision.design_samples;
-        if d != self.ctrl.design().delay_samples {
-            self.ctrl = Controller::new(&self.cfg.controller_for(d)).map_err(|e| {
-                format!(
-                    "the design for the measured command delay of {d} samples ({:.1} ms) is \
-                     refused: controller.{e}",
-                    1e3 * d as f64 * self.ts
-                )
-            })?;
-            self.margin = self.ctrl.design().delay_margin_samples(MARGIN_SCAN);
-        }
-        self.designed_for_link = true;
-        self.link.fly_with(self.margin);
-        self.link_report.round_trip_s = decision.round_trip;
-        self.link_report.design_samples = d;
-        Ok(())
-    }
-
-    /// Motors off, no arm request, and the reason that ends the run (`fly` stops with
-    /// `StopReason::ArmRefused` after this period).
-    fn refuse_to_arm(&mut self, why: String, out: Output) -> Output {
-        self.refusal = Some(why);
-        self.safety.arm_refusals += 1;
-        Output {
-            arm_request: None,
-            action: Action::MotorsOff,
-            ..out
-        }
     }
 
     /// The motor command for the safety's action, and the reference it followed.
@@ -450,8 +414,7 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
                     ..References::default()
                 };
                 let hover = self.cfg.controller.vehicle.hover_pwm();
-                let u_z = (hover * (1.0 + DESCENT_SPEED_GAIN * (vz - self.meas.vz)))
-                    .clamp(0.5 * hover, 1.5 * hover);
+                let u_z = descent::collective(hover, vz, self.meas.vz);
                 // The descent's collective is what acts: the controller's delay line and
                 // actuator model must know it.
                 let o = self.ctrl.step_with_collective(&self.meas, &r, |_| u_z);
@@ -463,25 +426,25 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
     }
 
     fn write(&mut self, t: f64, cmd: &Command) -> Result<(), VehicleError> {
-        match self.hw.write(t, self.ts, cmd) {
+        match self.session.write(t, self.ts, cmd) {
             // The vehicle disarmed under us: motors-off is the only command left.
-            Err(VehicleError::NotArmed) => self.hw.write(t, self.ts, &Command::MotorsOff),
+            Err(VehicleError::NotArmed) => self.session.write(t, self.ts, &Command::MotorsOff),
             r => r,
         }
     }
 
     /// A final log row (mode Shutdown) after period `k`.
-    fn final_row(&mut self, k: u64, t: f64, event: Event, arm_request: i8) {
+    fn final_row(&mut self, k: u64, t: f64, event: Event, arm_request: Option<bool>) {
         self.log.push(&LogRecord {
             k,
             t,
             t_ctrl: self.ctrl.time(),
-            mode: Mode::Shutdown as u8,
+            mode: Mode::Shutdown,
             sample_time_usec: self.sample_time,
             measured: self.meas,
             output: *self.ctrl.output(),
-            pwm_sent: self.hw.last_sent,
-            event: event as u8,
+            pwm_sent: self.session.last_sent,
+            event,
             arm_request,
             ..LogRecord::default()
         });
@@ -503,16 +466,16 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
                 shutdown_errors.push(e.to_string());
             }
         };
-        note(self.hw.write(t, self.ts, &Command::MotorsOff));
-        self.final_row(k, t, Event::ShutdownZero, 0);
-        note(self.hw.request_arm(false));
-        note(self.hw.write(t, self.ts, &Command::MotorsOff));
-        self.final_row(k + 1, t, Event::ShutdownDisarm, -1);
-        note(self.hw.deactivate());
+        note(self.session.write(t, self.ts, &Command::MotorsOff));
+        self.final_row(k, t, Event::ShutdownZero, None);
+        note(self.session.request_arm(false));
+        note(self.session.write(t, self.ts, &Command::MotorsOff));
+        self.final_row(k + 1, t, Event::ShutdownDisarm, Some(false));
+        note(self.session.deactivate());
         let log = self.log.finish().map_err(AdapterError::Log)?;
         let o = self.ctrl.output();
-        let link = self.hw.stats();
-        let s = &self.safety;
+        let link = self.session.stats();
+        let s = self.safety.counts();
         Ok(RunReport {
             periods: k,
             flight_periods: self.flight,
@@ -526,19 +489,19 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
             operator_commands: s.operator_commands,
             arm_refusals: s.arm_refusals,
             shutdown_errors,
-            non_finite_commands: self.hw.non_finite_commands,
+            non_finite_commands: self.session.non_finite_commands,
             realtime,
-            final_mode: s.mode(),
+            final_mode: self.safety.mode(),
             stopped_by,
             wall_s,
             loop_s: k as f64 * self.ts,
             final_alpha_hat: [o.alpha_hat_pitch, o.alpha_hat_roll],
             link_delay: LinkDelayReport {
-                probes: self.link.probes,
-                replies: self.link.replies,
-                late_replies: self.link.late_replies,
-                longest_in_flight_s: self.link.longest_in_flight,
-                ..self.link_report
+                probes: self.delay.link.probes,
+                replies: self.delay.link.replies,
+                late_replies: self.delay.link.late_replies,
+                longest_in_flight_s: self.delay.link.longest_in_flight,
+                ..self.delay.report
             },
         })
     }

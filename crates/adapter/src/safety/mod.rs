@@ -13,32 +13,70 @@
 //! Held: motors off until an operator re-arms (SIGUSR1, or a GCS arm command); then Waiting.
 //! A refused arm (DENIED, …) or arm requests without an answer also end in Held.
 //!
-//! Failsafe `descend`: while the state is valid, the controller holds x, y, ψ and the attitude
-//! while the collective descends at `descend_rate_mps` (closed loop on the measured vertical
-//! speed) to the ground; landed → cut. With the state
-//! lost, open-loop equal PWM: below hover until falling at `descend_rate_mps`, then hover PWM
-//! for the time the last known altitude takes at that rate (+ a margin), then cut. `cut`, and a
-//! tilt beyond the envelope, cut at once. Every cut sends one disarm request.
-//! GCS disarm in flight: the same closed-loop landing, then Held; GCS kill: cut now, Held.
-//! Recovery after a stall: `latch` stays in Failsafe until restart; `resume` waits until the
-//! stream has been healthy for `recover_after_healthy_s`, then returns to Flying if the vehicle
-//! is still armed and was not cut, or to Waiting (the arming sequence) if it was.
+//! Arming is refused, and the run ends with the reason, on state slower than the controller
+//! ([`state_rate`]) or when the arm check the loop passes in (the link's delay) says no.
+//!
+//! Failsafe: the [`descent`] (`descend`), or a cut (`cut`, and a tilt beyond the envelope, at
+//! once). GCS disarm in flight: the same closed-loop landing, then Held; GCS kill: cut now,
+//! Held. Recovery after a stall: `latch` stays in Failsafe until restart; `resume` waits until
+//! the stream has been healthy for `recover_after_healthy_s`, then returns to Flying if the
+//! vehicle is still armed and was not cut, or to Waiting (the arming sequence) if it was.
+
+pub mod descent;
+mod event;
+pub mod state_rate;
+
+pub use descent::Descent;
+pub use event::Event;
 
 use crate::config::{FailsafeAction, Recovery, SafetyConfig};
 use crate::envelope::Violation;
 use crate::vehicle::OperatorCommand;
+use descent::{Cause, Law};
+use state_rate::{refusal_message, SlowStream, StateRate};
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[repr(u8)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Mode {
-    Waiting = 0,
-    Arming = 1,
-    Flying = 2,
-    Failsafe = 3,
+    Waiting,
+    Arming,
+    Flying,
+    /// Bringing the vehicle down (or cut), with the descent's own state.
+    Failsafe(Descent),
     /// Motors off until an operator re-arms.
-    Held = 4,
+    Held,
     /// The final rows of the log: motors zero, then disarm.
-    Shutdown = 5,
+    Shutdown,
+}
+
+impl Mode {
+    /// The number in the log's `mode` column.
+    pub fn code(&self) -> u8 {
+        match self {
+            Mode::Waiting => 0,
+            Mode::Arming => 1,
+            Mode::Flying => 2,
+            Mode::Failsafe(_) => 3,
+            Mode::Held => 4,
+            Mode::Shutdown => 5,
+        }
+    }
+
+    /// The mode's name, as the run report prints it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Mode::Waiting => "Waiting",
+            Mode::Arming => "Arming",
+            Mode::Flying => "Flying",
+            Mode::Failsafe(_) => "Failsafe",
+            Mode::Held => "Held",
+            Mode::Shutdown => "Shutdown",
+        }
+    }
+
+    /// Before flight: the state rate is measured and arming may be refused.
+    fn disarmed(&self) -> bool {
+        matches!(self, Mode::Waiting | Mode::Arming)
+    }
 }
 
 /// What the motors get this period.
@@ -52,60 +90,6 @@ pub enum Action {
     Descend([f64; 4]),
     /// The same PWM on all four rotors (open-loop descent).
     Equal(f64),
-}
-
-/// A transition worth telling the operator (logged in the `event` column, printed by the
-/// log writer).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[repr(u8)]
-pub enum Event {
-    None = 0,
-    ArmRequested = 1,
-    Armed = 2,
-    VehicleDisarmed = 3,
-    FailsafeStale = 4,
-    FailsafeEnvelope = 5,
-    FailsafeTilt = 6,
-    GcsLand = 7,
-    GcsKill = 8,
-    OperatorRearm = 9,
-    ArmDenied = 10,
-    ArmGaveUp = 11,
-    OpenLoopDescent = 12,
-    Landed = 13,
-    DescentEnded = 14,
-    Recovered = 15,
-    ShutdownZero = 16,
-    ShutdownDisarm = 17,
-    RearmRefused = 18,
-    FailsafeRoundTrip = 19,
-}
-
-impl Event {
-    pub fn text(code: u8) -> &'static str {
-        match code {
-            1 => "stream healthy: arm requested",
-            2 => "vehicle armed: flying",
-            3 => "vehicle disarmed in flight: motors off until an operator re-arms (SIGUSR1 or GCS arm)",
-            4 => "failsafe: stream stale",
-            5 => "failsafe: state outside the flight envelope",
-            6 => "failsafe: tilt beyond the envelope, motors cut",
-            7 => "GCS disarm: landing, then disarm",
-            8 => "GCS kill (or a GCS disarm before flight): motors off until an operator re-arms",
-            9 => "operator re-arm: arming sequence again",
-            10 => "arm refused by the vehicle: motors off until an operator re-arms",
-            11 => "no arm confirmation after safety.arm_max_attempts requests: motors off until an operator re-arms",
-            12 => "state lost: open-loop descent",
-            13 => "landed: motors cut",
-            14 => "descent time over: motors cut",
-            15 => "stream healthy again: control resumed",
-            16 => "shutdown: motors zero",
-            17 => "shutdown: disarm",
-            18 => "re-arm refused: the failsafe is latched until restart",
-            19 => "failsafe: the link's round trip is longer than the design stands",
-            _ => "",
-        }
-    }
 }
 
 /// The last valid state the descent works from.
@@ -123,6 +107,10 @@ pub struct State {
 pub struct Input {
     /// A new, finite sample inside the envelope arrived this period.
     pub fresh_valid: bool,
+    /// The vehicle time of that sample, µs, and the vehicle's running count of accepted
+    /// samples (`LinkStats::clock.fresh`; 0 if it does not count): the state rate.
+    pub sample_time_usec: u64,
+    pub samples_produced: u64,
     /// Lockstep only: the wait for the sample timed out.
     pub timed_out: bool,
     pub vehicle_armed: bool,
@@ -150,27 +138,22 @@ pub struct Output {
     pub operator_accepted: Option<bool>,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Cause {
-    Stream,
-    Envelope,
-    Gcs,
-    Link,
-}
-
-/// Open-loop descent plan, in periods from its start.
-#[derive(Debug, Clone, Copy)]
-struct OpenLoop {
-    start: u64,
-    accelerate: u64,
-    end: u64,
+/// What the safety counted over a run (for the run report).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Counts {
+    pub failsafes: u32,
+    /// Times the vehicle disarmed on its own while flying.
+    pub vehicle_disarms: u32,
+    pub envelope_violations: u64,
+    pub operator_commands: u32,
+    /// Arms refused, by the vehicle or before the request (state rate, link).
+    pub arm_refusals: u32,
 }
 
 pub struct Safety {
     cfg: SafetyConfig,
     ts: f64,
-    hover_pwm: f64,
-    g: f64,
+    law: Law,
     mode: Mode,
     k: u64,
     since_valid: u32,
@@ -180,19 +163,15 @@ pub struct Safety {
     healthy: u64,
     last_arm_request: u64,
     arm_attempts: u32,
-    cause: Cause,
-    disarm_sent: bool,
-    cut: bool,
-    /// Closed-loop descent: start period and altitude of the ramp, and the held x, y, ψ.
-    ramp: Option<(u64, f64)>,
-    hold: [f64; 3],
-    open_loop: Option<OpenLoop>,
-    pub failsafes: u32,
-    /// Times the vehicle disarmed on its own while flying.
-    pub vehicle_disarms: u32,
-    pub envelope_violations: u64,
-    pub operator_commands: u32,
-    pub arm_refusals: u32,
+    /// The fresh-state period measured before arming, and the one found too slow to arm on.
+    state_rate: StateRate,
+    /// While waiting: a stream too slow to ever become healthy, i.e. with every interval
+    /// longer than `stale_limit_us` (the staleness limit, `stale_after_periods` + 1 periods).
+    slow_stream: SlowStream,
+    stale_limit_us: u64,
+    /// Why arming was refused (taken by the loop, which ends the run with it).
+    refusal: Option<String>,
+    counts: Counts,
 }
 
 impl Safety {
@@ -201,8 +180,7 @@ impl Safety {
         Safety {
             cfg: cfg.clone(),
             ts,
-            hover_pwm,
-            g,
+            law: Law::new(cfg, ts, hover_pwm, g),
             mode: Mode::Waiting,
             k: 0,
             since_valid: 0,
@@ -211,17 +189,11 @@ impl Safety {
             healthy: 0,
             last_arm_request: 0,
             arm_attempts: 0,
-            cause: Cause::Stream,
-            disarm_sent: false,
-            cut: false,
-            ramp: None,
-            hold: [0.0; 3],
-            open_loop: None,
-            failsafes: 0,
-            vehicle_disarms: 0,
-            envelope_violations: 0,
-            operator_commands: 0,
-            arm_refusals: 0,
+            state_rate: StateRate::default(),
+            slow_stream: SlowStream::default(),
+            stale_limit_us: ((cfg.stale_after_periods as f64 + 1.0) * ts * 1e6) as u64,
+            refusal: None,
+            counts: Counts::default(),
         }
     }
 
@@ -229,17 +201,33 @@ impl Safety {
         self.mode
     }
 
+    pub fn counts(&self) -> Counts {
+        self.counts
+    }
+
+    /// Why arming was refused this period, once: the run ends with it.
+    pub fn take_refusal(&mut self) -> Option<String> {
+        self.refusal.take()
+    }
+
     fn periods(&self, s: f64) -> u64 {
         (s / self.ts).round() as u64
     }
 
-    pub fn tick(&mut self, input: Input) -> Output {
+    /// One period. `arm_check` runs when an arming sequence starts (after the state-rate
+    /// check); its `Err` refuses the arm with that reason.
+    pub fn step(&mut self, input: Input, arm_check: impl FnOnce() -> Result<(), String>) -> Output {
         self.k += 1;
         let n = self.cfg.stale_after_periods;
         if input.fresh_valid {
             self.since_valid = 0;
             self.ever_valid = true;
             self.violating = false;
+            if self.mode.disarmed() {
+                let (t, produced) = (input.sample_time_usec, input.samples_produced);
+                self.state_rate.sample(t, produced);
+                self.slow_stream.sample(t, produced, self.stale_limit_us);
+            }
         } else if input.timed_out {
             self.since_valid = self.since_valid.max(n).saturating_add(1);
         } else {
@@ -247,10 +235,10 @@ impl Safety {
         }
         if input.violation.is_some() {
             self.violating = true;
-            self.envelope_violations += 1;
+            self.counts.envelope_violations += 1;
         }
         if input.operator.is_some() {
-            self.operator_commands += 1;
+            self.counts.operator_commands += 1;
         }
         let stale = !self.ever_valid || self.since_valid > n;
         self.healthy = if stale || self.violating {
@@ -271,7 +259,7 @@ impl Safety {
             Mode::Waiting => self.waiting(&input, stale, &mut out),
             Mode::Arming => self.arming(&input, stale, &mut out),
             Mode::Flying => self.flying(&input, stale, &mut out),
-            Mode::Failsafe => self.failsafe(&input, stale, &mut out),
+            Mode::Failsafe(d) => self.failsafe(d, &input, stale, &mut out),
             Mode::Held | Mode::Shutdown => {
                 if input.operator == Some(OperatorCommand::Rearm) {
                     self.mode = Mode::Waiting;
@@ -280,8 +268,47 @@ impl Safety {
                 }
             }
         }
+        self.check_arming(stale, &mut out, arm_check);
         out.mode = self.mode;
         out
+    }
+
+    /// The state rate is measured over the healthy stream before arming only; arming is
+    /// refused on a stream too slow to ever be healthy (no arm request would come), on state
+    /// slower than the controller, or by `arm_check`.
+    fn check_arming(
+        &mut self,
+        stale: bool,
+        out: &mut Output,
+        arm_check: impl FnOnce() -> Result<(), String>,
+    ) {
+        if !self.mode.disarmed() {
+            self.state_rate = StateRate::default();
+            self.slow_stream = SlowStream::default();
+            return;
+        }
+        if stale {
+            self.state_rate = StateRate::default();
+        }
+        let refusal = if let Some(p) = self.slow_stream.steady_period() {
+            Some(refusal_message(p, self.ts))
+        } else if let Some(p) = self
+            .state_rate
+            .too_slow_for(self.ts)
+            .filter(|_| out.arm_request == Some(true))
+        {
+            Some(refusal_message(p, self.ts))
+        } else if out.event == Event::ArmRequested {
+            arm_check().err()
+        } else {
+            None
+        };
+        if let Some(why) = refusal {
+            self.refusal = Some(why);
+            self.counts.arm_refusals += 1;
+            out.arm_request = None;
+            out.action = Action::MotorsOff;
+        }
     }
 
     fn hold_motors(&mut self, out: &mut Output, event: Event) {
@@ -315,7 +342,7 @@ impl Safety {
             return self.hold_motors(out, Event::GcsKill);
         }
         if input.arm_refused.is_some() {
-            self.arm_refusals += 1;
+            self.counts.arm_refusals += 1;
             return self.hold_motors(out, Event::ArmDenied);
         }
         if stale || self.violating {
@@ -336,45 +363,39 @@ impl Safety {
     }
 
     fn flying(&mut self, input: &Input, stale: bool, out: &mut Output) {
-        match input.operator {
+        let (cause, event, tilt) = match input.operator {
             Some(OperatorCommand::Kill) => return self.hold_motors(out, Event::GcsKill),
-            Some(OperatorCommand::Disarm) => {
-                self.enter_failsafe(Cause::Gcs, input);
-                out.event = Event::GcsLand;
-                let mut ignored = Event::None;
-                out.action = self.descend(input, stale, &mut out.arm_request, &mut ignored);
-                return;
-            }
-            _ => {}
+            Some(OperatorCommand::Disarm) => (Cause::Gcs, Event::GcsLand, false),
+            _ if stale => (Cause::Stream, Event::FailsafeStale, false),
+            _ => match input.violation {
+                Some(Violation::Tilt) => (Cause::Envelope, Event::FailsafeTilt, true),
+                Some(_) => (Cause::Envelope, Event::FailsafeEnvelope, false),
+                None if !input.vehicle_armed => {
+                    self.counts.vehicle_disarms += 1;
+                    return self.hold_motors(out, Event::VehicleDisarmed);
+                }
+                None if input.link_too_slow => (Cause::Link, Event::FailsafeRoundTrip, false),
+                None => {
+                    out.action = Action::Control;
+                    return;
+                }
+            },
+        };
+        if cause != Cause::Gcs {
+            self.counts.failsafes += 1;
         }
-        if stale {
-            self.enter_failsafe(Cause::Stream, input);
-            out.event = Event::FailsafeStale;
-        } else if let Some(v) = input.violation {
-            self.enter_failsafe(Cause::Envelope, input);
-            out.event = Event::FailsafeEnvelope;
-            if v == Violation::Tilt {
-                self.cut = true;
-                out.event = Event::FailsafeTilt;
-            }
-        } else if !input.vehicle_armed {
-            self.vehicle_disarms += 1;
-            return self.hold_motors(out, Event::VehicleDisarmed);
-        } else if input.link_too_slow {
-            self.enter_failsafe(Cause::Link, input);
-            out.event = Event::FailsafeRoundTrip;
-        } else {
-            out.action = Action::Control;
-            return;
-        }
-        let mut ignored = Event::None;
-        out.action = self.descend(input, stale, &mut out.arm_request, &mut ignored);
+        let cut = tilt || self.cfg.failsafe == FailsafeAction::Cut;
+        let mut d = Descent::start(cause, &input.state, cut);
+        // The entering event is the one told; the descent's own (open loop, landed) wait.
+        self.descend(&mut d, input, stale, out);
+        out.event = event;
+        self.mode = Mode::Failsafe(d);
     }
 
-    fn failsafe(&mut self, input: &Input, stale: bool, out: &mut Output) {
+    fn failsafe(&mut self, mut d: Descent, input: &Input, stale: bool, out: &mut Output) {
         match input.operator {
             Some(OperatorCommand::Kill) => {
-                self.cut = true;
+                d.cut = true;
                 out.event = Event::GcsKill;
             }
             Some(OperatorCommand::Rearm) => {
@@ -384,12 +405,12 @@ impl Safety {
             _ => {}
         }
         let recovered = self.cfg.recovery == Recovery::Resume
-            && self.cause != Cause::Gcs
+            && d.cause != Cause::Gcs
             && !stale
             && !self.violating
             && !input.link_too_slow
             && self.healthy >= self.periods(self.cfg.recover_after_healthy_s).max(1);
-        if recovered && input.vehicle_armed && !self.disarm_sent {
+        if recovered && input.vehicle_armed && !d.disarm_sent {
             self.mode = Mode::Flying;
             out.action = Action::Control;
             out.event = Event::Recovered;
@@ -401,119 +422,24 @@ impl Safety {
             self.healthy = 0;
             return;
         }
-        out.action = self.descend(input, stale, &mut out.arm_request, &mut out.event);
-        if self.cause == Cause::Gcs && self.disarm_sent {
-            self.mode = Mode::Held;
-        }
-    }
-
-    fn enter_failsafe(&mut self, cause: Cause, input: &Input) {
-        self.mode = Mode::Failsafe;
-        self.cause = cause;
-        self.disarm_sent = false;
-        self.cut = self.cfg.failsafe == FailsafeAction::Cut;
-        self.ramp = None;
-        self.open_loop = None;
-        self.hold = [input.state.x, input.state.y, input.state.psi];
-        if cause != Cause::Gcs {
-            self.failsafes += 1;
-        }
-    }
-
-    /// The descent (or the cut) for this period.
-    fn descend(
-        &mut self,
-        input: &Input,
-        stale: bool,
-        arm_request: &mut Option<bool>,
-        event: &mut Event,
-    ) -> Action {
-        if !self.cut {
-            let action = if !stale && !self.violating {
-                self.closed_loop(input, event)
-            } else {
-                self.open_loop(input, event)
-            };
-            if let Some(a) = action {
-                return a;
-            }
-            self.cut = true;
-        }
-        if !self.disarm_sent {
-            self.disarm_sent = true;
-            *arm_request = Some(false);
-        }
-        Action::MotorsOff
-    }
-
-    fn closed_loop(&mut self, input: &Input, event: &mut Event) -> Option<Action> {
-        self.open_loop = None;
-        let s = input.state;
-        let (k0, z0) = *self.ramp.get_or_insert((self.k, s.z));
-        let t = (self.k - k0) as f64 * self.ts;
-        let (ground, h) = (self.cfg.ground_z, self.cfg.landed_height_m);
-        let rate = self.cfg.descend_rate_mps;
-        // On the ground at rest; or below it (a simulated plant without a ground).
-        let landed = (s.z <= ground + h && s.vz.abs() <= 0.2 * rate) || s.z < ground - h;
-        // Bound: twice the descent's time plus settling, so a vehicle that cannot get down
-        // is cut all the same.
-        let overdue = t > 2.0 * (z0 - ground).max(0.0) / rate + 5.0;
-        if landed || overdue {
-            *event = if landed {
-                Event::Landed
-            } else {
-                Event::DescentEnded
-            };
-            return None;
-        }
-        let [x, y, psi] = self.hold;
-        Some(Action::Descend([x, y, -rate, psi]))
-    }
-
-    fn open_loop(&mut self, input: &Input, event: &mut Event) -> Option<Action> {
-        self.ramp = None;
-        if self.open_loop.is_none() {
-            *event = Event::OpenLoopDescent;
-            self.open_loop = Some(self.plan(input.state));
-        }
-        let p = self.open_loop?;
-        let elapsed = self.k - p.start;
-        if elapsed < p.accelerate {
-            Some(Action::Equal(
-                self.cfg.descend_pwm_fraction * self.hover_pwm,
-            ))
-        } else if elapsed < p.end {
-            Some(Action::Equal(self.hover_pwm))
+        self.descend(&mut d, input, stale, out);
+        self.mode = if d.cause == Cause::Gcs && d.disarm_sent {
+            Mode::Held
         } else {
-            *event = Event::DescentEnded;
-            None
-        }
-    }
-
-    /// Open loop from the last known height h and vertical speed: below-hover PWM speeds the
-    /// fall up to the descent rate at a = g·(1 − fraction), hover PWM then holds that speed
-    /// until h is covered; 0.5 s margin at hover for the estimate's error, then cut.
-    fn plan(&self, s: State) -> OpenLoop {
-        let h = (s.z - self.cfg.ground_z).max(0.0);
-        let v0 = -s.vz; // downward speed
-        let vd = self.cfg.descend_rate_mps;
-        let a = self.g * (1.0 - self.cfg.descend_pwm_fraction);
-        let (t_a, t_b) = if v0 >= vd {
-            (0.0, h / v0)
-        } else {
-            let t_a = (vd - v0) / a;
-            let d_a = 0.5 * (v0 + vd) * t_a;
-            if d_a >= h {
-                ((-v0 + (v0 * v0 + 2.0 * a * h).sqrt()) / a, 0.0)
-            } else {
-                (t_a, (h - d_a) / vd)
-            }
+            Mode::Failsafe(d)
         };
-        let accelerate = self.periods(t_a);
-        OpenLoop {
-            start: self.k,
-            accelerate,
-            end: accelerate + self.periods(t_b + 0.5),
+    }
+
+    /// The descent's period into `out`.
+    fn descend(&self, d: &mut Descent, input: &Input, stale: bool, out: &mut Output) {
+        let valid = !stale && !self.violating;
+        let step = d.step(&self.law, self.k, &input.state, valid);
+        out.action = step.action;
+        if step.disarm {
+            out.arm_request = Some(false);
+        }
+        if let Some(e) = step.event {
+            out.event = e;
         }
     }
 }
@@ -523,6 +449,13 @@ mod tests {
     use super::*;
 
     const TS: f64 = 5e-4;
+
+    impl Safety {
+        /// A period without an arm check from outside.
+        fn tick(&mut self, input: Input) -> Output {
+            self.step(input, || Ok(()))
+        }
+    }
     const G: f64 = 9.81;
 
     fn cfg() -> SafetyConfig {
@@ -628,7 +561,7 @@ mod tests {
         for _ in 0..10_000 {
             assert_eq!(tick(&mut s, true, false).arm_request, None);
         }
-        assert_eq!(s.arm_refusals, 1);
+        assert_eq!(s.counts().arm_refusals, 1);
     }
 
     #[test]
@@ -657,7 +590,7 @@ mod tests {
             n += 1;
         }
         assert_eq!(n, 19);
-        assert_eq!(s.vehicle_disarms, 1);
+        assert_eq!(s.counts().vehicle_disarms, 1);
     }
 
     #[test]
@@ -685,7 +618,7 @@ mod tests {
         let o = kill(&mut s, OperatorCommand::Disarm);
         assert_eq!(o.event, Event::GcsLand);
         assert_eq!(o.action, Action::Descend([0.0, 0.0, -0.5, 0.0]));
-        assert_eq!(s.failsafes, 0);
+        assert_eq!(s.counts().failsafes, 0);
     }
 
     #[test]
@@ -699,7 +632,8 @@ mod tests {
             state: at(3.25),
             ..Input::default()
         });
-        assert_eq!((o.mode, o.event), (Mode::Failsafe, Event::FailsafeEnvelope));
+        assert!(matches!(o.mode, Mode::Failsafe(_)));
+        assert_eq!(o.event, Event::FailsafeEnvelope);
         // … and with valid samples again, the descent asks for 0.5 m/s down until landed.
         let mut z = 3.25;
         let mut cut_at = None;
@@ -793,9 +727,9 @@ mod tests {
             assert_eq!(tick(&mut s, false, true).action, Action::Control);
         }
         let o = tick(&mut s, false, true);
-        assert_eq!(o.mode, Mode::Failsafe);
+        assert!(matches!(o.mode, Mode::Failsafe(_)));
         assert_eq!(o.action, Action::Equal(0.95 * 0.03));
-        assert_eq!(s.failsafes, 1);
+        assert_eq!(s.counts().failsafes, 1);
         let mut disarms = 0;
         let mut off = 0;
         for _ in 1..20_000 {
@@ -807,14 +741,15 @@ mod tests {
         assert!(off > 10_000);
         // Latch: a healthy stream does not bring control back, nor does a re-arm.
         for _ in 0..10_000 {
-            assert_eq!(tick(&mut s, true, false).mode, Mode::Failsafe);
+            assert!(matches!(tick(&mut s, true, false).mode, Mode::Failsafe(_)));
         }
         let o = s.tick(Input {
             fresh_valid: true,
             operator: Some(OperatorCommand::Rearm),
             ..Input::default()
         });
-        assert_eq!((o.mode, o.operator_accepted), (Mode::Failsafe, Some(false)));
+        assert!(matches!(o.mode, Mode::Failsafe(_)));
+        assert_eq!(o.operator_accepted, Some(false));
     }
 
     #[test]
@@ -827,11 +762,11 @@ mod tests {
         for _ in 0..50 {
             tick(&mut s, false, true);
         }
-        assert_eq!(s.mode(), Mode::Failsafe);
+        assert!(matches!(s.mode(), Mode::Failsafe(_)));
         for i in 0..100 {
             let o = tick(&mut s, true, true);
             if i < 99 {
-                assert_eq!(o.mode, Mode::Failsafe, "{i}");
+                assert!(matches!(o.mode, Mode::Failsafe(_)), "{i}");
             } else {
                 assert_eq!((o.mode, o.action), (Mode::Flying, Action::Control));
             }
@@ -849,7 +784,8 @@ mod tests {
             tick(&mut s, false, true);
         }
         let o = tick(&mut s, false, true);
-        assert_eq!((o.mode, o.action), (Mode::Failsafe, Action::MotorsOff));
+        assert!(matches!(o.mode, Mode::Failsafe(_)));
+        assert_eq!(o.action, Action::MotorsOff);
         for _ in 0..=(c.recover_after_healthy_s / TS) as usize {
             tick(&mut s, true, false);
         }
@@ -866,6 +802,31 @@ mod tests {
             vehicle_armed: true,
             ..Input::default()
         });
-        assert_eq!(o.mode, Mode::Failsafe);
+        assert!(matches!(o.mode, Mode::Failsafe(_)));
+    }
+
+    #[test]
+    fn an_arm_check_refusal_sends_no_arm_request_and_is_told_once() {
+        let mut s = Safety::new(&cfg(), TS, 0.03, G);
+        let input = Input {
+            fresh_valid: true,
+            state: at(0.45),
+            ..Input::default()
+        };
+        let mut checks = 0;
+        let o = loop {
+            let o = s.step(input, || {
+                checks += 1;
+                Err("too slow".into())
+            });
+            if o.event == Event::ArmRequested {
+                break o;
+            }
+        };
+        assert_eq!(checks, 1);
+        assert_eq!((o.arm_request, o.action), (None, Action::MotorsOff));
+        assert_eq!(s.counts().arm_refusals, 1);
+        assert_eq!(s.take_refusal().as_deref(), Some("too slow"));
+        assert_eq!(s.take_refusal(), None);
     }
 }
