@@ -5,8 +5,8 @@ use mac_adapter::config::{err, non_negative, parse_toml, positive, prefixed, Mea
 pub use mac_adapter::config::{
     Clocking, FieldError, HoldUntilArmed, PlantBackendKind, SerialConfig, SimPhysics,
 };
-use mac_adapter::frames::GeoOrigin;
 use mac_adapter::motors::MotorConfig;
+use mac_adapter::protocol::frames::GeoOrigin;
 use mixing_adaptive::Plant;
 use serde::{Deserialize, Serialize};
 use std::net::SocketAddr;

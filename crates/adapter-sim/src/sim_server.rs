@@ -5,10 +5,10 @@
 use crate::config::{Clocking, FieldError, SimMessage, SimServerConfig};
 use crate::faults::{FaultCounters, Faults};
 use crate::sim_vehicle::SimCore;
-use mac_adapter::clock::{now_ns, sleep_until};
-use mac_adapter::frames;
-use mac_adapter::link::{LinkCounters, MavSocket, Received};
-use mac_adapter::serial_link::SerialLink;
+use mac_adapter::flight_loop::clock::{now_ns, sleep_until};
+use mac_adapter::protocol::frames;
+use mac_adapter::transport::serial::SerialLink;
+use mac_adapter::transport::udp::{LinkCounters, MavSocket, Received};
 use mac_adapter::transport::Transport;
 use mavlink::dialects::common::{
     MavAutopilot, MavCmd, MavMessage, MavModeFlag, MavResult, MavState, MavType, COMMAND_ACK_DATA,

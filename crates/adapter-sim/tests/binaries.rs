@@ -2,7 +2,7 @@
 //! the adapter goes silent.
 
 use mac_adapter::config::Clocking;
-use mac_adapter::mavlink_vehicle::MavlinkVehicle;
+use mac_adapter::protocol::mavlink_vehicle::MavlinkVehicle;
 use mac_test_support::adapter::*;
 use std::io::{BufRead, BufReader, Read};
 use std::process::{Command, Stdio};

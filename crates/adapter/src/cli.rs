@@ -3,7 +3,7 @@
 
 use crate::config::{AdapterConfig, FieldError, ValidConfig, VehicleKind};
 use crate::flight_loop::{AdapterError, StopReason};
-use crate::mavlink_vehicle::MavlinkVehicle;
+use crate::protocol::mavlink_vehicle::MavlinkVehicle;
 use crate::vehicle::Vehicle;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -125,7 +125,7 @@ pub fn fly(
             return ExitCode::FAILURE;
         }
     }
-    let ready = |rt: &Option<crate::clock::RealtimeStatus>| match rt {
+    let ready = |rt: &Option<crate::flight_loop::clock::RealtimeStatus>| match rt {
         Some(s) => eprintln!("{name}: real time: {s}"),
         None => eprintln!("{name}: lockstep (no real-time scheduling needed)"),
     };

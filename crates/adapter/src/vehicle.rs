@@ -1,13 +1,13 @@
 //! The vehicle interface, shaped like a ros2_control hardware interface:
 //! configure → activate → periodic read(t, dt) / write(t, dt) → deactivate.
 //!
-//! Implementations ([`crate::mavlink_vehicle`], mac-adapter-sim's `sim_vehicle`) only move
+//! Implementations ([`crate::protocol::mavlink_vehicle`], mac-adapter-sim's `sim_vehicle`) only move
 //! data; the lifecycle and the "no thrust unless active and armed" rule live once, in
 //! [`VehicleSession`].
 
 use crate::config::FieldError;
-use crate::link::LinkCounters;
 use crate::sample_clock::ClockCounters;
+use crate::transport::udp::LinkCounters;
 use mixing_adaptive::Measurements;
 use std::fmt;
 

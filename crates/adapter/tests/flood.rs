@@ -4,8 +4,8 @@
 //! must stay intact.
 
 use mac_adapter::config::Clocking;
-use mac_adapter::link::encode;
-use mac_adapter::mavlink_vehicle::MavlinkVehicle;
+use mac_adapter::protocol::mavlink_vehicle::MavlinkVehicle;
+use mac_adapter::transport::udp::encode;
 use mac_test_support::adapter::*;
 use mavlink::dialects::common::{MavMessage, HEARTBEAT_DATA};
 use mavlink::MavHeader;

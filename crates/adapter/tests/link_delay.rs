@@ -6,7 +6,7 @@
 
 use mac_adapter::config::{Clocking, FailsafeAction};
 use mac_adapter::flight_loop::StopReason;
-use mac_adapter::mavlink_vehicle::MavlinkVehicle;
+use mac_adapter::protocol::mavlink_vehicle::MavlinkVehicle;
 use mac_adapter::safety::Event;
 use mac_adapter::vehicle::{ReadOutcome, VehicleError};
 use mac_adapter::AdapterConfig;

@@ -5,9 +5,9 @@
 //! (item 10).
 
 use mac_adapter::config::MavlinkConfig;
-use mac_adapter::frames;
-use mac_adapter::link::{decode, encode};
-use mac_adapter::mavlink_vehicle::MavlinkVehicle;
+use mac_adapter::protocol::frames;
+use mac_adapter::protocol::mavlink_vehicle::MavlinkVehicle;
+use mac_adapter::transport::udp::{decode, encode};
 use mac_adapter::vehicle::{OperatorCommand, ReadMode, ReadOutcome, Vehicle};
 use mac_test_support::adapter::*;
 use mavlink::dialects::common::{

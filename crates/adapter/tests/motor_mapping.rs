@@ -4,8 +4,8 @@
 //! with the vehicle told the wrong order does not fly: the mapping is really applied.
 
 use mac_adapter::config::Clocking;
-use mac_adapter::mavlink_vehicle::MavlinkVehicle;
 use mac_adapter::motors::{MotorConfig, MotorLayout, OutputRange};
+use mac_adapter::protocol::mavlink_vehicle::MavlinkVehicle;
 use mac_test_support::adapter::*;
 use std::sync::atomic::AtomicBool;
 

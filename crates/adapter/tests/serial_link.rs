@@ -3,10 +3,10 @@
 //! crate) and flies with garbage between frames and frames written in two parts; and the
 //! start-up bandwidth check refuses a line too slow for the configured stream.
 
-use mac_adapter::bandwidth;
 use mac_adapter::config::{AdapterConfig, Clocking, MeasurementSource, VehicleKind};
-use mac_adapter::mavlink_vehicle::MavlinkVehicle;
-use mac_adapter::serial_link::SerialLink;
+use mac_adapter::protocol::bandwidth;
+use mac_adapter::protocol::mavlink_vehicle::MavlinkVehicle;
+use mac_adapter::transport::serial::SerialLink;
 use mac_adapter::transport::Transport;
 use mac_adapter_sim::config::SimMessage;
 use mac_adapter_sim::sim_server::SimServer;
@@ -77,7 +77,7 @@ fn a_lockstep_flight_over_a_pty_survives_garbage_and_split_frames() {
 
 #[test]
 fn a_signed_lockstep_flight_over_a_pty_verifies_every_frame_both_ways() {
-    use mac_adapter::signing::{wall_timestamp, Signing, SigningConfig};
+    use mac_adapter::protocol::signing::{wall_timestamp, Signing, SigningConfig};
     use std::os::unix::fs::PermissionsExt;
     let dir = temp_dir("serial-signed");
     let key = [0x5Au8; 32];

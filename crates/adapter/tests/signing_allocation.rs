@@ -2,8 +2,8 @@
 //! link work with `[vehicle.mavlink.signing]`) never touches the heap (counting global
 //! allocator, per thread).
 
-use mac_adapter::link::{MavSocket, Received};
-use mac_adapter::signing::{wall_timestamp, Auth, Signing};
+use mac_adapter::protocol::signing::{wall_timestamp, Auth, Signing};
+use mac_adapter::transport::udp::{MavSocket, Received};
 use mavlink::dialects::common::{MavMessage, HIL_ACTUATOR_CONTROLS_DATA, ODOMETRY_DATA};
 use std::net::SocketAddr;
 

@@ -4,9 +4,9 @@
 //! their own threads as they like).
 
 use mac_adapter::config::{Clocking, VehicleKind};
+use mac_adapter::flight_loop::pacing::{Lockstep, Pacer};
 use mac_adapter::flight_loop::FlightLoop;
-use mac_adapter::mavlink_vehicle::MavlinkVehicle;
-use mac_adapter::pacing::{Lockstep, Pacer};
+use mac_adapter::protocol::mavlink_vehicle::MavlinkVehicle;
 use mac_adapter::vehicle::Vehicle;
 use mac_adapter::AdapterConfig;
 use mac_adapter_sim::sim_vehicle::SimVehicle;

@@ -2,7 +2,7 @@
 
 use mac_adapter::config::{AdapterConfig, Clocking, VehicleKind};
 use mac_adapter::flight_log::read_csv;
-use mac_adapter::mavlink_vehicle::MavlinkVehicle;
+use mac_adapter::protocol::mavlink_vehicle::MavlinkVehicle;
 use mac_adapter::vehicle::{
     LinkStats, OperatorCommand, ReadMode, ReadOutcome, Vehicle, VehicleError,
 };

@@ -18,7 +18,7 @@ use crate::msgs::{
     VEHICLE_CMD_DO_SET_MODE, VEHICLE_CMD_RESULT_ACCEPTED, VEHICLE_CMD_RESULT_DENIED,
     VEHICLE_CMD_RESULT_IN_PROGRESS,
 };
-use mac_adapter::clock::now_ns;
+use mac_adapter::flight_loop::clock::now_ns;
 use mac_adapter::motors::MotorConfig;
 use mac_adapter::sample_gate::{Gated, SampleGate};
 use mac_adapter::vehicle::{LinkStats, ReadMode, ReadOutcome, Vehicle, VehicleError};

@@ -3,9 +3,9 @@
 //! descriptor with poll(2), so a period neither allocates (the crate's timeout errors would)
 //! nor blocks longer than asked. Frames come out of a [`StreamFramer`].
 
-use crate::link::{DecodeError, LinkCounters, Outgoing, Received};
-use crate::signing::{Auth, Signing};
-use crate::stream_framer::StreamFramer;
+use crate::protocol::signing::{Auth, Signing};
+use crate::transport::stream_framer::StreamFramer;
+use crate::transport::udp::{DecodeError, LinkCounters, Outgoing, Received};
 use mavlink::dialects::common::MavMessage;
 use serialport::TTYPort;
 use std::io;

@@ -1,17 +1,17 @@
 //! A vehicle over MAVLink 2 (common dialect), on UDP or a serial port ([`Transport`]): state in from ODOMETRY or
 //! HIL_STATE_QUATERNION, PWM out as HIL_ACTUATOR_CONTROLS, HEARTBEAT both ways, arming by
 //! COMMAND_LONG MAV_CMD_COMPONENT_ARM_DISARM answered by COMMAND_ACK. Frame conversion is
-//! entirely in [`crate::frames`].
+//! entirely in [`crate::protocol::frames`].
 
-use crate::authority::{Authority, Refusal};
-use crate::clock::now_ns;
 use crate::config::{MavlinkConfig, MeasurementSource, SerialConfig};
-use crate::frames;
-use crate::link::{MavSocket, Received};
+use crate::flight_loop::clock::now_ns;
 use crate::motors::MotorConfig;
+use crate::protocol::authority::{Authority, Refusal};
+use crate::protocol::frames;
+use crate::protocol::signing::{Auth, Signing};
 use crate::sample_gate::{Gated, SampleGate};
-use crate::serial_link::SerialLink;
-use crate::signing::{Auth, Signing};
+use crate::transport::serial::SerialLink;
+use crate::transport::udp::{MavSocket, Received};
 use crate::transport::Transport;
 use crate::vehicle::{LinkStats, OperatorCommand, ReadMode, ReadOutcome, Vehicle, VehicleError};
 use mavlink::dialects::common::{

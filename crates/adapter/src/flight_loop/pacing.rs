@@ -6,8 +6,8 @@
 //! periods behind, when the deadlines are re-based on now (counted as a resync) instead of
 //! bursting.
 
-use crate::clock::{now_ns, sleep_until};
-use crate::stats::{Histogram, LoopStats};
+use crate::flight_loop::clock::{now_ns, sleep_until};
+use crate::flight_loop::stats::{Histogram, LoopStats};
 use crate::vehicle::ReadMode;
 
 /// Re-base the deadlines when a wake-up is later than this many periods.

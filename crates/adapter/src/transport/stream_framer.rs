@@ -3,8 +3,8 @@
 //! counted. A candidate frame that fails its CRC is dropped one byte at a time, so a false start
 //! byte inside garbage cannot hide the real frame behind it. Fixed buffer, no allocation.
 
-use crate::link::{decode_frame, frame_len, DecodeError};
-use crate::signing::{Auth, Signing};
+use crate::protocol::signing::{Auth, Signing};
+use crate::transport::udp::{decode_frame, frame_len, DecodeError};
 use mavlink::dialects::common::MavMessage;
 use mavlink::MavHeader;
 
@@ -108,7 +108,7 @@ impl StreamFramer {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::link::encode;
+    use crate::transport::udp::encode;
     use mavlink::dialects::common::HEARTBEAT_DATA;
 
     fn heartbeat(seq: u8) -> Vec<u8> {

@@ -9,7 +9,7 @@
 //! heartbeat does not.
 
 use crate::config::{err, FieldError};
-use crate::signing::Auth;
+use crate::protocol::signing::Auth;
 use serde::{Deserialize, Serialize};
 
 /// A sender's (system, component) ids.

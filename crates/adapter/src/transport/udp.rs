@@ -4,7 +4,7 @@
 //! with [`Signing`] on, so is a signed frame whose signature fails (the verdict on the frames
 //! let through is [`MavSocket::last_auth`]).
 
-use crate::signing::{Auth, SignatureError, Signing, SIGNATURE_LEN};
+use crate::protocol::signing::{Auth, SignatureError, Signing, SIGNATURE_LEN};
 use mavlink::dialects::common::MavMessage;
 use mavlink::{MAVLinkV2MessageRaw, MavHeader, MavlinkVersion, Message};
 use std::io;

@@ -2,9 +2,13 @@
 //! Both give the same [`Received`] per call, so the vehicle and the simulated vehicle do not
 //! care which it is.
 
-use crate::link::{LinkCounters, MavSocket, Received};
-use crate::serial_link::SerialLink;
-use crate::signing::{Auth, Signing};
+pub mod serial;
+pub mod stream_framer;
+pub mod udp;
+
+use crate::protocol::signing::{Auth, Signing};
+use crate::transport::serial::SerialLink;
+use crate::transport::udp::{LinkCounters, MavSocket, Received};
 use mavlink::dialects::common::MavMessage;
 use std::io;
 use std::time::Duration;

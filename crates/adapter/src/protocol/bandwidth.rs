@@ -13,7 +13,7 @@ use mavlink::MessageData;
 /// Bits on the line per byte: start, 8 data, stop.
 pub const BITS_PER_BYTE: f64 = 10.0;
 /// MAVLink 2 header (with STX) and CRC around the payload; a signature, when signing is on,
-/// adds [`crate::signing::SIGNATURE_LEN`].
+/// adds [`crate::protocol::signing::SIGNATURE_LEN`].
 const FRAME_OVERHEAD: usize = 12;
 /// The vehicle's heartbeat rate assumed for the inbound direction, Hz.
 const VEHICLE_HEARTBEAT_HZ: f64 = 1.0;
@@ -76,7 +76,7 @@ pub fn streams(cfg: &AdapterConfig) -> ([Stream; 2], [Stream; 2]) {
     ];
     // Signed, every frame is longer (counted both ways: the vehicle should sign too).
     let signature = if cfg.vehicle.mavlink.signing.is_some() {
-        crate::signing::SIGNATURE_LEN
+        crate::protocol::signing::SIGNATURE_LEN
     } else {
         0
     };
@@ -146,7 +146,7 @@ mod tests {
     fn signed_frames_count_their_13_signature_bytes() {
         let mut cfg = AdapterConfig::default();
         let plain = streams(&cfg);
-        cfg.vehicle.mavlink.signing = Some(crate::signing::SigningConfig {
+        cfg.vehicle.mavlink.signing = Some(crate::protocol::signing::SigningConfig {
             key_file: "k".into(),
             link_id: 0,
             accept_unsigned_telemetry: false,

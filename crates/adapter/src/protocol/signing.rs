@@ -357,7 +357,7 @@ impl Signing {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::link::decode_frame;
+    use crate::transport::udp::decode_frame;
     use mavlink::dialects::common::HEARTBEAT_DATA;
 
     fn signing(dir: &Path) -> Signing {
@@ -400,7 +400,7 @@ mod tests {
         assert!(decode_frame(&f2, Some(&mut rx)).is_ok());
         assert_eq!(
             decode_frame(&f1, Some(&mut rx)).err(),
-            Some(crate::link::DecodeError::Signature(
+            Some(crate::transport::udp::DecodeError::Signature(
                 SignatureError::Replayed
             ))
         );
@@ -408,7 +408,7 @@ mod tests {
         let f3 = heartbeat(&mut other, 1);
         assert_eq!(
             decode_frame(&f3, Some(&mut rx)).err(),
-            Some(crate::link::DecodeError::Signature(
+            Some(crate::transport::udp::DecodeError::Signature(
                 SignatureError::Mismatch
             ))
         );

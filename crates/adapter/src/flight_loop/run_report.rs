@@ -1,11 +1,11 @@
 //! What a run ends with: the report printed by the binary, why the loop stopped, and the errors
 //! that keep it from starting.
 
-use crate::clock::RealtimeStatus;
 use crate::config::FieldError;
 use crate::flight_log::LogReport;
+use crate::flight_loop::clock::RealtimeStatus;
+use crate::flight_loop::stats::StatsSummary;
 use crate::safety::Mode;
-use crate::stats::StatsSummary;
 use crate::vehicle::{LinkStats, VehicleError};
 use std::fmt;
 

@@ -5,14 +5,19 @@
 //! zero, disarm, deactivate (each step tried even if an earlier one failed, each logged), then
 //! the log is drained.
 
-use crate::clock::{enter_realtime, now_ns, RealtimeRequest, RealtimeStatus};
+pub mod clock;
+pub mod pacing;
+pub mod run_report;
+pub mod stats;
+
 use crate::config::{AdapterConfig, Clocking, FieldError, ValidConfig};
 use crate::envelope::{self, Violation};
 use crate::flight_log::{FlightLog, LogRecord};
+use crate::flight_loop::clock::{enter_realtime, now_ns, RealtimeRequest, RealtimeStatus};
+use crate::flight_loop::pacing::{Deadlines, Lockstep, Pacer};
+use crate::flight_loop::stats::LoopStats;
 use crate::link_delay::LinkDelay;
-use crate::pacing::{Deadlines, Lockstep, Pacer};
 use crate::safety::{descent, Action, Event, Input, Mode, Output, Safety, State};
-use crate::stats::LoopStats;
 use crate::vehicle::{
     Command, OperatorCommand, ReadMode, ReadOutcome, Vehicle, VehicleError, VehicleSession,
 };
@@ -21,7 +26,7 @@ use mixing_adaptive::{Controller, Measurements, References};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
-pub use crate::run_report::{AdapterError, LinkDelayReport, RunReport, StopReason};
+pub use crate::flight_loop::run_report::{AdapterError, LinkDelayReport, RunReport, StopReason};
 
 /// How far past its own delay a design's margin is looked for, in samples.
 const MARGIN_SCAN: usize = 8;
