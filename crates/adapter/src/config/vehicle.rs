@@ -109,6 +109,26 @@ impl MavlinkConfig {
             self.component_id,
         )
     }
+
+    pub(super) fn validate(&self) -> Result<(), FieldError> {
+        positive(
+            "vehicle.mavlink.heartbeat_period_s",
+            self.heartbeat_period_s,
+        )?;
+        if self.drain_max_datagrams == 0 {
+            return err("vehicle.mavlink.drain_max_datagrams", "must be ≥ 1");
+        }
+        positive("vehicle.mavlink.drain_max_s", self.drain_max_s)?;
+        positive("vehicle.mavlink.max_time_jump_s", self.max_time_jump_s)?;
+        if self.rebase_after_samples == 0 {
+            return err("vehicle.mavlink.rebase_after_samples", "must be ≥ 1");
+        }
+        self.authority.validate("vehicle.mavlink.authority")?;
+        if let Some(s) = &self.signing {
+            s.validate("vehicle.mavlink.signing")?;
+        }
+        Ok(())
+    }
 }
 
 impl Default for MavlinkConfig {
@@ -130,28 +150,6 @@ impl Default for MavlinkConfig {
             authority: AuthorityConfig::default(),
             signing: None,
         }
-    }
-}
-
-impl MavlinkConfig {
-    pub(super) fn validate(&self) -> Result<(), FieldError> {
-        positive(
-            "vehicle.mavlink.heartbeat_period_s",
-            self.heartbeat_period_s,
-        )?;
-        if self.drain_max_datagrams == 0 {
-            return err("vehicle.mavlink.drain_max_datagrams", "must be ≥ 1");
-        }
-        positive("vehicle.mavlink.drain_max_s", self.drain_max_s)?;
-        positive("vehicle.mavlink.max_time_jump_s", self.max_time_jump_s)?;
-        if self.rebase_after_samples == 0 {
-            return err("vehicle.mavlink.rebase_after_samples", "must be ≥ 1");
-        }
-        self.authority.validate("vehicle.mavlink.authority")?;
-        if let Some(s) = &self.signing {
-            s.validate("vehicle.mavlink.signing")?;
-        }
-        Ok(())
     }
 }
 

@@ -41,14 +41,14 @@ struct OpenLoop {
 /// The descent's fixed parameters, from the safety section and the vehicle model.
 #[derive(Debug, Clone, Copy)]
 pub struct Law {
-    pub ts: f64,
-    pub hover_pwm: f64,
+    ts: f64,
+    hover_pwm: f64,
     /// Gravity of the controller's vehicle model (plans the open-loop descent).
-    pub g: f64,
-    pub ground_z: f64,
-    pub landed_height_m: f64,
-    pub rate_mps: f64,
-    pub pwm_fraction: f64,
+    g: f64,
+    ground_z: f64,
+    landed_height_m: f64,
+    rate_mps: f64,
+    pwm_fraction: f64,
 }
 
 impl Law {
