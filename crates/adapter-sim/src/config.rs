@@ -1,15 +1,69 @@
-//! mac-sim-vehicle's TOML file. The simulated physics (`SimPhysics`) is part of the adapter's
-//! own file too (`vehicle.simulation`), so it is declared there and re-exported here.
+//! mac-sim-vehicle's TOML file, and the simulated physics ([`SimPhysics`]) it shares with the
+//! in-process vehicle, which reads it from the adapter's `[vehicle.simulation]`.
 
-use mac_adapter::config::{err, non_negative, parse_toml, positive, prefixed, MeasurementSource};
-pub use mac_adapter::config::{
-    Clocking, FieldError, HoldUntilArmed, PlantBackendKind, SerialConfig, SimPhysics,
+use mac_adapter::config::{
+    err, non_negative, parse_toml, positive, prefixed, AdapterConfig, MeasurementSource,
 };
+pub use mac_adapter::config::{Clocking, FieldError, SerialConfig};
 use mac_adapter::motors::MotorConfig;
 use mac_adapter::protocol::frames::GeoOrigin;
 use mixing_adaptive::Plant;
+use mixing_adaptive::PlantConfig;
 use serde::{Deserialize, Serialize};
 use std::net::SocketAddr;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlantBackendKind {
+    /// `mixing_adaptive::Plant` in process.
+    #[default]
+    Core,
+    /// The packaged plant FMU at `plant_fmu`, through the `fmi` crate importer.
+    Fmu,
+}
+
+/// The simulated vehicle's physics (shared by the in-process vehicle and mac-sim-vehicle).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SimPhysics {
+    pub plant_backend: PlantBackendKind,
+    /// Path of QuadrotorPlant.fmu, for `plant_backend = "fmu"`.
+    pub plant_fmu: Option<std::path::PathBuf>,
+    /// Physics is held (vehicle on its stand at the initial state) until the first armed
+    /// command; from then on it always runs.
+    pub hold_until_armed: HoldUntilArmed,
+    pub plant: PlantConfig,
+}
+
+/// A bool defaulting to true (serde's `default` on a bool gives false).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct HoldUntilArmed(pub bool);
+
+impl Default for HoldUntilArmed {
+    fn default() -> Self {
+        HoldUntilArmed(true)
+    }
+}
+
+impl SimPhysics {
+    /// The in-process vehicle's physics: the adapter file's `[vehicle.simulation]`, checked
+    /// here (errors name `vehicle.simulation.…`).
+    pub fn from_adapter(cfg: &AdapterConfig) -> Result<Self, FieldError> {
+        let table = toml::Value::Table(cfg.vehicle.simulation.clone());
+        let physics: SimPhysics = serde_path_to_error::deserialize(table).map_err(|e| {
+            let path = e.path().to_string();
+            let field = if path == "." {
+                "vehicle.simulation".to_string()
+            } else {
+                format!("vehicle.simulation.{path}")
+            };
+            FieldError::new(&field, e.into_inner().to_string())
+        })?;
+        Plant::new(&physics.plant).map_err(|e| prefixed("vehicle.simulation.plant", e))?;
+        Ok(physics)
+    }
+}
 
 /// Which message the simulated vehicle sends its state in.
 pub type SimMessage = MeasurementSource;

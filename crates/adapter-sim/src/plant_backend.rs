@@ -1,6 +1,6 @@
 //! The plant behind the simulated vehicles: `mixing_adaptive::Plant` in process, or the packaged
 //! plant FMU through an FMI 2.0 importer ([`crate::fmu_plant`]), selected by
-//! [`mac_adapter::config::SimPhysics::plant_backend`].
+//! [`crate::config::SimPhysics::plant_backend`].
 
 use crate::config::{PlantBackendKind, SimPhysics};
 use mixing_adaptive::{ConfigError, Measurements, Plant};

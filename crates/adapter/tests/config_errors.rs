@@ -72,9 +72,6 @@ fn controller_errors_pass_the_core_field_through() {
         field("[controller.estimator]\nalpha_hat0 = 80.0\n").0,
         "controller.estimator.alpha_hat0"
     );
-    let (f, _) =
-        field("[vehicle]\nkind = \"simulation\"\n[vehicle.simulation.plant.vehicle]\nm = 0.0\n");
-    assert_eq!(f, "vehicle.simulation.plant.vehicle.m");
 }
 
 #[test]

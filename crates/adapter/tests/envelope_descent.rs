@@ -4,6 +4,7 @@
 
 use mac_adapter::config::{AdapterConfig, Clocking, VehicleKind};
 use mac_adapter::vehicle::{ReadOutcome, VehicleError};
+use mac_adapter_sim::config::SimPhysics;
 use mac_adapter_sim::sim_vehicle::SimVehicle;
 use mac_test_support::adapter::*;
 use mixing_adaptive::config::ReferenceSource;
@@ -26,14 +27,15 @@ fn hover(
     c.vehicle.kind = VehicleKind::Simulation;
     c.controller.reference = ReferenceSource::Inputs;
     c.reference.z = z;
-    c.vehicle.simulation.plant.initial.position = [-0.5, -0.5, z];
+    let mut physics = SimPhysics::default();
+    physics.plant.initial.position = [-0.5, -0.5, z];
     c.loop_timing.max_run_s = Some(run_s);
     // Samples number `from..to` (counted from the first) altered with `alter`; the plant's true
     // state of each sample recorded.
     let truth = Arc::new(Mutex::new(Vec::new()));
     let (record, mut n) = (truth.clone(), 0u64);
     let v = MapRead {
-        inner: SimVehicle::new(&c.vehicle.simulation, c.sample_period()),
+        inner: SimVehicle::new(&physics, c.sample_period()),
         map: move |mut r: Result<ReadOutcome, VehicleError>| {
             if let Ok(ReadOutcome::New(s)) = &mut r {
                 record.lock().unwrap().push(s.measurements);

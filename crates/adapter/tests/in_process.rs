@@ -3,6 +3,7 @@
 
 use mac_adapter::config::{AdapterConfig, Clocking, VehicleKind};
 use mac_adapter::vehicle::{Command, ReadMode, ReadOutcome, Vehicle, VehicleError, VehicleSession};
+use mac_adapter_sim::config::SimPhysics;
 use mac_adapter_sim::sim_vehicle::SimVehicle;
 use mac_test_support::adapter::*;
 use mixing_adaptive::config::ReferenceSource;
@@ -24,9 +25,9 @@ fn run_sim<V: Vehicle>(c: &AdapterConfig, v: V) -> mac_adapter::RunReport {
 fn in_process_lockstep_is_deterministic() {
     let (c, dir) = config("determinism", 8.0);
     let dt = c.sample_period();
-    let a = run_sim(&c, SimVehicle::new(&c.vehicle.simulation, dt));
+    let a = run_sim(&c, SimVehicle::new(&SimPhysics::default(), dt));
     let first = std::fs::read(c.log.path.as_ref().unwrap()).unwrap();
-    let b = run_sim(&c, SimVehicle::new(&c.vehicle.simulation, dt));
+    let b = run_sim(&c, SimVehicle::new(&SimPhysics::default(), dt));
     let second = std::fs::read(c.log.path.as_ref().unwrap()).unwrap();
     assert_eq!(a.flight_periods, 16_000);
     // Everything but the timing columns is identical.
@@ -75,7 +76,7 @@ fn nan_in_a_measurement_never_reaches_a_motor() {
     c.safety.failsafe = mac_adapter::config::FailsafeAction::Cut;
     let dt = c.sample_period();
     // Every 50th sample bad: dropped, held, no failsafe.
-    let v = nan_injector(SimVehicle::new(&c.vehicle.simulation, dt), 50, u64::MAX);
+    let v = nan_injector(SimVehicle::new(&SimPhysics::default(), dt), 50, u64::MAX);
     let r = run_sim(&c, v);
     assert!(r.bad_samples > 100, "{}", r.bad_samples);
     assert_eq!(r.failsafes, 0);
@@ -85,7 +86,7 @@ fn nan_in_a_measurement_never_reaches_a_motor() {
     assert!(z.iter().all(|z| (z - 0.45).abs() < 0.005));
 
     // A stream that turns to NaN for good: stale → failsafe, motors cut.
-    let v = nan_injector(SimVehicle::new(&c.vehicle.simulation, dt), u64::MAX, 2000);
+    let v = nan_injector(SimVehicle::new(&SimPhysics::default(), dt), u64::MAX, 2000);
     let r = run_sim(&c, v);
     assert_eq!(r.failsafes, 1);
     let l = Log::read(c.log.path.as_ref().unwrap());
@@ -99,7 +100,7 @@ fn nan_in_a_measurement_never_reaches_a_motor() {
 #[test]
 fn hardware_guard_enforces_lifecycle_arming_and_limits() {
     let c = AdapterConfig::default();
-    let sim = SimVehicle::new(&c.vehicle.simulation, c.sample_period());
+    let sim = SimVehicle::new(&SimPhysics::default(), c.sample_period());
     let mut hw = VehicleSession::new(sim, 0.0, 1.0);
     let hover = Command::Pwm([0.03; 4]);
     assert!(matches!(
@@ -140,7 +141,7 @@ fn a_read_error_in_flight_still_goes_through_the_shutdown() {
     // Every read from the 2000th on fails, like a socket that errors.
     let mut n = 0u64;
     let v = MapRead {
-        inner: SimVehicle::new(&c.vehicle.simulation, dt),
+        inner: SimVehicle::new(&SimPhysics::default(), dt),
         map: move |r| {
             n += 1;
             if n >= 2000 {

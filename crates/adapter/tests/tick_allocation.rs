@@ -9,6 +9,7 @@ use mac_adapter::flight_loop::FlightLoop;
 use mac_adapter::protocol::mavlink_vehicle::MavlinkVehicle;
 use mac_adapter::vehicle::Vehicle;
 use mac_adapter::AdapterConfig;
+use mac_adapter_sim::config::SimPhysics;
 use mac_adapter_sim::sim_vehicle::SimVehicle;
 use mac_test_support::adapter::*;
 use std::sync::atomic::AtomicBool;
@@ -43,7 +44,7 @@ fn config(name: &str) -> (AdapterConfig, std::path::PathBuf) {
 fn a_tick_against_the_in_process_vehicle_does_not_allocate() {
     let (mut c, dir) = config("alloc-sim");
     c.vehicle.kind = VehicleKind::Simulation;
-    let v = SimVehicle::new(&c.vehicle.simulation, c.sample_period());
+    let v = SimVehicle::new(&SimPhysics::default(), c.sample_period());
     // 2 s: waiting, arming, and 1.9 s of flight.
     assert_eq!(allocations_in_ticks(&c, v, 4000), 0);
     std::fs::remove_dir_all(&dir).ok();

@@ -3,12 +3,13 @@
 //! "simulation"`: no sockets, deterministic); any other kind is flown as mac-adapter flies it.
 
 use mac_adapter::config::VehicleKind;
+use mac_adapter_sim::config::SimPhysics;
 use mac_adapter_sim::sim_vehicle::SimVehicle;
 
 fn main() -> std::process::ExitCode {
     mac_adapter::cli::adapter_main("mac-adapter-inprocess", |cfg| match cfg.vehicle.kind {
         VehicleKind::Simulation => Ok(Box::new(SimVehicle::new(
-            &cfg.vehicle.simulation,
+            &SimPhysics::from_adapter(cfg)?,
             cfg.sample_period(),
         ))),
         _ => mac_adapter::cli::flight_vehicle(cfg),

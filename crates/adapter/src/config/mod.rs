@@ -17,8 +17,8 @@ pub use safety::{EnvelopeConfig, FailsafeAction, Recovery, SafetyConfig};
 pub use timing::{Clocking, LoopConfig, RealtimeConfig};
 pub use toml_file::{parse_toml, read_file};
 pub use vehicle::{
-    HoldUntilArmed, MavlinkConfig, MeasurementSource, PlantBackendKind, SerialConfig, SimPhysics,
-    VehicleConfig, VehicleKind, MAV_COMP_ID_ONBOARD_COMPUTER,
+    MavlinkConfig, MeasurementSource, SerialConfig, VehicleConfig, VehicleKind,
+    MAV_COMP_ID_ONBOARD_COMPUTER,
 };
 
 use mixing_adaptive::config::CommandDelay;
@@ -187,7 +187,6 @@ mod tests {
         .unwrap();
         let c = c.config();
         assert_eq!(c.loop_timing.mode, Clocking::Lockstep);
-        assert!(c.vehicle.simulation.hold_until_armed.0);
         assert!(c.envelope.enabled);
         // A file measures its link unless it gives the delay.
         assert_eq!(c.controller.command_delay, CommandDelay::Auto);

@@ -1,12 +1,10 @@
-//! `[vehicle]`: which vehicle, its MAVLink link (UDP or serial), its motors, and the in-process
-//! simulation's physics.
+//! `[vehicle]`: which vehicle, its MAVLink link (UDP or serial) and its motors.
 
-use super::error::{err, positive, prefixed, FieldError};
+use super::error::{err, positive, FieldError};
 use crate::motors::MotorConfig;
 use crate::protocol::authority::AuthorityConfig;
 use crate::protocol::frames::GeoOrigin;
 use crate::protocol::signing::SigningConfig;
-use mixing_adaptive::{Plant, PlantConfig};
 use serde::{Deserialize, Serialize};
 use std::net::SocketAddr;
 
@@ -153,40 +151,6 @@ impl Default for MavlinkConfig {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum PlantBackendKind {
-    /// `mixing_adaptive::Plant` in process.
-    #[default]
-    Core,
-    /// The packaged plant FMU at `plant_fmu`, through the `fmi` crate importer.
-    Fmu,
-}
-
-/// The simulated vehicle's physics (shared by the in-process vehicle and mac-sim-vehicle).
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct SimPhysics {
-    pub plant_backend: PlantBackendKind,
-    /// Path of QuadrotorPlant.fmu, for `plant_backend = "fmu"`.
-    pub plant_fmu: Option<std::path::PathBuf>,
-    /// Physics is held (vehicle on its stand at the initial state) until the first armed
-    /// command; from then on it always runs.
-    pub hold_until_armed: HoldUntilArmed,
-    pub plant: PlantConfig,
-}
-
-/// A bool defaulting to true (serde's `default` on a bool gives false).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(transparent)]
-pub struct HoldUntilArmed(pub bool);
-
-impl Default for HoldUntilArmed {
-    fn default() -> Self {
-        HoldUntilArmed(true)
-    }
-}
-
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct VehicleConfig {
@@ -195,7 +159,10 @@ pub struct VehicleConfig {
     pub serial: SerialConfig,
     /// The paper's u1..u4 → the target's motor outputs (order, thrust curve, idle, range).
     pub motors: MotorConfig,
-    pub simulation: SimPhysics,
+    /// The in-process simulation's physics (`kind = "simulation"`): the simulator's own
+    /// section, read and checked by mac-adapter-sim, so the flight configuration does not
+    /// know the simulator's settings.
+    pub simulation: toml::Table,
 }
 
 impl VehicleConfig {
@@ -204,11 +171,7 @@ impl VehicleConfig {
         self.motors.validate("vehicle.motors")?;
         match self.kind {
             VehicleKind::Serial => self.serial.validate()?,
-            VehicleKind::Simulation => {
-                Plant::new(&self.simulation.plant)
-                    .map_err(|e| prefixed("vehicle.simulation.plant", e))?;
-            }
-            VehicleKind::Mavlink => {}
+            VehicleKind::Simulation | VehicleKind::Mavlink => {}
         }
         Ok(())
     }
