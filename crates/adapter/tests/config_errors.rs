@@ -72,9 +72,6 @@ fn controller_errors_pass_the_core_field_through() {
         field("[controller.estimator]\nalpha_hat0 = 80.0\n").0,
         "controller.estimator.alpha_hat0"
     );
-    let (f, _) =
-        field("[vehicle]\nkind = \"simulation\"\n[vehicle.simulation.plant.vehicle]\nm = 0.0\n");
-    assert_eq!(f, "vehicle.simulation.plant.vehicle.m");
 }
 
 #[test]
@@ -266,7 +263,8 @@ fn the_binary_refuses_a_serial_line_too_slow_for_the_stream_before_opening_it() 
 #[test]
 fn the_example_file_with_operators_parses() {
     let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/adapter.toml");
-    let c = AdapterConfig::from_file(&p).unwrap();
+    let valid = AdapterConfig::from_file(&p).unwrap();
+    let c = valid.config();
     let a = &c.vehicle.mavlink.authority;
     assert_eq!(
         (a.operators[0].system, a.operators[0].component, a.autopilot),

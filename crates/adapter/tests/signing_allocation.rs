@@ -2,14 +2,15 @@
 //! link work with `[vehicle.mavlink.signing]`) never touches the heap (counting global
 //! allocator, per thread).
 
-use mac_adapter::link::{MavSocket, Received};
-use mac_adapter::signing::{wall_timestamp, Auth, Signing};
+use mac_adapter::protocol::signing::{wall_timestamp, Auth, Signing};
+use mac_adapter::transport::udp::{MavSocket, Received};
 use mavlink::dialects::common::{MavMessage, HIL_ACTUATOR_CONTROLS_DATA, ODOMETRY_DATA};
 use std::net::SocketAddr;
 
-#[path = "../../../tests/support/counting_allocator.rs"]
-mod counting_allocator;
-use counting_allocator::allocations_in;
+use mac_test_support::counting_allocator::{allocations_in, CountingAllocator};
+
+#[global_allocator]
+static ALLOCATOR: CountingAllocator = CountingAllocator;
 
 #[test]
 fn signed_sends_and_verified_receives_do_not_allocate() {
