@@ -323,3 +323,22 @@ fn a_missing_or_open_key_file_stops_the_binary_naming_the_field() {
     assert!(err.contains("chmod 600"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn the_estimator_is_chosen_in_the_controller_section() {
+    use mixing_adaptive::config::EstimatorMethod;
+    let toml = "[loop]\nmode = \"realtime\"\nrate_hz = 2000\n[vehicle]\nkind = \"simulation\"\n\
+                [controller.estimator]\nmethod = \"instrumental_variable\"\n";
+    let (config, controller, _) = AdapterConfig::from_toml(toml).unwrap().into_parts();
+    assert_eq!(
+        config.controller.estimator.method,
+        EstimatorMethod::InstrumentalVariable
+    );
+    let (pitch, roll) = controller.estimators();
+    for est in [pitch, roll] {
+        assert_eq!(est.params().method, EstimatorMethod::InstrumentalVariable);
+    }
+    let (f, m) = field("[controller.estimator]\nmethod = \"kalman\"\n");
+    assert_eq!(f, "controller.estimator.method", "{m}");
+    assert!(m.contains("least_squares"), "{m}");
+}
