@@ -27,7 +27,7 @@ fn reals(i: &Instance, names: &[&str]) -> Vec<f64> {
     names.iter().map(|n| i.real(n)).collect()
 }
 
-// --- Item 1: bounded doStep, tiny sample periods refused. ---
+// --- bounded doStep, tiny sample periods refused. ---
 
 #[test]
 fn item1_controller_sample_period_1e_9_is_refused_naming_it_and_its_range() {
@@ -61,7 +61,7 @@ fn item1_controller_do_step_with_a_huge_step_is_refused_in_bounded_time() {
     }
 }
 
-// --- Item 2: extreme finite inputs. ---
+// --- extreme finite inputs. ---
 
 #[test]
 fn item2_controller_refuses_measurements_outside_the_envelope_and_outputs_stay_finite() {
@@ -85,7 +85,7 @@ fn item2_controller_refuses_measurements_outside_the_envelope_and_outputs_stay_f
     }
 }
 
-// --- Item 3: forgetting without excitation. ---
+// --- forgetting without excitation. ---
 
 #[test]
 fn item3_controller_with_forgetting_10_keeps_finite_estimates_in_a_100_s_hover() {
@@ -130,7 +130,7 @@ fn item3_controller_with_forgetting_10_keeps_finite_estimates_in_a_100_s_hover()
     );
 }
 
-// --- Items 4 and 5: tampered saved states. ---
+// --- tampered saved states. ---
 
 /// Edits the postcard payload of a serialized state (format in crates/fmi2/src/fmu_state.rs:
 /// magic, version u16, GUID length u16, GUID, payload length u64, payload, CRC32), then fixes
@@ -300,7 +300,7 @@ fn plant_saved_state_with_a_non_finite_or_out_of_range_value_is_refused() {
     }
 }
 
-// --- Item 6: plant noise bounds. ---
+// --- plant noise bounds. ---
 
 #[test]
 fn item6_plant_refuses_a_huge_noise_std_and_the_largest_accepted_keeps_outputs_finite() {
@@ -331,7 +331,7 @@ fn item6_plant_refuses_a_huge_noise_std_and_the_largest_accepted_keeps_outputs_f
     }
 }
 
-// --- Item 7: outputs in Initialization Mode. ---
+// --- outputs in Initialization Mode. ---
 
 #[test]
 fn item7_outputs_in_initialization_mode_reflect_the_parameters_and_inputs_set_so_far() {
@@ -370,7 +370,7 @@ fn item7_outputs_in_initialization_mode_reflect_the_parameters_and_inputs_set_so
     check("after exitInitializationMode");
 }
 
-// --- Item 8: the declared InitialUnknowns dependencies are the true ones. ---
+// --- the declared InitialUnknowns dependencies are the true ones. ---
 
 /// Values of the InitialUnknowns (as f64) with their names.
 fn initial_unknowns(i: &Instance) -> Vec<(String, f64)> {
@@ -485,7 +485,7 @@ fn initial_unknowns_change_only_with_their_declared_dependencies(fmu: &'static F
     );
 }
 
-// --- Item 10: fmi2SetReal is all or nothing. ---
+// --- fmi2SetReal is all or nothing. ---
 
 #[test]
 fn item10_set_real_with_one_bad_value_changes_nothing() {
@@ -551,7 +551,7 @@ fn saved_state_relabelled_to_initialization_mode_is_refused() {
     assert_refused_and_usable(i, bytes, "initialisation flag", what);
 }
 
-// --- Item 10: a step too small to move time at its magnitude is an error. ---
+// --- a step too small to move time at its magnitude is an error. ---
 
 #[test]
 fn item10_do_step_that_cannot_advance_time_at_1e17_is_refused() {

@@ -1,5 +1,6 @@
-//! Every call must return in bounded time (FMI checklist 26). A call that takes longer than
-//! the soft limit fails its case like any other finding (and is shrunk); one that has not
+//! Every call must return in bounded time: an importer cannot interrupt one that hangs. A call
+//! that takes longer than the soft limit fails its case like any other finding (and is shrunk);
+//! one that has not
 //! returned after the hard limit cannot be interrupted, so a watchdog thread prints the seed,
 //! the sequence and the call, then ends the process.
 

@@ -2,6 +2,8 @@
 //! the same packaged FMUs, loaded through the `fmi` crate, for any SSP: components, their order
 //! and the wiring all come from the SSD (see [`run`]).
 
+#![deny(rustdoc::broken_intra_doc_links)]
+
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::FmiImport;

@@ -6,10 +6,24 @@
 //! `cosim-native --fmu FILE.fmu --inputs IN.csv --stop-time T [--step H] --out FILE.csv` runs one
 //! FMU on recorded inputs, as the FMI cross-check does (its reference results come from this).
 
+#![deny(rustdoc::broken_intra_doc_links)]
+
 use cosim_native::{open_ssp, run, run_standalone, Case, InputTable, Run};
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
+
+const USAGE: &str = "\
+Usage: cosim-native [--ssp FILE] [--step H] [--stop-time T] [--set comp.name=value]...
+                    [--record a,b,...] [--format csv|binary] [--out FILE.csv|-]
+       cosim-native --describe [--ssp FILE]
+       cosim-native --fmu FILE.fmu --inputs IN.csv --stop-time T [--step H] --out FILE.csv
+
+Runs the closed loop the SSP describes (default dist/PaperExperiment.ssp) on its packaged FMUs.
+--record keeps only those outputs (by name or component.name); --format binary writes the CSV
+header line, then the rows as little-endian f64; --out - writes to standard output.
+--describe prints the structure read from the SSD as JSON. --fmu runs one FMU on recorded inputs.
+";
 
 fn number(flag: &str, v: Option<String>) -> Result<f64, String> {
     let v = v.ok_or_else(|| format!("{flag} needs a value"))?;
@@ -61,6 +75,10 @@ fn main_inner() -> Result<(), String> {
             "--describe" => describe = true,
             "--fmu" => fmu = Some(args.next().ok_or("--fmu needs a file")?.into()),
             "--inputs" => inputs = Some(args.next().ok_or("--inputs needs a file")?.into()),
+            "--help" | "-h" => {
+                print!("{USAGE}");
+                return Ok(());
+            }
             other => return Err(format!("unknown option '{other}'")),
         }
     }

@@ -2,14 +2,14 @@
 //! declarations (`fmi2::declare!`), parse the subset we use, validate it against the
 //! standard's rules, and derive the interface GUID.
 
-mod codegen;
+#![deny(rustdoc::broken_intra_doc_links)]
+
 mod guid;
 pub mod model;
 pub mod rules;
 mod validate;
 mod write;
 
-pub use codegen::const_name;
 pub use guid::{canonical_interface, interface_guid, set_guid_in_xml};
 pub use model::*;
 pub use validate::validate;

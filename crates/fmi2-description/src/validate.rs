@@ -1,9 +1,9 @@
-//! Checks of a parsed model description against FMI 2.0 and the checklist
-//! (items 6-9 and 11). Every problem is reported, not just the first.
+//! Checks of a parsed model description against the FMI 2.0 rules this project relies on
+//! (names, value references, causality/variability/initial, units, log categories, model
+//! structure). Every problem is reported, not just the first.
 
 use std::collections::{BTreeSet, HashMap, HashSet};
 
-use crate::codegen::const_name;
 use crate::model::{Causality, Initial, ModelDescription, ScalarVariable, Variability};
 use crate::rules::{allowed_initials, combination_allowed, initial_str};
 use crate::REQUIRED_LOG_CATEGORIES;
@@ -42,7 +42,7 @@ fn check_root(md: &ModelDescription, p: &mut Vec<String>) {
     if !valid_id {
         p.push(format!("modelIdentifier '{id}' is not a C identifier"));
     }
-    // Capabilities the layer does not implement must not be claimed (checklist 11).
+    // Capabilities the layer does not implement must not be claimed: an importer relies on them.
     if cs.provides_directional_derivative {
         p.push("providesDirectionalDerivative=true but the fmi2 layer does not implement fmi2GetDirectionalDerivative".into());
     }
@@ -64,7 +64,6 @@ fn check_variables(md: &ModelDescription, p: &mut Vec<String>) {
     let vars = &md.model_variables.variables;
     let mut names = HashSet::new();
     let mut vrs = HashMap::new();
-    let mut consts: HashMap<String, &str> = HashMap::new();
     for v in vars {
         if !names.insert(v.name.as_str()) {
             p.push(format!("duplicate variable name '{}'", v.name));
@@ -83,14 +82,6 @@ fn check_variables(md: &ModelDescription, p: &mut Vec<String>) {
                 ty.as_str(),
                 other,
                 v.name
-            ));
-        }
-        if let Some(other) = consts.insert(const_name(&v.name), v.name.as_str()) {
-            p.push(format!(
-                "variables '{}' and '{}' give the same constant name VR_{}",
-                other,
-                v.name,
-                const_name(&v.name)
             ));
         }
         if v.variability == Variability::Continuous && ty != crate::model::VarType::Real {

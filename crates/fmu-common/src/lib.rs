@@ -2,6 +2,8 @@
 //! exitInitializationMode) reported under the FMU variable that sets the field, so the message
 //! names what the user actually set. The map comes from the binding's declarations.
 
+#![deny(rustdoc::broken_intra_doc_links)]
+
 use fmi2::declare::{variable_for_field, Declared};
 use fmi2::ModelError;
 

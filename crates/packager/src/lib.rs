@@ -2,6 +2,8 @@
 //! the SSP of every system declared in packaging/systems/. Both are deterministic (sorted
 //! entries, fixed timestamps and permissions), so the same inputs give the same bytes.
 
+#![deny(rustdoc::broken_intra_doc_links)]
+
 pub mod archive;
 pub mod ssp;
 pub mod systems;
@@ -31,14 +33,6 @@ impl Platform {
         match self {
             Platform::Linux64 => "linux64",
             Platform::Win64 => "win64",
-        }
-    }
-
-    /// The Rust target cargo builds this platform's binary for.
-    pub fn rust_target(self) -> &'static str {
-        match self {
-            Platform::Linux64 => "x86_64-unknown-linux-gnu",
-            Platform::Win64 => "x86_64-pc-windows-gnu",
         }
     }
 

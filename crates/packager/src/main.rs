@@ -5,6 +5,8 @@
 //! target/x86_64-pc-windows-gnu/release), and the SSP of every system declared in `--systems`
 //! (default packaging/systems/). Run through `packaging/build_fmus.sh`, which builds first.
 
+#![deny(rustdoc::broken_intra_doc_links)]
+
 use packager::ssp::{check_connections, connections, system_structure, write_ssp, Element};
 use packager::systems::{system_files_in, SystemSpec};
 use packager::{
@@ -13,6 +15,17 @@ use packager::{
 };
 use std::path::PathBuf;
 use std::process::ExitCode;
+
+const USAGE: &str = "\
+Usage: package-fmus [--target-dir DIR] [--win64-dir DIR] [--platforms linux64,win64] [--out DIR]
+                    [--models DIR] [--systems DIR]
+
+Packages the FMU of every model description in --models (default modelDescription/) with its
+release build for each platform (linux64 from --target-dir, default target/release; win64 from
+--win64-dir, default target/x86_64-pc-windows-gnu/release) into --out (default dist/), and the
+SSP of every system declared in --systems (default packaging/systems/).
+Run through packaging/build_fmus.sh, which builds first.
+";
 
 struct Options {
     target: PathBuf,
@@ -23,7 +36,8 @@ struct Options {
     systems: PathBuf,
 }
 
-fn options() -> Result<Options, String> {
+/// The options, or `None` when `--help` asked for the usage.
+fn options() -> Result<Option<Options>, String> {
     let mut o = Options {
         target: "target/release".into(),
         win64: "target/x86_64-pc-windows-gnu/release".into(),
@@ -34,6 +48,9 @@ fn options() -> Result<Options, String> {
     };
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
+        if a == "--help" || a == "-h" {
+            return Ok(None);
+        }
         if a == "--platforms" {
             let list = args.next().ok_or("--platforms needs a value")?;
             o.platforms = list
@@ -59,7 +76,7 @@ fn options() -> Result<Options, String> {
         };
         *slot = args.next().ok_or(format!("{a} needs a value"))?.into();
     }
-    Ok(o)
+    Ok(Some(o))
 }
 
 /// A packaged model: identifier, description, and the .fmu written.
@@ -70,7 +87,10 @@ struct Packaged {
 }
 
 fn run() -> Result<(), String> {
-    let o = options()?;
+    let Some(o) = options()? else {
+        print!("{USAGE}");
+        return Ok(());
+    };
     // Every declaration is read (and its names checked) before anything is written.
     let mut specs = Vec::new();
     for file in system_files_in(&o.systems)? {

@@ -404,7 +404,7 @@ impl<'a> Run<'a> {
         self.check_log("fmi2Instantiate", OK)
     }
 
-    /// fmi2FreeInstance; the states still out go with it (item 9) and are forgotten here.
+    /// fmi2FreeInstance; the states still out go with it (the standard frees them with the instance) and are forgotten here.
     fn free_instance(&mut self) {
         if self.inst.take().is_some() {
             self.trace.push("fmi2FreeInstance".into());

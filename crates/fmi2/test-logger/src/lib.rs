@@ -6,6 +6,8 @@
 //! exactly as an importer does and hands the result to a Rust [`Sink`] passed as
 //! the component environment.
 
+#![deny(rustdoc::broken_intra_doc_links)]
+
 use std::ffi::{c_char, c_int, c_void, CStr};
 use std::sync::Mutex;
 
