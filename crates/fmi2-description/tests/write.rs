@@ -2,7 +2,7 @@
 //! declared ranges, ModelStructure from causality and the declared dependencies, a GUID that
 //! is the interface hash; and the currency check of a committed file.
 
-use fmi2::{FmuModel, ModelError};
+use fmi2::{FmuModel, Interface, ModelError};
 use fmi2_description::{check_committed, interface_guid, model_description, parse, validate};
 use serde::{Deserialize, Serialize};
 
@@ -50,23 +50,12 @@ mod iface {
 }
 use iface::*;
 
-impl FmuModel for Lag {
+impl Interface for Lag {
     const GUID: &'static str = "{00000000-0000-0000-0000-000000000000}";
     const MODEL_IDENTIFIER: &'static str = MODEL_IDENTIFIER;
 
     fn variables() -> &'static [fmi2::VariableInfo] {
         VARIABLES
-    }
-    fn instantiate(_resources: Option<&std::path::Path>) -> Self {
-        Lag {
-            config: LagConfig {
-                tau: 0.25,
-                order: 1,
-                clamp: true,
-            },
-            u: -1.5,
-            y: 0.0,
-        }
     }
     fn get_real(&self, vr: u32) -> Result<f64, ModelError> {
         self.declared_get_real(vr)
@@ -79,6 +68,20 @@ impl FmuModel for Lag {
     }
     fn get_boolean(&self, vr: u32) -> Result<bool, ModelError> {
         self.declared_get_boolean(vr)
+    }
+}
+
+impl FmuModel for Lag {
+    fn instantiate(_resources: Option<&std::path::Path>) -> Self {
+        Lag {
+            config: LagConfig {
+                tau: 0.25,
+                order: 1,
+                clamp: true,
+            },
+            u: -1.5,
+            y: 0.0,
+        }
     }
     fn exit_initialization(&mut self) -> Result<(), ModelError> {
         Ok(())

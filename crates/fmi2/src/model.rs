@@ -30,11 +30,9 @@ impl fmt::Display for ModelError {
 
 impl std::error::Error for ModelError {}
 
-/// One FMU's behaviour. Clone + serde give FMU state snapshots and their
-/// serialisation for free.
-pub trait FmuModel:
-    Clone + Send + serde::Serialize + serde::de::DeserializeOwned + 'static
-{
+/// What a model's declarations give ([`crate::declare!`] implements it): its identity, its
+/// variable table and the accessors of its variables.
+pub trait Interface: Sized {
     /// Interface GUID (the committed description's, [`crate::description_guid!`]);
     /// fmi2Instantiate checks it.
     const GUID: &'static str;
@@ -43,14 +41,11 @@ pub trait FmuModel:
     /// All variables, sorted by (type, vr) (`VARIABLES` of [`crate::declare!`]).
     fn variables() -> &'static [VariableInfo];
 
-    /// Position of (type, vr) in [`FmuModel::variables`]. The default is a binary search;
+    /// Position of (type, vr) in [`Interface::variables`]. The default is a binary search;
     /// bindings return the declared `variable_index`, a jump table.
     fn variable_index(ty: crate::VarType, vr: u32) -> Option<usize> {
         crate::variables::position(Self::variables(), ty, vr)
     }
-
-    /// Fresh instance with start values (resource dir decoded from the URI, if any).
-    fn instantiate(resources: Option<&Path>) -> Self;
 
     fn get_real(&self, vr: u32) -> Result<f64, ModelError>;
     fn set_real(&mut self, vr: u32, v: f64) -> Result<(), ModelError>;
@@ -74,14 +69,23 @@ pub trait FmuModel:
     fn check_real(&self, _vr: u32, _v: f64) -> Result<(), ModelError> {
         Ok(())
     }
-    /// As [`FmuModel::check_real`], for fmi2SetInteger.
+    /// As [`Interface::check_real`], for fmi2SetInteger.
     fn check_integer(&self, _vr: u32, _v: i32) -> Result<(), ModelError> {
         Ok(())
     }
-    /// As [`FmuModel::check_real`], for fmi2SetBoolean.
+    /// As [`Interface::check_real`], for fmi2SetBoolean.
     fn check_boolean(&self, _vr: u32, _v: bool) -> Result<(), ModelError> {
         Ok(())
     }
+}
+
+/// One FMU's behaviour. Clone + serde give FMU state snapshots and their
+/// serialisation for free.
+pub trait FmuModel:
+    Interface + Clone + Send + serde::Serialize + serde::de::DeserializeOwned + 'static
+{
+    /// Fresh instance with start values (resource dir decoded from the URI, if any).
+    fn instantiate(resources: Option<&Path>) -> Self;
 
     /// The invariants every instance that has left Initialization Mode meets (parameters in
     /// range, internal states finite, ...). A state restored by fmi2SetFMUstate or

@@ -563,21 +563,6 @@ fn messages_show_doubles_compactly() {
     assert_eq!(f.terminate(), Status::Ok);
     f.assert_logged(Status::Ok, "terminated at t = 1.0000000000000006e17");
     f.assert_logged(Status::Ok, "setup experiment: start 1e17, stop 2e17");
-    // The value checks the bindings use.
-    use fmi2::binding::{finite, non_negative, positive};
-    let message = |r: Result<f64, fmi2::ModelError>| r.unwrap_err().0;
-    assert_eq!(
-        message(non_negative(VARIABLES, VR_RATE, -1e300)),
-        "rate = -1e300: must be a finite number ≥ 0"
-    );
-    assert_eq!(
-        message(positive(VARIABLES, VR_GAIN, -2.5e-310)),
-        "gain = -2.5e-310: must be a finite number > 0"
-    );
-    assert_eq!(
-        message(finite(VARIABLES, VR_U, f64::NEG_INFINITY)),
-        "u = -inf: must be a finite number"
-    );
     let log = f.log();
     assert!(log.len() >= 8, "{log:#?}");
     for e in log {

@@ -7,11 +7,6 @@ use mixing_adaptive::limits::*;
 
 use super::ControllerFmu;
 
-/// Interface GUID, checked by fmi2Instantiate: the one the committed description carries.
-pub const GUID: &str = fmi2::description_guid!(include_bytes!(
-    "../../../modelDescription/MixingAdaptiveController.xml"
-));
-
 fmi2::declare! {
     /// Mixing adaptive controller for the Quanser Qball-X4 quadrotor (Büyükkabasakal et al., ECC
     /// 2015): seven LQR candidate pitch/roll controllers blended by bump functions of a
@@ -20,7 +15,17 @@ fmi2::declare! {
     /// communication step runs every sample inside it on the inputs held at its start. trajectory =
     /// 1 flies the paper's square.
     model ControllerFmu("MixingAdaptiveController") as s, config s.config,
-        experiment(0.0, 93.0, 0.001);
+        experiment(0.0, 93.0, 0.001),
+        guid_from("../../../modelDescription/MixingAdaptiveController.xml"),
+        exported(on_parameter_set = refresh_preview);
+
+    /// what the initial PWM and altitude commands depend on: the hover thrust m g / K
+    set HOVER = [VR_K, VR_M, VR_G];
+    /// what the initial mixing weights depend on: the subsets, the initial estimate and the
+    /// candidate selection
+    set MIXING = [VR_OMEGA_MIN, VR_OMEGA_MAX, VR_ALPHA_HAT0, VR_ADAPTIVE, VR_FIXED_CANDIDATE];
+    /// the timing of the built-in square, which every horizontal reference in force follows
+    set SQUARE_LEGS = [VR_SQUARE_SIDE, VR_LEG_START, VR_LEG_DURATION];
 
     /// measured x position (world, z up)
     VR_X = 1 "x": Real input continuous ["m"] in(POSITION)
@@ -84,19 +89,19 @@ fmi2::declare! {
         => s.given.ay;
     /// PWM command of rotor 1 (eq. 5, saturated)
     VR_U1 = 21 "u1": Real output discrete
-        after[VR_K, VR_M, VR_G]
+        after[HOVER]
         => s.controller.output().pwm[0];
     /// PWM command of rotor 2 (eq. 5, saturated)
     VR_U2 = 22 "u2": Real output discrete
-        after[VR_K, VR_M, VR_G]
+        after[HOVER]
         => s.controller.output().pwm[1];
     /// PWM command of rotor 3 (eq. 5, saturated)
     VR_U3 = 23 "u3": Real output discrete
-        after[VR_K, VR_M, VR_G]
+        after[HOVER]
         => s.controller.output().pwm[2];
     /// PWM command of rotor 4 (eq. 5, saturated)
     VR_U4 = 24 "u4": Real output discrete
-        after[VR_K, VR_M, VR_G]
+        after[HOVER]
         => s.controller.output().pwm[3];
     /// estimate of 1/Jx
     VR_ALPHA_HAT_PITCH = 25 "alpha_hat_pitch": Real output discrete ["1/kg.m2"]
@@ -124,7 +129,7 @@ fmi2::declare! {
         => s.controller.output().u_phi;
     /// virtual altitude input
     VR_U_Z = 31 "u_z": Real output discrete
-        after[VR_K, VR_M, VR_G]
+        after[HOVER]
         => s.controller.output().u_z;
     /// virtual yaw input
     VR_U_PSI = 32 "u_psi": Real output discrete
@@ -132,13 +137,11 @@ fmi2::declare! {
         => s.controller.output().u_psi;
     /// x reference in force
     VR_X_REF_ACTIVE = 33 "x_ref_active": Real output discrete ["m"]
-        after[VR_X_REF, VR_TRAJECTORY, VR_SQUARE_X0, VR_SQUARE_SIDE, VR_LEG_START_1,
-            VR_LEG_START_2, VR_LEG_START_3, VR_LEG_START_4, VR_LEG_DURATION]
+        after[VR_X_REF, VR_TRAJECTORY, VR_SQUARE_X0, SQUARE_LEGS]
         => s.active().x;
     /// y reference in force
     VR_Y_REF_ACTIVE = 34 "y_ref_active": Real output discrete ["m"]
-        after[VR_Y_REF, VR_TRAJECTORY, VR_SQUARE_Y0, VR_SQUARE_SIDE, VR_LEG_START_1,
-            VR_LEG_START_2, VR_LEG_START_3, VR_LEG_START_4, VR_LEG_DURATION]
+        after[VR_Y_REF, VR_TRAJECTORY, VR_SQUARE_Y0, SQUARE_LEGS]
         => s.active().y;
     /// altitude reference in force
     VR_Z_REF_ACTIVE = 35 "z_ref_active": Real output discrete ["m"]
@@ -148,104 +151,14 @@ fmi2::declare! {
     VR_PSI_REF_ACTIVE = 36 "psi_ref_active": Real output discrete ["rad"]
         after[VR_PSI_REF, VR_TRAJECTORY, VR_SQUARE_YAW]
         => s.active().psi;
-    /// mixing weight of candidate 1, pitch
-    VR_BETA_PITCH_1 = 37 "beta_pitch[1]": Real output discrete
-        after[VR_OMEGA_MIN_1, VR_OMEGA_MAX_1, VR_OMEGA_MIN_2, VR_OMEGA_MAX_2, VR_OMEGA_MIN_3,
-            VR_OMEGA_MAX_3, VR_OMEGA_MIN_4, VR_OMEGA_MAX_4, VR_OMEGA_MIN_5, VR_OMEGA_MAX_5,
-            VR_OMEGA_MIN_6, VR_OMEGA_MAX_6, VR_OMEGA_MIN_7, VR_OMEGA_MAX_7, VR_ALPHA_HAT0,
-            VR_ADAPTIVE, VR_FIXED_CANDIDATE]
-        => s.controller.output().beta_pitch[0];
-    /// mixing weight of candidate 2, pitch
-    VR_BETA_PITCH_2 = 38 "beta_pitch[2]": Real output discrete
-        after[VR_OMEGA_MIN_1, VR_OMEGA_MAX_1, VR_OMEGA_MIN_2, VR_OMEGA_MAX_2, VR_OMEGA_MIN_3,
-            VR_OMEGA_MAX_3, VR_OMEGA_MIN_4, VR_OMEGA_MAX_4, VR_OMEGA_MIN_5, VR_OMEGA_MAX_5,
-            VR_OMEGA_MIN_6, VR_OMEGA_MAX_6, VR_OMEGA_MIN_7, VR_OMEGA_MAX_7, VR_ALPHA_HAT0,
-            VR_ADAPTIVE, VR_FIXED_CANDIDATE]
-        => s.controller.output().beta_pitch[1];
-    /// mixing weight of candidate 3, pitch
-    VR_BETA_PITCH_3 = 39 "beta_pitch[3]": Real output discrete
-        after[VR_OMEGA_MIN_1, VR_OMEGA_MAX_1, VR_OMEGA_MIN_2, VR_OMEGA_MAX_2, VR_OMEGA_MIN_3,
-            VR_OMEGA_MAX_3, VR_OMEGA_MIN_4, VR_OMEGA_MAX_4, VR_OMEGA_MIN_5, VR_OMEGA_MAX_5,
-            VR_OMEGA_MIN_6, VR_OMEGA_MAX_6, VR_OMEGA_MIN_7, VR_OMEGA_MAX_7, VR_ALPHA_HAT0,
-            VR_ADAPTIVE, VR_FIXED_CANDIDATE]
-        => s.controller.output().beta_pitch[2];
-    /// mixing weight of candidate 4, pitch
-    VR_BETA_PITCH_4 = 40 "beta_pitch[4]": Real output discrete
-        after[VR_OMEGA_MIN_1, VR_OMEGA_MAX_1, VR_OMEGA_MIN_2, VR_OMEGA_MAX_2, VR_OMEGA_MIN_3,
-            VR_OMEGA_MAX_3, VR_OMEGA_MIN_4, VR_OMEGA_MAX_4, VR_OMEGA_MIN_5, VR_OMEGA_MAX_5,
-            VR_OMEGA_MIN_6, VR_OMEGA_MAX_6, VR_OMEGA_MIN_7, VR_OMEGA_MAX_7, VR_ALPHA_HAT0,
-            VR_ADAPTIVE, VR_FIXED_CANDIDATE]
-        => s.controller.output().beta_pitch[3];
-    /// mixing weight of candidate 5, pitch
-    VR_BETA_PITCH_5 = 41 "beta_pitch[5]": Real output discrete
-        after[VR_OMEGA_MIN_1, VR_OMEGA_MAX_1, VR_OMEGA_MIN_2, VR_OMEGA_MAX_2, VR_OMEGA_MIN_3,
-            VR_OMEGA_MAX_3, VR_OMEGA_MIN_4, VR_OMEGA_MAX_4, VR_OMEGA_MIN_5, VR_OMEGA_MAX_5,
-            VR_OMEGA_MIN_6, VR_OMEGA_MAX_6, VR_OMEGA_MIN_7, VR_OMEGA_MAX_7, VR_ALPHA_HAT0,
-            VR_ADAPTIVE, VR_FIXED_CANDIDATE]
-        => s.controller.output().beta_pitch[4];
-    /// mixing weight of candidate 6, pitch
-    VR_BETA_PITCH_6 = 42 "beta_pitch[6]": Real output discrete
-        after[VR_OMEGA_MIN_1, VR_OMEGA_MAX_1, VR_OMEGA_MIN_2, VR_OMEGA_MAX_2, VR_OMEGA_MIN_3,
-            VR_OMEGA_MAX_3, VR_OMEGA_MIN_4, VR_OMEGA_MAX_4, VR_OMEGA_MIN_5, VR_OMEGA_MAX_5,
-            VR_OMEGA_MIN_6, VR_OMEGA_MAX_6, VR_OMEGA_MIN_7, VR_OMEGA_MAX_7, VR_ALPHA_HAT0,
-            VR_ADAPTIVE, VR_FIXED_CANDIDATE]
-        => s.controller.output().beta_pitch[5];
-    /// mixing weight of candidate 7, pitch
-    VR_BETA_PITCH_7 = 43 "beta_pitch[7]": Real output discrete
-        after[VR_OMEGA_MIN_1, VR_OMEGA_MAX_1, VR_OMEGA_MIN_2, VR_OMEGA_MAX_2, VR_OMEGA_MIN_3,
-            VR_OMEGA_MAX_3, VR_OMEGA_MIN_4, VR_OMEGA_MAX_4, VR_OMEGA_MIN_5, VR_OMEGA_MAX_5,
-            VR_OMEGA_MIN_6, VR_OMEGA_MAX_6, VR_OMEGA_MIN_7, VR_OMEGA_MAX_7, VR_ALPHA_HAT0,
-            VR_ADAPTIVE, VR_FIXED_CANDIDATE]
-        => s.controller.output().beta_pitch[6];
-    /// mixing weight of candidate 1, roll
-    VR_BETA_ROLL_1 = 44 "beta_roll[1]": Real output discrete
-        after[VR_OMEGA_MIN_1, VR_OMEGA_MAX_1, VR_OMEGA_MIN_2, VR_OMEGA_MAX_2, VR_OMEGA_MIN_3,
-            VR_OMEGA_MAX_3, VR_OMEGA_MIN_4, VR_OMEGA_MAX_4, VR_OMEGA_MIN_5, VR_OMEGA_MAX_5,
-            VR_OMEGA_MIN_6, VR_OMEGA_MAX_6, VR_OMEGA_MIN_7, VR_OMEGA_MAX_7, VR_ALPHA_HAT0,
-            VR_ADAPTIVE, VR_FIXED_CANDIDATE]
-        => s.controller.output().beta_roll[0];
-    /// mixing weight of candidate 2, roll
-    VR_BETA_ROLL_2 = 45 "beta_roll[2]": Real output discrete
-        after[VR_OMEGA_MIN_1, VR_OMEGA_MAX_1, VR_OMEGA_MIN_2, VR_OMEGA_MAX_2, VR_OMEGA_MIN_3,
-            VR_OMEGA_MAX_3, VR_OMEGA_MIN_4, VR_OMEGA_MAX_4, VR_OMEGA_MIN_5, VR_OMEGA_MAX_5,
-            VR_OMEGA_MIN_6, VR_OMEGA_MAX_6, VR_OMEGA_MIN_7, VR_OMEGA_MAX_7, VR_ALPHA_HAT0,
-            VR_ADAPTIVE, VR_FIXED_CANDIDATE]
-        => s.controller.output().beta_roll[1];
-    /// mixing weight of candidate 3, roll
-    VR_BETA_ROLL_3 = 46 "beta_roll[3]": Real output discrete
-        after[VR_OMEGA_MIN_1, VR_OMEGA_MAX_1, VR_OMEGA_MIN_2, VR_OMEGA_MAX_2, VR_OMEGA_MIN_3,
-            VR_OMEGA_MAX_3, VR_OMEGA_MIN_4, VR_OMEGA_MAX_4, VR_OMEGA_MIN_5, VR_OMEGA_MAX_5,
-            VR_OMEGA_MIN_6, VR_OMEGA_MAX_6, VR_OMEGA_MIN_7, VR_OMEGA_MAX_7, VR_ALPHA_HAT0,
-            VR_ADAPTIVE, VR_FIXED_CANDIDATE]
-        => s.controller.output().beta_roll[2];
-    /// mixing weight of candidate 4, roll
-    VR_BETA_ROLL_4 = 47 "beta_roll[4]": Real output discrete
-        after[VR_OMEGA_MIN_1, VR_OMEGA_MAX_1, VR_OMEGA_MIN_2, VR_OMEGA_MAX_2, VR_OMEGA_MIN_3,
-            VR_OMEGA_MAX_3, VR_OMEGA_MIN_4, VR_OMEGA_MAX_4, VR_OMEGA_MIN_5, VR_OMEGA_MAX_5,
-            VR_OMEGA_MIN_6, VR_OMEGA_MAX_6, VR_OMEGA_MIN_7, VR_OMEGA_MAX_7, VR_ALPHA_HAT0,
-            VR_ADAPTIVE, VR_FIXED_CANDIDATE]
-        => s.controller.output().beta_roll[3];
-    /// mixing weight of candidate 5, roll
-    VR_BETA_ROLL_5 = 48 "beta_roll[5]": Real output discrete
-        after[VR_OMEGA_MIN_1, VR_OMEGA_MAX_1, VR_OMEGA_MIN_2, VR_OMEGA_MAX_2, VR_OMEGA_MIN_3,
-            VR_OMEGA_MAX_3, VR_OMEGA_MIN_4, VR_OMEGA_MAX_4, VR_OMEGA_MIN_5, VR_OMEGA_MAX_5,
-            VR_OMEGA_MIN_6, VR_OMEGA_MAX_6, VR_OMEGA_MIN_7, VR_OMEGA_MAX_7, VR_ALPHA_HAT0,
-            VR_ADAPTIVE, VR_FIXED_CANDIDATE]
-        => s.controller.output().beta_roll[4];
-    /// mixing weight of candidate 6, roll
-    VR_BETA_ROLL_6 = 49 "beta_roll[6]": Real output discrete
-        after[VR_OMEGA_MIN_1, VR_OMEGA_MAX_1, VR_OMEGA_MIN_2, VR_OMEGA_MAX_2, VR_OMEGA_MIN_3,
-            VR_OMEGA_MAX_3, VR_OMEGA_MIN_4, VR_OMEGA_MAX_4, VR_OMEGA_MIN_5, VR_OMEGA_MAX_5,
-            VR_OMEGA_MIN_6, VR_OMEGA_MAX_6, VR_OMEGA_MIN_7, VR_OMEGA_MAX_7, VR_ALPHA_HAT0,
-            VR_ADAPTIVE, VR_FIXED_CANDIDATE]
-        => s.controller.output().beta_roll[5];
-    /// mixing weight of candidate 7, roll
-    VR_BETA_ROLL_7 = 50 "beta_roll[7]": Real output discrete
-        after[VR_OMEGA_MIN_1, VR_OMEGA_MAX_1, VR_OMEGA_MIN_2, VR_OMEGA_MAX_2, VR_OMEGA_MIN_3,
-            VR_OMEGA_MAX_3, VR_OMEGA_MIN_4, VR_OMEGA_MAX_4, VR_OMEGA_MIN_5, VR_OMEGA_MAX_5,
-            VR_OMEGA_MIN_6, VR_OMEGA_MAX_6, VR_OMEGA_MIN_7, VR_OMEGA_MAX_7, VR_ALPHA_HAT0,
-            VR_ADAPTIVE, VR_FIXED_CANDIDATE]
-        => s.controller.output().beta_roll[6];
+    /// mixing weight of candidate {n}, pitch
+    VR_BETA_PITCH[7] = 37 "beta_pitch": Real output discrete
+        after[MIXING]
+        => s.controller.output().beta_pitch[i];
+    /// mixing weight of candidate {n}, roll
+    VR_BETA_ROLL[7] = 44 "beta_roll": Real output discrete
+        after[MIXING]
+        => s.controller.output().beta_roll[i];
     /// a PWM command hit its limit at the last sample
     VR_SATURATED = 51 "saturated": Boolean output discrete
         after[]
@@ -280,48 +193,14 @@ fmi2::declare! {
     /// gravity (controller design value)
     VR_G = 61 "g": Real parameter fixed ["m/s2"] in(GRAVITY)
         => s.config.vehicle.g;
-    /// lower bound of subset 1 of 1/J
-    VR_OMEGA_MIN_1 = 62 "Omega_min[1]": Real parameter fixed ["1/kg.m2"] in(ALPHA)
-        => s.config.subsets[0][0];
-    /// upper bound of subset 1 of 1/J
-    VR_OMEGA_MAX_1 = 63 "Omega_max[1]": Real parameter fixed ["1/kg.m2"] in(ALPHA)
-        => s.config.subsets[0][1];
-    /// lower bound of subset 2 of 1/J
-    VR_OMEGA_MIN_2 = 64 "Omega_min[2]": Real parameter fixed ["1/kg.m2"] in(ALPHA)
-        => s.config.subsets[1][0];
-    /// upper bound of subset 2 of 1/J
-    VR_OMEGA_MAX_2 = 65 "Omega_max[2]": Real parameter fixed ["1/kg.m2"] in(ALPHA)
-        => s.config.subsets[1][1];
-    /// lower bound of subset 3 of 1/J
-    VR_OMEGA_MIN_3 = 66 "Omega_min[3]": Real parameter fixed ["1/kg.m2"] in(ALPHA)
-        => s.config.subsets[2][0];
-    /// upper bound of subset 3 of 1/J
-    VR_OMEGA_MAX_3 = 67 "Omega_max[3]": Real parameter fixed ["1/kg.m2"] in(ALPHA)
-        => s.config.subsets[2][1];
-    /// lower bound of subset 4 of 1/J
-    VR_OMEGA_MIN_4 = 68 "Omega_min[4]": Real parameter fixed ["1/kg.m2"] in(ALPHA)
-        => s.config.subsets[3][0];
-    /// upper bound of subset 4 of 1/J
-    VR_OMEGA_MAX_4 = 69 "Omega_max[4]": Real parameter fixed ["1/kg.m2"] in(ALPHA)
-        => s.config.subsets[3][1];
-    /// lower bound of subset 5 of 1/J
-    VR_OMEGA_MIN_5 = 70 "Omega_min[5]": Real parameter fixed ["1/kg.m2"] in(ALPHA)
-        => s.config.subsets[4][0];
-    /// upper bound of subset 5 of 1/J
-    VR_OMEGA_MAX_5 = 71 "Omega_max[5]": Real parameter fixed ["1/kg.m2"] in(ALPHA)
-        => s.config.subsets[4][1];
-    /// lower bound of subset 6 of 1/J
-    VR_OMEGA_MIN_6 = 72 "Omega_min[6]": Real parameter fixed ["1/kg.m2"] in(ALPHA)
-        => s.config.subsets[5][0];
-    /// upper bound of subset 6 of 1/J
-    VR_OMEGA_MAX_6 = 73 "Omega_max[6]": Real parameter fixed ["1/kg.m2"] in(ALPHA)
-        => s.config.subsets[5][1];
-    /// lower bound of subset 7 of 1/J
-    VR_OMEGA_MIN_7 = 74 "Omega_min[7]": Real parameter fixed ["1/kg.m2"] in(ALPHA)
-        => s.config.subsets[6][0];
-    /// upper bound of subset 7 of 1/J
-    VR_OMEGA_MAX_7 = 75 "Omega_max[7]": Real parameter fixed ["1/kg.m2"] in(ALPHA)
-        => s.config.subsets[6][1];
+    arrays[7] = 62 {
+        /// lower bound of subset {n} of 1/J
+        VR_OMEGA_MIN "Omega_min": Real parameter fixed ["1/kg.m2"] in(ALPHA)
+            => s.config.subsets[i][0];
+        /// upper bound of subset {n} of 1/J
+        VR_OMEGA_MAX "Omega_max": Real parameter fixed ["1/kg.m2"] in(ALPHA)
+            => s.config.subsets[i][1];
+    }
     /// 0: candidate gains from the k_* parameters (Table I); 1: LQR at each subset centre with
     /// candidate_q, candidate_r
     VR_CANDIDATE_DESIGN = 76 "candidate_design": Integer parameter fixed in(0..=1)
@@ -331,102 +210,19 @@ fmi2::declare! {
             s.config.candidate_design =
                 if v == 0 { CandidateDesign::Table } else { CandidateDesign::Lqr }
         };
-    /// candidate 1 gain on the integral state (Table I, state order)
-    VR_K_INT_1 = 77 "k_int[1]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[0][0];
-    /// candidate 1 gain on the error state (Table I, state order)
-    VR_K_ERR_1 = 78 "k_err[1]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[0][1];
-    /// candidate 1 gain on the rate state (Table I, state order)
-    VR_K_RATE_1 = 79 "k_rate[1]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[0][2];
-    /// candidate 1 gain on the actuator state state (Table I, state order)
-    VR_K_V_1 = 80 "k_v[1]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[0][3];
-    /// candidate 2 gain on the integral state (Table I, state order)
-    VR_K_INT_2 = 81 "k_int[2]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[1][0];
-    /// candidate 2 gain on the error state (Table I, state order)
-    VR_K_ERR_2 = 82 "k_err[2]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[1][1];
-    /// candidate 2 gain on the rate state (Table I, state order)
-    VR_K_RATE_2 = 83 "k_rate[2]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[1][2];
-    /// candidate 2 gain on the actuator state state (Table I, state order)
-    VR_K_V_2 = 84 "k_v[2]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[1][3];
-    /// candidate 3 gain on the integral state (Table I, state order)
-    VR_K_INT_3 = 85 "k_int[3]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[2][0];
-    /// candidate 3 gain on the error state (Table I, state order)
-    VR_K_ERR_3 = 86 "k_err[3]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[2][1];
-    /// candidate 3 gain on the rate state (Table I, state order)
-    VR_K_RATE_3 = 87 "k_rate[3]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[2][2];
-    /// candidate 3 gain on the actuator state state (Table I, state order)
-    VR_K_V_3 = 88 "k_v[3]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[2][3];
-    /// candidate 4 gain on the integral state (Table I, state order)
-    VR_K_INT_4 = 89 "k_int[4]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[3][0];
-    /// candidate 4 gain on the error state (Table I, state order)
-    VR_K_ERR_4 = 90 "k_err[4]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[3][1];
-    /// candidate 4 gain on the rate state (Table I, state order)
-    VR_K_RATE_4 = 91 "k_rate[4]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[3][2];
-    /// candidate 4 gain on the actuator state state (Table I, state order)
-    VR_K_V_4 = 92 "k_v[4]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[3][3];
-    /// candidate 5 gain on the integral state (Table I, state order)
-    VR_K_INT_5 = 93 "k_int[5]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[4][0];
-    /// candidate 5 gain on the error state (Table I, state order)
-    VR_K_ERR_5 = 94 "k_err[5]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[4][1];
-    /// candidate 5 gain on the rate state (Table I, state order)
-    VR_K_RATE_5 = 95 "k_rate[5]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[4][2];
-    /// candidate 5 gain on the actuator state state (Table I, state order)
-    VR_K_V_5 = 96 "k_v[5]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[4][3];
-    /// candidate 6 gain on the integral state (Table I, state order)
-    VR_K_INT_6 = 97 "k_int[6]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[5][0];
-    /// candidate 6 gain on the error state (Table I, state order)
-    VR_K_ERR_6 = 98 "k_err[6]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[5][1];
-    /// candidate 6 gain on the rate state (Table I, state order)
-    VR_K_RATE_6 = 99 "k_rate[6]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[5][2];
-    /// candidate 6 gain on the actuator state state (Table I, state order)
-    VR_K_V_6 = 100 "k_v[6]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[5][3];
-    /// candidate 7 gain on the integral state (Table I, state order)
-    VR_K_INT_7 = 101 "k_int[7]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[6][0];
-    /// candidate 7 gain on the error state (Table I, state order)
-    VR_K_ERR_7 = 102 "k_err[7]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[6][1];
-    /// candidate 7 gain on the rate state (Table I, state order)
-    VR_K_RATE_7 = 103 "k_rate[7]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[6][2];
-    /// candidate 7 gain on the actuator state state (Table I, state order)
-    VR_K_V_7 = 104 "k_v[7]": Real parameter fixed in(GAIN)
-        => s.config.candidate_gains[6][3];
-    /// LQR state weight 1 for synthesised candidates
-    VR_CANDIDATE_Q_1 = 105 "candidate_q[1]": Real parameter fixed in(LQR_Q)
-        => s.config.candidate_q[0];
-    /// LQR state weight 2 for synthesised candidates
-    VR_CANDIDATE_Q_2 = 106 "candidate_q[2]": Real parameter fixed in(LQR_Q)
-        => s.config.candidate_q[1];
-    /// LQR state weight 3 for synthesised candidates
-    VR_CANDIDATE_Q_3 = 107 "candidate_q[3]": Real parameter fixed in(LQR_Q)
-        => s.config.candidate_q[2];
-    /// LQR state weight 4 for synthesised candidates
-    VR_CANDIDATE_Q_4 = 108 "candidate_q[4]": Real parameter fixed in(LQR_Q)
-        => s.config.candidate_q[3];
+    arrays[7] = 77 {
+        /// candidate {n} gain on the integral state (Table I, state order)
+        VR_K_INT "k_int": Real parameter fixed in(GAIN) => s.config.candidate_gains[i][0];
+        /// candidate {n} gain on the error state (Table I, state order)
+        VR_K_ERR "k_err": Real parameter fixed in(GAIN) => s.config.candidate_gains[i][1];
+        /// candidate {n} gain on the rate state (Table I, state order)
+        VR_K_RATE "k_rate": Real parameter fixed in(GAIN) => s.config.candidate_gains[i][2];
+        /// candidate {n} gain on the actuator state state (Table I, state order)
+        VR_K_V "k_v": Real parameter fixed in(GAIN) => s.config.candidate_gains[i][3];
+    }
+    /// LQR state weight {n} for synthesised candidates
+    VR_CANDIDATE_Q[4] = 105 "candidate_q": Real parameter fixed in(LQR_Q)
+        => s.config.candidate_q[i];
     /// LQR input weight for synthesised candidates
     VR_CANDIDATE_R = 109 "candidate_r": Real parameter fixed in(LQR_R)
         => s.config.candidate_r;
@@ -448,33 +244,15 @@ fmi2::declare! {
     /// upper projection bound of 1/J
     VR_ALPHA_MAX = 115 "alpha_max": Real parameter fixed ["1/kg.m2"] in(ALPHA)
         => s.config.estimator.alpha_max;
-    /// altitude LQR state weight 1
-    VR_ALTITUDE_Q_1 = 116 "altitude_q[1]": Real parameter fixed in(LQR_Q)
-        => s.config.altitude.q[0];
-    /// altitude LQR state weight 2
-    VR_ALTITUDE_Q_2 = 117 "altitude_q[2]": Real parameter fixed in(LQR_Q)
-        => s.config.altitude.q[1];
-    /// altitude LQR state weight 3
-    VR_ALTITUDE_Q_3 = 118 "altitude_q[3]": Real parameter fixed in(LQR_Q)
-        => s.config.altitude.q[2];
-    /// altitude LQR state weight 4
-    VR_ALTITUDE_Q_4 = 119 "altitude_q[4]": Real parameter fixed in(LQR_Q)
-        => s.config.altitude.q[3];
+    /// altitude LQR state weight {n}
+    VR_ALTITUDE_Q[4] = 116 "altitude_q": Real parameter fixed in(LQR_Q)
+        => s.config.altitude.q[i];
     /// altitude LQR input weight
     VR_ALTITUDE_R = 120 "altitude_r": Real parameter fixed in(LQR_R)
         => s.config.altitude.r;
-    /// yaw LQR state weight 1
-    VR_YAW_Q_1 = 121 "yaw_q[1]": Real parameter fixed in(LQR_Q)
-        => s.config.yaw.q[0];
-    /// yaw LQR state weight 2
-    VR_YAW_Q_2 = 122 "yaw_q[2]": Real parameter fixed in(LQR_Q)
-        => s.config.yaw.q[1];
-    /// yaw LQR state weight 3
-    VR_YAW_Q_3 = 123 "yaw_q[3]": Real parameter fixed in(LQR_Q)
-        => s.config.yaw.q[2];
-    /// yaw LQR state weight 4
-    VR_YAW_Q_4 = 124 "yaw_q[4]": Real parameter fixed in(LQR_Q)
-        => s.config.yaw.q[3];
+    /// yaw LQR state weight {n}
+    VR_YAW_Q[4] = 121 "yaw_q": Real parameter fixed in(LQR_Q)
+        => s.config.yaw.q[i];
     /// yaw LQR input weight
     VR_YAW_R = 125 "yaw_r": Real parameter fixed in(LQR_R)
         => s.config.yaw.r;
@@ -524,18 +302,9 @@ fmi2::declare! {
     /// yaw reference of the square
     VR_SQUARE_YAW = 138 "square_yaw": Real parameter fixed ["rad"] in(ANGLE)
         => s.config.square.yaw;
-    /// start time of leg 1
-    VR_LEG_START_1 = 139 "leg_start[1]": Real parameter fixed ["s"] in(TRAJECTORY_TIME)
-        => s.config.square.leg_starts[0];
-    /// start time of leg 2
-    VR_LEG_START_2 = 140 "leg_start[2]": Real parameter fixed ["s"] in(TRAJECTORY_TIME)
-        => s.config.square.leg_starts[1];
-    /// start time of leg 3
-    VR_LEG_START_3 = 141 "leg_start[3]": Real parameter fixed ["s"] in(TRAJECTORY_TIME)
-        => s.config.square.leg_starts[2];
-    /// start time of leg 4
-    VR_LEG_START_4 = 142 "leg_start[4]": Real parameter fixed ["s"] in(TRAJECTORY_TIME)
-        => s.config.square.leg_starts[3];
+    /// start time of leg {n}
+    VR_LEG_START[4] = 139 "leg_start": Real parameter fixed ["s"] in(TRAJECTORY_TIME)
+        => s.config.square.leg_starts[i];
     /// duration of each minimum-jerk leg
     VR_LEG_DURATION = 143 "leg_duration": Real parameter fixed ["s"] in(LEG_DURATION)
         => s.config.square.leg_duration;

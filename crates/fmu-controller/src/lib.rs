@@ -15,9 +15,11 @@
 //! dynamic state, when a saved state is restored ([`FmuModel::validate_state`]). In Initialization Mode the outputs are those of a
 //! preview controller built from the parameters set so far.
 
+#![deny(rustdoc::broken_intra_doc_links)]
+
 mod interface;
 
-use fmi2::{FmuModel, ModelError};
+use fmi2::{FmuModel, Interface, ModelError};
 use interface::*;
 use mixing_adaptive::{Conditioning, Controller, ControllerConfig, Measurements, References};
 use serde::{Deserialize, Serialize};
@@ -133,8 +135,6 @@ impl ControllerFmu {
 }
 
 impl FmuModel for ControllerFmu {
-    fmi2::generated_interface!(on_parameter_set = refresh_preview);
-
     fn instantiate(_resources: Option<&std::path::Path>) -> Self {
         let config = ControllerConfig::default();
         // The paper's defaults always validate (tests/config_errors.rs and the unit test below).
@@ -255,8 +255,6 @@ impl FmuModel for ControllerFmu {
         Ok(())
     }
 }
-
-fmi2::export_fmu!(ControllerFmu);
 
 #[cfg(test)]
 mod tests {

@@ -6,16 +6,19 @@ use mixing_adaptive::limits::*;
 
 use super::PlantFmu;
 
-/// Interface GUID, checked by fmi2Instantiate: the one the committed description carries.
-pub const GUID: &str = fmi2::description_guid!(include_bytes!(
-    "../../../modelDescription/QuadrotorPlant.xml"
-));
-
 fmi2::declare! {
     /// Nonlinear Qball-X4 quadrotor (eq. 2; eq. 1's coupling and drag terms as options) with
     /// first-order actuators (eq. 3), integrated by RK4 sub-steps of at most max_substep. Inputs
     /// u1..u4 (PWM) are held over each communication step. Optional seeded measurement noise.
-    model PlantFmu("QuadrotorPlant") as s, config s.config, experiment(0.0, 93.0, 0.001);
+    model PlantFmu("QuadrotorPlant") as s, config s.config, experiment(0.0, 93.0, 0.001),
+        guid_from("../../../modelDescription/QuadrotorPlant.xml"),
+        exported(on_parameter_set = rebuild_preview);
+
+    /// what every measured output also depends on: the measurement noise
+    set NOISE = [VR_NOISE_SEED, VR_NOISE_POSITION_STD, VR_NOISE_VELOCITY_STD, VR_NOISE_ANGLE_STD,
+        VR_NOISE_RATE_STD];
+    /// what the initial thrusts depend on when they start at the hover thrust m g / 4
+    set HOVER = [VR_START_IN_HOVER, VR_M, VR_G];
 
     /// PWM command of rotor 1
     VR_U1 = 1 "u1": Real input continuous in(PWM)
@@ -31,91 +34,67 @@ fmi2::declare! {
         => s.u[3];
     /// x position (world, z up)
     VR_X = 5 "x": Real output continuous ["m"]
-        after[VR_X0,
-            VR_NOISE_SEED, VR_NOISE_POSITION_STD, VR_NOISE_VELOCITY_STD, VR_NOISE_ANGLE_STD,
-            VR_NOISE_RATE_STD]
+        after[VR_X0, NOISE]
         => s.measured()?.x;
     /// y position
     VR_Y = 6 "y": Real output continuous ["m"]
-        after[VR_Y0,
-            VR_NOISE_SEED, VR_NOISE_POSITION_STD, VR_NOISE_VELOCITY_STD, VR_NOISE_ANGLE_STD,
-            VR_NOISE_RATE_STD]
+        after[VR_Y0, NOISE]
         => s.measured()?.y;
     /// altitude
     VR_Z = 7 "z": Real output continuous ["m"]
-        after[VR_Z0,
-            VR_NOISE_SEED, VR_NOISE_POSITION_STD, VR_NOISE_VELOCITY_STD, VR_NOISE_ANGLE_STD,
-            VR_NOISE_RATE_STD]
+        after[VR_Z0, NOISE]
         => s.measured()?.z;
     /// x velocity
     VR_VX = 8 "vx": Real output continuous ["m/s"]
-        after[VR_VX0,
-            VR_NOISE_SEED, VR_NOISE_POSITION_STD, VR_NOISE_VELOCITY_STD, VR_NOISE_ANGLE_STD,
-            VR_NOISE_RATE_STD]
+        after[VR_VX0, NOISE]
         => s.measured()?.vx;
     /// y velocity
     VR_VY = 9 "vy": Real output continuous ["m/s"]
-        after[VR_VY0,
-            VR_NOISE_SEED, VR_NOISE_POSITION_STD, VR_NOISE_VELOCITY_STD, VR_NOISE_ANGLE_STD,
-            VR_NOISE_RATE_STD]
+        after[VR_VY0, NOISE]
         => s.measured()?.vy;
     /// z velocity
     VR_VZ = 10 "vz": Real output continuous ["m/s"]
-        after[VR_VZ0,
-            VR_NOISE_SEED, VR_NOISE_POSITION_STD, VR_NOISE_VELOCITY_STD, VR_NOISE_ANGLE_STD,
-            VR_NOISE_RATE_STD]
+        after[VR_VZ0, NOISE]
         => s.measured()?.vz;
     /// pitch angle
     VR_THETA = 11 "theta": Real output continuous ["rad"]
-        after[VR_THETA0,
-            VR_NOISE_SEED, VR_NOISE_POSITION_STD, VR_NOISE_VELOCITY_STD, VR_NOISE_ANGLE_STD,
-            VR_NOISE_RATE_STD]
+        after[VR_THETA0, NOISE]
         => s.measured()?.theta;
     /// roll angle
     VR_PHI = 12 "phi": Real output continuous ["rad"]
-        after[VR_PHI0,
-            VR_NOISE_SEED, VR_NOISE_POSITION_STD, VR_NOISE_VELOCITY_STD, VR_NOISE_ANGLE_STD,
-            VR_NOISE_RATE_STD]
+        after[VR_PHI0, NOISE]
         => s.measured()?.phi;
     /// yaw angle
     VR_PSI = 13 "psi": Real output continuous ["rad"]
-        after[VR_PSI0,
-            VR_NOISE_SEED, VR_NOISE_POSITION_STD, VR_NOISE_VELOCITY_STD, VR_NOISE_ANGLE_STD,
-            VR_NOISE_RATE_STD]
+        after[VR_PSI0, NOISE]
         => s.measured()?.psi;
     /// pitch rate
     VR_THETA_DOT = 14 "theta_dot": Real output continuous ["rad/s"]
-        after[VR_THETA_DOT0,
-            VR_NOISE_SEED, VR_NOISE_POSITION_STD, VR_NOISE_VELOCITY_STD, VR_NOISE_ANGLE_STD,
-            VR_NOISE_RATE_STD]
+        after[VR_THETA_DOT0, NOISE]
         => s.measured()?.theta_dot;
     /// roll rate
     VR_PHI_DOT = 15 "phi_dot": Real output continuous ["rad/s"]
-        after[VR_PHI_DOT0,
-            VR_NOISE_SEED, VR_NOISE_POSITION_STD, VR_NOISE_VELOCITY_STD, VR_NOISE_ANGLE_STD,
-            VR_NOISE_RATE_STD]
+        after[VR_PHI_DOT0, NOISE]
         => s.measured()?.phi_dot;
     /// yaw rate
     VR_PSI_DOT = 16 "psi_dot": Real output continuous ["rad/s"]
-        after[VR_PSI_DOT0,
-            VR_NOISE_SEED, VR_NOISE_POSITION_STD, VR_NOISE_VELOCITY_STD, VR_NOISE_ANGLE_STD,
-            VR_NOISE_RATE_STD]
+        after[VR_PSI_DOT0, NOISE]
         => s.measured()?.psi_dot;
     /// thrust of rotor 1
     VR_T1 = 17 "T1": Real output continuous ["N"]
-        after[VR_START_IN_HOVER, VR_T1_0, VR_M, VR_G]
+        after[HOVER, VR_T1_0]
         => s.thrusts()?[0];
     /// thrust of rotor 2
     VR_T2 = 18 "T2": Real output continuous ["N"]
-        after[VR_START_IN_HOVER, VR_T2_0, VR_M, VR_G]
+        after[HOVER, VR_T2_0]
         => s.thrusts()?[1];
     /// thrust of rotor 3
     VR_T3 = 19 "T3": Real output continuous ["N"]
-        after[VR_START_IN_HOVER, VR_T3_0, VR_M, VR_G]
+        after[HOVER, VR_T3_0]
         => s.thrusts()?[2];
     /// thrust of rotor 4
     VR_T4 = 20 "T4": Real output continuous ["N"]
-        after[VR_START_IN_HOVER, VR_T4_0, VR_M, VR_G]
+        after[HOVER, VR_T4_0]
         => s.thrusts()?[3];
     /// true pitch inertia
     VR_JX = 21 "Jx": Real parameter fixed ["kg.m2"] in(INERTIA)
@@ -253,5 +232,4 @@ fmi2::declare! {
     /// first communication step that starts then; hover until the first arrives (0: at once)
     VR_COMMAND_DELAY = 63 "command_delay": Real parameter fixed ["s"] in(COMMAND_DELAY)
         => s.config.command_delay;
-
 }

@@ -3,11 +3,12 @@
 //! `max_substep`, inputs u1..u4 held. The interface is declared once, in `interface.rs`;
 //! `modelDescription/QuadrotorPlant.xml` is written from it.
 
+#![deny(rustdoc::broken_intra_doc_links)]
+
 mod interface;
 
 use fmi2::declare::Value;
 use fmi2::{FmuModel, ModelError};
-use interface::*;
 use mixing_adaptive::{Measurements, Plant, PlantConfig};
 use serde::{Deserialize, Serialize};
 
@@ -88,8 +89,6 @@ pub fn parameters(config: &PlantConfig) -> Vec<(&'static str, Value)> {
 }
 
 impl FmuModel for PlantFmu {
-    fmi2::generated_interface!(on_parameter_set = rebuild_preview);
-
     fn instantiate(_resources: Option<&std::path::Path>) -> Self {
         PlantFmu::with_config(&PlantConfig::default())
     }
@@ -132,11 +131,11 @@ impl FmuModel for PlantFmu {
     }
 }
 
-fmi2::export_fmu!(PlantFmu);
-
 #[cfg(test)]
 mod tests {
+    use super::interface::*;
     use super::*;
+    use fmi2::Interface;
 
     #[test]
     fn bad_parameters_are_refused_naming_the_variable() {

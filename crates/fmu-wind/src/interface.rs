@@ -6,11 +6,6 @@ use mixing_adaptive::limits::*;
 
 use super::WindFmu;
 
-/// Interface GUID, checked by fmi2Instantiate: the one the committed description carries.
-pub const GUID: &str = fmi2::description_guid!(include_bytes!(
-    "../../../modelDescription/WindDisturbance.xml"
-));
-
 fmi2::declare! {
     /// Wind in the world frame (x, y, z up): steady wind, Dryden turbulence in the low-altitude
     /// forms of MIL-F-8785C / MIL-HDBK-1797 (scale lengths and intensities from the altitude
@@ -18,7 +13,9 @@ fmi2::declare! {
     /// seeded ChaCha8 white noise, exact sampled discretisation) and discrete 1-cos gusts per
     /// axis. Samples on a fixed grid of sample_period from the start time; the outputs after a
     /// step are the sample at its end. Gust start times count from the start time.
-    model WindFmu("WindDisturbance") as s, config s.config, experiment(0.0, 10.0, 0.001);
+    model WindFmu("WindDisturbance") as s, config s.config, experiment(0.0, 10.0, 0.001),
+        guid_from("../../../modelDescription/WindDisturbance.xml"),
+        exported(on_parameter_set = preview);
 
     /// altitude of the vehicle (the plant output z): sets the Dryden scales, held in
     /// [10, 1000] ft

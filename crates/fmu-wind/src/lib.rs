@@ -4,10 +4,11 @@
 //! interface is declared once, in `interface.rs`; `modelDescription/WindDisturbance.xml` is
 //! written from it.
 
+#![deny(rustdoc::broken_intra_doc_links)]
+
 mod interface;
 
 use fmi2::{FmuModel, ModelError};
-use interface::*;
 use mixing_adaptive::wind::{Wind, WindConfig};
 use mixing_adaptive::ConfigError;
 use serde::{Deserialize, Serialize};
@@ -53,8 +54,6 @@ impl WindFmu {
 }
 
 impl FmuModel for WindFmu {
-    fmi2::generated_interface!(on_parameter_set = preview);
-
     fn instantiate(_resources: Option<&std::path::Path>) -> Self {
         let mut fmu = WindFmu {
             config: WindConfig::default(),
@@ -111,11 +110,11 @@ impl FmuModel for WindFmu {
     }
 }
 
-fmi2::export_fmu!(WindFmu);
-
 #[cfg(test)]
 mod tests {
+    use super::interface::*;
     use super::*;
+    use fmi2::Interface;
 
     #[test]
     fn bad_parameters_are_refused_naming_the_variable() {

@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use fmi2::{FmuModel, ModelError, VariableInfo};
+use fmi2::{FmuModel, Interface, ModelError, VariableInfo};
 use serde::{Deserialize, Serialize};
 
 pub mod iface {
@@ -53,26 +53,12 @@ fn finite(name: &str, v: f64) -> Result<f64, ModelError> {
     }
 }
 
-impl FmuModel for Toy {
+impl Interface for Toy {
     const GUID: &'static str = GUID;
     const MODEL_IDENTIFIER: &'static str = MODEL_IDENTIFIER;
 
     fn variables() -> &'static [VariableInfo] {
         VARIABLES
-    }
-
-    fn instantiate(resources: Option<&Path>) -> Self {
-        Toy {
-            gain: 2.0,
-            rate: 0.5,
-            u: 0.25,
-            x: 0.0,
-            twice_gain: 4.0,
-            count: 0,
-            panic_at: -1,
-            enabled: true,
-            resources: resources.map(Path::to_path_buf),
-        }
     }
 
     fn get_real(&self, vr: u32) -> Result<f64, ModelError> {
@@ -106,18 +92,6 @@ impl FmuModel for Toy {
         }
     }
 
-    /// A toy that has stepped is past Initialization Mode: a restored state saying otherwise
-    /// was tampered with.
-    fn validate_restored(&self, phase: fmi2::Phase) -> Result<(), ModelError> {
-        if phase == fmi2::Phase::InitializationMode && self.count > 0 {
-            return Err(ModelError::new(format!(
-                "count = {}: a state in InitializationMode has not stepped",
-                self.count
-            )));
-        }
-        Ok(())
-    }
-
     fn get_integer(&self, vr: u32) -> Result<i32, ModelError> {
         match vr {
             VR_COUNT => Ok(self.count),
@@ -145,6 +119,34 @@ impl FmuModel for Toy {
         match vr {
             VR_ENABLED => self.enabled = v,
             _ => return Err(ModelError::unknown_vr(vr)),
+        }
+        Ok(())
+    }
+}
+
+impl FmuModel for Toy {
+    fn instantiate(resources: Option<&Path>) -> Self {
+        Toy {
+            gain: 2.0,
+            rate: 0.5,
+            u: 0.25,
+            x: 0.0,
+            twice_gain: 4.0,
+            count: 0,
+            panic_at: -1,
+            enabled: true,
+            resources: resources.map(Path::to_path_buf),
+        }
+    }
+
+    /// A toy that has stepped is past Initialization Mode: a restored state saying otherwise
+    /// was tampered with.
+    fn validate_restored(&self, phase: fmi2::Phase) -> Result<(), ModelError> {
+        if phase == fmi2::Phase::InitializationMode && self.count > 0 {
+            return Err(ModelError::new(format!(
+                "count = {}: a state in InitializationMode has not stepped",
+                self.count
+            )));
         }
         Ok(())
     }
