@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Long run of the call-sequence fuzzer of the packaged FMUs (tests/fmu_fuzz_calls.rs): batch
+# Long run of the call-sequence fuzzer of the packaged FMUs (crates/fmu-conformance/tests/fmu_fuzz_calls.rs): batch
 # after batch of random fmi2 call sequences, each batch with a fresh seed, for N minutes. The
 # first finding stops the run and prints the command that replays it (same seed, same cases).
 #
@@ -36,7 +36,7 @@ fi
 if [ "$build" -eq 1 ]; then
     bash packaging/build_fmus.sh
 fi
-cargo test "${profile[@]}" --no-run --test fmu_fuzz_calls
+cargo test "${profile[@]}" --no-run -p fmu-conformance --test fmu_fuzz_calls
 
 end=$(( $(date +%s) + 60 * minutes ))
 batch=0
@@ -45,10 +45,10 @@ while [ "$(date +%s)" -lt "$end" ]; do
     batch=$((batch + 1))
     echo "== batch $batch: FUZZ_SEED=$seed, $cases sequences of up to $max_len calls"
     if ! FUZZ_SEED="$seed" FUZZ_CASES="$cases" FUZZ_MAX_LEN="$max_len" \
-        cargo test "${profile[@]}" -q --test fmu_fuzz_calls; then
+        cargo test "${profile[@]}" -q -p fmu-conformance --test fmu_fuzz_calls; then
         echo
         echo "FINDING in batch $batch. Replay it (prints the minimal sequence) with:"
-        echo "  FUZZ_SEED=$seed FUZZ_CASES=$cases FUZZ_MAX_LEN=$max_len cargo test ${profile[*]} --test fmu_fuzz_calls"
+        echo "  FUZZ_SEED=$seed FUZZ_CASES=$cases FUZZ_MAX_LEN=$max_len cargo test ${profile[*]} -p fmu-conformance --test fmu_fuzz_calls"
         exit 1
     fi
 done

@@ -3,13 +3,11 @@
 //! validation that exitInitializationMode, fmi2SetFMUstate and fmi2DeSerializeFMUstate share
 //! (tampered saved states).
 
-mod fmu_support;
-
 use std::sync::mpsc;
 use std::time::Duration;
 
 use fmi2_description::model::{Causality, StartValue, VarType};
-use fmu_support::*;
+use fmu_conformance::*;
 
 const H: f64 = 1e-3;
 

@@ -1,9 +1,10 @@
-//! A small FMI 2.0 co-simulation importer for the `tests/fmu_*.rs` suites: it unzips the
+//! A small FMI 2.0 co-simulation importer for the conformance suites in `tests/`: it unzips the
 //! PACKAGED `.fmu` files from `dist/` (built by `packaging/build_fmus.sh`), dlopens the
 //! `binaries/linux64/<id>.so` inside and resolves every `fmi2*` function with its C type, as
 //! fmpy, libcosim or OMSimulator do. Statuses are read as plain `c_int` so that a misbehaving
 //! FMU returning an out-of-range value is a test failure, not undefined behaviour.
-#![allow(dead_code)]
+
+#![deny(rustdoc::broken_intra_doc_links)]
 
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::io::Read;
@@ -62,8 +63,13 @@ pub fn status_name(s: c_int) -> &'static str {
     }
 }
 
+/// The workspace root: `dist/`, `modelDescription/` and `target/` are found from there, so the
+/// suites run the same from any directory.
 pub fn project_root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .canonicalize()
+        .expect("the workspace root exists")
 }
 
 pub fn dist_dir() -> PathBuf {
@@ -120,7 +126,8 @@ fn binding_crate(lib_name: &str) -> Option<PathBuf> {
 
 /// dist/ must hold what the sources build now: every model description in dist/ equals its
 /// source, every packaged linux64 binary equals the release build, and that build is newer than
-/// every source it comes from (the core, the fmi2 layer, the shared binding helpers, its own
+/// every source it comes from (the core, the fmi2 layer and its declare! macro, the shared
+/// binding helpers, its own
 /// binding crate and its model description).
 pub fn assert_dist_is_fresh() {
     let root = project_root();
@@ -130,6 +137,7 @@ pub fn assert_dist_is_fresh() {
     let shared = [
         root.join("src"),
         root.join("crates/fmi2/src"),
+        root.join("crates/fmi2-macros/src"),
         root.join("crates/fmu-common/src"),
     ];
     let newest_shared = shared.iter().map(|d| newest_under(d)).max().unwrap();
@@ -776,6 +784,9 @@ impl Instance {
         assert!(!s.is_null());
         s
     }
+    // The state is an opaque handle passed to the FMU, which must check it (negative tests
+    // hand it bad ones on purpose): nothing here dereferences it.
+    #[allow(clippy::not_unsafe_ptr_arg_deref)]
     pub fn set_state(&self, s: FmuStatePtr) -> c_int {
         // SAFETY: a state from this FMU (or, for negative tests, a deliberately bad one the
         // FMU must refuse by its tag check).
@@ -787,6 +798,9 @@ impl Instance {
         self.expect(st, OK, "fmi2FreeFMUstate");
         assert!(s.is_null(), "fmi2FreeFMUstate must clear the pointer");
     }
+    // The state is an opaque handle passed to the FMU, which must check it (negative tests
+    // hand it bad ones on purpose): nothing here dereferences it.
+    #[allow(clippy::not_unsafe_ptr_arg_deref)]
     pub fn serialize(&self, s: FmuStatePtr) -> Vec<u8> {
         let mut size = 0usize;
         // SAFETY: a state from this FMU, valid out-pointer.

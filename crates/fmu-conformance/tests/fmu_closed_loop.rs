@@ -1,10 +1,8 @@
 //! Closed-loop sanity: the two packaged FMUs coupled by a master in this test reproduce the
 //! in-process closed loop of `mixing_adaptive::closed_loop::run`.
 
-mod fmu_support;
-
 use fmi2_description::model::VarType;
-use fmu_support::*;
+use fmu_conformance::*;
 use mixing_adaptive::closed_loop::{run, ClosedLoopConfig, Record};
 use mixing_adaptive::config::ReferenceSource;
 use mixing_adaptive::{ControllerConfig, Measurements};

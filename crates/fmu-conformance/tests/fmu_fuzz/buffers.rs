@@ -4,7 +4,7 @@
 //! which phase and clock a tampered buffer claims, and edits doubles in the model part.
 
 use super::ops::{Edit, Resealed};
-use crate::fmu_support::crc32;
+use fmu_conformance::crc32;
 
 /// The layer part of a buffer, with where each field sits.
 #[derive(Debug, Clone, Copy)]

@@ -16,15 +16,13 @@
 //! Long runs: `packaging/fuzz_fmus.sh --minutes N`.
 
 mod fmu_fuzz;
-mod fmu_support;
-
 use std::time::Duration;
 
 use proptest::test_runner::{Config, RngSeed, TestError, TestRunner};
 
+use fmu_conformance::all;
 use fmu_fuzz::harness::{Run, Target};
 use fmu_fuzz::{ops, watchdog};
-use fmu_support::all;
 
 /// A call that has not returned after this long stops the process (it cannot be interrupted).
 const HARD_LIMIT: Duration = Duration::from_secs(60);

@@ -2,14 +2,12 @@
 //! layout, deterministic packaging, the binary's exports and runtime dependencies, and the
 //! model description shipped in the archive.
 
-mod fmu_support;
-
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use fmi2_description::model::{Causality, Initial};
-use fmu_support::*;
+use fmu_conformance::*;
 
 fn unzipped(id: &str) -> tempfile::TempDir {
     let dir = tempfile::Builder::new()

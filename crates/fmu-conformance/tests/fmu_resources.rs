@@ -1,12 +1,10 @@
 //! Several instances and both FMUs in one process, threads, and the resource location URI.
 //! Leaks are in fmu_leaks.rs, alone in their process.
 
-mod fmu_support;
-
 use std::sync::{Arc, Barrier};
 use std::thread;
 
-use fmu_support::*;
+use fmu_conformance::*;
 
 const H: f64 = 1e-3;
 const STEPS: usize = 200;

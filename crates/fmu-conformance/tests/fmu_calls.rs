@@ -1,14 +1,12 @@
 //! The FMI 2.0 calls of both packaged FMUs, driven as an importer drives them:
 //! instantiation, logging, call sequence, value access, stepping, reset, FMU state.
 
-mod fmu_support;
-
 use std::ffi::{c_int, CString};
 use std::ptr;
 
 use fmi2::types::FmuStatePtr;
 use fmi2_description::model::{Causality, StartValue, VarType};
-use fmu_support::*;
+use fmu_conformance::*;
 
 const H: f64 = 1e-3;
 

@@ -3,12 +3,10 @@
 //! In their own test binary so that no other test's
 //! allocations or files disturb the process-wide measurements; they take turns.
 
-mod fmu_support;
-
 use std::ffi::CString;
 use std::sync::Mutex;
 
-use fmu_support::*;
+use fmu_conformance::*;
 
 const CYCLES: usize = 2000;
 const WARM_UP: usize = 200;

@@ -3,7 +3,7 @@
 
 use std::ffi::c_int;
 
-use crate::fmu_support::{status_name, DISCARD, ERROR, FATAL, OK, WARNING};
+use fmu_conformance::{status_name, DISCARD, ERROR, FATAL, OK, WARNING};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Phase {

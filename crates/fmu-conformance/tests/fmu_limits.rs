@@ -2,10 +2,8 @@
 //! fmi2SetReal. (Both come from one declaration per variable, whose range is a
 //! `mixing_adaptive::limits` constant, so XML, binding and core share one range.)
 
-mod fmu_support;
-
 use fmi2_description::model::{Causality, VarType};
-use fmu_support::*;
+use fmu_conformance::*;
 
 fn settable_reals(fmu: &Fmu) -> Vec<&fmi2_description::model::ScalarVariable> {
     fmu.variables()

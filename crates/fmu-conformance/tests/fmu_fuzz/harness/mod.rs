@@ -14,7 +14,7 @@ use super::buffers::{self, Edited};
 use super::ops::*;
 use super::oracle::{legal, succeeded, Call, Expect, Known, Phase};
 use super::watchdog;
-use crate::fmu_support::{
+use fmu_conformance::{
     status_name, Api, Entry, Fmu, Instance, Opts, Sink, CONTROLLER, CS, ERROR, ME, OK,
 };
 

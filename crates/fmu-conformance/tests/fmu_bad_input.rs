@@ -1,14 +1,12 @@
 //! Bad inputs and parameters are refused with a message naming the variable, the instance stays
 //! usable (directly, or after fmi2Reset), and the FMUs never write to stdout or stderr.
 
-mod fmu_support;
-
 use std::process::Command;
 use std::sync::mpsc;
 use std::time::Duration;
 
 use fmi2_description::model::StartValue;
-use fmu_support::*;
+use fmu_conformance::*;
 
 const H: f64 = 1e-3;
 
