@@ -5,6 +5,8 @@
 //! Conventions: world frame z-up as in the paper; per-axis state x = [∫(η−ηd), η−ηd, η̇, v];
 //! α = 1/J for pitch (Jx) and roll (Jy).
 
+#![deny(rustdoc::broken_intra_doc_links)]
+
 pub mod closed_loop;
 pub mod config;
 pub mod control;

@@ -4,7 +4,9 @@
 //! range); `Controller::step` conditions every measurement and reference into its range before
 //! use. Together they make every product in a sample bounded, so outputs and states stay finite
 //! for any input. The ranges are physical and generous: a quadrotor's position is not 1e308 m.
-//! The model descriptions declare the same ranges as min/max (tests/limits_agree.rs).
+//! The model descriptions declare the same ranges as min/max: each FMU's interface.rs names the
+//! constant in `in(...)`, and crates/fmu-conformance/tests/fmu_limits.rs checks that the packaged
+//! FMUs enforce them.
 
 use crate::config::ConfigError;
 

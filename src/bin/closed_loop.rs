@@ -4,6 +4,8 @@
 //! Usage: closed-loop [--config FILE.toml] [--jx V] [--jy V] [--fixed N] [--step H]
 //!                    [--builtin-reference] [--out FILE.csv]
 
+#![deny(rustdoc::broken_intra_doc_links)]
+
 use mixing_adaptive::closed_loop::{run_with, summarise, ClosedLoopConfig, Record};
 use mixing_adaptive::config::ReferenceSource;
 use std::io::{BufWriter, Write};

@@ -10,6 +10,8 @@
 //!
 //! Usage: rate-table [--duration SECONDS] [--delay-only]
 
+#![deny(rustdoc::broken_intra_doc_links)]
+
 use mixing_adaptive::closed_loop::{run, summarise, ClosedLoopConfig};
 use mixing_adaptive::config::{CommandDelay, GainDesign};
 use mixing_adaptive::control::controller::Controller;

@@ -8,15 +8,15 @@
 //! remembers the noise of the last ~1/λ seconds. μ is made from the controller's own commands,
 //! and every command fed back a measured rate: a positive n(k) drives the command and, through
 //! the actuator, μ negative over the samples after k, while the tail of e over those samples is
-//! negative too. So E[e μ] > 0 and least squares, which solves E[(z − α̂μ)μ] = 0, settles at
-//! α̂ = α + E[e μ]/E[μ²], too high. A measurement held over several samples (a master whose
+//! negative too. So `E[e μ] > 0` and least squares, which solves `E[(z − α̂μ)μ] = 0`, settles at
+//! `α̂ = α + E[e μ]/E[μ²]`, too high. A measurement held over several samples (a master whose
 //! communication step is a multiple of Ts, a sensor slower than the loop) puts n itself, not
 //! only its tail, into the z of the samples whose μ it already drove, and the bias grows.
 //! The derivation and the runs that check it are in the book's chapter on the estimator.
 //!
 //! The instrument. ξ is μ's filter applied to the actuator states of a noise-free shadow of the
 //! loop that flies the same reference (`crate::control::reference_shadow`). It is correlated
-//! with the reference-driven part of μ and with nothing the sensors add, so E[ξ e] = 0 and the
+//! with the reference-driven part of μ and with nothing the sensors add, so `E[ξ e] = 0` and the
 //! estimate α̂ = Σ ξ z / Σ ξ μ is consistent, whatever the noise's colour, whatever the hold.
 //! The estimate is kept in that closed form, as an information D = 1/p₀ + Σ Ts ξμ/m² and a
 //! moment A = α̂₀/p₀ + Σ Ts ξz/m² (the prior α̂₀ weighs 1/p₀, as in least squares), so no
@@ -33,7 +33,7 @@
 //! change. A measurement that stays the same for `MAX_HELD_SAMPLES` samples closes the interval
 //! all the same (a vehicle at rest in a noise-free simulation).
 //!
-//! Bounds. α̂ is A/D projected onto [α_min, α_max]. D is kept at least 1/p_max (p ≤ p_max): when
+//! Bounds. α̂ is A/D projected onto `[α_min, α_max]`. D is kept at least 1/p_max (p ≤ p_max): when
 //! a sample would take it below (ξ and μ briefly of opposite sign, or forgetting without
 //! excitation), the estimator restarts from its current α̂ with that weight. Both filters run on
 //! the exact-sampling model whatever the gain design, so the estimate has no O(Ts) offset.

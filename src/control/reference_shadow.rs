@@ -22,7 +22,7 @@ use crate::reference::References;
 use crate::signals::Measurements;
 use serde::{Deserialize, Serialize};
 
-/// One attitude axis of the shadow: [∫(η−ηd), η, η̇, v].
+/// One attitude axis of the shadow: `[∫(η−ηd), η, η̇, v]`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 struct ShadowAxis {
     integral: f64,
@@ -64,7 +64,7 @@ pub struct ReferenceShadow {
 pub struct ShadowModel {
     /// σ = 2Kl·α of the modelled vehicle.
     pub sigma: f64,
-    /// The attitude gain on [∫e, e, ė, v].
+    /// The attitude gain on `[∫e, e, ė, v]`.
     pub gain: Gain,
     pub actuator_bandwidth: f64,
     pub outer: OuterLoopConfig,

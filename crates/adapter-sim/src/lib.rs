@@ -6,6 +6,8 @@
 //! - [`sim_server`]: mac-sim-vehicle's engine over MAVLink/UDP; [`faults`]: its fault injection
 //! - [`config`]: mac-sim-vehicle's TOML file
 
+#![deny(rustdoc::broken_intra_doc_links)]
+
 pub mod config;
 pub mod faults;
 pub mod fmu_plant;

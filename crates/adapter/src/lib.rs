@@ -17,6 +17,8 @@
 //! The simulated vehicle (in process or mac-sim-vehicle) is the crate mac-adapter-sim: the flight
 //! binary links none of it.
 
+#![deny(rustdoc::broken_intra_doc_links)]
+
 pub mod cli;
 pub mod config;
 pub mod envelope;

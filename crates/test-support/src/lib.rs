@@ -4,6 +4,8 @@
 //! - [`binary`]: checks a binary's `--help`
 //! - `adapter` (feature `adapter`): the adapter's flight helpers (loopback, bounded runs)
 
+#![deny(rustdoc::broken_intra_doc_links)]
+
 #[cfg(feature = "adapter")]
 pub mod adapter;
 pub mod binary;

@@ -8,6 +8,8 @@
 //! - [`vehicle`]: [`Px4Vehicle`], the `mac_adapter::vehicle::Vehicle`; [`config`]: `[px4]`
 //! - [`file`](mod@file): the mac-px4 binary's configuration file (the adapter's sections plus `[px4]`)
 
+#![deny(rustdoc::broken_intra_doc_links)]
+
 pub mod bridge;
 pub mod config;
 pub mod convert;

@@ -2,6 +2,8 @@
 //! mac-adapter's loop with the simulated vehicle in the same process (`vehicle.kind =
 //! "simulation"`: no sockets, deterministic); any other kind is flown as mac-adapter flies it.
 
+#![deny(rustdoc::broken_intra_doc_links)]
+
 use mac_adapter::config::VehicleKind;
 use mac_adapter_sim::config::SimPhysics;
 use mac_adapter_sim::sim_vehicle::SimVehicle;

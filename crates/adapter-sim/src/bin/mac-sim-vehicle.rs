@@ -2,6 +2,8 @@
 //! Serves the simulated quadrotor over MAVLink/UDP. Prints `listening on ADDR` first, then runs
 //! until SIGINT/SIGTERM, the run limit, or the adapter going silent; prints its status at the end.
 
+#![deny(rustdoc::broken_intra_doc_links)]
+
 use mac_adapter::config::read_file;
 use mac_adapter_sim::config::SimServerConfig;
 use mac_adapter_sim::sim_server::SimServer;

@@ -5,6 +5,8 @@
 //! arm) the motors stay off until it comes (or a GCS COMMAND_LONG arm to the adapter).
 //! Exit status: 0 done, 1 stopped by an error (after the shutdown), 2 configuration error.
 
+#![deny(rustdoc::broken_intra_doc_links)]
+
 fn main() -> std::process::ExitCode {
     mac_adapter::cli::adapter_main("mac-adapter", mac_adapter::cli::flight_vehicle)
 }

@@ -4,6 +4,8 @@
 //! Signals and exit status as mac-adapter: SIGINT/SIGTERM stop (through the shutdown), SIGUSR1
 //! re-arms after a disarm; 0 done, 1 stopped by an error, 2 configuration error.
 
+#![deny(rustdoc::broken_intra_doc_links)]
+
 use std::process::ExitCode;
 use vehicle_px4::Px4Vehicle;
 
