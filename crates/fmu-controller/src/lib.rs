@@ -369,6 +369,35 @@ mod tests {
     }
 
     #[test]
+    fn an_instrumental_estimators_saved_state_restores_and_flies_on_identically() {
+        let mut c = ControllerFmu::instantiate(None);
+        c.set_integer(VR_ESTIMATOR, 1).unwrap();
+        c.set_integer(VR_TRAJECTORY, 1).unwrap();
+        assert_eq!(c.get_integer(VR_ESTIMATOR).unwrap(), 1);
+        c.exit_initialization().unwrap();
+        let mut t = 0.0;
+        for _ in 0..15_000 {
+            c.do_step(t, 1e-3).unwrap();
+            t += 1e-3;
+        }
+        // The estimator has moved: the state saved is not the initial one.
+        assert_ne!(c.get_real(VR_ALPHA_HAT_PITCH).unwrap(), 25.0);
+        let bytes = fmi2::fmu_state::encode(&fmi2::fmu_state::LayerState::new(), &c).unwrap();
+        let (_, mut restored) = fmi2::fmu_state::decode::<ControllerFmu>(&bytes).unwrap();
+        restored.validate_state(true).unwrap();
+        for _ in 0..3000 {
+            c.do_step(t, 1e-3).unwrap();
+            restored.do_step(t, 1e-3).unwrap();
+            t += 1e-3;
+        }
+        for vr in [VR_ALPHA_HAT_PITCH, VR_ALPHA_HAT_ROLL, VR_U1] {
+            assert_eq!(c.get_real(vr).unwrap(), restored.get_real(vr).unwrap());
+        }
+        // An out-of-range choice is refused at the boundary, naming it.
+        assert!(c.set_integer(VR_ESTIMATOR, 2).is_err());
+    }
+
+    #[test]
     fn samples_stay_on_the_grid_whatever_the_step() {
         let mut c = ControllerFmu::instantiate(None);
         c.exit_initialization().unwrap();
