@@ -3,9 +3,10 @@
 
 use mixing_adaptive::{Controller, ControllerConfig, Measurements, Plant, PlantConfig, References};
 
-#[path = "support/counting_allocator.rs"]
-mod counting_allocator;
-use counting_allocator::allocations_in;
+use mac_test_support::counting_allocator::{allocations_in, CountingAllocator};
+
+#[global_allocator]
+static ALLOCATOR: CountingAllocator = CountingAllocator;
 use mixing_adaptive::config::EstimatorMethod;
 
 #[test]

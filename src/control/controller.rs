@@ -41,22 +41,6 @@ fn wrap_angle(a: f64) -> f64 {
     }
 }
 
-/// The loop the reference shadow imitates: the fixed candidate's gain on the vehicle of its
-/// subset's centre (the design's own nominal loop).
-fn shadow_model(design: &Design) -> ShadowModel {
-    let c = &design.config;
-    let j = c.fixed_candidate - 1;
-    ShadowModel {
-        sigma: c.vehicle.sigma_per_alpha() * design.candidates.centre(j),
-        gain: *design.candidates.gain(j),
-        actuator_bandwidth: c.vehicle.w,
-        outer: c.outer,
-        g: c.vehicle.g,
-        sample_period: c.sample_period,
-        pwm_span: c.pwm_max - c.pwm_min,
-    }
-}
-
 /// Axis order used for integrators: pitch, roll, altitude, yaw.
 const PITCH: usize = 0;
 const ROLL: usize = 1;
@@ -158,7 +142,7 @@ impl Controller {
         let mut c = Controller {
             pitch_estimator: AxisEstimator::new(design.pitch_estimator, ts, config.vehicle.w),
             roll_estimator: AxisEstimator::new(design.roll_estimator, ts, config.vehicle.w),
-            shadow: ReferenceShadow::new(&shadow_model(&design)),
+            shadow: ReferenceShadow::new(&ShadowModel::nominal(&design)),
             last_measured: None,
             actuator_decay: (-config.vehicle.w * ts).exp(),
             in_flight: [[0.0; 4]; MAX_DELAY_SAMPLES],
@@ -494,7 +478,7 @@ impl Controller {
                 return fail(name, what.to_string());
             }
         }
-        if *self.shadow.params() != *ReferenceShadow::new(&shadow_model(&design)).params() {
+        if *self.shadow.params() != *ReferenceShadow::new(&ShadowModel::nominal(&design)).params() {
             return fail("shadow", "parameters (differ from the design)".into());
         }
         if let Err(what) = self.shadow.check() {

@@ -16,7 +16,7 @@
 
 use super::axis_model::{sampled_axis, Gain};
 use super::outer_loop::attitude_references;
-use crate::config::OuterLoopConfig;
+use crate::config::{Design, OuterLoopConfig};
 use crate::limits;
 use crate::reference::References;
 use crate::signals::Measurements;
@@ -72,6 +72,24 @@ pub struct ShadowModel {
     pub sample_period: f64,
     /// PWM range of one rotor; an axis command is half a rotor difference.
     pub pwm_span: f64,
+}
+
+impl ShadowModel {
+    /// The loop the controller's shadow imitates: the fixed candidate's gain on the vehicle of
+    /// its subset's centre (the design's own nominal loop).
+    pub fn nominal(design: &Design) -> Self {
+        let c = &design.config;
+        let j = c.fixed_candidate - 1;
+        ShadowModel {
+            sigma: c.vehicle.sigma_per_alpha() * design.candidates.centre(j),
+            gain: *design.candidates.gain(j),
+            actuator_bandwidth: c.vehicle.w,
+            outer: c.outer,
+            g: c.vehicle.g,
+            sample_period: c.sample_period,
+            pwm_span: c.pwm_max - c.pwm_min,
+        }
+    }
 }
 
 impl ReferenceShadow {
@@ -229,18 +247,7 @@ mod tests {
 
     /// The default design's nominal loop.
     fn model() -> ShadowModel {
-        let c = ControllerConfig::default();
-        let d = c.validated().unwrap();
-        let j = c.fixed_candidate - 1;
-        ShadowModel {
-            sigma: c.vehicle.sigma_per_alpha() * d.candidates.centre(j),
-            gain: *d.candidates.gain(j),
-            actuator_bandwidth: c.vehicle.w,
-            outer: c.outer,
-            g: c.vehicle.g,
-            sample_period: c.sample_period,
-            pwm_span: c.pwm_max - c.pwm_min,
-        }
+        ShadowModel::nominal(&ControllerConfig::default().validated().unwrap())
     }
 
     #[test]

@@ -7,9 +7,10 @@ use common::toy::*;
 use common::{Fmu, Toy};
 use fmi2::{abi, Status};
 
-#[path = "../../../tests/support/counting_allocator.rs"]
-mod counting_allocator;
-use counting_allocator::allocations_in;
+use mac_test_support::counting_allocator::{allocations_in, CountingAllocator};
+
+#[global_allocator]
+static ALLOCATOR: CountingAllocator = CountingAllocator;
 
 #[test]
 fn hot_path_does_not_allocate() {
