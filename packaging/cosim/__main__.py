@@ -208,6 +208,38 @@ def _models(system, args):
     return paths, models
 
 
+def _sha256_of(path):
+    import hashlib
+
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def _ssp_identity(ssp_path):
+    """The SSP as a summary names it: its file name and the SHA-256 of its bytes."""
+    return {"file": os.path.basename(ssp_path), "sha256": _sha256_of(ssp_path)}
+
+
+def _fmu_identities(system, paths, models):
+    """Per component, what it ran: the FMU's model name and GUID (from its modelDescription.xml),
+    the SHA-256 of the .fmu, and where it came from: the SSP entry, or the file given with
+    --controller-fmu/--plant-fmu. No extracted path: those are removed after the run."""
+    out = {}
+    for comp, path in paths.items():
+        md = models[comp]
+        from_ssp = path == system.fmu_paths.get(comp)
+        out[comp] = {
+            "model": md.modelName,
+            "guid": md.guid,
+            "sha256": _sha256_of(path),
+            "source": f"ssp:{system.components[comp].source}" if from_ssp else os.path.abspath(path),
+        }
+    return out
+
+
 def _run_one(args, mode):
     from . import csv_out, metrics, plots, ssp
 
@@ -249,8 +281,10 @@ def _run_loaded(args, mode, ssp_path, system):
     name = f"{args.name}{suffix}"
     csv_path = csv_out.write(result, os.path.join(args.out, f"{name}.csv"))
     s = metrics.summary(result, jx, jy)
+    case = {k: v for k, v in result.case.items() if k != "fmus"}  # extracted paths, gone after the run
+    record = {"ssp": _ssp_identity(ssp_path), "fmus": _fmu_identities(system, paths, models), "case": case}
     with open(os.path.join(args.out, f"{name}_summary.json"), "w") as f:
-        json.dump({"case": result.case, "mode": mode, "master": args.master, "summary": s}, f, indent=2, default=str)
+        json.dump({**record, "mode": mode, "master": args.master, "summary": s}, f, indent=2, default=str)
     figures = [] if args.no_plots else plots.experiment_figures(result, jx, jy, args.out, name)
     print(metrics.format_summary(f"{mode} ({args.master}, h = {args.step} s)", s, mode == "adaptive"))
     print(f"  wrote {csv_path}" + (f" and {len(figures)} figures" if figures else ""))
