@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# The main job: builds the FMUs, creates the Python venv, and runs the paper's experiment (93 s,
-# nominal inertia) through fmpy, writing out/paper_experiment.csv, the figures and a summary.
+# The main job: builds what the paper's experiment needs and nothing more (the linux64 FMUs and
+# the SSPs, the Python venv), then runs the experiment (93 s, nominal inertia) through fmpy,
+# writing out/paper_experiment.csv, the figures and a summary. The win64 FMUs, the native master
+# and the baseline come from packaging/build_fmus.sh (without options) or the test command.
 # Extra arguments go to the co-simulation tool, e.g.
 #   packaging/run_paper_experiment.sh --inverse-inertia 15 --mode both
 # (`.venv/bin/python -m cosim run --help` with PYTHONPATH=packaging lists every option).
@@ -8,8 +10,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source packaging/lib/setup.sh
 
-ensure_debian_packages
-build_fmus
+build_experiment_fmus
 ensure_venv
 echo "== running the paper's experiment"
 PYTHONPATH=packaging exec .venv/bin/python -m cosim run "$@"

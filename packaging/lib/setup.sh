@@ -32,7 +32,15 @@ ensure_venv() {
     fi
 }
 
-# Every FMU (linux64 and win64) and every SSP, freshly built into dist/.
+# What the paper's experiment flies, and nothing more: the linux64 FMUs and the SSPs, built
+# into dist/ by the host toolchain (no Debian package, no extra Rust target).
+build_experiment_fmus() {
+    echo "== building the linux64 FMUs and the SSPs"
+    bash packaging/build_fmus.sh --linux64
+}
+
+# Every FMU (linux64 and win64), every SSP, the in-process baseline and the native master,
+# freshly built into dist/ and target/release/ (packaging/build_fmus.sh without options).
 build_fmus() {
     echo "== building the FMUs"
     ensure_rust_targets
@@ -65,4 +73,25 @@ ensure_aarch64_toolchain() {
         echo "== adding the Rust target aarch64-unknown-linux-gnu"
         rustup target add aarch64-unknown-linux-gnu
     fi
+}
+
+# mdBook, pinned, for the book in docs/: built from crates.io into the project-local, git-ignored
+# .tools/ (no search index, no server: the test command only renders), skipped when that version
+# is already there.
+MDBOOK_VERSION=0.5.4
+ensure_mdbook() {
+    if [ "$(.tools/bin/mdbook --version 2>/dev/null)" != "mdbook v$MDBOOK_VERSION" ]; then
+        echo "== installing mdbook $MDBOOK_VERSION into .tools/"
+        cargo install mdbook --locked --no-default-features --version "$MDBOOK_VERSION" --root .tools
+    fi
+}
+
+# Renders the book (docs/ -> target/book; mdbook fails on a chapter file that SUMMARY.md names
+# and that does not exist) and checks every relative link and #anchor in its sources.
+build_book() {
+    ensure_mdbook
+    echo "== mdbook build docs"
+    .tools/bin/mdbook build docs
+    echo "== checking the book's links"
+    .venv/bin/python docs/check_links.py docs/src
 }
