@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Runs every test of the project on a fresh machine: installs what is missing (Debian packages,
-# the Python venv), checks formatting and lints, builds the FMUs, runs the Rust tests (unit,
-# integration, and those against the packaged FMUs), then the Python tests (fmpy, libcosim).
+# the Python venv, mdBook), checks formatting, lints and the API docs, renders the book and checks
+# its links, builds every FMU (linux64 and win64), the baseline, the native masters and the
+# cross-check bundle, runs the Rust tests (unit, integration, and those against the packaged
+# FMUs), then the Python tests (fmpy, libcosim).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source packaging/lib/setup.sh
@@ -12,6 +14,11 @@ echo "== cargo fmt --check"
 cargo fmt --all -- --check
 echo "== cargo clippy"
 cargo clippy --workspace --all-targets -- -D warnings
+echo "== cargo doc"
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --workspace
+build_book
+echo "== pytest docs/tests (the book's link check)"
+.venv/bin/python -m pytest -q docs/tests
 build_fmus
 build_windows_importer
 echo "== writing the cross-check bundle"
