@@ -39,6 +39,34 @@ def test_both_modes_write_csv_with_the_columns_and_non_trivial_figures(tmp_path)
         assert len(np.unique(pixels.reshape(-1, 3), axis=0)) > 50, f
 
 
+def test_the_summary_names_the_ssp_and_each_fmu_by_guid_not_by_temporary_path(tmp_path):
+    import hashlib
+    import json
+    import xml.etree.ElementTree as ET
+
+    from conftest import SSP
+
+    p = cosim("--stop-time", "1", "--no-plots", "--out", str(tmp_path))
+    assert p.returncode == 0, p.stderr
+    text = (tmp_path / "paper_experiment_summary.json").read_text()
+    summary = json.loads(text)
+    with open(SSP, "rb") as f:
+        assert summary["ssp"] == {"file": "PaperExperiment.ssp", "sha256": hashlib.sha256(f.read()).hexdigest()}
+    models = {"controller": "MixingAdaptiveController", "plant": "QuadrotorPlant"}
+    assert set(summary["fmus"]) == set(models)
+    for component, model in models.items():
+        xml = ET.parse(os.path.join(ROOT, "modelDescription", f"{model}.xml")).getroot()
+        entry = summary["fmus"][component]
+        assert entry["model"] == xml.get("modelName") == model
+        assert entry["guid"] == xml.get("guid") and entry["guid"].startswith("{"), entry
+        assert entry["source"] == f"ssp:resources/{model}.fmu"
+        assert len(entry["sha256"]) == 64
+    # Nothing points into the directories the run extracted to and removed.
+    import tempfile
+
+    assert tempfile.gettempdir() not in text and "ssp-" not in text, text
+
+
 @pytest.mark.parametrize(
     "args, expected",
     [
@@ -98,9 +126,9 @@ def test_controller_fmu_override_is_used(tmp_path):
     p = cosim("--controller-fmu", str(copy), "--stop-time", "2", "--no-plots", "--out", str(tmp_path))
     assert p.returncode == 0, p.stderr
     with open(tmp_path / "paper_experiment_summary.json") as f:
-        case = json.load(f)["case"]
-    assert case["fmus"]["controller"] == str(copy)
-    assert os.path.basename(case["fmus"]["plant"]) == "plant.fmu"  # the SSP's, extracted under its component name
+        fmus = json.load(f)["fmus"]
+    assert fmus["controller"]["source"] == str(copy)
+    assert fmus["plant"]["source"] == "ssp:resources/QuadrotorPlant.fmu"  # the SSP's own
     # A broken file at that path is what fails: the override is really read.
     copy.write_bytes(b"not a zip")
     p = cosim("--controller-fmu", str(copy), "--stop-time", "2", "--no-plots", "--out", str(tmp_path))
