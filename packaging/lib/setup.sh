@@ -77,12 +77,13 @@ ensure_aarch64_toolchain() {
 
 # mdBook, pinned, for the book in docs/: built from crates.io into the project-local, git-ignored
 # .tools/ (no search index, no server: the test command only renders), skipped when that version
-# is already there.
+# is already there. A debug build: it renders this book in well under a second and costs less
+# than half the CPU time of a release build to compile.
 MDBOOK_VERSION=0.5.4
 ensure_mdbook() {
     if [ "$(.tools/bin/mdbook --version 2>/dev/null)" != "mdbook v$MDBOOK_VERSION" ]; then
         echo "== installing mdbook $MDBOOK_VERSION into .tools/"
-        cargo install mdbook --locked --no-default-features --version "$MDBOOK_VERSION" --root .tools
+        cargo install mdbook --locked --no-default-features --debug --version "$MDBOOK_VERSION" --root .tools
     fi
 }
 
