@@ -186,10 +186,6 @@ impl InstrumentalEstimator {
         self.mu
     }
 
-    pub fn instrument(&self) -> f64 {
-        self.xi
-    }
-
     pub fn params(&self) -> &EstimatorParams {
         &self.params
     }
