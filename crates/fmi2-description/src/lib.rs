@@ -1,5 +1,5 @@
-//! FMI 2.0 `modelDescription.xml` handling for tools and tests: write it from a model's
-//! declarations (`fmi2::declare!`), parse the subset we use, validate it against the
+//! FMI 2.0 `modelDescription.xml` handling for tools and tests: write it (and the FMI 3.0 one)
+//! from a model's declarations (`fmi2::declare!`), parse the subset we use, validate it against the
 //! standard's rules, and derive the interface GUID.
 
 #![deny(rustdoc::broken_intra_doc_links)]
@@ -9,11 +9,13 @@ pub mod model;
 pub mod rules;
 mod validate;
 mod write;
+mod write3;
 
 pub use guid::{canonical_interface, interface_guid, set_guid_in_xml};
 pub use model::*;
 pub use validate::validate;
 pub use write::{check_committed, model_description, WRITE_COMMAND, WRITE_ENV};
+pub use write3::{check_committed3, model_description3};
 
 /// The log categories every FMU built on crate `fmi2` declares and uses (defined there).
 pub use fmi2::REQUIRED_LOG_CATEGORIES;

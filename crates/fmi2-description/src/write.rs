@@ -73,7 +73,7 @@ pub fn model_description<M: Declared>() -> Result<String, String> {
         ),
         model.identifier
     );
-    write_units(&mut s, decls)?;
+    write_units_to(&mut s, decls)?;
     let _ = writeln!(s, "  <LogCategories>");
     for c in Category::ALL {
         let _ = writeln!(
@@ -140,7 +140,8 @@ pub fn check_committed<M: Declared>(path: &Path) -> Result<(), String> {
     ))
 }
 
-fn write_units(s: &mut String, decls: &[Declaration]) -> Result<(), String> {
+/// The UnitDefinitions of the units `decls` use (the same element in FMI 2.0 and 3.0).
+pub(crate) fn write_units_to(s: &mut String, decls: &[Declaration]) -> Result<(), String> {
     if let Some(d) = decls
         .iter()
         .find(|d| d.unit.is_some_and(|u| UNITS.iter().all(|(n, _)| *n != u)))
@@ -292,7 +293,7 @@ fn known_index(decls: &[Declaration], vr: u32, of: &str) -> Result<usize, String
     }
 }
 
-fn escape(text: &str) -> String {
+pub(crate) fn escape(text: &str) -> String {
     text.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('"', "&quot;")
@@ -300,7 +301,7 @@ fn escape(text: &str) -> String {
 
 /// A start value: the shortest text that reads back as `x`, in Python's `repr` style
 /// (`0.0`, `1000000000.0`, `1e-05`), as the descriptions have always been written.
-fn repr(x: f64) -> String {
+pub(crate) fn repr(x: f64) -> String {
     if x == 0.0 || (1e-4..1e16).contains(&x.abs()) {
         let t = format!("{x}");
         if t.contains('.') {
@@ -321,7 +322,7 @@ fn repr(x: f64) -> String {
 
 /// A min, max or experiment time: integral values without a fraction (`-10000`), others as
 /// [`repr`].
-fn bound(x: f64) -> String {
+pub(crate) fn bound(x: f64) -> String {
     if x.is_finite() && x == x.trunc() && x.abs() < 1e17 {
         format!("{}", x as i64)
     } else {

@@ -23,6 +23,10 @@ pub fn emit(model: &Model, vars: &[Var], sets: &[Vec<u32>]) -> TokenStream {
         }
     });
     let arrays = array_consts(model);
+    let variables3 = match variables3(model, vars) {
+        Ok(v) => quote!(Ok(&[#(#v),*])),
+        Err(why) => quote!(Err(#why)),
+    };
     let sets = model.sets.iter().zip(sets).map(|(s, vrs)| {
         let name = &s.name;
         let doc = s.doc.iter().map(|l| quote!(#[doc = #l]));
@@ -94,6 +98,10 @@ pub fn emit(model: &Model, vars: &[Var], sets: &[Vec<u32>]) -> TokenStream {
                 _ => None,
             }
         }
+
+        /// The FMI 3.0 variables (scalars and arrays), sorted by value reference; or why the
+        /// declarations give no FMI 3.0 interface.
+        pub static VARIABLES3: Result<&[::fmi2::Variable3], &str> = #variables3;
 
         /// Every declaration, in the order of the model description.
         pub static DECLARATIONS: &[::fmi2::declare::Declaration] = &[#(#declarations),*];
@@ -383,11 +391,102 @@ fn interface(model: &Model, vars: &[Var], hook: Option<&Ident>) -> TokenStream {
                 variable_index(ty, vr)
             }
 
+            fn variables3() -> Result<&'static [::fmi2::Variable3], &'static str> {
+                VARIABLES3
+            }
+
             #(#methods)*
         }
 
         ::fmi2::export_fmu!(#m);
     }
+}
+
+/// One `Variable3` per scalar and per array, sorted by value reference. FMI 3.0 wants value
+/// references unique across types, and 0 is `time`'s: declarations that break either (FMI 2.0
+/// allows both) give no 3.0 interface, and the message says why.
+fn variables3(model: &Model, vars: &[Var]) -> Result<Vec<TokenStream>, String> {
+    let mut out: Vec<(u32, TokenStream)> = Vec::new();
+    let mut seen = std::collections::HashMap::new();
+    // Each 2.0 value reference to the 3.0 variable it is an element of.
+    let mut variable_of = std::collections::HashMap::new();
+    for g in &model.groups {
+        let width = g.members.len() as u32;
+        for k in 0..width {
+            for j in 0..g.len.unwrap_or(1) as u32 {
+                variable_of.insert(g.first + k + j * width, g.first + k);
+            }
+        }
+    }
+    for g in &model.groups {
+        let width = g.members.len() as u32;
+        for (k, m) in g.members.iter().enumerate() {
+            let vr0 = g.first + k as u32;
+            let len = g.len.unwrap_or(1) as u32;
+            let elements: Vec<u32> = (0..len).map(|j| vr0 + j * width).collect();
+            for &vr in &elements {
+                if vr == 0 {
+                    return Err(format!(
+                        "{} has value reference 0, which is FMI 3.0's `time`",
+                        m.name.value()
+                    ));
+                }
+                if let Some(other) = seen.insert(vr, m.name.value()) {
+                    return Err(format!(
+                        "{} and {other} share value reference {vr}; FMI 3.0 wants them unique across types",
+                        m.name.value()
+                    ));
+                }
+            }
+            let doc = m.doc.iter().map(|l| l.trim()).collect::<Vec<_>>().join(" ");
+            let doc = match g.len {
+                Some(n) => doc.replace("{n}", &format!("1..{n}")),
+                None => doc,
+            };
+            let dimension = match g.len {
+                Some(n) => {
+                    let n = n as u32;
+                    quote!(Some(#n))
+                }
+                None => quote!(None),
+            };
+            let (name, ty) = (m.name.value(), &m.ty);
+            let causality = m.causality.to_string();
+            let exact = m.initial.as_ref().is_some_and(|i| i == "exact");
+            let initial_unknown =
+                (causality == "output" && !exact) || causality == "calculatedParameter";
+            let after = vars
+                .iter()
+                .find(|v| v.vr == vr0)
+                .and_then(|v| v.after.as_ref());
+            let initial_dependencies = match after {
+                None => quote!(None),
+                Some(deps) => {
+                    let mut deps: Vec<u32> = deps.iter().map(|d| variable_of[d]).collect();
+                    deps.sort_unstable();
+                    deps.dedup();
+                    quote!(Some(&[#(#deps),*]))
+                }
+            };
+            out.push((
+                vr0,
+                quote! {
+                    ::fmi2::Variable3 {
+                        name: #name,
+                        vr: #vr0,
+                        ty: ::fmi2::VarType::#ty,
+                        elements: &[#(#elements),*],
+                        dimension: #dimension,
+                        doc: #doc,
+                        initial_unknown: #initial_unknown,
+                        initial_dependencies: #initial_dependencies,
+                    }
+                },
+            ));
+        }
+    }
+    out.sort_by_key(|(vr, _)| *vr);
+    Ok(out.into_iter().map(|(_, t)| t).collect())
 }
 
 /// The constant of every array: its elements' value references in order.

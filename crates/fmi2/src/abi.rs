@@ -15,13 +15,13 @@ use std::path::PathBuf;
 use crate::instance::Instance;
 use crate::logger::{Category, Logger};
 use crate::model::FmuModel;
-use crate::state_machine::{self as sm, Call, Phase};
+use crate::state_machine::{self as sm, Call, Phase, Standard};
 use crate::types::*;
 use crate::uri;
 use crate::variables;
 
 /// Text of a panic payload.
-fn panic_text(payload: &(dyn std::any::Any + Send)) -> &str {
+pub(crate) fn panic_text(payload: &(dyn std::any::Any + Send)) -> &str {
     payload
         .downcast_ref::<&str>()
         .copied()
@@ -29,14 +29,25 @@ fn panic_text(payload: &(dyn std::any::Any + Send)) -> &str {
         .unwrap_or("(non-string panic payload)")
 }
 
-/// Find the instance, check the state mask, run `f`, contain panics.
+/// Find the FMI 2.0 instance, check the state mask, run `f`, contain panics.
 unsafe fn with_instance<M: FmuModel>(
     c: Component,
     call: Call,
     f: impl FnOnce(&mut Instance<M>) -> Status,
 ) -> Status {
+    // SAFETY: caller contract.
+    unsafe { with_instance_of(c, &sm::FMI2, call, f) }
+}
+
+/// Find the instance made through `std`, check the state mask, run `f`, contain panics.
+pub(crate) unsafe fn with_instance_of<M: FmuModel>(
+    c: *mut std::ffi::c_void,
+    std: &Standard,
+    call: Call,
+    f: impl FnOnce(&mut Instance<M>) -> Status,
+) -> Status {
     // SAFETY: caller contract (module doc); foreign pointers are refused by tag.
-    let Some(inst) = (unsafe { Instance::<M>::from_component(c) }) else {
+    let Some(inst) = (unsafe { Instance::<M>::from_component(c, std) }) else {
         return Status::Error;
     };
     if !call.allowed_in(inst.layer.phase) {
@@ -57,8 +68,8 @@ unsafe fn with_instance<M: FmuModel>(
                     Status::Fatal,
                     Category::StatusFatal,
                     format_args!(
-                        "{}: panic in the model: {msg}; only fmi2FreeInstance is allowed now",
-                        call.name
+                        "{}: panic in the model: {msg}; only {} is allowed now",
+                        call.name, std.free_instance.name
                     ),
                 )
             });
@@ -68,7 +79,7 @@ unsafe fn with_instance<M: FmuModel>(
 }
 
 /// `Some(&[])` for n = 0 (any pointer), `None` for NULL with n > 0.
-unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
+pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
     if n == 0 {
         Some(&[])
     } else if p.is_null() {
@@ -79,7 +90,7 @@ unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
     }
 }
 
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
+pub(crate) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
     if n == 0 {
         Some(&mut [])
     } else if p.is_null() {
@@ -90,7 +101,7 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
     }
 }
 
-fn null_arg<M: FmuModel>(inst: &Instance<M>, call: Call) -> Status {
+pub(crate) fn null_arg<M: FmuModel>(inst: &Instance<M>, call: Call) -> Status {
     inst.logger
         .error(format_args!("{}: NULL array with nvr > 0", call.name));
     Status::Error
@@ -235,7 +246,7 @@ unsafe fn instantiate_inner<M: FmuModel>(
         },
     };
     // Panics in the model's constructor surface here: log and return NULL.
-    let inst = match contain(|| Instance::<M>::new(logger.clone(), resources)) {
+    let inst = match contain(|| Instance::<M>::new(&sm::FMI2, logger.clone(), resources)) {
         Ok(i) => i,
         Err(payload) => {
             logger.log(
@@ -264,7 +275,7 @@ unsafe fn instantiate_inner<M: FmuModel>(
 
 pub unsafe fn free_instance<M: FmuModel>(c: Component) {
     // SAFETY: caller contract.
-    let Some(inst) = (unsafe { Instance::<M>::from_component(c) }) else {
+    let Some(inst) = (unsafe { Instance::<M>::from_component(c, &sm::FMI2) }) else {
         return;
     };
     inst.retire();
@@ -664,5 +675,5 @@ pub unsafe fn get_string_status<M: FmuModel>(
 /// The instance behind a component, for tests and tools (read-only).
 pub unsafe fn instance<'a, M: FmuModel>(c: Component) -> Option<&'a Instance<M>> {
     // SAFETY: caller contract.
-    unsafe { Instance::<M>::from_component(c).map(|i| &*i) }
+    unsafe { Instance::<M>::from_component(c, &sm::FMI2).map(|i| &*i) }
 }

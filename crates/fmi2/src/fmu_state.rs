@@ -1,17 +1,16 @@
-//! FMU state snapshots (fmi2GetFMUstate & co.) and their byte format.
+//! FMU state snapshots (fmi2GetFMUstate, fmi3GetFMUState & co.) and their byte format.
 //!
 //! Byte format, all integers little-endian:
-//! `magic "FMI2RSST" | version u16 | guid length u16 | guid | payload length u64 |
+//! `magic ("FMI2RSST" or "FMI3RSST", by standard) | version u16 | guid length u16 | guid | payload length u64 |
 //!  postcard((LayerState, model)) | crc32 of everything before`.
 //! The GUID makes a buffer from another FMU (or another interface version) a
-//! clear error instead of garbage.
+//! clear error instead of garbage; the magic, one serialised through the other standard.
 
 use serde::{Deserialize, Serialize};
 
 use crate::model::FmuModel;
-use crate::state_machine::Phase;
+use crate::state_machine::{Phase, Standard};
 
-const MAGIC: &[u8; 8] = b"FMI2RSST";
 pub const FORMAT_VERSION: u16 = 1;
 /// What the layer keeps besides the model.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -88,12 +87,16 @@ impl<M: FmuModel> Snapshot<M> {
 }
 
 /// Serialise to the byte format above.
-pub fn encode<M: FmuModel>(layer: &LayerState, model: &M) -> Result<Vec<u8>, String> {
+pub fn encode<M: FmuModel>(
+    std: &Standard,
+    layer: &LayerState,
+    model: &M,
+) -> Result<Vec<u8>, String> {
     let payload = postcard::to_stdvec(&(layer, model))
         .map_err(|e| format!("cannot serialise FMU state: {e}"))?;
     let guid = M::GUID.as_bytes();
     let mut out = Vec::with_capacity(8 + 2 + 2 + guid.len() + 8 + payload.len() + 4);
-    out.extend_from_slice(MAGIC);
+    out.extend_from_slice(std.state_magic);
     out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
     out.extend_from_slice(&(guid.len() as u16).to_le_bytes());
     out.extend_from_slice(guid);
@@ -105,13 +108,16 @@ pub fn encode<M: FmuModel>(layer: &LayerState, model: &M) -> Result<Vec<u8>, Str
 }
 
 /// Check every header field, then the checksum, then the GUID, then decode.
-pub fn decode<M: FmuModel>(bytes: &[u8]) -> Result<(LayerState, M), String> {
+pub fn decode<M: FmuModel>(std: &Standard, bytes: &[u8]) -> Result<(LayerState, M), String> {
     let mut r = Reader { bytes, pos: 0 };
     let magic = r
         .take(8)
         .ok_or("serialized FMU state truncated: no header")?;
-    if magic != MAGIC {
-        return Err("not a serialized FMU state of the fmi2 layer (wrong magic bytes)".into());
+    if magic != std.state_magic {
+        return Err(format!(
+            "not a serialized {} FMU state of this layer (wrong magic bytes)",
+            std.name
+        ));
     }
     let version = u16::from_le_bytes(
         r.array()

@@ -9,32 +9,34 @@ use crate::logger::{Category, Logger};
 use crate::model::{FmuModel, ModelError};
 use crate::number::{Compact, CompactOption};
 use crate::owned_states::OwnedStates;
-use crate::state_machine::{self as sm, Call, Phase};
+use crate::state_machine::{Call, Phase, Standard};
 use crate::types::{FmuStatePtr, Status};
 use crate::variables::{self, VarType};
 
-const INSTANCE_TAG: u64 = 0x464d_4932_494e_5354; // "FMI2INST"
-
-/// Behind every `fmi2Component`. `repr(C)` with tag and GUID first, so a pointer
-/// from another FMU built on this layer (loaded in the same process) is refused.
+/// Behind every `fmi2Component` and `fmi3Instance`. `repr(C)` with tag and GUID first, so a
+/// pointer from another FMU built on this layer (loaded in the same process), or one made
+/// through the other standard, is refused.
 #[repr(C)]
 pub struct Instance<M: FmuModel> {
     tag: u64,
     guid: &'static str,
+    /// The standard the instance was made through: its calls' names and rules.
+    pub(crate) std: &'static Standard,
     pub(crate) logger: Logger,
     resources: Option<PathBuf>,
     pub(crate) layer: LayerState,
-    model: M,
+    pub(crate) model: M,
     /// FMU states handed out and not yet freed; dropped (freed) with the instance.
     states: OwnedStates<M>,
 }
 
 impl<M: FmuModel> Instance<M> {
-    pub fn new(logger: Logger, resources: Option<PathBuf>) -> Self {
+    pub fn new(std: &'static Standard, logger: Logger, resources: Option<PathBuf>) -> Self {
         let model = M::instantiate(resources.as_deref());
         Instance {
-            tag: INSTANCE_TAG,
+            tag: std.instance_tag,
             guid: M::GUID,
+            std,
             logger,
             resources,
             layer: LayerState::new(),
@@ -44,8 +46,12 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// # Safety
-    /// `c` is NULL or what fmi2Instantiate returned and not yet freed.
-    pub(crate) unsafe fn from_component<'a>(c: *mut std::ffi::c_void) -> Option<&'a mut Self> {
+    /// `c` is NULL or what fmi2Instantiate (fmi3InstantiateCoSimulation for `std` = FMI 3.0)
+    /// returned and not yet freed.
+    pub(crate) unsafe fn from_component<'a>(
+        c: *mut std::ffi::c_void,
+        std: &Standard,
+    ) -> Option<&'a mut Self> {
         if c.is_null() {
             return None;
         }
@@ -53,7 +59,7 @@ impl<M: FmuModel> Instance<M> {
         // SAFETY: tag and guid are the first repr(C) fields of every Instance<_>;
         // the rest is only touched after both match.
         unsafe {
-            if (*p).tag != INSTANCE_TAG || (*p).guid != M::GUID {
+            if (*p).tag != std.instance_tag || (*p).guid != M::GUID {
                 return None;
             }
             Some(&mut *p)
@@ -87,17 +93,17 @@ impl<M: FmuModel> Instance<M> {
         self.logger.error(format_args!(
             "illegal call sequence: {} in state {}",
             call.name,
-            self.layer.phase.name()
+            self.std.phase_name(self.layer.phase)
         ));
         Status::Error
     }
 
-    fn fail(&self, call: Call, e: &ModelError) -> Status {
+    pub(crate) fn fail(&self, call: Call, e: &ModelError) -> Status {
         self.logger.error(format_args!("{}: {}", call.name, e));
         Status::Error
     }
 
-    fn fail_msg(&self, call: Call, msg: &str) -> Status {
+    pub(crate) fn fail_msg(&self, call: Call, msg: &str) -> Status {
         self.logger.error(format_args!("{}: {}", call.name, msg));
         Status::Error
     }
@@ -109,12 +115,12 @@ impl<M: FmuModel> Instance<M> {
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&CStr]) -> Status {
         match self.logger.set_debug_logging(on, categories) {
             Ok(()) => Status::Ok,
-            Err(e) => self.fail_msg(sm::SET_DEBUG_LOGGING, &e),
+            Err(e) => self.fail_msg(self.std.set_debug_logging, &e),
         }
     }
 
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Status {
-        let call = sm::SETUP_EXPERIMENT;
+        let call = self.std.setup_experiment;
         if !start.is_finite() {
             return self.fail_msg(
                 call,
@@ -153,7 +159,7 @@ impl<M: FmuModel> Instance<M> {
             }
             Err(e) => {
                 self.layer.phase = Phase::Error;
-                self.fail(sm::ENTER_INITIALIZATION_MODE, &e)
+                self.fail(self.std.enter_initialization_mode, &e)
             }
         }
     }
@@ -168,7 +174,7 @@ impl<M: FmuModel> Instance<M> {
             }
             Err(e) => {
                 self.layer.phase = Phase::Error;
-                self.fail(sm::EXIT_INITIALIZATION_MODE, &e)
+                self.fail(self.std.exit_initialization_mode, &e)
             }
         }
     }
@@ -190,21 +196,20 @@ impl<M: FmuModel> Instance<M> {
         Status::Ok
     }
 
-    /// Shared by the typed getters: VR check, then the model. No allocation unless
-    /// something fails.
-    fn get_values<T>(
+    /// Shared by the typed getters: VR check, then the model, element by element (`pairs`:
+    /// a 2.0 value reference and where its value goes). No allocation unless something fails.
+    pub(crate) fn get_values<'o, T: 'o>(
         &self,
         call: Call,
         ty: VarType,
-        vrs: &[u32],
-        out: &mut [T],
+        pairs: impl Iterator<Item = (u32, &'o mut T)>,
         get: impl Fn(&M, u32) -> Result<T, ModelError>,
     ) -> Status {
-        for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            if variables::lookup::<M>(ty, *vr).is_none() {
+        for (vr, slot) in pairs {
+            if variables::lookup::<M>(ty, vr).is_none() {
                 return self.fail_msg(call, &format!("unknown value reference {vr}"));
             }
-            match get(&self.model, *vr) {
+            match get(&self.model, vr) {
                 Ok(v) => *slot = v,
                 Err(e) => return self.fail(call, &e),
             }
@@ -214,19 +219,19 @@ impl<M: FmuModel> Instance<M> {
 
     /// Shared by the typed setters, all or nothing: first every value is checked (VR,
     /// causality/variability/state, then the model's own `check`, which also judges NaN and
-    /// infinity); only when all pass are they applied. No allocation unless something fails.
-    fn set_values<T: Copy>(
+    /// infinity); only when all pass are they applied. `pairs` (a 2.0 value reference and its
+    /// value) is walked twice. No allocation unless something fails.
+    pub(crate) fn set_values<T: Copy>(
         &mut self,
         call: Call,
         ty: VarType,
-        vrs: &[u32],
-        values: &[T],
+        pairs: impl Iterator<Item = (u32, T)> + Clone,
         check: impl Fn(&M, u32, T) -> Result<(), ModelError>,
         set: impl Fn(&mut M, u32, T) -> Result<(), ModelError>,
     ) -> Status {
         let phase = self.layer.phase;
-        for (vr, v) in vrs.iter().zip(values) {
-            let Some(info) = variables::lookup::<M>(ty, *vr) else {
+        for (vr, v) in pairs.clone() {
+            let Some(info) = variables::lookup::<M>(ty, vr) else {
                 return self.fail_msg(call, &format!("unknown value reference {vr}"));
             };
             if !variables::settable(info, phase) {
@@ -237,16 +242,16 @@ impl<M: FmuModel> Instance<M> {
                         info.name,
                         info.variability.as_str(),
                         info.causality.as_str(),
-                        phase.name()
+                        self.std.phase_name(phase)
                     ),
                 );
             }
-            if let Err(e) = check(&self.model, *vr, *v) {
+            if let Err(e) = check(&self.model, vr, v) {
                 return self.fail(call, &e);
             }
         }
-        for (vr, v) in vrs.iter().zip(values) {
-            if let Err(e) = set(&mut self.model, *vr, *v) {
+        for (vr, v) in pairs {
+            if let Err(e) = set(&mut self.model, vr, v) {
                 return self.fail(call, &e);
             }
         }
@@ -254,36 +259,44 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn get_real(&self, vrs: &[u32], out: &mut [f64]) -> Status {
-        self.get_values(sm::GET_REAL, VarType::Real, vrs, out, M::get_real)
+        let pairs = vrs.iter().copied().zip(out.iter_mut());
+        self.get_values(self.std.get_real, VarType::Real, pairs, M::get_real)
     }
 
     pub fn get_integer(&self, vrs: &[u32], out: &mut [i32]) -> Status {
-        self.get_values(sm::GET_INTEGER, VarType::Integer, vrs, out, M::get_integer)
+        let pairs = vrs.iter().copied().zip(out.iter_mut());
+        self.get_values(
+            self.std.get_integer,
+            VarType::Integer,
+            pairs,
+            M::get_integer,
+        )
     }
 
     pub fn get_boolean(&self, vrs: &[u32], out: &mut [i32]) -> Status {
-        self.get_values(sm::GET_BOOLEAN, VarType::Boolean, vrs, out, |m, vr| {
+        let pairs = vrs.iter().copied().zip(out.iter_mut());
+        self.get_values(self.std.get_boolean, VarType::Boolean, pairs, |m, vr| {
             m.get_boolean(vr).map(i32::from)
         })
     }
 
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
+        let pairs = vrs.iter().copied().zip(values.iter().copied());
         self.set_values(
-            sm::SET_REAL,
+            self.std.set_real,
             VarType::Real,
-            vrs,
-            values,
+            pairs,
             M::check_real,
             M::set_real,
         )
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
+        let pairs = vrs.iter().copied().zip(values.iter().copied());
         self.set_values(
-            sm::SET_INTEGER,
+            self.std.set_integer,
             VarType::Integer,
-            vrs,
-            values,
+            pairs,
             M::check_integer,
             M::set_integer,
         )
@@ -291,11 +304,11 @@ impl<M: FmuModel> Instance<M> {
 
     /// Any non-zero fmi2Boolean is true.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Status {
+        let pairs = vrs.iter().copied().zip(values.iter().copied());
         self.set_values(
-            sm::SET_BOOLEAN,
+            self.std.set_boolean,
             VarType::Boolean,
-            vrs,
-            values,
+            pairs,
             |m, vr, v| m.check_boolean(vr, v != 0),
             |m, vr, v| m.set_boolean(vr, v != 0),
         )
@@ -316,7 +329,7 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn do_step(&mut self, t: f64, h: f64) -> Status {
-        let call = sm::DO_STEP;
+        let call = self.std.do_step;
         if !(h.is_finite() && h > 0.0) {
             return self.fail_msg(
                 call,
@@ -405,11 +418,11 @@ impl<M: FmuModel> Instance<M> {
     /// fmi2GetFMUstate: a new snapshot, or overwrite the one `*slot` points to.
     pub fn get_fmu_state(&mut self, slot: &mut FmuStatePtr) -> Status {
         let snap = Snapshot::new(self.layer, self.model.clone());
-        self.store(sm::GET_FMU_STATE, snap, slot)
+        self.store(self.std.get_fmu_state, snap, slot)
     }
 
     pub fn set_fmu_state(&mut self, state: FmuStatePtr) -> Status {
-        let call = sm::SET_FMU_STATE;
+        let call = self.std.set_fmu_state;
         let Some(s) = self.states.get(state) else {
             return self.fail_msg(
                 call,
@@ -436,7 +449,7 @@ impl<M: FmuModel> Instance<M> {
         }
         if !self.states.free(*slot) {
             return self.fail_msg(
-                sm::FREE_FMU_STATE,
+                self.std.free_fmu_state,
                 "FMUstate is not an FMU state of this FMU instance (or was freed already)",
             );
         }
@@ -451,11 +464,11 @@ impl<M: FmuModel> Instance<M> {
                 "FMUstate is NULL or not an FMU state of this FMU instance",
             ));
         };
-        fmu_state::encode(&s.layer, &s.model).map_err(|e| self.fail_msg(call, &e))
+        fmu_state::encode(self.std, &s.layer, &s.model).map_err(|e| self.fail_msg(call, &e))
     }
 
     pub fn serialized_size(&self, state: FmuStatePtr, size: &mut usize) -> Status {
-        match self.encoded(sm::SERIALIZED_FMU_STATE_SIZE, state) {
+        match self.encoded(self.std.serialized_fmu_state_size, state) {
             Ok(bytes) => {
                 *size = bytes.len();
                 Status::Ok
@@ -465,7 +478,7 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn serialize(&self, state: FmuStatePtr, out: &mut [u8]) -> Status {
-        let call = sm::SERIALIZE_FMU_STATE;
+        let call = self.std.serialize_fmu_state;
         match self.encoded(call, state) {
             Ok(bytes) if bytes.len() == out.len() => {
                 out.copy_from_slice(&bytes);
@@ -484,8 +497,8 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn deserialize(&mut self, bytes: &[u8], slot: &mut FmuStatePtr) -> Status {
-        let call = sm::DESERIALIZE_FMU_STATE;
-        let (layer, model) = match fmu_state::decode::<M>(bytes) {
+        let call = self.std.deserialize_fmu_state;
+        let (layer, model) = match fmu_state::decode::<M>(self.std, bytes) {
             Ok(s) => s,
             Err(e) => return self.fail_msg(call, &e),
         };

@@ -1,6 +1,6 @@
-//! Logging through the importer's `fmi2CallbackLogger`.
+//! Logging through the importer's `fmi2CallbackLogger` or `fmi3LogMessageCallback`.
 //!
-//! The message always travels as data (`"%s", msg`) because importers apply
+//! To FMI 2.0 the message always travels as data (`"%s", msg`) because importers apply
 //! printf formatting; errors are logged whatever debug logging says; the category
 //! is never NULL and always one of the declared ones.
 
@@ -73,11 +73,29 @@ impl Category {
     }
 }
 
+/// `fmi3LogMessageCallback`: not variadic; the status is an `fmi3Status` enum, an `int`.
+pub type LogMessageCallback = unsafe extern "C" fn(
+    env: *mut std::ffi::c_void,
+    status: c_int,
+    category: *const std::ffi::c_char,
+    message: *const std::ffi::c_char,
+);
+
+/// Where messages go: the callback of the standard the instance was made through.
+#[derive(Clone, Copy)]
+enum Sink {
+    Fmi2(CallbackFunctions),
+    Fmi3 {
+        environment: *mut std::ffi::c_void,
+        callback: Option<LogMessageCallback>,
+    },
+}
+
 /// The importer's callbacks (copied: we keep none of the caller's pointers) and
 /// the debug-logging switches.
 #[derive(Clone)]
 pub struct Logger {
-    callbacks: CallbackFunctions,
+    sink: Sink,
     instance_name: CString,
     logging_on: bool,
     enabled: u32,
@@ -91,8 +109,27 @@ unsafe impl Send for Logger {}
 impl Logger {
     /// `logging_on` as given to fmi2Instantiate: all categories on or off.
     pub fn new(callbacks: CallbackFunctions, instance_name: &CStr, logging_on: bool) -> Logger {
+        Logger::with_sink(Sink::Fmi2(callbacks), instance_name, logging_on)
+    }
+
+    /// For an FMI 3.0 instance: `callback` (may be NULL, then nothing is logged) with the
+    /// importer's `instanceEnvironment`.
+    pub fn fmi3(
+        environment: *mut std::ffi::c_void,
+        callback: Option<LogMessageCallback>,
+        instance_name: &CStr,
+        logging_on: bool,
+    ) -> Logger {
+        let sink = Sink::Fmi3 {
+            environment,
+            callback,
+        };
+        Logger::with_sink(sink, instance_name, logging_on)
+    }
+
+    fn with_sink(sink: Sink, instance_name: &CStr, logging_on: bool) -> Logger {
         Logger {
-            callbacks,
+            sink,
             instance_name: instance_name.to_owned(),
             logging_on,
             enabled: if logging_on { u32::MAX } else { 0 },
@@ -141,24 +178,47 @@ impl Logger {
         if !self.is_enabled(status, category) {
             return;
         }
-        let Some(logger) = self.callbacks.logger else {
-            return;
+        let has_callback = match self.sink {
+            Sink::Fmi2(callbacks) => callbacks.logger.is_some(),
+            Sink::Fmi3 { callback, .. } => callback.is_some(),
         };
+        if !has_callback {
+            return;
+        }
         let text = fmt::format(args).replace('\0', "\u{FFFD}");
         // Cannot fail: NULs were just replaced.
         let msg = CString::new(text).unwrap_or_default();
-        // SAFETY: the logger is the importer's fmi2CallbackLogger; every string is
-        // NUL-terminated and outlives the call; the variadic part is exactly one
-        // `const char*`, matching the "%s" format.
-        unsafe {
-            logger(
-                self.callbacks.component_environment,
-                self.instance_name.as_ptr(),
-                status as c_int,
-                category.name().as_ptr(),
-                c"%s".as_ptr(),
-                msg.as_ptr(),
-            )
+        match self.sink {
+            Sink::Fmi2(CallbackFunctions {
+                logger: Some(logger),
+                component_environment,
+                ..
+            }) => {
+                // SAFETY: the logger is the importer's fmi2CallbackLogger; every string is
+                // NUL-terminated and outlives the call; the variadic part is exactly one
+                // `const char*`, matching the "%s" format.
+                unsafe {
+                    logger(
+                        component_environment,
+                        self.instance_name.as_ptr(),
+                        status as c_int,
+                        category.name().as_ptr(),
+                        c"%s".as_ptr(),
+                        msg.as_ptr(),
+                    )
+                }
+            }
+            Sink::Fmi3 {
+                environment,
+                callback: Some(callback),
+            } => {
+                // fmi3Status has no Pending: the layer never logs with it.
+                let status = (status as c_int).min(Status::Fatal as c_int);
+                // SAFETY: the importer's fmi3LogMessageCallback; both strings are
+                // NUL-terminated and outlive the call.
+                unsafe { callback(environment, status, category.name().as_ptr(), msg.as_ptr()) }
+            }
+            _ => {}
         }
     }
 

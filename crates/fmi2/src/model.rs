@@ -47,6 +47,12 @@ pub trait Interface: Sized {
         crate::variables::position(Self::variables(), ty, vr)
     }
 
+    /// The FMI 3.0 variables, sorted by value reference; or why the model has no FMI 3.0
+    /// interface (fmi3InstantiateCoSimulation refuses it with that message).
+    fn variables3() -> Result<&'static [crate::variables::Variable3], &'static str> {
+        Err("no FMI 3.0 variable table: the model is not declared with fmi2::declare!")
+    }
+
     fn get_real(&self, vr: u32) -> Result<f64, ModelError>;
     fn set_real(&mut self, vr: u32, v: f64) -> Result<(), ModelError>;
 

@@ -51,15 +51,15 @@ impl Call {
     }
 }
 
-const INST: u32 = Phase::Instantiated as u32;
-const INIT: u32 = Phase::InitializationMode as u32;
-const STEP: u32 = Phase::StepComplete as u32;
-const TERM: u32 = Phase::Terminated as u32;
-const ERR: u32 = Phase::Error as u32;
-const FATAL: u32 = Phase::Fatal as u32;
-const NOT_FATAL: u32 = INST | INIT | STEP | TERM | ERR;
+pub(crate) const INST: u32 = Phase::Instantiated as u32;
+pub(crate) const INIT: u32 = Phase::InitializationMode as u32;
+pub(crate) const STEP: u32 = Phase::StepComplete as u32;
+pub(crate) const TERM: u32 = Phase::Terminated as u32;
+pub(crate) const ERR: u32 = Phase::Error as u32;
+pub(crate) const FATAL: u32 = Phase::Fatal as u32;
+pub(crate) const NOT_FATAL: u32 = INST | INIT | STEP | TERM | ERR;
 
-const fn call(name: &'static str, mask: u32) -> Call {
+pub(crate) const fn call(name: &'static str, mask: u32) -> Call {
     Call { name, mask }
 }
 
@@ -99,6 +99,77 @@ pub const GET_REAL_STATUS: Call = call("fmi2GetRealStatus", NOT_FATAL);
 pub const GET_INTEGER_STATUS: Call = call("fmi2GetIntegerStatus", NOT_FATAL);
 pub const GET_BOOLEAN_STATUS: Call = call("fmi2GetBooleanStatus", NOT_FATAL);
 pub const GET_STRING_STATUS: Call = call("fmi2GetStringStatus", NOT_FATAL);
+
+/// What an [`crate::Instance`] needs to know of the standard it was made through: the tag that
+/// marks its pointers, the magic of its serialised states, and the calls it checks and names in
+/// its messages. FMI 2.0 and FMI 3.0 co-simulation share the states of [`Phase`] (3.0's Step Mode
+/// is 2.0's StepComplete) and every rule of the instance; they differ in these.
+#[derive(Debug)]
+pub struct Standard {
+    /// "FMI 2.0", for messages.
+    pub name: &'static str,
+    /// The first field of every instance made through this standard.
+    pub instance_tag: u64,
+    /// The first bytes of a state serialised through this standard.
+    pub state_magic: &'static [u8; 8],
+    /// The standard's name of [`Phase::StepComplete`].
+    pub step_phase: &'static str,
+    pub free_instance: Call,
+    pub set_debug_logging: Call,
+    /// Where the start and stop time arrive (fmi2SetupExperiment, fmi3EnterInitializationMode).
+    pub setup_experiment: Call,
+    pub enter_initialization_mode: Call,
+    pub exit_initialization_mode: Call,
+    pub get_real: Call,
+    pub get_integer: Call,
+    pub get_boolean: Call,
+    pub set_real: Call,
+    pub set_integer: Call,
+    pub set_boolean: Call,
+    pub get_fmu_state: Call,
+    pub set_fmu_state: Call,
+    pub free_fmu_state: Call,
+    pub serialized_fmu_state_size: Call,
+    pub serialize_fmu_state: Call,
+    pub deserialize_fmu_state: Call,
+    pub do_step: Call,
+}
+
+impl Standard {
+    /// The standard's name of `phase`.
+    pub fn phase_name(&self, phase: Phase) -> &'static str {
+        match phase {
+            Phase::StepComplete => self.step_phase,
+            other => other.name(),
+        }
+    }
+}
+
+/// FMI 2.0 co-simulation.
+pub static FMI2: Standard = Standard {
+    name: "FMI 2.0",
+    instance_tag: 0x464d_4932_494e_5354, // "FMI2INST"
+    state_magic: b"FMI2RSST",
+    step_phase: "StepComplete",
+    free_instance: FREE_INSTANCE,
+    set_debug_logging: SET_DEBUG_LOGGING,
+    setup_experiment: SETUP_EXPERIMENT,
+    enter_initialization_mode: ENTER_INITIALIZATION_MODE,
+    exit_initialization_mode: EXIT_INITIALIZATION_MODE,
+    get_real: GET_REAL,
+    get_integer: GET_INTEGER,
+    get_boolean: GET_BOOLEAN,
+    set_real: SET_REAL,
+    set_integer: SET_INTEGER,
+    set_boolean: SET_BOOLEAN,
+    get_fmu_state: GET_FMU_STATE,
+    set_fmu_state: SET_FMU_STATE,
+    free_fmu_state: FREE_FMU_STATE,
+    serialized_fmu_state_size: SERIALIZED_FMU_STATE_SIZE,
+    serialize_fmu_state: SERIALIZE_FMU_STATE,
+    deserialize_fmu_state: DESERIALIZE_FMU_STATE,
+    do_step: DO_STEP,
+};
 
 #[cfg(test)]
 mod tests {

@@ -107,6 +107,38 @@ pub struct VariableInfo {
     pub variability: Variability,
 }
 
+/// An FMI 3.0 variable: a scalar, or an array whose elements are FMI 2.0 variables of the same
+/// declaration. Its value reference is its first element's; the declarations keep value
+/// references unique across types, as FMI 3.0 asks, so the 2.0 and 3.0 descriptions share them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Variable3 {
+    /// The name without an index (`k_v`).
+    pub name: &'static str,
+    pub vr: u32,
+    pub ty: VarType,
+    /// The value references of the elements, in array order (`[vr]` for a scalar).
+    pub elements: &'static [u32],
+    /// `Some(n)` for an array of `n` elements (FMI 3.0 `Dimension start="n"`).
+    pub dimension: Option<u32>,
+    /// The description: the declaration's doc comment, `{n}` read as the range of elements.
+    pub doc: &'static str,
+    /// An InitialUnknown: an output computed (not exact) in Initialization Mode, or a
+    /// calculated parameter.
+    pub initial_unknown: bool,
+    /// What it depends on in Initialization Mode (3.0 value references, sorted); `None` when
+    /// undeclared: every input and parameter.
+    pub initial_dependencies: Option<&'static [u32]>,
+}
+
+/// The value reference FMI 3.0's one independent variable, `time`, has in every model (the
+/// declarations start at 1, so no declared variable takes it).
+pub const TIME_VR: u32 = 0;
+
+/// Binary search in a table of 3.0 variables sorted by value reference.
+pub fn position3(table: &[Variable3], vr: u32) -> Option<usize> {
+    table.binary_search_by(|v| v.vr.cmp(&vr)).ok()
+}
+
 /// Binary search; the table must be sorted by (type, vr) (checked at instantiation).
 pub fn position(table: &[VariableInfo], ty: VarType, vr: u32) -> Option<usize> {
     table.binary_search_by(|v| (v.ty, v.vr).cmp(&(ty, vr))).ok()

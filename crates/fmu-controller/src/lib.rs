@@ -369,6 +369,16 @@ mod tests {
     }
 
     #[test]
+    fn committed_model_description_fmi3_is_current() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../modelDescription/fmi3/MixingAdaptiveController.xml"
+        );
+        fmi2_description::check_committed3::<ControllerFmu>(path.as_ref())
+            .unwrap_or_else(|e| panic!("{e}"));
+    }
+
+    #[test]
     fn an_instrumental_estimators_saved_state_restores_and_flies_on_identically() {
         let mut c = ControllerFmu::instantiate(None);
         c.set_integer(VR_ESTIMATOR, 1).unwrap();
@@ -382,8 +392,14 @@ mod tests {
         }
         // The estimator has moved: the state saved is not the initial one.
         assert_ne!(c.get_real(VR_ALPHA_HAT_PITCH).unwrap(), 25.0);
-        let bytes = fmi2::fmu_state::encode(&fmi2::fmu_state::LayerState::new(), &c).unwrap();
-        let (_, mut restored) = fmi2::fmu_state::decode::<ControllerFmu>(&bytes).unwrap();
+        let bytes = fmi2::fmu_state::encode(
+            &fmi2::state_machine::FMI2,
+            &fmi2::fmu_state::LayerState::new(),
+            &c,
+        )
+        .unwrap();
+        let (_, mut restored) =
+            fmi2::fmu_state::decode::<ControllerFmu>(&fmi2::state_machine::FMI2, &bytes).unwrap();
         restored.validate_state(true).unwrap();
         for _ in 0..3000 {
             c.do_step(t, 1e-3).unwrap();

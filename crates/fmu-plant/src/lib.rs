@@ -191,6 +191,16 @@ mod tests {
     }
 
     #[test]
+    fn committed_model_description_fmi3_is_current() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../modelDescription/fmi3/QuadrotorPlant.xml"
+        );
+        fmi2_description::check_committed3::<PlantFmu>(path.as_ref())
+            .unwrap_or_else(|e| panic!("{e}"));
+    }
+
+    #[test]
     fn outputs_before_initialisation_show_the_initial_state() {
         let mut p = PlantFmu::instantiate(None);
         assert_eq!(p.get_real(VR_X).unwrap(), -0.5);

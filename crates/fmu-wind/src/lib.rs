@@ -155,6 +155,16 @@ mod tests {
     }
 
     #[test]
+    fn committed_model_description_fmi3_is_current() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../modelDescription/fmi3/WindDisturbance.xml"
+        );
+        fmi2_description::check_committed3::<WindFmu>(path.as_ref())
+            .unwrap_or_else(|e| panic!("{e}"));
+    }
+
+    #[test]
     fn a_gust_flies_on_the_fmu_clock_from_the_start_time() {
         let mut w = WindFmu::instantiate(None);
         w.set_real(VR_GUST_X_AMPLITUDE, 2.0).unwrap();
