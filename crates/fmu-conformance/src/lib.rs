@@ -1,4 +1,5 @@
-//! A small FMI 2.0 co-simulation importer for the conformance suites in `tests/`: it unzips the
+//! A small FMI 2.0 (and, in [`fmi3`], FMI 3.0) co-simulation importer for the conformance
+//! suites in `tests/`: it unzips the
 //! PACKAGED `.fmu` files from `dist/` (built by `packaging/build_fmus.sh`), dlopens the
 //! `binaries/linux64/<id>.so` inside and resolves every `fmi2*` function with its C type, as
 //! fmpy, libcosim or OMSimulator do. Statuses are read as plain `c_int` so that a misbehaving
@@ -11,6 +12,8 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::ptr;
 use std::sync::OnceLock;
+
+pub mod fmi3;
 
 use fmi2::types::{
     Boolean, Byte, CallbackFunctions, Component, FmiString, FmuStatePtr, Integer, Real,
@@ -368,6 +371,11 @@ pub fn all() -> Vec<&'static Fmu> {
 }
 
 impl Fmu {
+    /// The loaded library: the FMI 3.0 functions are resolved from it too ([`fmi3`]).
+    pub fn library(&self) -> &libloading::Library {
+        &self._lib
+    }
+
     /// Another FMU of the project (the next one in [`ids`]): for the tests that hand one FMU's
     /// pointers, GUID or states to another.
     pub fn other(&self) -> &'static Fmu {

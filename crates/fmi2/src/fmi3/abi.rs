@@ -727,7 +727,7 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(
 }
 
 /// fmi3DoStep: synchronous, never early, never asking for event handling or termination.
-/// `lastSuccessfulTime` is where the instance's clock stands after the call.
+/// `lastSuccessfulTime` is where the instance's clock stands after a call that ran.
 pub unsafe fn do_step<M: FmuModel>(
     c: Instance,
     t: Float64,
@@ -739,6 +739,13 @@ pub unsafe fn do_step<M: FmuModel>(
     last_time: *mut Float64,
 ) -> Status {
     let call = sm::DO_STEP;
+    // The flags are false whatever happens, also when the call is refused before it runs.
+    for flag in [event_needed, terminate, early_return] {
+        // SAFETY: caller contract: each is NULL or valid for one fmi3Boolean.
+        if let Some(f) = unsafe { flag.as_mut() } {
+            *f = 0;
+        }
+    }
     // SAFETY: caller contract; NULL out-parameters are refused before anything runs.
     unsafe {
         with_instance::<M>(c, call, |i| {
@@ -754,9 +761,7 @@ pub unsafe fn do_step<M: FmuModel>(
                 );
             };
             let status = i.do_step(t, h);
-            *ev = 0;
-            *term = 0;
-            *early = 0;
+            (*ev, *term, *early) = (0, 0, 0);
             *last = i.layer.time;
             status
         })
