@@ -1,12 +1,12 @@
 //! mac-sim-vehicle's TOML file, and the simulated physics ([`SimPhysics`]) it shares with the
 //! in-process vehicle, which reads it from the adapter's `[vehicle.simulation]`.
 
-use mac_adapter::config::{
+use mac_adapter_core::config::GeoOrigin;
+use mac_adapter_core::config::{
     err, non_negative, parse_toml, positive, prefixed, AdapterConfig, MeasurementSource,
 };
-pub use mac_adapter::config::{Clocking, FieldError, SerialConfig};
-use mac_adapter::motors::MotorConfig;
-use mac_adapter::protocol::frames::GeoOrigin;
+pub use mac_adapter_core::config::{Clocking, FieldError, SerialConfig};
+use mac_adapter_core::motors::MotorConfig;
 use mixing_adaptive::Plant;
 use mixing_adaptive::PlantConfig;
 use serde::{Deserialize, Serialize};

@@ -4,10 +4,10 @@
 //! pattern is the same on every run with the same file.
 
 use crate::config::FaultConfig;
-use mac_adapter::transport::Transport;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::collections::VecDeque;
+use vehicle_mavlink::transport::Transport;
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct FaultCounters {

@@ -6,10 +6,7 @@ use crate::config::{Clocking, FieldError, SimMessage, SimServerConfig};
 use crate::faults::{FaultCounters, Faults};
 use crate::sim_vehicle::SimCore;
 use mac_adapter::flight_loop::clock::{now_ns, sleep_until};
-use mac_adapter::protocol::frames;
-use mac_adapter::transport::serial::SerialLink;
-use mac_adapter::transport::udp::{LinkCounters, MavSocket, Received};
-use mac_adapter::transport::Transport;
+use mac_adapter_core::vehicle::LinkCounters;
 use mavlink::dialects::common::{
     MavAutopilot, MavCmd, MavMessage, MavModeFlag, MavResult, MavState, MavType, COMMAND_ACK_DATA,
     HEARTBEAT_DATA, TIMESYNC_DATA,
@@ -19,6 +16,10 @@ use std::net::SocketAddr;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
+use vehicle_mavlink::protocol::frames;
+use vehicle_mavlink::transport::serial::SerialLink;
+use vehicle_mavlink::transport::udp::{MavSocket, Received};
+use vehicle_mavlink::transport::Transport;
 
 /// Live view of the vehicle, for tests and the final report.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]

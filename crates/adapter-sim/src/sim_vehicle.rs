@@ -4,7 +4,7 @@
 
 use crate::config::SimPhysics;
 use crate::plant_backend::{self, PlantBackend};
-use mac_adapter::vehicle::{LinkStats, ReadMode, ReadOutcome, Sample, Vehicle, VehicleError};
+use mac_adapter_core::vehicle::{LinkStats, ReadMode, ReadOutcome, Sample, Vehicle, VehicleError};
 use mixing_adaptive::ConfigError;
 
 /// Vehicle-side state: clock, arming, the plant.

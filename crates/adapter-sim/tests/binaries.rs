@@ -1,13 +1,13 @@
 //! The mac-sim-vehicle binary serves a lockstep flight to the adapter and stops by itself when
 //! the adapter goes silent.
 
-use mac_adapter::config::Clocking;
-use mac_adapter::protocol::mavlink_vehicle::MavlinkVehicle;
+use mac_adapter_core::config::Clocking;
 use mac_test_support::adapter::*;
 use std::io::{BufRead, BufReader, Read};
 use std::process::{Command, Stdio};
 use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
+use vehicle_mavlink::protocol::mavlink_vehicle::MavlinkVehicle;
 
 #[test]
 fn sim_vehicle_binary_flies_lockstep_and_exits_when_idle() {

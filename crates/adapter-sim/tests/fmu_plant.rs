@@ -3,7 +3,7 @@
 //! binary validated in co-simulation is the one the adapter is tested against. Without dist/,
 //! the test builds and packages the FMU itself.
 
-use mac_adapter::config::Clocking;
+use mac_adapter_core::config::Clocking;
 use mac_adapter_sim::config::PlantBackendKind;
 use mac_test_support::adapter::*;
 use std::path::{Path, PathBuf};

@@ -5,7 +5,7 @@
 use mac_adapter::AdapterConfig;
 use mac_adapter_sim::config::SimPhysics;
 
-fn physics(toml: &str) -> Result<SimPhysics, mac_adapter::config::FieldError> {
+fn physics(toml: &str) -> Result<SimPhysics, mac_adapter_core::config::FieldError> {
     let valid = AdapterConfig::from_toml(&format!("[loop]\nmode = \"lockstep\"\n{toml}")).unwrap();
     SimPhysics::from_adapter(valid.config())
 }
@@ -37,6 +37,6 @@ fn the_defaults_hold_the_vehicle_until_armed() {
 fn the_shipped_in_process_example_reads() {
     let p =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/adapter-inprocess.toml");
-    let valid = AdapterConfig::from_file(&p).unwrap();
+    let valid = mac_adapter::config_file::from_file(&p).unwrap();
     SimPhysics::from_adapter(valid.config()).unwrap();
 }

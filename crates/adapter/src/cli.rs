@@ -1,14 +1,14 @@
 //! The command line the binaries share (`BINARY CONFIG.toml [--OPTION VALUE]`), and the body of
 //! mac-adapter's main, which mac-adapter-inprocess reuses with its own choice of vehicle.
 
-use crate::config::{AdapterConfig, FieldError, ValidConfig, VehicleKind};
 use crate::flight_loop::{AdapterError, StopReason};
-use crate::protocol::mavlink_vehicle::MavlinkVehicle;
-use crate::vehicle::Vehicle;
+use mac_adapter_core::config::{AdapterConfig, FieldError, ValidConfig, VehicleKind};
+use mac_adapter_core::vehicle::Vehicle;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
+use vehicle_mavlink::protocol::mavlink_vehicle::MavlinkVehicle;
 
 /// The configuration file and the value of the one optional flag.
 pub struct Args {
@@ -86,7 +86,7 @@ pub fn adapter_main(name: &str, build: impl FnOnce(&AdapterConfig) -> BuiltVehic
         Err(code) => return code,
     };
     let path = args.config;
-    let valid = match AdapterConfig::from_file(&path) {
+    let valid = match crate::config_file::from_file(&path) {
         Ok(c) => c,
         Err(e) => {
             eprintln!("{name}: {}: {e}", path.display());

@@ -1,6 +1,6 @@
 //! Configuration errors name their field by dotted path; core errors keep the core's names.
 
-use mac_adapter::config::AdapterConfig;
+use mac_adapter_core::config::AdapterConfig;
 use mac_adapter_sim::config::SimServerConfig;
 
 fn field(toml: &str) -> (String, String) {
@@ -263,7 +263,7 @@ fn the_binary_refuses_a_serial_line_too_slow_for_the_stream_before_opening_it() 
 #[test]
 fn the_example_file_with_operators_parses() {
     let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/adapter.toml");
-    let valid = AdapterConfig::from_file(&p).unwrap();
+    let valid = mac_adapter::config_file::from_file(&p).unwrap();
     let c = valid.config();
     let a = &c.vehicle.mavlink.authority;
     assert_eq!(

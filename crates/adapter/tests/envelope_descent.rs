@@ -2,8 +2,8 @@
 //! this process in lockstep: a wrapper vehicle alters some samples and records the true state,
 //! so the touchdown speed is the plant's, not the adapter's view of it.
 
-use mac_adapter::config::{AdapterConfig, Clocking, VehicleKind};
-use mac_adapter::vehicle::{ReadOutcome, VehicleError};
+use mac_adapter_core::config::{AdapterConfig, Clocking, VehicleKind};
+use mac_adapter_core::vehicle::{ReadOutcome, VehicleError};
 use mac_adapter_sim::config::SimPhysics;
 use mac_adapter_sim::sim_vehicle::SimVehicle;
 use mac_test_support::adapter::*;

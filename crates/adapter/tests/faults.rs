@@ -2,7 +2,7 @@
 //! corrupted datagrams, 5 % loss with added delay, and refusing to arm on a stale stream.
 //! The tests take a shared lock so only one real-time pair runs at a time on the 2 CI cores.
 
-use mac_adapter::config::{Clocking, FailsafeAction, Recovery};
+use mac_adapter_core::config::{Clocking, FailsafeAction, Recovery};
 use mac_test_support::adapter::*;
 use mixing_adaptive::config::ReferenceSource;
 

@@ -4,19 +4,11 @@
 
 use std::process::Command;
 
-/// Package names in `cargo tree -p mac-adapter -e normal`.
-fn normal_dependencies() -> Vec<String> {
+/// Package names in `cargo tree -p PACKAGE -e normal`.
+fn normal_dependencies(package: &str) -> Vec<String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let out = Command::new(cargo)
-        .args([
-            "tree",
-            "-p",
-            "mac-adapter",
-            "-e",
-            "normal",
-            "--prefix",
-            "none",
-        ])
+        .args(["tree", "-p", package, "-e", "normal", "--prefix", "none"])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .expect("cannot run cargo tree");
@@ -33,9 +25,16 @@ fn normal_dependencies() -> Vec<String> {
 
 #[test]
 fn the_flight_binary_links_no_simulator_and_no_fmi_importer() {
-    let deps = normal_dependencies();
-    // The tree is the real one: the adapter, the core and the MAVLink crate are in it.
-    for present in ["mac-adapter", "mixing-adaptive", "mavlink"] {
+    let deps = normal_dependencies("mac-adapter");
+    // The tree is the real one: the adapter, the core, the adapter's core, the MAVLink
+    // backend and the MAVLink crate are in it.
+    for present in [
+        "mac-adapter",
+        "mixing-adaptive",
+        "mac-adapter-core",
+        "vehicle-mavlink",
+        "mavlink",
+    ] {
         assert!(
             deps.iter().any(|d| d == present),
             "{present} missing: {deps:?}"

@@ -3,15 +3,15 @@
 //! vehicle. Every datagram must be read (and counted as dropped), and the flight and the log
 //! must stay intact.
 
-use mac_adapter::config::Clocking;
-use mac_adapter::protocol::mavlink_vehicle::MavlinkVehicle;
-use mac_adapter::transport::udp::encode;
+use mac_adapter_core::config::Clocking;
 use mac_test_support::adapter::*;
 use mavlink::dialects::common::{MavMessage, HEARTBEAT_DATA};
 use mavlink::MavHeader;
 use mixing_adaptive::config::ReferenceSource;
 use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
+use vehicle_mavlink::protocol::mavlink_vehicle::MavlinkVehicle;
+use vehicle_mavlink::transport::udp::encode;
 
 const GARBAGE_PER_MS: usize = 50;
 const FOREIGN_PER_MS: usize = 5;

@@ -1,8 +1,10 @@
 //! The adapter against the plant in this process (no sockets): determinism, NaN handling, and
 //! the output guard of the vehicle interface.
 
-use mac_adapter::config::{AdapterConfig, Clocking, VehicleKind};
-use mac_adapter::vehicle::{Command, ReadMode, ReadOutcome, Vehicle, VehicleError, VehicleSession};
+use mac_adapter_core::config::{AdapterConfig, Clocking, VehicleKind};
+use mac_adapter_core::vehicle::{
+    Command, ReadMode, ReadOutcome, Vehicle, VehicleError, VehicleSession,
+};
 use mac_adapter_sim::config::SimPhysics;
 use mac_adapter_sim::sim_vehicle::SimVehicle;
 use mac_test_support::adapter::*;
@@ -73,7 +75,7 @@ fn nan_in_a_measurement_never_reaches_a_motor() {
     let (mut c, dir) = config("nan", 3.0);
     c.controller.reference = ReferenceSource::Inputs;
     c.loop_timing.max_run_s = Some(5.0);
-    c.safety.failsafe = mac_adapter::config::FailsafeAction::Cut;
+    c.safety.failsafe = mac_adapter_core::config::FailsafeAction::Cut;
     let dt = c.sample_period();
     // Every 50th sample bad: dropped, held, no failsafe.
     let v = nan_injector(SimVehicle::new(&SimPhysics::default(), dt), 50, u64::MAX);

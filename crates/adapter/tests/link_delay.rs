@@ -4,17 +4,17 @@
 //! configured delay the link exceeds and an "auto" it cannot measure, fails safe when the
 //! round trip grows in flight, and its failsafe descent comes down under the delay.
 
-use mac_adapter::config::{Clocking, FailsafeAction};
 use mac_adapter::flight_loop::StopReason;
-use mac_adapter::protocol::mavlink_vehicle::MavlinkVehicle;
-use mac_adapter::safety::Event;
-use mac_adapter::vehicle::{ReadOutcome, VehicleError};
 use mac_adapter::AdapterConfig;
+use mac_adapter_core::config::{Clocking, FailsafeAction};
+use mac_adapter_core::safety::Event;
+use mac_adapter_core::vehicle::{ReadOutcome, VehicleError};
 use mac_adapter_sim::config::SimServerConfig;
 use mac_test_support::adapter::*;
 use mixing_adaptive::config::{CommandDelay, GainDesign};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
+use vehicle_mavlink::protocol::mavlink_vehicle::MavlinkVehicle;
 
 /// The vehicle at `rate_hz` whose commands act `delay` s after they arrive.
 fn delayed_vehicle(mode: Clocking, rate_hz: f64, delay: f64) -> SimServerConfig {

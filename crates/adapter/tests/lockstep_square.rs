@@ -2,7 +2,7 @@
 //! the paper's 93 s square. Checks tracking and estimates from the flight log, that the log has
 //! every period and the two shutdown rows (speed is the benchmark's: bench/realtime.sh).
 
-use mac_adapter::config::Clocking;
+use mac_adapter_core::config::Clocking;
 use mac_test_support::adapter::*;
 use mixing_adaptive::closed_loop::summarise;
 

@@ -4,11 +4,8 @@
 //! ones) with their COMMAND_ACK (items 3 and 7) and the confirmation count of repeated commands
 //! (item 10).
 
-use mac_adapter::config::MavlinkConfig;
-use mac_adapter::protocol::frames;
-use mac_adapter::protocol::mavlink_vehicle::MavlinkVehicle;
-use mac_adapter::transport::udp::{decode, encode};
-use mac_adapter::vehicle::{OperatorCommand, ReadMode, ReadOutcome, Vehicle};
+use mac_adapter_core::config::MavlinkConfig;
+use mac_adapter_core::vehicle::{OperatorCommand, ReadMode, ReadOutcome, Vehicle};
 use mac_test_support::adapter::*;
 use mavlink::dialects::common::{
     MavCmd, MavMessage, MavModeFlag, MavResult, COMMAND_ACK_DATA, COMMAND_LONG_DATA, HEARTBEAT_DATA,
@@ -16,6 +13,9 @@ use mavlink::dialects::common::{
 use mavlink::MavHeader;
 use mixing_adaptive::Measurements;
 use std::time::{Duration, Instant};
+use vehicle_mavlink::protocol::frames;
+use vehicle_mavlink::protocol::mavlink_vehicle::MavlinkVehicle;
+use vehicle_mavlink::transport::udp::{decode, encode};
 
 /// The vehicle's end of the link and the adapter's vehicle interface, both on loopback.
 struct Pair {

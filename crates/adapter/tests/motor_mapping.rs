@@ -3,11 +3,11 @@
 //! with the same settings (`motors` in its file), lockstep over MAVLink/UDP. The same flight
 //! with the vehicle told the wrong order does not fly: the mapping is really applied.
 
-use mac_adapter::config::Clocking;
-use mac_adapter::motors::{MotorConfig, MotorLayout, OutputRange};
-use mac_adapter::protocol::mavlink_vehicle::MavlinkVehicle;
+use mac_adapter_core::config::Clocking;
+use mac_adapter_core::motors::{MotorConfig, MotorLayout, OutputRange};
 use mac_test_support::adapter::*;
 use std::sync::atomic::AtomicBool;
+use vehicle_mavlink::protocol::mavlink_vehicle::MavlinkVehicle;
 
 /// Flies `flight_s` of the square; the adapter maps with `adapter`, the vehicle with `vehicle`.
 fn fly_mapped(

@@ -3,16 +3,16 @@
 //! crate) and flies with garbage between frames and frames written in two parts; and the
 //! start-up bandwidth check refuses a line too slow for the configured stream.
 
-use mac_adapter::config::{AdapterConfig, Clocking, MeasurementSource, VehicleKind};
-use mac_adapter::protocol::bandwidth;
-use mac_adapter::protocol::mavlink_vehicle::MavlinkVehicle;
-use mac_adapter::transport::serial::SerialLink;
-use mac_adapter::transport::Transport;
+use mac_adapter_core::config::bandwidth;
+use mac_adapter_core::config::{AdapterConfig, Clocking, MeasurementSource, VehicleKind};
 use mac_adapter_sim::config::SimMessage;
 use mac_adapter_sim::sim_server::SimServer;
 use mac_test_support::adapter::*;
 use serialport::{SerialPort, TTYPort};
 use std::sync::atomic::AtomicBool;
+use vehicle_mavlink::protocol::mavlink_vehicle::MavlinkVehicle;
+use vehicle_mavlink::transport::serial::SerialLink;
+use vehicle_mavlink::transport::Transport;
 
 #[test]
 fn a_lockstep_flight_over_a_pty_survives_garbage_and_split_frames() {
@@ -77,8 +77,9 @@ fn a_lockstep_flight_over_a_pty_survives_garbage_and_split_frames() {
 
 #[test]
 fn a_signed_lockstep_flight_over_a_pty_verifies_every_frame_both_ways() {
-    use mac_adapter::protocol::signing::{wall_timestamp, Signing, SigningConfig};
+    use mac_adapter_core::config::SigningConfig;
     use std::os::unix::fs::PermissionsExt;
+    use vehicle_mavlink::protocol::signing::{wall_timestamp, Signing};
     let dir = temp_dir("serial-signed");
     let key = [0x5Au8; 32];
     let key_file = dir.join("signing.key");

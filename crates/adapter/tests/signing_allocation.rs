@@ -2,10 +2,10 @@
 //! link work with `[vehicle.mavlink.signing]`) never touches the heap (counting global
 //! allocator, per thread).
 
-use mac_adapter::protocol::signing::{wall_timestamp, Auth, Signing};
-use mac_adapter::transport::udp::{MavSocket, Received};
 use mavlink::dialects::common::{MavMessage, HIL_ACTUATOR_CONTROLS_DATA, ODOMETRY_DATA};
 use std::net::SocketAddr;
+use vehicle_mavlink::protocol::signing::{wall_timestamp, Auth, Signing};
+use vehicle_mavlink::transport::udp::{MavSocket, Received};
 
 use mac_test_support::counting_allocator::{allocations_in, CountingAllocator};
 

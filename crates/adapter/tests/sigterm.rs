@@ -2,7 +2,7 @@
 //! first, disarm, and leave a complete flight log; in real time and in lockstep, where the
 //! signal lands in a blocking receive (EINTR) most of the time.
 
-use mac_adapter::config::Clocking;
+use mac_adapter_core::config::Clocking;
 use mac_test_support::adapter::*;
 use std::io::Read;
 use std::process::{Command, Stdio};

@@ -7,8 +7,8 @@
 //! (≈ 1e-7 m at these positions) and the plant is the simulated vehicle's: the RMS must be that
 //! of the in-process loop within 5 % (7.49 … 8.27 mm; measured: 7.876 mm).
 
-use mac_adapter::config::Clocking;
 use mac_adapter::flight_loop::StopReason;
+use mac_adapter_core::config::Clocking;
 use mac_test_support::adapter::*;
 use mixing_adaptive::closed_loop::summarise;
 use mixing_adaptive::config::GainDesign;

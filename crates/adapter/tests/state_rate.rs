@@ -4,8 +4,8 @@
 //! state slower than the staleness limit (50 Hz against 20 periods of 0.5 ms) never becomes
 //! healthy; the adapter says so instead of waiting for ever.
 
-use mac_adapter::config::Clocking;
 use mac_adapter::flight_loop::StopReason;
+use mac_adapter_core::config::Clocking;
 use mac_test_support::adapter::*;
 use mixing_adaptive::config::GainDesign;
 

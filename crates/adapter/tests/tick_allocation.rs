@@ -3,16 +3,16 @@
 //! global allocator, per thread: the log writer and the simulated vehicle's thread allocate on
 //! their own threads as they like).
 
-use mac_adapter::config::{Clocking, VehicleKind};
 use mac_adapter::flight_loop::pacing::{Lockstep, Pacer};
 use mac_adapter::flight_loop::FlightLoop;
-use mac_adapter::protocol::mavlink_vehicle::MavlinkVehicle;
-use mac_adapter::vehicle::Vehicle;
 use mac_adapter::AdapterConfig;
+use mac_adapter_core::config::{Clocking, VehicleKind};
+use mac_adapter_core::vehicle::Vehicle;
 use mac_adapter_sim::config::SimPhysics;
 use mac_adapter_sim::sim_vehicle::SimVehicle;
 use mac_test_support::adapter::*;
 use std::sync::atomic::AtomicBool;
+use vehicle_mavlink::protocol::mavlink_vehicle::MavlinkVehicle;
 
 use mac_test_support::counting_allocator::{allocations_in, CountingAllocator};
 

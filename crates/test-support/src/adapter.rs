@@ -1,12 +1,11 @@
 //! Shared set-up for the integration tests: loopback only, ephemeral ports, bounded runs.
 
-use mac_adapter::config::{AdapterConfig, Clocking, VehicleKind};
 use mac_adapter::flight_log::read_csv;
-use mac_adapter::protocol::mavlink_vehicle::MavlinkVehicle;
-use mac_adapter::vehicle::{
+use mac_adapter::RunReport;
+use mac_adapter_core::config::{AdapterConfig, Clocking, VehicleKind};
+use mac_adapter_core::vehicle::{
     LinkStats, OperatorCommand, ReadMode, ReadOutcome, Vehicle, VehicleError,
 };
-use mac_adapter::RunReport;
 use mac_adapter_sim::config::SimServerConfig;
 use mac_adapter_sim::sim_server::{SimServer, SimStatus, SimStop};
 use mixing_adaptive::closed_loop::Record;
@@ -16,6 +15,7 @@ pub use std::net::UdpSocket;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
+use vehicle_mavlink::protocol::mavlink_vehicle::MavlinkVehicle;
 
 /// Real-time tests share 2 cores: run them one at a time.
 pub fn serial() -> MutexGuard<'static, ()> {

@@ -16,7 +16,7 @@ use crate::msgs::{
 use crate::topics::{reader_qos, writer_qos, TopicNames};
 use crate::trust::{Trust, Verdict, TOPICS};
 use mac_adapter::flight_loop::clock::now_ns;
-use mac_adapter::vehicle::VehicleError;
+use mac_adapter_core::vehicle::VehicleError;
 use rustdds::mio1::{Events, Interest, Poll, Token, Waker};
 use rustdds::no_key::{DataReader, DataWriter};
 use rustdds::{

@@ -1,7 +1,7 @@
 //! The `[px4]` section: which vehicle on which DDS domain, and the proof-of-life timing.
 
-use mac_adapter::config::{err, FieldError};
-use mac_adapter::motors::MotorLayout;
+use mac_adapter_core::config::{err, FieldError};
+use mac_adapter_core::motors::MotorLayout;
 use serde::{Deserialize, Serialize};
 use std::net::IpAddr;
 

@@ -1,14 +1,14 @@
 //! PX4's frames to the core's and PWM to ActuatorMotors. The frame algebra is the adapter's
-//! ([`mac_adapter::protocol::frames`]): world NED ↔ core z-up by a rotation of π about x, body FRD ↔ the
+//! ([`vehicle_mavlink::protocol::frames`]): world NED ↔ core z-up by a rotation of π about x, body FRD ↔ the
 //! core's body axes likewise.
 
 use crate::msgs::{
     VehicleOdometry, NUM_CONTROLS, POSE_FRAME_FRD, POSE_FRAME_NED, VELOCITY_FRAME_BODY_FRD,
     VELOCITY_FRAME_FRD, VELOCITY_FRAME_NED,
 };
-use mac_adapter::motors::{MotorConfig, MotorLayout, OutputRange};
-use mac_adapter::protocol::frames::{body_to_euler_rates, flip_quat, quat_to_euler, rotate};
+use mac_adapter_core::motors::{MotorConfig, MotorLayout, OutputRange};
 use mixing_adaptive::Measurements;
+use vehicle_mavlink::protocol::frames::{body_to_euler_rates, flip_quat, quat_to_euler, rotate};
 
 /// Why an odometry sample cannot be used.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -98,8 +98,8 @@ pub fn to_controls(pwm: &[f64; 4], armed: bool, motors: &MotorConfig) -> [f32; N
 #[cfg(test)]
 mod tests {
     use super::*;
-    use mac_adapter::protocol::frames::to_odometry;
     use mavlink::dialects::common::MavFrame;
+    use vehicle_mavlink::protocol::frames::to_odometry;
 
     fn sample() -> Measurements {
         Measurements {

@@ -2,7 +2,7 @@
 //! instead of `[vehicle]`.
 
 use crate::config::Px4Config;
-use mac_adapter::config::{err, parse_toml, AdapterConfig, FieldError, ValidConfig};
+use mac_adapter_core::config::{err, parse_toml, AdapterConfig, FieldError, ValidConfig};
 
 /// What `px4.layout` may be; there is no default, since a wrong guess flips the vehicle.
 const LAYOUTS: &str = "the airframe's motor geometry, \"px4_quad_x\" or \"px4_quad_plus\" (PX4's motor numbering), or \"paper\" (motors 1..4 = the paper's u1..u4)";
@@ -69,7 +69,7 @@ mod tests {
         .unwrap();
         assert_eq!(a.config().loop_timing.max_run_s, Some(3.0));
         assert_eq!((p.domain_id, p.namespace.as_str()), (7, "uav1"));
-        assert_eq!(p.layout, mac_adapter::motors::MotorLayout::Px4QuadX);
+        assert_eq!(p.layout, mac_adapter_core::motors::MotorLayout::Px4QuadX);
     }
 
     #[test]

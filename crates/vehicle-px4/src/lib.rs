@@ -5,7 +5,7 @@
 //! - [`convert`]: odometry → core measurements, PWM → ActuatorMotors
 //! - [`bridge`]: the DDS thread (lock-free hand-over to the loop, the proof of life)
 //! - [`trust`]: the one writer taken on each topic read; any other is refused
-//! - [`vehicle`]: [`Px4Vehicle`], the `mac_adapter::vehicle::Vehicle`; [`config`]: `[px4]`
+//! - [`vehicle`]: [`Px4Vehicle`], the `mac_adapter_core::vehicle::Vehicle`; [`config`]: `[px4]`
 //! - [`file`](mod@file): the mac-px4 binary's configuration file (the adapter's sections plus `[px4]`)
 
 #![deny(rustdoc::broken_intra_doc_links)]

@@ -1,5 +1,5 @@
 //! [`Px4Vehicle`]: PX4 in offboard mode with direct actuator control, as a
-//! [`mac_adapter::vehicle::Vehicle`].
+//! [`mac_adapter_core::vehicle::Vehicle`].
 //!
 //! - state in from VehicleOdometry (stamped by `timestamp_sample`, reset by `reset_counter`);
 //! - PWM out as ActuatorMotors in the airframe's motor order (`px4.layout`; NaN = motors off);
@@ -19,9 +19,9 @@ use crate::msgs::{
     VEHICLE_CMD_RESULT_IN_PROGRESS,
 };
 use mac_adapter::flight_loop::clock::now_ns;
-use mac_adapter::motors::MotorConfig;
-use mac_adapter::sample_gate::{Gated, SampleGate};
-use mac_adapter::vehicle::{LinkStats, ReadMode, ReadOutcome, Vehicle, VehicleError};
+use mac_adapter_core::motors::MotorConfig;
+use mac_adapter_core::sample_gate::{Gated, SampleGate};
+use mac_adapter_core::vehicle::{LinkStats, ReadMode, ReadOutcome, Vehicle, VehicleError};
 use std::sync::atomic::Ordering;
 use std::time::Duration;
 

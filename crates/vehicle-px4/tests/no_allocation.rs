@@ -2,7 +2,7 @@
 //! never touches the heap: DDS allocates, but on its own thread (counting global allocator,
 //! per thread).
 
-use mac_adapter::vehicle::{ReadMode, ReadOutcome, Vehicle};
+use mac_adapter_core::vehicle::{ReadMode, ReadOutcome, Vehicle};
 use rustdds::{DomainParticipantBuilder, TopicKind};
 use std::net::{IpAddr, Ipv4Addr};
 use std::time::{Duration, Instant};

@@ -1,7 +1,7 @@
 //! The offboard proof of life on the wire (rustdds on loopback): its rate does not depend on how
 //! often the control loop writes, and it stops once the loop stops.
 
-use mac_adapter::vehicle::Vehicle;
+use mac_adapter_core::vehicle::Vehicle;
 use rustdds::no_key::DataReader;
 use rustdds::{CDRDeserializerAdapter, DomainParticipantBuilder, TopicKind};
 use std::net::{IpAddr, Ipv4Addr};

@@ -4,7 +4,7 @@
 
 #![deny(rustdoc::broken_intra_doc_links)]
 
-use mac_adapter::config::VehicleKind;
+use mac_adapter_core::config::VehicleKind;
 use mac_adapter_sim::config::SimPhysics;
 use mac_adapter_sim::sim_vehicle::SimVehicle;
 

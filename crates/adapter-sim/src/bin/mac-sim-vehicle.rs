@@ -4,7 +4,7 @@
 
 #![deny(rustdoc::broken_intra_doc_links)]
 
-use mac_adapter::config::read_file;
+use mac_adapter::config_file::read_file;
 use mac_adapter_sim::config::SimServerConfig;
 use mac_adapter_sim::sim_server::SimServer;
 use std::io::Write;

@@ -4,14 +4,12 @@
 //! lockstep, waits. Dropping the producer tells the writer to drain, flush and stop.
 
 mod read;
-mod record;
 
 pub use read::{read_csv, read_log, CsvLog};
-pub use record::{column_names, header, LogRecord};
 
-use crate::config::OnFull;
-use crate::safety::Event;
-use record::write_row;
+use mac_adapter_core::config::OnFull;
+use mac_adapter_core::log_record::{header, write_row, LogRecord};
+use mac_adapter_core::safety::Event;
 use std::fs::File;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};

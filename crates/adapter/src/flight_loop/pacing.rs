@@ -8,7 +8,7 @@
 
 use crate::flight_loop::clock::{now_ns, sleep_until};
 use crate::flight_loop::stats::{Histogram, LoopStats};
-use crate::vehicle::ReadMode;
+use mac_adapter_core::vehicle::ReadMode;
 
 /// Re-base the deadlines when a wake-up is later than this many periods.
 const RESYNC_AFTER_PERIODS: i64 = 10;

@@ -1,12 +1,13 @@
 //! What a run ends with: the report printed by the binary, why the loop stopped, and the errors
 //! that keep it from starting.
 
-use crate::config::FieldError;
 use crate::flight_log::LogReport;
 use crate::flight_loop::clock::RealtimeStatus;
 use crate::flight_loop::stats::StatsSummary;
-use crate::safety::Mode;
-use crate::vehicle::{LinkStats, VehicleError};
+use mac_adapter_core::config::FieldError;
+use mac_adapter_core::safety::Mode;
+use mac_adapter_core::tick::LinkDelayReport;
+use mac_adapter_core::vehicle::{LinkStats, VehicleError};
 use std::fmt;
 
 #[derive(Debug)]
@@ -47,20 +48,6 @@ pub enum StopReason {
     /// Arming was refused by the adapter itself (fresh state slower than the controller, a
     /// link slower than the design stands, or a delay it cannot measure).
     ArmRefused(String),
-}
-
-/// The link's round trip as the run saw it (`crate::link_delay`).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct LinkDelayReport {
-    /// The round trip measured before arming (the configured percentile), s.
-    pub round_trip_s: Option<f64>,
-    /// Samples of command delay the flying controller was designed for.
-    pub design_samples: usize,
-    pub probes: u64,
-    pub replies: u64,
-    /// Replies in flight later than the design stands.
-    pub late_replies: u64,
-    pub longest_in_flight_s: f64,
 }
 
 #[derive(Debug, Clone)]

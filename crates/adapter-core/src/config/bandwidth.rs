@@ -4,23 +4,30 @@
 //! (8N1), must fit within `vehicle.serial.max_load` of the baud rate. It refuses, with the
 //! numbers, rather than warns: a line that cannot carry the stream delivers stale state.
 
-use crate::config::{AdapterConfig, FieldError, MeasurementSource};
-use mavlink::dialects::common::{
-    HEARTBEAT_DATA, HIL_ACTUATOR_CONTROLS_DATA, HIL_STATE_QUATERNION_DATA, ODOMETRY_DATA,
-};
-use mavlink::MessageData;
+use super::mavlink::SIGNATURE_LEN;
+use super::{AdapterConfig, FieldError, MeasurementSource};
 
 /// Bits on the line per byte: start, 8 data, stop.
 pub const BITS_PER_BYTE: f64 = 10.0;
 /// MAVLink 2 header (with STX) and CRC around the payload; a signature, when signing is on,
-/// adds [`crate::protocol::signing::SIGNATURE_LEN`].
-const FRAME_OVERHEAD: usize = 12;
+/// adds [`SIGNATURE_LEN`].
+pub const FRAME_OVERHEAD: usize = 12;
 /// The vehicle's heartbeat rate assumed for the inbound direction, Hz.
 const VEHICLE_HEARTBEAT_HZ: f64 = 1.0;
 
-/// The largest MAVLink 2 frame of a message (payload not truncated), bytes.
-pub fn frame_bytes<M: MessageData>() -> usize {
-    M::ENCODED_LEN + FRAME_OVERHEAD
+/// The largest MAVLink 2 payloads of the periodic messages (common dialect, extensions
+/// included), bytes. vehicle-mavlink checks them against the `mavlink` crate's message
+/// definitions.
+pub mod payload {
+    pub const HEARTBEAT: usize = 9;
+    pub const ODOMETRY: usize = 233;
+    pub const HIL_STATE_QUATERNION: usize = 64;
+    pub const HIL_ACTUATOR_CONTROLS: usize = 81;
+}
+
+/// The largest MAVLink 2 frame of a payload of `payload` bytes (not truncated), bytes.
+pub const fn frame_bytes(payload: usize) -> usize {
+    payload + FRAME_OVERHEAD
 }
 
 /// One periodic stream on the line.
@@ -41,17 +48,17 @@ impl Stream {
 /// each direction is the one at the loop rate.
 pub fn streams(cfg: &AdapterConfig) -> ([Stream; 2], [Stream; 2]) {
     let rate = 1.0 / cfg.sample_period();
-    let heartbeat = frame_bytes::<HEARTBEAT_DATA>();
+    let heartbeat = frame_bytes(payload::HEARTBEAT);
     let state = match cfg.vehicle.mavlink.source {
         MeasurementSource::Odometry => Stream {
             name: "ODOMETRY",
             rate_hz: rate,
-            frame_bytes: frame_bytes::<ODOMETRY_DATA>(),
+            frame_bytes: frame_bytes(payload::ODOMETRY),
         },
         MeasurementSource::HilStateQuaternion => Stream {
             name: "HIL_STATE_QUATERNION",
             rate_hz: rate,
-            frame_bytes: frame_bytes::<HIL_STATE_QUATERNION_DATA>(),
+            frame_bytes: frame_bytes(payload::HIL_STATE_QUATERNION),
         },
     };
     let inbound = [
@@ -66,7 +73,7 @@ pub fn streams(cfg: &AdapterConfig) -> ([Stream; 2], [Stream; 2]) {
         Stream {
             name: "HIL_ACTUATOR_CONTROLS",
             rate_hz: rate,
-            frame_bytes: frame_bytes::<HIL_ACTUATOR_CONTROLS_DATA>(),
+            frame_bytes: frame_bytes(payload::HIL_ACTUATOR_CONTROLS),
         },
         Stream {
             name: "HEARTBEAT",
@@ -76,7 +83,7 @@ pub fn streams(cfg: &AdapterConfig) -> ([Stream; 2], [Stream; 2]) {
     ];
     // Signed, every frame is longer (counted both ways: the vehicle should sign too).
     let signature = if cfg.vehicle.mavlink.signing.is_some() {
-        crate::protocol::signing::SIGNATURE_LEN
+        SIGNATURE_LEN
     } else {
         0
     };
@@ -132,21 +139,10 @@ mod tests {
     use super::*;
 
     #[test]
-    fn frame_sizes_are_the_mavlink_2_maxima() {
-        // Payload lengths summed from the field types of common.xml / minimal.xml: ODOMETRY
-        // 230 + 3 extension bytes (reset_counter, estimator_type, quality), HIL_STATE_QUATERNION
-        // 64, HIL_ACTUATOR_CONTROLS 81, HEARTBEAT 9; plus 10 header and 2 CRC bytes.
-        assert_eq!(frame_bytes::<ODOMETRY_DATA>(), 245);
-        assert_eq!(frame_bytes::<HIL_STATE_QUATERNION_DATA>(), 76);
-        assert_eq!(frame_bytes::<HIL_ACTUATOR_CONTROLS_DATA>(), 93);
-        assert_eq!(frame_bytes::<HEARTBEAT_DATA>(), 21);
-    }
-
-    #[test]
     fn signed_frames_count_their_13_signature_bytes() {
         let mut cfg = AdapterConfig::default();
         let plain = streams(&cfg);
-        cfg.vehicle.mavlink.signing = Some(crate::protocol::signing::SigningConfig {
+        cfg.vehicle.mavlink.signing = Some(super::super::SigningConfig {
             key_file: "k".into(),
             link_id: 0,
             accept_unsigned_telemetry: false,

@@ -1,8 +1,7 @@
-//! Reading TOML: errors name the dotted path of the offending key and its line:column.
+//! Parsing TOML text: errors name the dotted path of the offending key and its line:column.
 
 use super::error::FieldError;
 use serde::de::DeserializeOwned;
-use std::path::Path;
 
 /// 1-based line and column of byte `offset` in `text`.
 fn line_column(text: &str, offset: usize) -> (usize, usize) {
@@ -28,17 +27,6 @@ pub fn parse_toml<T: DeserializeOwned>(text: &str) -> Result<T, FieldError> {
             message,
         }
     })
-}
-
-pub(super) fn read_text(path: &Path) -> Result<String, FieldError> {
-    std::fs::read_to_string(path).map_err(|e| FieldError {
-        field: "(file)".into(),
-        message: format!("{}: {e}", path.display()),
-    })
-}
-
-pub fn read_file<T: DeserializeOwned>(path: &Path) -> Result<T, FieldError> {
-    parse_toml(&read_text(path)?)
 }
 
 /// Whether the dotted `key` is set in the TOML `text` (which parsed already).

@@ -1,10 +1,13 @@
-//! The adapter's TOML file (mac-sim-vehicle's is in the mac-adapter-sim crate). The controller
+//! The adapter's TOML file, parsed from text (reading it from disk is mac-adapter's;
+//! mac-sim-vehicle's file is in the mac-adapter-sim crate). The controller
 //! section is the core's `ControllerConfig` as-is; every other section is the adapter's. Unknown keys are errors, and
 //! every error names its dotted field path (core errors are passed through under `controller.`).
 
+pub mod bandwidth;
 mod delay;
 mod error;
 mod log;
+mod mavlink;
 mod safety;
 mod timing;
 mod toml_file;
@@ -13,9 +16,12 @@ mod vehicle;
 pub use delay::{DelayConfig, HoldReference};
 pub use error::{err, non_negative, positive, prefixed, FieldError};
 pub use log::{LogConfig, OnFull, MAX_QUEUE_CAPACITY};
+pub use mavlink::{
+    AuthorityConfig, GeoOrigin, OperatorId, SigningConfig, GROUND_STATION, SIGNATURE_LEN,
+};
 pub use safety::{EnvelopeConfig, FailsafeAction, Recovery, SafetyConfig};
 pub use timing::{Clocking, LoopConfig, RealtimeConfig};
-pub use toml_file::{parse_toml, read_file};
+pub use toml_file::parse_toml;
 pub use vehicle::{
     MavlinkConfig, MeasurementSource, SerialConfig, VehicleConfig, VehicleKind,
     MAV_COMP_ID_ONBOARD_COMPUTER,
@@ -25,8 +31,8 @@ use mixing_adaptive::config::CommandDelay;
 use mixing_adaptive::{Controller, ControllerConfig};
 use serde::{Deserialize, Serialize};
 use std::fmt;
-use std::path::{Path, PathBuf};
-use toml_file::{has_key, read_text};
+use std::path::PathBuf;
+use toml_file::has_key;
 
 /// The adapter's whole file.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -74,10 +80,6 @@ impl AdapterConfig {
             }
         }
         Ok(valid)
-    }
-
-    pub fn from_file(path: &Path) -> Result<ValidConfig, FieldError> {
-        Self::from_toml(&read_text(path)?)
     }
 
     pub fn sample_period(&self) -> f64 {
@@ -129,7 +131,7 @@ impl AdapterConfig {
         self.log.validate()?;
         self.vehicle.validate()?;
         if self.vehicle.kind == VehicleKind::Serial {
-            crate::protocol::bandwidth::check(self)?;
+            bandwidth::check(self)?;
         }
         Ok(ValidConfig {
             config: self.clone(),

@@ -5,7 +5,8 @@
 
 use crate::protocol::signing::{Auth, Signing};
 use crate::transport::stream_framer::StreamFramer;
-use crate::transport::udp::{DecodeError, LinkCounters, Outgoing, Received};
+use crate::transport::udp::{DecodeError, Outgoing, Received};
+use mac_adapter_core::vehicle::LinkCounters;
 use mavlink::dialects::common::MavMessage;
 use serialport::TTYPort;
 use std::io;

@@ -1,10 +1,8 @@
 //! `[vehicle]`: which vehicle, its MAVLink link (UDP or serial) and its motors.
 
 use super::error::{err, positive, FieldError};
+use super::mavlink::{AuthorityConfig, GeoOrigin, SigningConfig};
 use crate::motors::MotorConfig;
-use crate::protocol::authority::AuthorityConfig;
-use crate::protocol::frames::GeoOrigin;
-use crate::protocol::signing::SigningConfig;
 use serde::{Deserialize, Serialize};
 use std::net::SocketAddr;
 
@@ -90,9 +88,9 @@ pub struct MavlinkConfig {
     pub max_time_jump_s: f64,
     /// This many consecutive, mutually consistent samples re-base the clock (reboot, jump).
     pub rebase_after_samples: u32,
-    /// Who may arm, re-arm, disarm or kill ([`crate::protocol::authority`]).
+    /// Who may arm, re-arm, disarm or kill (vehicle-mavlink's `protocol::authority`).
     pub authority: AuthorityConfig,
-    /// MAVLink 2 message signing ([`crate::protocol::signing`]); none = off.
+    /// MAVLink 2 message signing (vehicle-mavlink's `protocol::signing`); none = off.
     pub signing: Option<SigningConfig>,
 }
 

@@ -4,7 +4,9 @@
 //! with [`Signing`] on, so is a signed frame whose signature fails (the verdict on the frames
 //! let through is [`MavSocket::last_auth`]).
 
-use crate::protocol::signing::{Auth, SignatureError, Signing, SIGNATURE_LEN};
+use crate::protocol::signing::{Auth, SignatureError, Signing};
+use mac_adapter_core::config::SIGNATURE_LEN;
+use mac_adapter_core::vehicle::LinkCounters;
 use mavlink::dialects::common::MavMessage;
 use mavlink::{MAVLinkV2MessageRaw, MavHeader, MavlinkVersion, Message};
 use std::io;
@@ -17,24 +19,6 @@ const HEADER_LEN: usize = 10;
 const CRC_LEN: usize = 2;
 /// MAVLink 2's "signed" incompatibility flag.
 const IFLAG_SIGNED: u8 = 0x01;
-
-/// Counters of one link end.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct LinkCounters {
-    pub sent: u64,
-    pub received: u64,
-    /// Datagrams that were not a valid frame (bad CRC, truncated, unknown id, signed).
-    pub corrupt: u64,
-    /// Valid datagrams from an address other than the peer.
-    pub foreign: u64,
-    pub send_errors: u64,
-    /// Signed frames refused: wrong key, replayed or stale timestamp.
-    pub bad_signatures: u64,
-    /// Receives interrupted by a signal (EINTR), retried.
-    pub interrupted: u64,
-    /// Stream links (serial): bytes skipped between frames.
-    pub skipped_bytes: u64,
-}
 
 /// One receive attempt.
 // Boxing the message would allocate per datagram; the value lives on the stack for one call.

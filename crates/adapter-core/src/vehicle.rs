@@ -1,13 +1,12 @@
 //! The vehicle interface, shaped like a ros2_control hardware interface:
 //! configure → activate → periodic read(t, dt) / write(t, dt) → deactivate.
 //!
-//! Implementations ([`crate::protocol::mavlink_vehicle`], mac-adapter-sim's `sim_vehicle`) only move
+//! Implementations (vehicle-mavlink's `MavlinkVehicle`, vehicle-px4's, mac-adapter-sim's `sim_vehicle`) only move
 //! data; the lifecycle and the "no thrust unless active and armed" rule live once, in
 //! [`VehicleSession`].
 
 use crate::config::FieldError;
 use crate::sample_clock::ClockCounters;
-use crate::transport::udp::LinkCounters;
 use mixing_adaptive::Measurements;
 use std::fmt;
 
@@ -48,6 +47,24 @@ pub enum OperatorCommand {
     Kill,
     /// Allow arming again after a disarm (by the vehicle, the GCS, or a refused arm).
     Rearm,
+}
+
+/// Counters of one link end (a transport's: datagrams or frames).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct LinkCounters {
+    pub sent: u64,
+    pub received: u64,
+    /// Datagrams that were not a valid frame (bad CRC, truncated, unknown id, signed).
+    pub corrupt: u64,
+    /// Valid datagrams from an address other than the peer.
+    pub foreign: u64,
+    pub send_errors: u64,
+    /// Signed frames refused: wrong key, replayed or stale timestamp.
+    pub bad_signatures: u64,
+    /// Receives interrupted by a signal (EINTR), retried.
+    pub interrupted: u64,
+    /// Stream links (serial): bytes skipped between frames.
+    pub skipped_bytes: u64,
 }
 
 /// Link health as seen by the adapter, for every backend: what was dropped, and why.

@@ -1,5 +1,6 @@
 //! One period's log record, and the one table of its CSV columns: the header, each row and
-//! the column names a reader looks up all come from [`COLUMNS`].
+//! the column names a reader looks up all come from `COLUMNS`. Rows are formatted into any
+//! [`std::io::Write`]; the file and its writer thread are mac-adapter's.
 
 use crate::safety::{Event, Mode};
 use mixing_adaptive::{ControllerOutput, Measurements, References};

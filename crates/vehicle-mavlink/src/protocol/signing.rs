@@ -18,10 +18,9 @@
 //! new again, and a frame recorded in that run must then be within a minute of our timestamp,
 //! which the reservation has moved ahead.
 
-use crate::config::FieldError;
+use mac_adapter_core::config::{FieldError, SigningConfig};
 use mavlink::dialects::common::MavMessage;
 use mavlink::{MAVLinkV2MessageRaw, MavHeader};
-use serde::{Deserialize, Serialize};
 use std::io::Write;
 use std::os::unix::fs::{MetadataExt, OpenOptionsExt};
 use std::path::{Path, PathBuf};
@@ -29,8 +28,6 @@ use std::time::{SystemTime, UNIX_EPOCH};
 
 /// SETUP_SIGNING's secret key.
 pub const KEY_LEN: usize = 32;
-/// Link id, timestamp (6 bytes) and signature (6 bytes) after the CRC.
-pub const SIGNATURE_LEN: usize = 13;
 /// A stream not seen before may be this far behind our timestamp: one minute (the spec's).
 const NEW_STREAM_WINDOW: u64 = 6_000_000;
 /// The timestamp written at start is this far ahead of the one in use: ten minutes of wall
@@ -41,41 +38,6 @@ pub const RESERVE: u64 = 60_000_000;
 const MAX_STREAMS: usize = 32;
 /// 2015-01-01T00:00:00Z in Unix seconds.
 const EPOCH_2015_S: u64 = 1_420_070_400;
-
-/// `[vehicle.mavlink.signing]`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SigningConfig {
-    /// The 32-byte secret key (raw, or 64 hex digits); readable by its owner only.
-    pub key_file: PathBuf,
-    /// Link id of our signatures (the link's number on this system).
-    #[serde(default)]
-    pub link_id: u8,
-    /// Still take unsigned telemetry (state, heartbeats, acks) from the vehicle. Commands are
-    /// never taken unsigned.
-    #[serde(default)]
-    pub accept_unsigned_telemetry: bool,
-    /// Where the timestamps are kept; default: the key file's path + ".timestamp".
-    #[serde(default)]
-    pub timestamp_file: Option<PathBuf>,
-}
-
-impl SigningConfig {
-    pub fn timestamp_path(&self) -> PathBuf {
-        self.timestamp_file.clone().unwrap_or_else(|| {
-            let mut p = self.key_file.clone().into_os_string();
-            p.push(".timestamp");
-            PathBuf::from(p)
-        })
-    }
-
-    pub fn validate(&self, prefix: &str) -> Result<(), FieldError> {
-        if self.key_file.as_os_str().is_empty() {
-            return crate::config::err(&format!("{prefix}.key_file"), "must name the key file");
-        }
-        Ok(())
-    }
-}
 
 /// Whether a frame that was let through was signed (with our key, in time) or not signed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -8,7 +8,8 @@ pub mod udp;
 
 use crate::protocol::signing::{Auth, Signing};
 use crate::transport::serial::SerialLink;
-use crate::transport::udp::{LinkCounters, MavSocket, Received};
+use crate::transport::udp::{MavSocket, Received};
+use mac_adapter_core::vehicle::LinkCounters;
 use mavlink::dialects::common::MavMessage;
 use std::io;
 use std::time::Duration;

@@ -8,60 +8,8 @@
 //! operator sees why nothing happened, and the answer tells a stranger nothing that our
 //! heartbeat does not.
 
-use crate::config::{err, FieldError};
 use crate::protocol::signing::Auth;
-use serde::{Deserialize, Serialize};
-
-/// A sender's (system, component) ids.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct OperatorId {
-    pub system: u8,
-    pub component: u8,
-}
-
-/// MAVLink's ground station: system 255, MAV_COMP_ID_MISSIONPLANNER (190).
-pub const GROUND_STATION: OperatorId = OperatorId {
-    system: 255,
-    component: 190,
-};
-
-/// `[vehicle.mavlink.authority]`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct AuthorityConfig {
-    /// Who may arm, re-arm, disarm or kill (besides the autopilot, if `autopilot`).
-    pub operators: Vec<OperatorId>,
-    /// The vehicle's own autopilot (`target_system`/`target_component`) is an operator.
-    pub autopilot: bool,
-}
-
-impl Default for AuthorityConfig {
-    fn default() -> Self {
-        AuthorityConfig {
-            operators: vec![GROUND_STATION],
-            autopilot: true,
-        }
-    }
-}
-
-impl AuthorityConfig {
-    pub fn validate(&self, prefix: &str) -> Result<(), FieldError> {
-        for (i, o) in self.operators.iter().enumerate() {
-            // 0 is MAVLink's broadcast id: no sender has it.
-            if o.system == 0 || o.component == 0 {
-                return err(
-                    &format!("{prefix}.operators[{i}]"),
-                    format!(
-                        "{}/{}: system and component ids of a sender are 1..=255 (0 is broadcast)",
-                        o.system, o.component
-                    ),
-                );
-            }
-        }
-        Ok(())
-    }
-}
+use mac_adapter_core::config::{AuthorityConfig, OperatorId};
 
 /// Why a command was not obeyed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

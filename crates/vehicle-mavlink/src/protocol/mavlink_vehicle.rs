@@ -3,23 +3,38 @@
 //! COMMAND_LONG MAV_CMD_COMPONENT_ARM_DISARM answered by COMMAND_ACK. Frame conversion is
 //! entirely in [`crate::protocol::frames`].
 
-use crate::config::{MavlinkConfig, MeasurementSource, SerialConfig};
-use crate::flight_loop::clock::now_ns;
-use crate::motors::MotorConfig;
 use crate::protocol::authority::{Authority, Refusal};
 use crate::protocol::frames;
 use crate::protocol::signing::{Auth, Signing};
-use crate::sample_gate::{Gated, SampleGate};
 use crate::transport::serial::SerialLink;
 use crate::transport::udp::{MavSocket, Received};
 use crate::transport::Transport;
-use crate::vehicle::{LinkStats, OperatorCommand, ReadMode, ReadOutcome, Vehicle, VehicleError};
+use mac_adapter_core::config::{MavlinkConfig, MeasurementSource, SerialConfig};
+use mac_adapter_core::motors::MotorConfig;
+use mac_adapter_core::sample_gate::{Gated, SampleGate};
+use mac_adapter_core::vehicle::{
+    LinkStats, OperatorCommand, ReadMode, ReadOutcome, Vehicle, VehicleError,
+};
 use mavlink::dialects::common::{
     MavAutopilot, MavCmd, MavMessage, MavModeFlag, MavResult, MavState, MavType, COMMAND_ACK_DATA,
     COMMAND_LONG_DATA, HEARTBEAT_DATA, TIMESYNC_DATA,
 };
 use mavlink::MavHeader;
 use std::time::Duration;
+
+/// Nanoseconds on CLOCK_MONOTONIC (the clock mac-adapter's loop runs on): the heartbeat
+/// period, the drain and wait bounds, and our TIMESYNC stamps in real time.
+// time_t / c_long are i64 here but not on every target.
+#[allow(clippy::unnecessary_cast)]
+fn now_ns() -> i64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid out-pointer; CLOCK_MONOTONIC always exists on Linux.
+    unsafe { libc::clock_gettime(libc::CLOCK_MONOTONIC, &mut ts) };
+    ts.tv_sec as i64 * 1_000_000_000 + ts.tv_nsec as i64
+}
 
 /// Blocking receives wake at least this often so a stop request is seen.
 const WAIT_SLICE: Duration = Duration::from_millis(5);

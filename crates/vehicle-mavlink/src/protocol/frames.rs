@@ -11,12 +11,12 @@
 //!   body FRD rates (p, q, r) = (p, −q, −r) of the core body (FLU) rates.
 //! So the core's x axis is north, y is west, z is up. Motors: `controls[i] = u(i+1)` for i < 4.
 
+use mac_adapter_core::config::GeoOrigin;
 use mavlink::dialects::common::{
     HilActuatorControlsFlags, MavFrame, MavModeFlag, HIL_ACTUATOR_CONTROLS_DATA,
     HIL_STATE_QUATERNION_DATA, ODOMETRY_DATA,
 };
 use mixing_adaptive::Measurements;
-use serde::{Deserialize, Serialize};
 
 /// Quaternion (w, x, y, z).
 pub type Quat = [f64; 4];
@@ -194,25 +194,6 @@ pub fn from_odometry(o: &ODOMETRY_DATA) -> Result<Measurements, FrameError> {
     ))
 }
 
-/// Local tangent-plane origin for HIL_STATE_QUATERNION (flat earth: fine over a lab's metres).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct GeoOrigin {
-    pub lat_deg: f64,
-    pub lon_deg: f64,
-    pub alt_m: f64,
-}
-
-impl Default for GeoOrigin {
-    fn default() -> Self {
-        GeoOrigin {
-            lat_deg: 47.397742,
-            lon_deg: 8.545594,
-            alt_m: 488.0,
-        }
-    }
-}
-
 const EARTH_RADIUS: f64 = 6_378_137.0;
 
 /// HIL_STATE_QUATERNION → core measurement. Its integer fields quantise position to ~1 cm and
@@ -260,7 +241,7 @@ pub fn to_hil_state_quaternion(
 }
 
 /// Motor outputs 1..4 → HIL_ACTUATOR_CONTROLS controls[0..4] (rest zero); the outputs are
-/// u1..u4 unless [`crate::motors`] maps them.
+/// u1..u4 unless [`mac_adapter_core::motors`] maps them.
 pub fn to_actuator_controls(
     pwm: &[f64; 4],
     time_usec: u64,
