@@ -1,9 +1,11 @@
-//! One period's log record, and the one table of its CSV columns: the header, each row and
-//! the column names a reader looks up all come from `COLUMNS`. Rows are formatted into any
+//! One period's log record, and the one table of its CSV columns: the header, each row, the
+//! check of a header read back ([`check_header`]) and the column a reader looks up
+//! ([`Layout::index`]) all come from `COLUMNS`. Rows are formatted into any
 //! [`std::io::Write`]; the file and its writer thread are mac-adapter's.
 
 use crate::safety::{Event, Mode};
 use mixing_adaptive::{ControllerOutput, Measurements, References};
+use std::fmt;
 use std::io::{self, Write};
 
 /// One period, everything the loop knew.
@@ -182,6 +184,84 @@ pub fn header(candidates: usize) -> String {
     column_names(candidates).collect::<Vec<_>>().join(",")
 }
 
+/// The layout of a log whose header matches the column table: the number of candidates it
+/// was written for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Layout {
+    pub candidates: usize,
+}
+
+impl Layout {
+    /// The column names, in order.
+    pub fn names(&self) -> impl Iterator<Item = String> {
+        column_names(self.candidates)
+    }
+
+    /// The index of column `name`, `None` if the table has no such column.
+    pub fn index(&self, name: &str) -> Option<usize> {
+        self.names().position(|c| c == name)
+    }
+}
+
+/// Where a header read back differs from the column table: the first column that does.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct HeaderMismatch {
+    /// 1-based column number.
+    pub column: usize,
+    /// The header's name there (`None`: the header ends before it).
+    pub found: Option<String>,
+    /// The table's name there (`None`: the table ends before it).
+    pub expected: Option<String>,
+}
+
+impl fmt::Display for HeaderMismatch {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let show = |n: &Option<String>| {
+            n.as_ref()
+                .map_or("nothing".to_string(), |n| format!("{n:?}"))
+        };
+        write!(
+            f,
+            "header column {}: the file has {}, the flight log's column table has {}",
+            self.column,
+            show(&self.found),
+            show(&self.expected)
+        )
+    }
+}
+
+impl std::error::Error for HeaderMismatch {}
+
+/// Checks a header read back against the column table, for the number of candidates its
+/// width implies (two columns per candidate beyond the fixed ones); names the first column
+/// that differs.
+pub fn check_header<S: AsRef<str>>(header: &[S]) -> Result<Layout, HeaderMismatch> {
+    let fixed = column_names(0).count();
+    let candidates = header.len().saturating_sub(fixed) / 2;
+    let layout = Layout { candidates };
+    let mut expected = layout.names();
+    for (i, found) in header.iter().enumerate() {
+        match expected.next() {
+            Some(e) if e == found.as_ref() => {}
+            e => {
+                return Err(HeaderMismatch {
+                    column: i + 1,
+                    found: Some(found.as_ref().to_string()),
+                    expected: e,
+                })
+            }
+        }
+    }
+    match expected.next() {
+        None => Ok(layout),
+        e => Err(HeaderMismatch {
+            column: header.len() + 1,
+            found: None,
+            expected: e,
+        }),
+    }
+}
+
 /// Writes `r` as one CSV line.
 pub fn write_row(w: &mut impl Write, r: &LogRecord, candidates: usize) -> io::Result<()> {
     let mut first = true;
@@ -218,6 +298,40 @@ mod tests {
     #[test]
     fn the_header_keeps_every_column_name() {
         assert_eq!(header(2), HEADER_2);
+    }
+
+    #[test]
+    fn a_header_is_checked_against_the_table() {
+        for n in [1, 2, 7] {
+            let h: Vec<String> = column_names(n).collect();
+            let layout = check_header(&h).unwrap();
+            assert_eq!(layout.candidates, n);
+            assert_eq!(layout.index("k"), Some(0));
+            assert_eq!(
+                layout.index("round_trip_ms"),
+                Some(h.len() - 1),
+                "{n} candidates"
+            );
+            assert_eq!(layout.index("nope"), None);
+        }
+        let mut h: Vec<String> = column_names(2).collect();
+        h[9] = "m_X".into();
+        let e = check_header(&h).unwrap_err();
+        assert_eq!(
+            (e.column, e.found.as_deref(), e.expected.as_deref()),
+            (10, Some("m_X"), Some("m_x"))
+        );
+        assert!(e.to_string().contains("\"m_X\""), "{e}");
+        // One column short: its width implies one candidate, and the second is extra.
+        let short: Vec<String> = column_names(2).take(column_names(2).count() - 1).collect();
+        let e = check_header(&short).unwrap_err();
+        assert_eq!(
+            (e.found.as_deref(), e.expected.as_deref()),
+            (Some("beta_pitch_2"), Some("beta_roll_1")),
+            "{e}"
+        );
+        let e = check_header(&["a", "b", "c"]).unwrap_err();
+        assert_eq!((e.column, e.expected.as_deref()), (1, Some("k")));
     }
 
     #[test]

@@ -1,6 +1,8 @@
 //! The flight binary links no simulator: mac-adapter's normal dependency tree holds
 //! neither the simulated vehicle's crate nor, through its FMU plant, the FMI importer, zip,
 //! tempfile or the packager. The simulator reaches the adapter's tests only as a dev-dependency.
+//! And mac-adapter-core does no I/O: its normal tree holds no MAVLink, serial port, signal,
+//! queue or libc crate.
 
 use std::process::Command;
 
@@ -55,6 +57,46 @@ fn the_flight_binary_links_no_simulator_and_no_fmi_importer() {
         assert!(
             !deps.iter().any(|d| d == absent),
             "{absent} is linked: {deps:?}"
+        );
+    }
+}
+
+/// I/O crates the adapter uses: the core's tree holds none of them.
+const IO_CRATES: [&str; 9] = [
+    "mac-adapter",
+    "vehicle-mavlink",
+    "mavlink",
+    "mavlink-core",
+    "serialport",
+    "signal-hook",
+    "rtrb",
+    "rustdds",
+    "mac-adapter-sim",
+];
+
+#[test]
+fn the_adapter_core_links_no_io_crate() {
+    let deps = normal_dependencies("mac-adapter-core");
+    for present in ["mac-adapter-core", "mixing-adaptive"] {
+        assert!(
+            deps.iter().any(|d| d == present),
+            "{present} missing: {deps:?}"
+        );
+    }
+    for absent in IO_CRATES {
+        assert!(
+            !deps.iter().any(|d| d == absent),
+            "{absent} is linked by mac-adapter-core: {deps:?}"
+        );
+    }
+    // libc is in the control core's tree (rand's getrandom); the adapter core adds no libc,
+    // nor any other crate of the list, of its own.
+    let control = normal_dependencies("mixing-adaptive");
+    let own: Vec<&String> = deps.iter().filter(|d| !control.contains(d)).collect();
+    for absent in IO_CRATES.iter().chain(&["libc"]) {
+        assert!(
+            !own.iter().any(|d| d == absent),
+            "{absent} is linked by mac-adapter-core itself: {own:?}"
         );
     }
 }

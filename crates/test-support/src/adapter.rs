@@ -1,8 +1,9 @@
 //! Shared set-up for the integration tests: loopback only, ephemeral ports, bounded runs.
 
-use mac_adapter::flight_log::read_csv;
+use mac_adapter::flight_log::read_log;
 use mac_adapter::RunReport;
 use mac_adapter_core::config::{AdapterConfig, Clocking, VehicleKind};
+use mac_adapter_core::log_record::Layout;
 use mac_adapter_core::vehicle::{
     LinkStats, OperatorCommand, ReadMode, ReadOutcome, Vehicle, VehicleError,
 };
@@ -123,14 +124,17 @@ pub const SHUTDOWN: f64 = 5.0;
 /// A flight log read back: the loop's rows, and the shutdown rows after them apart.
 pub struct Log {
     pub header: Vec<String>,
+    /// The column table the header was checked against.
+    pub layout: Layout,
     pub rows: Vec<Vec<f64>>,
     pub shutdown: Vec<Vec<f64>>,
 }
 
 impl Log {
     pub fn read(path: &Path) -> Log {
-        let (header, mut rows) = read_csv(path).unwrap();
-        let mode = header.iter().position(|h| h == "mode").unwrap();
+        let log = read_log(path).unwrap();
+        let (header, layout, mut rows) = (log.header, log.layout, log.rows);
+        let mode = layout.index("mode").unwrap();
         let first = rows
             .iter()
             .position(|r| r[mode] == SHUTDOWN)
@@ -138,6 +142,7 @@ impl Log {
         let shutdown = rows.split_off(first);
         Log {
             header,
+            layout,
             rows,
             shutdown,
         }
@@ -150,9 +155,8 @@ impl Log {
     }
 
     pub fn col(&self, name: &str) -> usize {
-        self.header
-            .iter()
-            .position(|h| h == name)
+        self.layout
+            .index(name)
             .unwrap_or_else(|| panic!("no column {name}"))
     }
 
