@@ -1,22 +1,16 @@
 //! The flight binary links no simulator: mac-adapter's normal dependency tree holds
 //! neither the simulated vehicle's crate nor, through its FMU plant, the FMI importer, zip,
 //! tempfile or the packager. The simulator reaches the adapter's tests only as a dev-dependency.
+//! And mac-adapter-core does no I/O: its normal tree holds no MAVLink, serial port, signal,
+//! queue or libc crate.
 
 use std::process::Command;
 
-/// Package names in `cargo tree -p mac-adapter -e normal`.
-fn normal_dependencies() -> Vec<String> {
+/// Package names in `cargo tree -p PACKAGE -e normal`.
+fn normal_dependencies(package: &str) -> Vec<String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let out = Command::new(cargo)
-        .args([
-            "tree",
-            "-p",
-            "mac-adapter",
-            "-e",
-            "normal",
-            "--prefix",
-            "none",
-        ])
+        .args(["tree", "-p", package, "-e", "normal", "--prefix", "none"])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .expect("cannot run cargo tree");
@@ -33,9 +27,16 @@ fn normal_dependencies() -> Vec<String> {
 
 #[test]
 fn the_flight_binary_links_no_simulator_and_no_fmi_importer() {
-    let deps = normal_dependencies();
-    // The tree is the real one: the adapter, the core and the MAVLink crate are in it.
-    for present in ["mac-adapter", "mixing-adaptive", "mavlink"] {
+    let deps = normal_dependencies("mac-adapter");
+    // The tree is the real one: the adapter, the core, the adapter's core, the MAVLink
+    // backend and the MAVLink crate are in it.
+    for present in [
+        "mac-adapter",
+        "mixing-adaptive",
+        "mac-adapter-core",
+        "vehicle-mavlink",
+        "mavlink",
+    ] {
         assert!(
             deps.iter().any(|d| d == present),
             "{present} missing: {deps:?}"
@@ -56,6 +57,46 @@ fn the_flight_binary_links_no_simulator_and_no_fmi_importer() {
         assert!(
             !deps.iter().any(|d| d == absent),
             "{absent} is linked: {deps:?}"
+        );
+    }
+}
+
+/// I/O crates the adapter uses: the core's tree holds none of them.
+const IO_CRATES: [&str; 9] = [
+    "mac-adapter",
+    "vehicle-mavlink",
+    "mavlink",
+    "mavlink-core",
+    "serialport",
+    "signal-hook",
+    "rtrb",
+    "rustdds",
+    "mac-adapter-sim",
+];
+
+#[test]
+fn the_adapter_core_links_no_io_crate() {
+    let deps = normal_dependencies("mac-adapter-core");
+    for present in ["mac-adapter-core", "mixing-adaptive"] {
+        assert!(
+            deps.iter().any(|d| d == present),
+            "{present} missing: {deps:?}"
+        );
+    }
+    for absent in IO_CRATES {
+        assert!(
+            !deps.iter().any(|d| d == absent),
+            "{absent} is linked by mac-adapter-core: {deps:?}"
+        );
+    }
+    // libc is in the control core's tree (rand's getrandom); the adapter core adds no libc,
+    // nor any other crate of the list, of its own.
+    let control = normal_dependencies("mixing-adaptive");
+    let own: Vec<&String> = deps.iter().filter(|d| !control.contains(d)).collect();
+    for absent in IO_CRATES.iter().chain(&["libc"]) {
+        assert!(
+            !own.iter().any(|d| d == absent),
+            "{absent} is linked by mac-adapter-core itself: {own:?}"
         );
     }
 }

@@ -1,12 +1,12 @@
 //! Shared set-up for the integration tests: loopback only, ephemeral ports, bounded runs.
 
-use mac_adapter::config::{AdapterConfig, Clocking, VehicleKind};
-use mac_adapter::flight_log::read_csv;
-use mac_adapter::protocol::mavlink_vehicle::MavlinkVehicle;
-use mac_adapter::vehicle::{
+use mac_adapter::flight_log::read_log;
+use mac_adapter::RunReport;
+use mac_adapter_core::config::{AdapterConfig, Clocking, VehicleKind};
+use mac_adapter_core::log_record::Layout;
+use mac_adapter_core::vehicle::{
     LinkStats, OperatorCommand, ReadMode, ReadOutcome, Vehicle, VehicleError,
 };
-use mac_adapter::RunReport;
 use mac_adapter_sim::config::SimServerConfig;
 use mac_adapter_sim::sim_server::{SimServer, SimStatus, SimStop};
 use mixing_adaptive::closed_loop::Record;
@@ -16,6 +16,7 @@ pub use std::net::UdpSocket;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
+use vehicle_mavlink::protocol::mavlink_vehicle::MavlinkVehicle;
 
 /// Real-time tests share 2 cores: run them one at a time.
 pub fn serial() -> MutexGuard<'static, ()> {
@@ -123,14 +124,17 @@ pub const SHUTDOWN: f64 = 5.0;
 /// A flight log read back: the loop's rows, and the shutdown rows after them apart.
 pub struct Log {
     pub header: Vec<String>,
+    /// The column table the header was checked against.
+    pub layout: Layout,
     pub rows: Vec<Vec<f64>>,
     pub shutdown: Vec<Vec<f64>>,
 }
 
 impl Log {
     pub fn read(path: &Path) -> Log {
-        let (header, mut rows) = read_csv(path).unwrap();
-        let mode = header.iter().position(|h| h == "mode").unwrap();
+        let log = read_log(path).unwrap();
+        let (header, layout, mut rows) = (log.header, log.layout, log.rows);
+        let mode = layout.index("mode").unwrap();
         let first = rows
             .iter()
             .position(|r| r[mode] == SHUTDOWN)
@@ -138,6 +142,7 @@ impl Log {
         let shutdown = rows.split_off(first);
         Log {
             header,
+            layout,
             rows,
             shutdown,
         }
@@ -150,9 +155,8 @@ impl Log {
     }
 
     pub fn col(&self, name: &str) -> usize {
-        self.header
-            .iter()
-            .position(|h| h == name)
+        self.layout
+            .index(name)
             .unwrap_or_else(|| panic!("no column {name}"))
     }
 
