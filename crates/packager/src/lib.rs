@@ -1,6 +1,8 @@
-//! Packaging: the `.fmu` archive of every model in modelDescription/ (its layout and description, as FMI 2.0 lays them out) and
-//! the SSP of every system declared in packaging/systems/. Both are deterministic (sorted
-//! entries, fixed timestamps and permissions), so the same inputs give the same bytes.
+//! Packaging: the `.fmu` archives of every model in modelDescription/, one per FMI standard
+//! ([`Standard`]: FMI 2.0 and FMI 3.0, the same cdylib in both, each in its standard's platform
+//! folders), and the SSPs of every system declared in packaging/systems/ (one per standard).
+//! Both are deterministic (sorted entries, fixed timestamps and permissions), so the same inputs
+//! give the same bytes.
 
 #![deny(rustdoc::broken_intra_doc_links)]
 
@@ -18,27 +20,101 @@ pub fn plain_file_name(name: &str) -> bool {
     !name.is_empty() && name != "." && name != ".." && !name.contains(['/', '\\', '\0'])
 }
 
-/// A platform an FMU ships a binary for (FMI 2.0 section 2.1: `binaries/<platform>/`).
+/// The FMI standard an FMU follows. Every model ships one FMU per standard, from the same
+/// cdylib (it exports both C APIs): `<id>.fmu` (FMI 2.0, description in
+/// `modelDescription/<id>.xml`) and `<id>-fmi3.fmu` (FMI 3.0, description in
+/// `modelDescription/fmi3/<id>.xml`). A system's SSP follows the same naming.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Standard {
+    Fmi2,
+    Fmi3,
+}
+
+impl Standard {
+    pub const ALL: [Standard; 2] = [Standard::Fmi2, Standard::Fmi3];
+
+    /// The `fmiVersion` attribute of its model descriptions (and the name on the command line).
+    pub fn version(self) -> &'static str {
+        match self {
+            Standard::Fmi2 => "2.0",
+            Standard::Fmi3 => "3.0",
+        }
+    }
+
+    /// What its file names add to the model's or system's name.
+    pub fn suffix(self) -> &'static str {
+        match self {
+            Standard::Fmi2 => "",
+            Standard::Fmi3 => "-fmi3",
+        }
+    }
+
+    /// `<id>.fmu` or `<id>-fmi3.fmu`.
+    pub fn fmu_file_name(self, model_identifier: &str) -> String {
+        format!("{model_identifier}{}.fmu", self.suffix())
+    }
+
+    /// `<system>.ssp` or `<system>-fmi3.ssp`.
+    pub fn ssp_file_name(self, system: &str) -> String {
+        format!("{system}{}.ssp", self.suffix())
+    }
+
+    /// Where its model descriptions are, given the FMI 2.0 folder (`modelDescription/`).
+    pub fn descriptions_in(self, models: &Path) -> PathBuf {
+        match self {
+            Standard::Fmi2 => models.to_path_buf(),
+            Standard::Fmi3 => models.join("fmi3"),
+        }
+    }
+}
+
+/// A platform an FMU ships a binary for. FMI 2.0 (section 2.1) names `linux64` and `win64` and
+/// has no name for 64-bit ARM Linux; FMI 3.0 (section 2.5.1.1) names platform tuples
+/// `<arch>-<sys>`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Platform {
     Linux64,
     Win64,
+    Aarch64Linux,
 }
 
 impl Platform {
-    pub const ALL: [Platform; 2] = [Platform::Linux64, Platform::Win64];
+    pub const ALL: [Platform; 3] = [Platform::Linux64, Platform::Win64, Platform::Aarch64Linux];
 
-    /// The folder under `binaries/`.
-    pub fn folder(self) -> &'static str {
+    /// The name on `package-fmus --platforms`.
+    pub fn name(self) -> &'static str {
         match self {
             Platform::Linux64 => "linux64",
             Platform::Win64 => "win64",
+            Platform::Aarch64Linux => "aarch64-linux",
+        }
+    }
+
+    /// The folder under `binaries/` in an FMU of `standard`, or `None` where that standard has
+    /// no name for the platform (the FMU then ships no binary for it).
+    pub fn folder(self, standard: Standard) -> Option<&'static str> {
+        match (standard, self) {
+            (Standard::Fmi2, Platform::Linux64) => Some("linux64"),
+            (Standard::Fmi2, Platform::Win64) => Some("win64"),
+            (Standard::Fmi2, Platform::Aarch64Linux) => None,
+            (Standard::Fmi3, Platform::Linux64) => Some("x86_64-linux"),
+            (Standard::Fmi3, Platform::Win64) => Some("x86_64-windows"),
+            (Standard::Fmi3, Platform::Aarch64Linux) => Some("aarch64-linux"),
+        }
+    }
+
+    /// The Rust target the cdylib is built for.
+    pub fn rust_target(self) -> &'static str {
+        match self {
+            Platform::Linux64 => "x86_64-unknown-linux-gnu",
+            Platform::Win64 => "x86_64-pc-windows-gnu",
+            Platform::Aarch64Linux => "aarch64-unknown-linux-gnu",
         }
     }
 
     fn extension(self) -> &'static str {
         match self {
-            Platform::Linux64 => "so",
+            Platform::Linux64 | Platform::Aarch64Linux => "so",
             Platform::Win64 => "dll",
         }
     }
@@ -46,7 +122,7 @@ impl Platform {
     /// What cargo names a cdylib on this platform (`lib` prefix on Linux only).
     fn cargo_prefix(self) -> &'static str {
         match self {
-            Platform::Linux64 => "lib",
+            Platform::Linux64 | Platform::Aarch64Linux => "lib",
             Platform::Win64 => "",
         }
     }
@@ -54,8 +130,13 @@ impl Platform {
 
 /// One FMU to package.
 pub struct FmuSpec {
-    /// `modelDescription/<id>.xml`, the interface source of truth.
+    /// The standard of `model_description`: it names the .fmu and the binaries' folders.
+    pub standard: Standard,
+    /// `modelDescription/<id>.xml` (FMI 2.0) or `modelDescription/fmi3/<id>.xml` (FMI 3.0).
     pub model_description: PathBuf,
+    /// The FMI 2.0 description of the same model (`modelDescription/<id>.xml`; the same file
+    /// for an FMI 2.0 FMU): the documentation's table of variables is written from it.
+    pub variables: PathBuf,
     /// The cdylib cargo built for each platform (`lib<crate>.so`, `<crate>.dll`).
     pub libraries: Vec<(Platform, PathBuf)>,
 }
@@ -128,26 +209,108 @@ pub fn files_with_extension(dir: &Path, extension: &str) -> Result<Vec<PathBuf>,
     Ok(found)
 }
 
-/// Writes `<out>/<modelIdentifier>.fmu` and returns its path.
+/// What identifies a model description of either standard: its `fmiVersion`, the
+/// co-simulation model identifier, and the token an importer passes to instantiate (FMI 2.0's
+/// `guid`, FMI 3.0's `instantiationToken`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Identity {
+    pub fmi_version: String,
+    pub model_identifier: String,
+    pub token: String,
+}
+
+/// Reads the [`Identity`] of a model description (FMI 2.0 or 3.0), naming the file in any
+/// error.
+pub fn read_identity(xml_path: &Path) -> Result<Identity, String> {
+    use quick_xml::events::Event;
+    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", xml_path.display());
+    let text = std::fs::read_to_string(xml_path).map_err(|e| err(&e))?;
+    let mut reader = quick_xml::Reader::from_str(&text);
+    let mut id = Identity {
+        fmi_version: String::new(),
+        model_identifier: String::new(),
+        token: String::new(),
+    };
+    let mut root_seen = false;
+    loop {
+        match reader.read_event().map_err(|e| err(&e))? {
+            Event::Start(e) | Event::Empty(e) => {
+                let name = e.name();
+                for a in e.attributes() {
+                    let a = a.map_err(|e| err(&e))?;
+                    let value = a
+                        .decode_and_unescape_value(reader.decoder())
+                        .map_err(|e| err(&e))?
+                        .into_owned();
+                    match (name.as_ref(), a.key.as_ref()) {
+                        (b"fmiModelDescription", b"fmiVersion") => id.fmi_version = value,
+                        (b"fmiModelDescription", b"guid" | b"instantiationToken") => {
+                            id.token = value
+                        }
+                        (b"CoSimulation", b"modelIdentifier") => id.model_identifier = value,
+                        _ => {}
+                    }
+                }
+                root_seen |= name.as_ref() == b"fmiModelDescription";
+            }
+            Event::Eof => break,
+            _ => {}
+        }
+    }
+    if !root_seen {
+        return Err(err(&"no fmiModelDescription element"));
+    }
+    if id.model_identifier.is_empty() {
+        return Err(err(&"no CoSimulation element"));
+    }
+    Ok(id)
+}
+
+/// Writes `<out>/<modelIdentifier>.fmu` (FMI 2.0) or `<out>/<modelIdentifier>-fmi3.fmu`
+/// (FMI 3.0) and returns its path. The description must declare the spec's standard; an FMI 3.0
+/// description must have the model identifier and, as instantiation token, the guid of the
+/// FMI 2.0 description beside it (the binary checks the token of either API against the same
+/// value). A library for a platform the standard has no folder for is left out.
 pub fn package_fmu(spec: &FmuSpec, out: &Path) -> Result<PathBuf, String> {
-    let md = read_model_description(&spec.model_description)?;
-    let id = identifier_of(&md).ok_or_else(|| {
-        format!(
-            "{}: no CoSimulation element",
-            spec.model_description.display()
-        )
-    })?;
+    let md = read_model_description(&spec.variables)?;
+    let identity = read_identity(&spec.model_description)?;
+    let id = identity.model_identifier.as_str();
+    let shown = spec.model_description.display();
     // The identifier names the .fmu and its binaries: it must not reach outside `out`.
     if !plain_file_name(id) {
         return Err(format!(
-            "{}: model identifier '{id}' is not a plain file name",
-            spec.model_description.display()
+            "{shown}: model identifier '{id}' is not a plain file name"
         ));
+    }
+    if identity.fmi_version != spec.standard.version() {
+        return Err(format!(
+            "{shown}: fmiVersion is '{}', expected '{}'",
+            identity.fmi_version,
+            spec.standard.version()
+        ));
+    }
+    if spec.standard != Standard::Fmi2 {
+        let v2 = read_identity(&spec.variables)?;
+        if v2.model_identifier != identity.model_identifier || v2.token != identity.token {
+            return Err(format!(
+                "{shown}: model identifier '{id}' and token '{}' differ from the FMI 2.0 \
+                 description {} ('{}', '{}')",
+                identity.token,
+                spec.variables.display(),
+                v2.model_identifier,
+                v2.token
+            ));
+        }
     }
     let read = |p: &Path| std::fs::read(p).map_err(|e| format!("{}: {e}", p.display()));
     let xml = read(&spec.model_description)?;
-    let platforms: Vec<_> = spec.libraries.iter().map(|(p, _)| p.folder()).collect();
-    let index = documentation_index(&md, &platforms);
+    let shipped: Vec<_> = spec
+        .libraries
+        .iter()
+        .filter_map(|(p, lib)| p.folder(spec.standard).map(|f| (*p, f, lib)))
+        .collect();
+    let folders: Vec<_> = shipped.iter().map(|(_, f, _)| *f).collect();
+    let index = documentation_index(&md, spec.standard, &folders);
     let mut entries = vec![
         ("modelDescription.xml".to_string(), xml),
         ("documentation/index.html".to_string(), index.into_bytes()),
@@ -156,15 +319,11 @@ pub fn package_fmu(spec: &FmuSpec, out: &Path) -> Result<PathBuf, String> {
             LICENSE_TEXT.as_bytes().to_vec(),
         ),
     ];
-    for (platform, library) in &spec.libraries {
-        let name = format!(
-            "binaries/{}/{id}.{}",
-            platform.folder(),
-            platform.extension()
-        );
+    for (platform, folder, library) in shipped {
+        let name = format!("binaries/{folder}/{id}.{}", platform.extension());
         entries.push((name, read(library)?));
     }
-    let path = out.join(format!("{id}.fmu"));
+    let path = out.join(spec.standard.fmu_file_name(id));
     archive::write_zip(&path, entries)?;
     Ok(path)
 }
@@ -183,7 +342,13 @@ fn html(s: &str) -> String {
 
 /// `documentation/index.html`, written from the model description alone: its description and a
 /// table of the inputs, outputs and parameters. A new FMU therefore needs no text here.
-pub fn documentation_index(md: &ModelDescription, platforms: &[&str]) -> String {
+/// `standard` and `platforms` (the binaries' folders) are named on the page; the variables are
+/// the FMI 2.0 description's, an array's elements one row each.
+pub fn documentation_index(
+    md: &ModelDescription,
+    standard: Standard,
+    platforms: &[&str],
+) -> String {
     let id = html(identifier_of(md).unwrap_or(&md.model_name));
     let about = html(md.description.as_deref().unwrap_or(""));
     let mut rows = String::new();
@@ -218,9 +383,10 @@ pub fn documentation_index(md: &ModelDescription, platforms: &[&str]) -> String 
     }
     format!(
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{id}</title></head>\n\
-         <body><h1>{id}</h1><p>{about}</p><p>FMI 2.0 co-simulation, {}. See LICENSE.txt.</p>\n\
+         <body><h1>{id}</h1><p>{about}</p><p>FMI {} co-simulation, {}. See LICENSE.txt.</p>\n\
          <table><tr><th>name</th><th>causality</th><th>type</th><th>unit</th><th>start</th>\
          <th>description</th></tr>\n{rows}</table></body></html>\n",
+        standard.version(),
         platforms.join(", ")
     )
 }
@@ -286,7 +452,7 @@ mod tests {
     fn documentation_is_written_from_the_model_description() {
         for xml in model_descriptions_in(&models_dir()).unwrap() {
             let md = read_model_description(&xml).unwrap();
-            let page = documentation_index(&md, &["linux64", "win64"]);
+            let page = documentation_index(&md, Standard::Fmi2, &["linux64", "win64"]);
             assert!(page.contains("FMI 2.0 co-simulation, linux64, win64."));
             let about = md.description.clone().unwrap();
             assert!(page.contains(&html(&about)), "{}", xml.display());
@@ -299,5 +465,188 @@ mod tests {
                 assert_eq!(listed, public, "{}: {}", xml.display(), v.name);
             }
         }
+    }
+    #[test]
+    fn each_standard_names_its_files_and_platform_folders() {
+        assert_eq!(Standard::Fmi2.fmu_file_name("Wind"), "Wind.fmu");
+        assert_eq!(Standard::Fmi3.fmu_file_name("Wind"), "Wind-fmi3.fmu");
+        assert_eq!(Standard::Fmi2.ssp_file_name("S"), "S.ssp");
+        assert_eq!(Standard::Fmi3.ssp_file_name("S"), "S-fmi3.ssp");
+        assert_eq!(Standard::Fmi3.version(), "3.0");
+        let folders = |s: Standard| Platform::ALL.map(|p| p.folder(s));
+        assert_eq!(
+            folders(Standard::Fmi2),
+            [Some("linux64"), Some("win64"), None]
+        );
+        assert_eq!(
+            folders(Standard::Fmi3),
+            [
+                Some("x86_64-linux"),
+                Some("x86_64-windows"),
+                Some("aarch64-linux")
+            ]
+        );
+        assert_eq!(
+            library_file_name("QuadrotorPlant", Platform::Aarch64Linux),
+            "libquadrotor_plant.so"
+        );
+        assert_eq!(
+            Platform::Aarch64Linux.rust_target(),
+            "aarch64-unknown-linux-gnu"
+        );
+        assert_eq!(
+            Standard::Fmi3.descriptions_in(Path::new("m")),
+            Path::new("m/fmi3")
+        );
+    }
+
+    /// Every FMI 2.0 description has an FMI 3.0 twin with the same identifier and, as
+    /// instantiation token, the same guid (the binary checks either against one value).
+    #[test]
+    fn every_model_has_an_fmi3_twin_with_its_identifier_and_token() {
+        let v2s = model_descriptions_in(&models_dir()).unwrap();
+        let v3s = model_descriptions_in(&Standard::Fmi3.descriptions_in(&models_dir())).unwrap();
+        assert_eq!(v2s.len(), v3s.len());
+        for v2 in v2s {
+            let v3 = Standard::Fmi3
+                .descriptions_in(&models_dir())
+                .join(v2.file_name().unwrap());
+            let (a, b) = (read_identity(&v2).unwrap(), read_identity(&v3).unwrap());
+            assert_eq!(a.fmi_version, "2.0");
+            assert_eq!(b.fmi_version, "3.0");
+            assert_eq!(a.model_identifier, b.model_identifier);
+            assert_eq!(a.token, b.token);
+            assert!(a.token.starts_with('{'), "{a:?}");
+            assert_eq!(
+                a.model_identifier,
+                model_identifier(&v2).unwrap(),
+                "{}",
+                v2.display()
+            );
+        }
+    }
+
+    fn fake_libraries(dir: &Path, id: &str) -> Vec<(Platform, PathBuf)> {
+        Platform::ALL
+            .iter()
+            .map(|&p| {
+                let path = dir.join(p.name()).join(library_file_name(id, p));
+                std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+                std::fs::write(&path, format!("{} binary", p.name())).unwrap();
+                (p, path)
+            })
+            .collect()
+    }
+
+    fn entries(fmu: &Path) -> Vec<(String, Vec<u8>)> {
+        use std::io::Read;
+        let mut zip = zip::ZipArchive::new(std::fs::File::open(fmu).unwrap()).unwrap();
+        (0..zip.len())
+            .map(|i| {
+                let mut f = zip.by_index(i).unwrap();
+                let mut data = Vec::new();
+                f.read_to_end(&mut data).unwrap();
+                (f.name().unwrap().to_string(), data)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn both_standards_package_the_same_libraries_in_their_own_folders() {
+        let tmp = tempfile::tempdir().unwrap();
+        let id = "WindDisturbance";
+        let libraries = fake_libraries(tmp.path(), id);
+        let v2 = models_dir().join("WindDisturbance.xml");
+        let v3 = Standard::Fmi3
+            .descriptions_in(&models_dir())
+            .join("WindDisturbance.xml");
+        let mut written = Vec::new();
+        for (standard, xml) in [(Standard::Fmi2, &v2), (Standard::Fmi3, &v3)] {
+            let spec = FmuSpec {
+                standard,
+                model_description: xml.clone(),
+                variables: v2.clone(),
+                libraries: libraries.clone(),
+            };
+            let fmu = package_fmu(&spec, tmp.path()).unwrap();
+            assert_eq!(fmu, tmp.path().join(standard.fmu_file_name(id)));
+            written.push(entries(&fmu));
+        }
+        let names = |e: &[(String, Vec<u8>)]| e.iter().map(|(n, _)| n.clone()).collect::<Vec<_>>();
+        assert_eq!(
+            names(&written[0]),
+            [
+                "binaries/linux64/WindDisturbance.so",
+                "binaries/win64/WindDisturbance.dll",
+                "documentation/LICENSE.txt",
+                "documentation/index.html",
+                "modelDescription.xml"
+            ]
+        );
+        assert_eq!(
+            names(&written[1]),
+            [
+                "binaries/aarch64-linux/WindDisturbance.so",
+                "binaries/x86_64-linux/WindDisturbance.so",
+                "binaries/x86_64-windows/WindDisturbance.dll",
+                "documentation/LICENSE.txt",
+                "documentation/index.html",
+                "modelDescription.xml"
+            ]
+        );
+        let data =
+            |e: &[(String, Vec<u8>)], n: &str| e.iter().find(|(m, _)| m == n).unwrap().1.clone();
+        assert_eq!(
+            data(&written[1], "binaries/x86_64-linux/WindDisturbance.so"),
+            b"linux64 binary"
+        );
+        assert_eq!(
+            data(&written[1], "binaries/x86_64-windows/WindDisturbance.dll"),
+            data(&written[0], "binaries/win64/WindDisturbance.dll")
+        );
+        assert_eq!(
+            data(&written[1], "binaries/aarch64-linux/WindDisturbance.so"),
+            b"aarch64-linux binary"
+        );
+        assert_eq!(
+            data(&written[1], "modelDescription.xml"),
+            std::fs::read(&v3).unwrap()
+        );
+        let page = String::from_utf8(data(&written[1], "documentation/index.html")).unwrap();
+        assert!(
+            page.contains("FMI 3.0 co-simulation, x86_64-linux, x86_64-windows, aarch64-linux."),
+            "{page}"
+        );
+    }
+
+    #[test]
+    fn a_description_of_another_standard_or_token_is_refused() {
+        let tmp = tempfile::tempdir().unwrap();
+        let libraries = fake_libraries(tmp.path(), "WindDisturbance");
+        let v2 = models_dir().join("WindDisturbance.xml");
+        let v3 = Standard::Fmi3
+            .descriptions_in(&models_dir())
+            .join("WindDisturbance.xml");
+        let spec = |standard, xml: &Path| FmuSpec {
+            standard,
+            model_description: xml.to_path_buf(),
+            variables: v2.clone(),
+            libraries: libraries.clone(),
+        };
+        let err = package_fmu(&spec(Standard::Fmi3, &v2), tmp.path()).unwrap_err();
+        assert!(err.contains("fmiVersion is '2.0', expected '3.0'"), "{err}");
+        let err = package_fmu(&spec(Standard::Fmi2, &v3), tmp.path()).unwrap_err();
+        assert!(err.contains("fmiVersion is '3.0', expected '2.0'"), "{err}");
+        let text = std::fs::read_to_string(&v3).unwrap();
+        let token = read_identity(&v3).unwrap().token;
+        let other = tmp.path().join("WindDisturbance.xml");
+        std::fs::write(
+            &other,
+            text.replace(&token, "{00000000-0000-0000-0000-000000000000}"),
+        )
+        .unwrap();
+        let err = package_fmu(&spec(Standard::Fmi3, &other), tmp.path()).unwrap_err();
+        assert!(err.contains("differ from the FMI 2.0 description"), "{err}");
+        assert!(!tmp.path().join("WindDisturbance-fmi3.fmu").exists());
     }
 }

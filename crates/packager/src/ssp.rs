@@ -4,6 +4,7 @@
 //! reader here is this project's only SSD reader in Rust.
 
 use crate::systems::ParameterSpec;
+use crate::Standard;
 use fmi2_description::model::{Causality, ModelDescription, VarType};
 use serde::Serialize;
 use std::fmt::Write;
@@ -124,8 +125,23 @@ fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// The SystemStructure.ssd text.
+/// The SystemStructure.ssd text of the FMI 2.0 system (components from
+/// `resources/<id>.fmu`).
 pub fn system_structure(
+    name: &str,
+    elements: &[Element],
+    stop_time: f64,
+    step_size: f64,
+) -> String {
+    system_structure_for(Standard::Fmi2, name, elements, stop_time, step_size)
+}
+
+/// The SystemStructure.ssd text of the system whose FMUs follow `standard`: the same for every
+/// standard but each component's source, `resources/` + [`Standard::fmu_file_name`]. The
+/// connectors are the FMI 2.0 descriptions' variables (an FMI 3.0 array's element is named
+/// `name[i]`, as its FMI 2.0 scalar).
+pub fn system_structure_for(
+    standard: Standard,
     name: &str,
     elements: &[Element],
     stop_time: f64,
@@ -143,9 +159,9 @@ pub fn system_structure(
     for e in elements {
         let _ = writeln!(
             s,
-            r#"      <ssd:Component name="{}" type="application/x-fmu-sharedlibrary" source="resources/{}.fmu">"#,
+            r#"      <ssd:Component name="{}" type="application/x-fmu-sharedlibrary" source="resources/{}">"#,
             escape(e.name),
-            escape(identifier(e.md))
+            escape(&standard.fmu_file_name(identifier(e.md)))
         );
         let _ = writeln!(s, "        <ssd:Connectors>");
         for v in &e.md.model_variables.variables {
@@ -449,6 +465,18 @@ mod tests {
         };
         assert_eq!(sys.components[0].parameters, vec![bound]);
         assert_eq!(sys.components[1].source, "resources/QuadrotorPlant.fmu");
+        // The FMI 3.0 system: the same text but for the sources.
+        let v3 = system_structure_for(Standard::Fmi3, "PaperExperiment", &elements, 93.0, 0.001);
+        let sys3 = read_system_structure(&v3).unwrap();
+        assert_eq!(
+            sys3.components[1].source,
+            "resources/QuadrotorPlant-fmi3.fmu"
+        );
+        assert_eq!(
+            v3.replace("-fmi3.fmu", ".fmu"),
+            text,
+            "the FMI 3.0 SSD differs in more than its sources"
+        );
     }
 
     fn paper_models() -> (ModelDescription, ModelDescription) {

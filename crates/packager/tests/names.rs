@@ -4,7 +4,8 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// A scratch tree: models/ with the wind model's description, a fake linux64 library for it,
+/// A scratch tree: models/ with the wind model's descriptions (FMI 2.0, and FMI 3.0 in
+/// models/fmi3/), a fake linux64 library for it,
 /// systems/ with one declaration, and the output directory two levels down.
 struct Tree {
     root: tempfile::TempDir,
@@ -22,6 +23,9 @@ impl Tree {
         let xml = Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("../../modelDescription/WindDisturbance.xml");
         std::fs::copy(xml, models.join("WindDisturbance.xml")).unwrap();
+        let xml3 = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../modelDescription/fmi3/WindDisturbance.xml");
+        std::fs::copy(xml3, dir("models/fmi3").join("WindDisturbance.xml")).unwrap();
         std::fs::write(dir("lib").join("libwind_disturbance.so"), b"not a library").unwrap();
         std::fs::write(dir("systems").join("s.toml"), system).unwrap();
         dir("a/b/out");
@@ -85,8 +89,10 @@ fn a_plain_system_is_packaged_inside_out() {
     assert_eq!(
         t.written(),
         [
+            t.path("a/b/out/Plain-fmi3.ssp"),
             t.path("a/b/out/Plain.ssp"),
-            t.path("a/b/out/WindDisturbance.fmu")
+            t.path("a/b/out/WindDisturbance-fmi3.fmu"),
+            t.path("a/b/out/WindDisturbance.fmu"),
         ]
     );
 }
@@ -126,14 +132,19 @@ fn system_and_component_names_that_are_not_plain_file_names_are_refused() {
 #[test]
 fn a_model_identifier_that_is_not_a_plain_file_name_is_refused() {
     let t = Tree::new(&declaration("S", "wind"));
-    let xml = t.path("models/WindDisturbance.xml");
-    let text = std::fs::read_to_string(&xml).unwrap();
-    let evil = text.replace(
-        "modelIdentifier=\"WindDisturbance\"",
-        "modelIdentifier=\"../../escaped_by_model\"",
-    );
-    assert_ne!(evil, text);
-    std::fs::write(&xml, evil).unwrap();
+    for xml in [
+        "models/WindDisturbance.xml",
+        "models/fmi3/WindDisturbance.xml",
+    ] {
+        let xml = t.path(xml);
+        let text = std::fs::read_to_string(&xml).unwrap();
+        let evil = text.replace(
+            "modelIdentifier=\"WindDisturbance\"",
+            "modelIdentifier=\"../../escaped_by_model\"",
+        );
+        assert_ne!(evil, text);
+        std::fs::write(&xml, evil).unwrap();
+    }
     let o = t.package();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success());
@@ -143,4 +154,71 @@ fn a_model_identifier_that_is_not_a_plain_file_name_is_refused() {
         "{err}"
     );
     assert_eq!(t.written(), Vec::<PathBuf>::new());
+}
+
+#[test]
+fn only_fmi2_is_packaged_when_asked_and_an_fmi3_description_without_a_twin_is_refused() {
+    let t = Tree::new(&declaration("Plain", "wind"));
+    let o = Command::new(env!("CARGO_BIN_EXE_package-fmus"))
+        .args([
+            "--platforms",
+            "linux64",
+            "--fmi-versions",
+            "2.0",
+            "--target-dir",
+        ])
+        .arg(t.path("lib"))
+        .arg("--models")
+        .arg(t.path("models"))
+        .arg("--systems")
+        .arg(t.path("systems"))
+        .arg("--out")
+        .arg(t.path("a/b/out"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        t.written(),
+        [
+            t.path("a/b/out/Plain.ssp"),
+            t.path("a/b/out/WindDisturbance.fmu")
+        ]
+    );
+    let t = Tree::new(&declaration("Plain", "wind"));
+    std::fs::copy(
+        t.path("models/fmi3/WindDisturbance.xml"),
+        t.path("models/fmi3/Orphan.xml"),
+    )
+    .unwrap();
+    let o = t.package();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(
+        err.contains("Orphan.xml: no FMI 2.0 description of the same name"),
+        "{err}"
+    );
+    assert_eq!(t.written(), Vec::<PathBuf>::new());
+}
+
+#[test]
+fn an_unknown_platform_or_version_is_named() {
+    for (option, value, needle) in [
+        (
+            "--platforms",
+            "linux64,riscv",
+            "--platforms: unknown value 'riscv' (linux64, win64, aarch64-linux)",
+        ),
+        (
+            "--fmi-versions",
+            "1.0",
+            "--fmi-versions: unknown value '1.0' (2.0, 3.0)",
+        ),
+    ] {
+        let o = Command::new(env!("CARGO_BIN_EXE_package-fmus"))
+            .args([option, value])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && err.contains(needle), "{err}");
+    }
 }
