@@ -1,8 +1,12 @@
 """A bundle for importer tests in the FMI cross-check's layout, and a checker with its rules.
 
-`write_bundle` writes fmus/2.0/cs/<platform>/<tool>/<version>/<Model>/ for every platform the
-FMUs ship: the .fmu, <Model>_in.csv (its inputs), <Model>_ref.csv (the native master's run of the
-FMU on those inputs), <Model>_ref.opt (step, start, stop, tolerance) and a ReadMe.md. `check`
+`write_bundle` writes fmus/<fmi>/cs/<platform>/<tool>/<version>/<Model>/ for FMI 2.0 and 3.0
+and every platform the cross-check names that the FMUs ship (linux64, win64): the .fmu (for
+3.0, dist/<Model>-fmi3.fmu under the model's name), <Model>_in.csv (its inputs), <Model>_ref.csv
+(the native master's run of the FMI 2.0 FMU on those inputs), <Model>_ref.opt (step, start,
+stop, tolerance) and a ReadMe.md. The FMI 3.0 FMU runs the same binary behind the other API,
+so its reference is the same run, less the array elements (an FMI 3.0 result has one column per
+array). `check`
 validates any importer's result against such a reference the way the cross-check does: each
 reference signal, resampled on 1000 points, gets a band 10 % of its range high (a constant
 signal: 10 % of its value, or 0.5 around zero) and 21 samples wide; a result with more than
@@ -19,6 +23,8 @@ from . import UserError
 
 TOOL = "mixing-adaptive"
 PLATFORMS = ("linux64", "win64")
+# FMI version -> the FMU's file name in dist/ for a model.
+STANDARDS = {"2.0": "{model}.fmu", "3.0": "{model}-fmi3.fmu"}
 STEP = 0.01  # 10 ms: keeps every _ref.csv under the cross-check's 1 MB
 
 
@@ -85,9 +91,11 @@ def write_bundle(dist, out, native_bin, root):
     work = os.path.join(out, ".work")
     os.makedirs(work, exist_ok=True)
     for model, make_inputs in cases.items():
-        fmu = os.path.join(dist, f"{model}.fmu")
-        if not os.path.isfile(fmu):
-            raise UserError(f"FMU not found: {fmu} (build it with packaging/build_fmus.sh)")
+        fmus = {fmi: os.path.join(dist, name.format(model=model)) for fmi, name in STANDARDS.items()}
+        for fmu in fmus.values():
+            if not os.path.isfile(fmu):
+                raise UserError(f"FMU not found: {fmu} (build it with packaging/build_fmus.sh)")
+        fmu = fmus["2.0"]
         names, inputs = make_inputs(work)
         stop = float(inputs[-1, 0])
         in_csv = os.path.join(work, f"{model}_in.csv")
@@ -97,17 +105,28 @@ def write_bundle(dist, out, native_bin, root):
                             "--stop-time", repr(stop), "--out", ref_csv], capture_output=True, text=True)
         if p.returncode != 0:
             raise UserError(f"the reference run of {model} failed: {p.stderr.strip()}")
-        for platform in PLATFORMS:
-            folder = os.path.join(out, "fmus", "2.0", "cs", platform, TOOL, version, model)
-            os.makedirs(folder, exist_ok=True)
-            shutil.copy(fmu, folder)
-            shutil.copy(in_csv, folder)
-            shutil.copy(ref_csv, folder)
-            with open(os.path.join(folder, f"{model}_ref.opt"), "w") as f:
-                f.write(f"StepSize,{STEP!r}\nStartTime,0.0\nStopTime,{stop!r}\nRelTol,1e-06\n")
-            with open(os.path.join(folder, "ReadMe.md"), "w") as f:
-                f.write(_readme(model, platform, version, stop))
-            written.append(folder)
+        ref_names, ref = _read_csv(ref_csv)
+        scalars = [i for i, n in enumerate(ref_names) if not n.endswith("]")]
+        ref3_csv = os.path.join(work, f"{model}_ref3.csv")
+        with open(ref_csv) as f:
+            f.readline()
+            lines = [line.rstrip("\n").split(",") for line in f if line.strip()]
+        with open(ref3_csv, "w") as f:  # the same cells, as text: nothing is reformatted
+            f.write(",".join(ref_names[i] for i in scalars) + "\n")
+            for cells in lines:
+                f.write(",".join(cells[i] for i in scalars) + "\n")
+        for fmi, fmu in fmus.items():
+            for platform in PLATFORMS:
+                folder = os.path.join(out, "fmus", fmi, "cs", platform, TOOL, version, model)
+                os.makedirs(folder, exist_ok=True)
+                shutil.copy(fmu, os.path.join(folder, f"{model}.fmu"))
+                shutil.copy(in_csv, folder)
+                shutil.copy(ref_csv if fmi == "2.0" else ref3_csv, os.path.join(folder, f"{model}_ref.csv"))
+                with open(os.path.join(folder, f"{model}_ref.opt"), "w") as f:
+                    f.write(f"StepSize,{STEP!r}\nStartTime,0.0\nStopTime,{stop!r}\nRelTol,1e-06\n")
+                with open(os.path.join(folder, "ReadMe.md"), "w") as f:
+                    f.write(_readme(model, platform, version, stop, fmi))
+                written.append(folder)
     shutil.rmtree(work)
     return written
 
@@ -119,24 +138,33 @@ def _hover_pwm(dist):
     return float(next(v.start for v in md.modelVariables if v.name == "u1"))
 
 
-def _readme(model, platform, version, stop):
+def _readme(model, platform, version, stop, fmi="2.0"):
     what = {
         "QuadrotorPlant": "the plant alone under PWM inputs: hover, a 10 % climb step at 1 s, a "
         "2 % pulse on rotor 1 from 2.0 to 2.1 s, then hover",
         "MixingAdaptiveController": "the controller alone on the measurements recorded from the "
         "paper's closed loop (first 10 s), its references at their start values",
     }[model]
+    if fmi == "2.0":
+        reference = ("- `{model}_ref.csv` was computed by the project's native Rust master (the `fmi` crate) with the\n"
+                     "  linux64 binary; the win64 binary flies the same closed loop to within 1e-6 of each signal's\n"
+                     "  scale (libm differs), far inside the validation band.\n").format(model=model)
+        platforms = ""
+    else:
+        reference = (f"- `{model}_ref.csv` is the reference of the FMI 2.0 folder of the same model: the native Rust\n"
+                     "  master's run of the same binary through its FMI 2.0 API, without the array elements (an\n"
+                     "  FMI 3.0 importer writes an array as one column). fmpy through the FMI 3.0 API matches it to\n"
+                     "  1e-9 of each signal's scale.\n")
+        platforms = ("- The FMU ships binaries/x86_64-linux, x86_64-windows and aarch64-linux (the same builds as\n"
+                     "  the FMI 2.0 FMU's linux64 and win64); no event mode, clocks or intermediate update.\n")
     return f"""# {model} ({TOOL} {version}, {platform})
 
-FMI 2.0 co-simulation FMU from the {TOOL} project, for importer tests.
+FMI {fmi} co-simulation FMU from the {TOOL} project, for importer tests.
 
 - Case: {what}.
 - Simulate from 0 to {stop:g} s with a fixed communication step of {STEP:g} s, inputs from
   `{model}_in.csv` held over each step, all other variables at their start values.
-- `{model}_ref.csv` was computed by the project's native Rust master (the `fmi` crate) with the
-  linux64 binary; the win64 binary flies the same closed loop to within 1e-6 of each signal's
-  scale (libm differs), far inside the validation band.
-- Validate with `python -m cosim crosscheck RESULT.csv --reference <this folder>` (the
+{reference}{platforms}- Validate with `python -m cosim crosscheck RESULT.csv --reference <this folder>` (the
   cross-check's rules: a band 10 % of each signal's range high and 21 samples wide; more than
   10 % of the samples outside it fails).
 """

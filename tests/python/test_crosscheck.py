@@ -11,6 +11,7 @@ import pytest
 from conftest import DIST, NATIVE_BIN, ROOT
 
 MODELS = ("QuadrotorPlant", "MixingAdaptiveController")
+FMI = ("2.0", "3.0")
 
 
 @pytest.fixture(scope="module")
@@ -22,23 +23,48 @@ def bundle(tmp_path_factory):
     return out
 
 
-def folder(bundle, model, platform="linux64"):
-    return os.path.join(bundle, "fmus", "2.0", "cs", platform, "mixing-adaptive", "0.1.0", model)
+def folder(bundle, model, platform="linux64", fmi="2.0"):
+    return os.path.join(bundle, "fmus", fmi, "cs", platform, "mixing-adaptive", "0.1.0", model)
 
 
 def test_the_bundle_has_the_cross_check_layout(bundle):
-    for platform in ("linux64", "win64"):
-        for model in MODELS:
-            d = folder(bundle, model, platform)
-            assert sorted(os.listdir(d)) == sorted(
-                [f"{model}.fmu", f"{model}_in.csv", f"{model}_ref.csv", f"{model}_ref.opt", "ReadMe.md"]
-            )
-            # The cross-check's rule: result files of at most 1 MB.
-            assert os.path.getsize(os.path.join(d, f"{model}_ref.csv")) < 1_000_000
+    from fmpy import read_model_description
+
+    assert sorted(os.listdir(os.path.join(bundle, "fmus"))) == list(FMI)
+    for fmi in FMI:
+        assert sorted(os.listdir(os.path.join(bundle, "fmus", fmi, "cs"))) == ["linux64", "win64"]
+        for platform in ("linux64", "win64"):
+            for model in MODELS:
+                d = folder(bundle, model, platform, fmi)
+                assert sorted(os.listdir(d)) == sorted(
+                    [f"{model}.fmu", f"{model}_in.csv", f"{model}_ref.csv", f"{model}_ref.opt", "ReadMe.md"]
+                )
+                # The cross-check's rules: result files of at most 1 MB, FMUs of at most 10 MB.
+                assert os.path.getsize(os.path.join(d, f"{model}_ref.csv")) < 1_000_000
+                assert os.path.getsize(os.path.join(d, f"{model}.fmu")) < 10_000_000
+                assert read_model_description(os.path.join(d, f"{model}.fmu")).fmiVersion == fmi
+                with open(os.path.join(d, f"{model}.fmu"), "rb") as a:
+                    shipped = "" if fmi == "2.0" else "-fmi3"
+                    with open(os.path.join(DIST, f"{model}{shipped}.fmu"), "rb") as b:
+                        assert a.read() == b.read(), d
+                with open(os.path.join(d, "ReadMe.md")) as f:
+                    assert f"FMI {fmi} co-simulation FMU" in f.read()
     from fmpy.util import read_ref_opt_file
 
     opts = read_ref_opt_file(os.path.join(folder(bundle, "QuadrotorPlant"), "QuadrotorPlant_ref.opt"))
     assert (opts["StepSize"], opts["StartTime"], opts["StopTime"]) == (0.01, 0.0, 3.0)
+
+
+def test_the_fmi3_references_are_the_fmi2_ones_without_the_array_elements(bundle):
+    for model in MODELS:
+        with open(os.path.join(folder(bundle, model), f"{model}_ref.csv")) as f:
+            v2 = [line.rstrip("\n").split(",") for line in f]
+        with open(os.path.join(folder(bundle, model, fmi="3.0"), f"{model}_ref.csv")) as f:
+            v3 = [line.rstrip("\n").split(",") for line in f]
+        keep = [i for i, n in enumerate(v2[0]) if not n.endswith("]")]
+        assert [[row[i] for i in keep] for row in v2] == v3
+        if model == "MixingAdaptiveController":
+            assert "beta_pitch[1]" in v2[0] and len(keep) < len(v2[0])
 
 
 def run_fmpy(d, model, out):
@@ -48,7 +74,8 @@ def run_fmpy(d, model, out):
     opts = read_ref_opt_file(os.path.join(d, f"{model}_ref.opt"))
     result = simulate_fmu(os.path.join(d, f"{model}.fmu"), input=read_csv(os.path.join(d, f"{model}_in.csv")),
                           output_interval=opts["StepSize"], stop_time=opts["StopTime"])
-    write_csv(out, result)
+    # fmpy writes an FMI 3.0 array as one cell of space-separated numbers: only scalars go to the CSV.
+    write_csv(out, result, columns=[n for n in result.dtype.names[1:] if result.dtype[n].shape == ()])
     return result
 
 
@@ -57,9 +84,10 @@ def checker(result, reference):
                           capture_output=True, text=True, env=dict(os.environ, PYTHONPATH=os.path.join(ROOT, "packaging")))
 
 
+@pytest.mark.parametrize("fmi", FMI)
 @pytest.mark.parametrize("model", MODELS)
-def test_fmpy_through_the_bundle_passes_and_matches_the_reference(bundle, model, tmp_path):
-    d = folder(bundle, model)
+def test_fmpy_through_the_bundle_passes_and_matches_the_reference(bundle, model, fmi, tmp_path):
+    d = folder(bundle, model, fmi=fmi)
     result = run_fmpy(d, model, tmp_path / "fmpy.csv")
     p = checker(tmp_path / "fmpy.csv", d)
     assert p.returncode == 0 and "passed" in p.stdout, p.stdout + p.stderr
