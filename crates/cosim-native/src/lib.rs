@@ -1,11 +1,15 @@
 //! The native master: the same loop as the fmpy master (see packaging/cosim/fmpy_master.py) on
 //! the same packaged FMUs, loaded through the `fmi` crate, for any SSP: components, their order
-//! and the wiring all come from the SSD (see [`run`]).
+//! and the wiring all come from the SSD (see [`run`]). FMI 2.0 and FMI 3.0 (co-simulation) FMUs
+//! are both accepted, each component by the `fmiVersion` of its own model description, and may
+//! be mixed in one system (see [`component`]).
 
 #![deny(rustdoc::broken_intra_doc_links)]
 
+use component::{Component, Value};
 use fmi::fmi2::import::Fmi2Import;
-use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::fmi3::import::Fmi3Import;
+use fmi::schema::traits::FmiModelDescription;
 use fmi::traits::FmiImport;
 use fmi2_description::model::{Causality, ModelDescription, VarType};
 use packager::ssp::{read_system_structure, SystemDescription};
@@ -14,6 +18,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, OnceLock};
 
 pub mod archive;
+pub mod component;
 mod fmu_log;
 
 /// The error of a run stopped by SIGINT or SIGTERM (the temporary files are removed by then).
@@ -36,12 +41,6 @@ pub fn stop_on_signals() -> Result<(), String> {
 /// Whether a SIGINT or SIGTERM arrived (after [`stop_on_signals`]).
 pub fn interrupted() -> bool {
     STOP.get().is_some_and(|f| f.load(Ordering::Relaxed))
-}
-
-/// "<component> refused <what>: <the message the FMU logged>" (its status when it logged none).
-fn refused(component: &str, what: &str, status: &dyn std::fmt::Debug) -> String {
-    let why = fmu_log::take_last(component).unwrap_or_else(|| format!("{status:?}"));
-    format!("{component} refused {what}: {why}")
 }
 
 /// One parameter override, `component.variable=value`, as every master's `--set` takes it.
@@ -78,13 +77,15 @@ impl std::fmt::Display for Override {
     }
 }
 
-/// A loaded FMU instance with its model description (for names → value references).
+/// A loaded FMU instance with its model description (for names → value references): for an
+/// FMI 3.0 FMU the scalar-only description [`component::flatten`] makes of it, whose array
+/// elements (`k_v[3]`) have handles for value references.
 pub struct Unit {
     pub name: String,
     pub md: ModelDescription,
-    instance: InstanceCS,
-    // The import owns the extracted files; it must outlive the instance.
-    _import: Fmi2Import,
+    /// The FMI version the FMU was loaded through: "2.0" or "3.0".
+    pub fmi_version: &'static str,
+    component: Box<dyn Component>,
 }
 
 impl Unit {
@@ -97,17 +98,10 @@ impl Unit {
             .ok_or_else(|| format!("{} has no variable '{name}'", self.name))
     }
 
-    /// setupExperiment(start) → enter → exit initialisation (parameters set before).
+    /// setupExperiment(start) → enter → exit initialisation (parameters set before); for FMI
+    /// 3.0, enter (start, no stop time) → exit.
     pub fn initialise(&mut self, start_time: f64) -> Result<(), String> {
-        let name = self.name.clone();
-        let i = &mut self.instance;
-        i.setup_experiment(None, start_time, None)
-            .map_err(|e| format!("{name}: setupExperiment: {e:?}"))?;
-        i.enter_initialization_mode()
-            .map_err(|e| format!("{name}: enterInitializationMode: {e:?}"))?;
-        i.exit_initialization_mode()
-            .map_err(|e| refused(&name, "its parameters", &e))?;
-        Ok(())
+        self.component.initialise(start_time, None, None)
     }
 
     /// As an importer running one FMU on recorded inputs does it (fmpy's simulate_fmu, the
@@ -120,45 +114,29 @@ impl Unit {
         vrs: &[u32],
         values: &[f64],
     ) -> Result<(), String> {
-        let name = self.name.clone();
-        let i = &mut self.instance;
-        i.setup_experiment(None, start_time, Some(stop_time))
-            .map_err(|e| format!("{name}: setupExperiment: {e:?}"))?;
-        i.enter_initialization_mode()
-            .map_err(|e| format!("{name}: enterInitializationMode: {e:?}"))?;
-        i.set_real(vrs, values)
-            .map_err(|e| format!("{name}: fmi2SetReal of the inputs at {start_time}: {e:?}"))?;
-        i.exit_initialization_mode()
-            .map_err(|e| refused(&name, "its parameters", &e))?;
-        Ok(())
+        self.component
+            .initialise(start_time, Some(stop_time), Some((vrs, values)))
     }
 
     pub fn get_booleans(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), String> {
-        self.instance
-            .get_boolean(vrs, values)
-            .map(|_| ())
-            .map_err(|e| format!("{}: fmi2GetBoolean: {e:?}", self.name))
+        self.component.get_booleans(vrs, values)
     }
 
     pub fn get_reals(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), String> {
-        self.instance
-            .get_real(vrs, values)
-            .map(|_| ())
-            .map_err(|e| refused(&self.name, "fmi2GetReal", &e))
+        self.component.get_reals(vrs, values)
     }
 
     pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
-        self.instance
-            .set_real(vrs, values)
-            .map(|_| ())
-            .map_err(|e| refused(&self.name, "fmi2SetReal", &e))
+        self.component.set_reals(vrs, values)
     }
 
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
-        self.instance
-            .do_step(t, h, true)
-            .map(|_| ())
-            .map_err(|e| refused(&self.name, "fmi2DoStep", &e))
+        self.component.do_step(t, h)
+    }
+
+    /// Terminates the instance (errors are ignored: the run is over).
+    pub fn terminate(&mut self) {
+        self.component.terminate();
     }
 
     pub fn vr(&self, name: &str) -> Result<u32, String> {
@@ -175,24 +153,16 @@ impl Unit {
             ));
         }
         let bad = |ty: &str| format!("'{}.{name}': '{text}' is not a valid {ty} value", self.name);
-        let vr = [v.value_reference];
-        let status = match v.var_type() {
-            Some(VarType::Real) => {
-                let x: f64 = text.parse().map_err(|_| bad("Real"))?;
-                self.instance.set_real(&vr, &[x])
-            }
-            Some(VarType::Integer) => {
-                let x: i32 = text.parse().map_err(|_| bad("Integer"))?;
-                self.instance.set_integer(&vr, &[x])
-            }
+        let value = match v.var_type() {
+            Some(VarType::Real) => Value::Real(text.parse().map_err(|_| bad("Real"))?),
+            Some(VarType::Integer) => Value::Integer(text.parse().map_err(|_| bad("Integer"))?),
             Some(VarType::Boolean) => {
                 // Case-insensitive, as the Python master (which also gets Python's True/False).
-                let x = match text.to_ascii_lowercase().as_str() {
-                    "true" | "1" => 1,
-                    "false" | "0" => 0,
+                match text.to_ascii_lowercase().as_str() {
+                    "true" | "1" => Value::Boolean(true),
+                    "false" | "0" => Value::Boolean(false),
                     _ => return Err(bad("Boolean")),
-                };
-                self.instance.set_boolean(&vr, &[x])
+                }
             }
             _ => {
                 return Err(format!(
@@ -201,13 +171,15 @@ impl Unit {
                 ))
             }
         };
-        status.map(|_| ()).map_err(|e| {
-            let why = fmu_log::take_last(&self.name).unwrap_or_else(|| format!("{e:?}"));
-            format!(
-                "'{}.{name}' = {text} refused by {}: {why}",
-                self.name, self.md.model_name
-            )
-        })
+        self.component
+            .set_value(v.value_reference, value)
+            .map_err(|e| {
+                let why = fmu_log::take_last(&self.name).unwrap_or(e);
+                format!(
+                    "'{}.{name}' = {text} refused by {}: {why}",
+                    self.name, self.md.model_name
+                )
+            })
     }
 }
 
@@ -270,8 +242,9 @@ pub fn open_ssp(path: &Path) -> Result<System, String> {
     })
 }
 
-/// Loads an FMU through the `fmi` crate and instantiates it for co-simulation as `name`. The
-/// archive is unpacked here, through the checks of [`archive`], into a temporary directory
+/// Loads an FMU through the `fmi` crate and instantiates it for co-simulation as `name`,
+/// through the FMI 2.0 or the FMI 3.0 importer as its model description's `fmiVersion` says.
+/// The archive is unpacked here, through the checks of [`archive`], into a temporary directory
 /// that the import owns and removes.
 pub fn load(name: &str, path: &Path) -> Result<Unit, String> {
     let label = path.display().to_string();
@@ -282,22 +255,59 @@ pub fn load(name: &str, path: &Path) -> Result<Unit, String> {
         return Err(format!("{label}: not an FMU (no modelDescription.xml)"));
     }
     let text = zip.read_text("modelDescription.xml")?;
+    let major = fmi_major_version(&text).map_err(|e| format!("{label}: {e}"))?;
     let dir = tempfile::Builder::new()
         .prefix("fmu-")
         .tempdir()
         .map_err(|e| format!("{label}: {e}"))?;
     zip.extract_all(dir.path(), &interrupted)?;
-    let import = <Fmi2Import as FmiImport>::new(dir, &text).map_err(|e| err(&e))?;
-    let md = fmi2_description::parse(&text).map_err(|e| err(&e))?;
-    let instance = import
-        .instantiate_cs(name, false, false)
-        .map_err(|e| err(&e))?;
+    let (md, fmi_version, component): (_, _, Box<dyn Component>) = match major {
+        2 => {
+            let import = <Fmi2Import as FmiImport>::new(dir, &text).map_err(|e| err(&e))?;
+            let md = fmi2_description::parse(&text).map_err(|e| err(&e))?;
+            let unit = component::Fmi2::new(name, import).map_err(|e| err(&e))?;
+            (md, "2.0", Box::new(unit))
+        }
+        3 => {
+            let readable =
+                component::readable_by_fmi_schema(&text).map_err(|e| format!("{label}: {e}"))?;
+            let import = <Fmi3Import as FmiImport>::new(dir, &readable)
+                .map_err(|e| format!("{label}: the FMI 3.0 model description: {e}"))?;
+            let (md, layout) = component::flatten(import.model_description())
+                .map_err(|e| format!("{label}: {e}"))?;
+            let unit =
+                component::Fmi3::new(name, import, layout).map_err(|e| format!("{label}: {e}"))?;
+            (md, "3.0", Box::new(unit))
+        }
+        _ => unreachable!("fmi_major_version answers 2 or 3"),
+    };
     Ok(Unit {
         name: name.to_string(),
         md,
-        instance,
-        _import: import,
+        fmi_version,
+        component,
     })
+}
+
+/// The major version of the `fmiVersion` a model description declares: 2 or 3 (others are
+/// refused).
+pub fn fmi_major_version(model_description: &str) -> Result<u64, String> {
+    let min: fmi::schema::minimal::MinModelDescription =
+        fmi::schema::deserialize(model_description)
+            .map_err(|e| format!("cannot read the model description's fmiVersion: {e}"))?;
+    let version = min.version().map_err(|e| {
+        format!(
+            "fmiVersion '{}' is not a version: {e}",
+            min.version_string()
+        )
+    })?;
+    match version.major {
+        2 | 3 => Ok(version.major),
+        _ => Err(format!(
+            "fmiVersion '{}': this master runs FMI 2.0 and FMI 3.0 FMUs",
+            min.version_string()
+        )),
+    }
 }
 
 /// What to run: step, stop time, parameter overrides and what to record.
@@ -605,7 +615,7 @@ pub fn run(system: &System, case: &Case) -> Result<Run, String> {
     }
     let wall_time = started.elapsed().as_secs_f64();
     for u in units.iter_mut() {
-        let _ = u.instance.terminate();
+        u.terminate();
     }
     let stopped = stopped.map(|(k, e)| {
         data.truncate(k * width);
@@ -752,7 +762,7 @@ pub fn run_standalone(fmu: &Path, inputs: &InputTable, case: &Case) -> Result<Ru
         unit.get_reals(&out_vrs, &mut row[1..])?;
     }
     let wall_time = started.elapsed().as_secs_f64();
-    let _ = unit.instance.terminate();
+    unit.terminate();
     let mut columns = vec!["time".to_string()];
     columns.extend(outputs.into_iter().map(|v| v.0));
     Ok(Run {

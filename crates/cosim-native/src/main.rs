@@ -5,6 +5,7 @@
 //! from its SSD as JSON (the cross-language check of the two SSD readers uses it);
 //! `cosim-native --fmu FILE.fmu --inputs IN.csv --stop-time T [--step H] --out FILE.csv` runs one
 //! FMU on recorded inputs, as the FMI cross-check does (its reference results come from this).
+//! FMI 2.0 and FMI 3.0 FMUs are both accepted (see the library's `component` module).
 
 #![deny(rustdoc::broken_intra_doc_links)]
 
@@ -20,6 +21,8 @@ Usage: cosim-native [--ssp FILE] [--step H] [--stop-time T] [--set comp.name=val
        cosim-native --fmu FILE.fmu --inputs IN.csv --stop-time T [--step H] --out FILE.csv
 
 Runs the closed loop the SSP describes (default dist/PaperExperiment.ssp) on its packaged FMUs.
+FMI 2.0 and FMI 3.0 (co-simulation) FMUs are both accepted, each as its modelDescription.xml's
+fmiVersion says; one system may mix them.
 --record keeps only those outputs (by name or component.name); --format binary writes the CSV
 header line, then the rows as little-endian f64; --out - writes to standard output.
 --describe prints the structure read from the SSD as JSON. --fmu runs one FMU on recorded inputs.

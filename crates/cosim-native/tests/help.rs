@@ -11,4 +11,8 @@ fn help_prints_the_usage_and_exits_0() {
     assert!(out.status.success(), "{out:?}");
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.starts_with("Usage: cosim-native"), "{text}");
+    assert!(
+        text.contains("FMI 2.0 and FMI 3.0 (co-simulation) FMUs are both accepted"),
+        "{text}"
+    );
 }
