@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Runs every test of the project on a fresh machine: installs what is missing (Debian packages,
 # the Python venv, mdBook), checks formatting, lints and the API docs, renders the book and checks
-# its links, builds every FMU (linux64 and win64), the baseline, the native masters and the
-# cross-check bundle, runs the Rust tests (unit, integration, and those against the packaged
-# FMUs), then the Python tests (fmpy, libcosim).
+# its links, builds every FMU (linux64 and win64; FMI 3.0 also aarch64-linux), the baseline, the
+# native masters and the cross-check bundle, runs the Rust tests (unit, integration, and those
+# against the packaged FMUs), then the Python tests (fmpy, libcosim).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source packaging/lib/setup.sh
@@ -19,6 +19,9 @@ RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --workspace
 build_book
 echo "== pytest docs/tests (the book's link check)"
 .venv/bin/python -m pytest -q docs/tests
+# Before build_fmus: the FMI 3.0 FMUs' aarch64-linux binaries need it (and so does the
+# companion-computer build below).
+ensure_aarch64_toolchain
 build_fmus
 build_windows_importer
 echo "== writing the cross-check bundle"
@@ -26,7 +29,6 @@ bash packaging/build_cross_check.sh
 echo "== cargo test"
 cargo test --workspace
 echo "== mac-adapter for aarch64: the lockstep square under qemu-aarch64"
-ensure_aarch64_toolchain
 bash crates/adapter/cross/aarch64-square.sh
 echo "== pytest"
 PYTHONPATH=packaging .venv/bin/python -m pytest -q tests/python

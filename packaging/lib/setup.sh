@@ -39,8 +39,9 @@ build_experiment_fmus() {
     bash packaging/build_fmus.sh --linux64
 }
 
-# Every FMU (linux64 and win64), every SSP, the in-process baseline and the native master,
-# freshly built into dist/ and target/release/ (packaging/build_fmus.sh without options).
+# Every FMU (linux64 and win64; the FMI 3.0 ones also aarch64-linux), every SSP, the in-process
+# baseline and the native master, freshly built into dist/ and target/release/
+# (packaging/build_fmus.sh without options). Needs ensure_aarch64_toolchain first.
 build_fmus() {
     echo "== building the FMUs"
     ensure_rust_targets
@@ -65,8 +66,9 @@ build_windows_importer() {
         cargo build --release --target x86_64-pc-windows-gnu -p cosim-native
 }
 
-# The companion-computer cross build (crates/adapter/cross/aarch64-square.sh): the aarch64 Rust
-# target, its linker and sysroot (gcc-aarch64-linux-gnu), and qemu-user to run the binary.
+# The aarch64 cross builds (the FMI 3.0 FMUs' aarch64-linux binaries in packaging/build_fmus.sh,
+# the companion computer's mac-adapter in crates/adapter/cross/aarch64-square.sh): the aarch64
+# Rust target, its linker and sysroot (gcc-aarch64-linux-gnu), and qemu-user to run the binary.
 ensure_aarch64_toolchain() {
     ensure_debian_packages gcc-aarch64-linux-gnu qemu-user
     if ! rustup target list --installed | grep -qx aarch64-unknown-linux-gnu; then

@@ -103,9 +103,10 @@ def test_fmpy_through_the_bundle_passes_and_matches_the_reference(bundle, model,
     assert np.ptp(result[moving]) > 1e-3
 
 
+@pytest.mark.parametrize("fmi", FMI)
 @pytest.mark.parametrize("model", MODELS)
-def test_the_native_master_through_the_bundle_passes(bundle, model, tmp_path):
-    d = folder(bundle, model)
+def test_the_native_master_through_the_bundle_passes(bundle, model, fmi, tmp_path):
+    d = folder(bundle, model, fmi=fmi)
     out = tmp_path / "native.csv"
     from fmpy.util import read_ref_opt_file
 

@@ -103,15 +103,6 @@ impl Platform {
         }
     }
 
-    /// The Rust target the cdylib is built for.
-    pub fn rust_target(self) -> &'static str {
-        match self {
-            Platform::Linux64 => "x86_64-unknown-linux-gnu",
-            Platform::Win64 => "x86_64-pc-windows-gnu",
-            Platform::Aarch64Linux => "aarch64-unknown-linux-gnu",
-        }
-    }
-
     fn extension(self) -> &'static str {
         match self {
             Platform::Linux64 | Platform::Aarch64Linux => "so",
@@ -489,10 +480,6 @@ mod tests {
         assert_eq!(
             library_file_name("QuadrotorPlant", Platform::Aarch64Linux),
             "libquadrotor_plant.so"
-        );
-        assert_eq!(
-            Platform::Aarch64Linux.rust_target(),
-            "aarch64-unknown-linux-gnu"
         );
         assert_eq!(
             Standard::Fmi3.descriptions_in(Path::new("m")),
