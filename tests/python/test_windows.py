@@ -15,6 +15,8 @@ import pytest
 from conftest import ALL_FMUS, CONTROLLER_FMU, DIST, NATIVE_BIN, PLANT_FMU, ROOT, SSP
 
 WIND_SSP = os.path.join(DIST, "PaperExperimentWind.ssp")
+# The same system on the FMI 3.0 FMUs (binaries/x86_64-windows, x86_64-linux, aarch64-linux).
+SSP3 = os.path.join(DIST, "PaperExperiment-fmi3.ssp")
 
 WINDOWS_MASTER = os.path.join(ROOT, "target", "x86_64-pc-windows-gnu", "release", "cosim-native.exe")
 STUB_SOURCE = os.path.join(ROOT, "tests", "windows", "bcryptprimitives_stub.c")
@@ -149,3 +151,33 @@ def test_the_win64_wind_fmu_flies_the_wind_ssp_under_wine_like_linux64(wine, tmp
         assert relative_difference(w[:, i], l[:, i]) <= 1e-6, (name, relative_difference(w[:, i], l[:, i]))
     # The wind blew (the comparison is not of zeros).
     assert np.std(w[:, wh.index("wind_x")]) > 1.0
+
+
+def test_the_win64_master_flies_the_fmi3_ssp_on_the_x86_64_windows_binaries_like_linux(wine, tmp_path):
+    assert os.path.isfile(SSP3), f"{SSP3} is missing: packaging/build_fmus.sh writes it"
+    win_csv = wine.dir / "flight-fmi3.csv"
+    p = wine("--ssp", windows_path(SSP3), "--out", windows_path(win_csv))
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert "93000 steps" in p.stdout, p.stdout
+    linux_csv = tmp_path / "linux-fmi3.csv"
+    subprocess.run([NATIVE_BIN, "--ssp", SSP3, "--out", str(linux_csv)], check=True, capture_output=True)
+    wh, w = read_csv(win_csv)
+    lh, l = read_csv(linux_csv)
+    assert wh == lh and w.shape == l.shape == (93000, len(lh))
+    assert "beta_pitch[7]" in wh  # the elements of the 3.0 arrays, recorded
+    assert np.array_equal(w[:, 0], l[:, 0])
+    # The tolerance of the 2.0 flight above, for the same reason (mingw's msvcrt libm).
+    for i, name in enumerate(lh[1:], start=1):
+        assert relative_difference(w[:, i], l[:, i]) <= 1e-6, (name, relative_difference(w[:, i], l[:, i]))
+    x = lh.index("x")
+    assert np.ptp(w[:, x]) > 0.9
+    # And on Windows too the 3.0 FMUs fly what the 2.0 FMUs fly, bit for bit (the same code
+    # behind both APIs, the same libm): 10 s of both under wine.
+    short = {}
+    for label, ssp in (("fmi2", SSP), ("fmi3", SSP3)):
+        out = wine.dir / f"short-{label}.csv"
+        p = wine("--ssp", windows_path(ssp), "--stop-time", "10", "--out", windows_path(out))
+        assert p.returncode == 0, p.stdout + p.stderr
+        with open(out) as f:
+            short[label] = f.read()
+    assert short["fmi3"] == short["fmi2"]
