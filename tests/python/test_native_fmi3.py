@@ -71,3 +71,30 @@ def test_an_fmi3_fmu_refusing_a_parameter_says_why(tmp_path):
     assert p.returncode == 2
     # The FMU's message (through fmi3LogMessageCallback), as the 2.0 FMU gives it.
     assert "'plant.Jx' = -1 refused by QuadrotorPlant: fmi3SetFloat64: Jx = -1.0: must be in" in p.stderr, p.stderr
+
+
+@pytest.mark.parametrize("model,inputs", [
+    ("QuadrotorPlant", {"u1": 0.0286, "u2": 0.0286, "u3": 0.029, "u4": 0.0282}),
+    ("MixingAdaptiveController", {"x": -0.45, "z": 0.5, "theta": 0.01, "phi_dot": -0.02}),
+], ids=["plant", "controller"])
+def test_one_fmi3_fmu_on_recorded_inputs_gives_the_fmi2_fmus_results(model, inputs, tmp_path):
+    # --fmu, as the FMI cross-check runs an FMU: held inputs (a step and a ramp), every output.
+    names = list(inputs)
+    rows = [",".join(["time", *names])]
+    for k in range(2001):
+        t = k * 0.001
+        rows.append(",".join([repr(t), *(repr(v * (1 + 0.1 * (t > 0.5)) + 0.01 * t) for v in inputs.values())]))
+    table = tmp_path / "in.csv"
+    table.write_text("\n".join(rows) + "\n")
+    out = {}
+    for version, fmu in (("2.0", f"{model}.fmu"), ("3.0", f"{model}-fmi3.fmu")):
+        path = os.path.join(DIST, fmu)
+        assert os.path.isfile(path), f"{path} is missing: packaging/build_fmus.sh writes it"
+        csv = tmp_path / f"{version}.csv"
+        p = subprocess.run([NATIVE_BIN, "--fmu", path, "--inputs", str(table), "--step", "0.001", "--stop-time", "2",
+                            "--out", str(csv)], capture_output=True, text=True)
+        assert p.returncode == 0, p.stderr
+        out[version] = csv.read_text()
+    # Each value's shortest round-trip form: equal text is equal bits.
+    assert out["3.0"] == out["2.0"]
+    assert len(out["3.0"].splitlines()) == 2002
