@@ -139,6 +139,13 @@ def test_overrides_reach_fmi3_scalars_and_array_elements_as_in_fmi2():
         fmpy_master.run(ssp.load(SSP3), 0.001, 1.0, ["controller.k_v[2]=nan"])
 
 
+def test_boolean_outputs_are_recorded_as_in_fmi2():
+    r2 = fmpy_master.run(ssp.load(SSP), 0.001, 6.0, [], booleans=["controller.saturated"])
+    r3 = fmpy_master.run(ssp.load(SSP3), 0.001, 6.0, [], booleans=["controller.saturated"])
+    assert r3.columns[-1] == "controller.saturated"
+    _assert_same_flight(r3, r2)
+
+
 def test_a_system_may_mix_fmi2_and_fmi3_fmus():
     r2 = fmpy_master.run(ssp.load(SSP), 0.001, 3.0, [])
     mixed = fmpy_master.run(ssp.load(SSP), 0.001, 3.0, [], fmu_paths={"plant": fmu3("QuadrotorPlant")})
