@@ -166,7 +166,8 @@ def test_the_win64_master_flies_the_fmi3_ssp_on_the_x86_64_windows_binaries_like
     assert wh == lh and w.shape == l.shape == (93000, len(lh))
     assert "beta_pitch[7]" in wh  # the elements of the 3.0 arrays, recorded
     assert np.array_equal(w[:, 0], l[:, 0])
-    # The tolerance of the 2.0 flight above, for the same reason (mingw's msvcrt libm).
+    # The tolerance of the 2.0 flight above, for the same reason (mingw's msvcrt libm); measured:
+    # 2.2e-8, on the yaw rate at its 1e-6 floor, 14 of the 46 outputs bit for bit identical.
     for i, name in enumerate(lh[1:], start=1):
         assert relative_difference(w[:, i], l[:, i]) <= 1e-6, (name, relative_difference(w[:, i], l[:, i]))
     x = lh.index("x")

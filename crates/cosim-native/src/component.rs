@@ -683,3 +683,74 @@ impl Component for Fmi3 {
         let _ = fmi::fmi3::Common::terminate(&mut self.instance);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fmi::schema::traits::FmiModelDescription;
+
+    const XML: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="{t}" description="a &gt; b, unit=&quot;m&quot; > c">
+  <CoSimulation modelIdentifier="M"/>
+  <ModelVariables>
+    <Float64 name="time" valueReference="0" causality="independent" variability="continuous"/>
+    <Float64 name="x" valueReference="1" description="Ts > 1 ms" causality="input" unit="m" displayUnit="mm" nominal="2" start="0.5"/>
+    <Int32 name="k" valueReference="2" causality="parameter" variability="fixed" start="1 2 3 4 5 6">
+      <Dimension start="2"/>
+      <Dimension start="3"/>
+    </Int32>
+    <Boolean name="on" valueReference="3" causality="parameter" variability="fixed" start="true">
+      <Dimension start="2"/>
+    </Boolean>
+    <Float64 name="y" valueReference="4" causality="output" unit="m"><Dimension start="2"/></Float64>
+    <String name="s" valueReference="5" causality="parameter" variability="fixed"><Start value="a"/></String>
+  </ModelVariables>
+  <ModelStructure><Output valueReference="4"/></ModelStructure>
+</fmiModelDescription>"#;
+
+    #[test]
+    fn the_fmi_schema_reads_the_rewritten_description_and_the_arrays_are_flattened() {
+        // As written, fmi-schema 0.8 refuses the description (the unit of x).
+        assert!(s3::Fmi3ModelDescription::deserialize(XML).is_err());
+        let readable = readable_by_fmi_schema(XML).unwrap();
+        assert!(!readable.contains("unit=\"m\" ") && !readable.contains("nominal"));
+        // Only attributes went: texts that look like them stay.
+        assert!(readable.contains(r#"description="a &gt; b, unit=&quot;m&quot; > c""#));
+        assert!(readable.contains(r#"description="Ts > 1 ms""#));
+        let md = s3::Fmi3ModelDescription::deserialize(&readable).unwrap();
+        let (flat, layout) = flatten(&md).unwrap();
+        let names: Vec<&str> = flat
+            .model_variables
+            .variables
+            .iter()
+            .map(|v| v.name.as_str())
+            .collect();
+        let want = [
+            "time", "x", "k[1,1]", "k[1,2]", "k[1,3]", "k[2,1]", "k[2,2]", "k[2,3]", "on[1]",
+            "on[2]", "y[1]", "y[2]",
+        ];
+        assert_eq!(names, want);
+        let v = &flat.model_variables.variables;
+        assert_eq!(
+            (v[1].value_reference, v[1].causality),
+            (1, Causality::Input)
+        );
+        assert_eq!(v[2].value_reference, ELEMENT);
+        assert_eq!(v[7].value_reference, ELEMENT | 5);
+        assert_eq!(v[7].integer.as_ref().unwrap().start, Some(6));
+        assert_eq!(v[9].boolean.as_ref().unwrap().start, Some(true));
+        assert_eq!(layout.arrays.len(), 3);
+        assert_eq!(layout.elements[5], (0, 5));
+        assert_eq!(layout.elements[7], (1, 1));
+        assert_eq!(flat.co_simulation.unwrap().model_identifier, "M");
+    }
+
+    #[test]
+    fn a_start_value_per_element_or_one_for_all() {
+        let xml = XML.replace(r#"start="1 2 3 4 5 6""#, r#"start="1 2""#);
+        let md =
+            s3::Fmi3ModelDescription::deserialize(&readable_by_fmi_schema(&xml).unwrap()).unwrap();
+        let e = flatten(&md).unwrap_err();
+        assert!(e.contains("'k': 2 start values for 6 elements"), "{e}");
+    }
+}
