@@ -9,7 +9,7 @@ import time
 
 import numpy as np
 
-from . import UserError, overrides, ssp
+from . import UserError, archive, overrides, ssp
 from .fmpy_master import Result, column_names
 
 
@@ -32,6 +32,14 @@ def run(ssp_path, step=None, stop_time=None):
     h = step if step is not None else system.step_size
     if h is None:
         raise UserError(f"{ssp_path} declares no FixedStepAlgorithm step; pass step=")
+    # libcosim loads FMI 1.0 and 2.0 FMUs only: an FMI 3.0 component is named here, before
+    # libcosim fails to build the execution without saying why.
+    with ssp.load(ssp_path) as loaded:
+        for name, path in loaded.fmu_paths.items():
+            version = archive.model_description(path, f"{ssp_path}: {name}").fmiVersion
+            if not version.startswith(("1.", "2.")):
+                raise UserError(f"{ssp_path}: component '{name}' is an FMI {version} FMU, which libcosim does not "
+                                "load (fly the system with the fmpy or the native master)")
     # The bindings as the other masters read them: libcosim would take what they refuse.
     for name, comp in system.components.items():
         for pname, (kind, text) in comp.parameters.items():

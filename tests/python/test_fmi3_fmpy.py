@@ -152,6 +152,13 @@ def test_a_system_may_mix_fmi2_and_fmi3_fmus():
     _assert_same_flight(mixed, r2)
 
 
+def test_libcosim_names_the_fmi3_component_it_cannot_load():
+    from cosim import libcosim_master
+
+    with pytest.raises(UserError, match=r"component 'controller' is an FMI 3.0 FMU, which libcosim does not load"):
+        libcosim_master.run(SSP3, None, 1.0)
+
+
 # Robustness through fmpy's low-level FMU3Slave.
 
 
