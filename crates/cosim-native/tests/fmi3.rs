@@ -1,7 +1,8 @@
 //! FMI 3.0 FMUs through the native master: the paper's systems flown on the 3.0 FMUs give the
 //! doubles of the 2.0 FMUs, every output bit for bit (a 5 s flight here; the 93 s one is
 //! tests/python/test_native_fmi3.py's), parameter overrides of scalars and of array elements
-//! reach a 3.0 FMU as they reach a 2.0 one, and each 3.0 FMU loads and steps on its own.
+//! reach a 3.0 FMU as they reach a 2.0 one, one system may mix 2.0 and 3.0 FMUs, and each 3.0 FMU
+//! loads and steps on its own.
 //!
 //! The artefacts are dist/'s (packaging/build_fmus.sh); without them the test builds the FMU
 //! libraries and packages them itself, into the target directory's cosim-native-fmi3-dist/.
@@ -137,6 +138,55 @@ fn the_paper_flight_on_fmi3_fmus_equals_the_fmi2_flight_bit_for_bit() {
         assert!(a.columns.len() > 40, "{:?}", a.columns);
         assert_identical(&a, &b, v3);
     }
+}
+
+/// The paper's SSP with the 2.0 controller and the 3.0 plant, written to `path`.
+fn mixed_ssp(path: &Path) {
+    use std::io::{Read, Write};
+    let open = |name: &str| zip::ZipArchive::new(std::fs::File::open(dist().join(name)).unwrap());
+    let (mut v2, mut v3) = (
+        open("PaperExperiment.ssp").unwrap(),
+        open("PaperExperiment-fmi3.ssp").unwrap(),
+    );
+    let read = |z: &mut zip::ZipArchive<std::fs::File>, name: &str| {
+        let mut bytes = Vec::new();
+        z.by_name(name).unwrap().read_to_end(&mut bytes).unwrap();
+        bytes
+    };
+    let ssd = String::from_utf8(read(&mut v3, "SystemStructure.ssd")).unwrap();
+    let ssd = ssd.replace(
+        "resources/MixingAdaptiveController-fmi3.fmu",
+        "resources/MixingAdaptiveController.fmu",
+    );
+    let controller = read(&mut v2, "resources/MixingAdaptiveController.fmu");
+    let plant = read(&mut v3, "resources/QuadrotorPlant-fmi3.fmu");
+    let mut out = zip::ZipWriter::new(std::fs::File::create(path).unwrap());
+    let options = zip::write::SimpleFileOptions::default();
+    for (name, bytes) in [
+        ("SystemStructure.ssd", ssd.as_bytes()),
+        ("resources/MixingAdaptiveController.fmu", &controller[..]),
+        ("resources/QuadrotorPlant-fmi3.fmu", &plant[..]),
+    ] {
+        out.start_file(name, options).unwrap();
+        out.write_all(bytes).unwrap();
+    }
+    out.finish().unwrap();
+}
+
+#[test]
+fn a_system_may_mix_fmi2_and_fmi3_fmus() {
+    let dir = tempfile::tempdir().unwrap();
+    let ssp = dir.path().join("Mixed.ssp");
+    mixed_ssp(&ssp);
+    let system = open_ssp(&ssp).unwrap();
+    let c = case(FLIGHT_S, &[]);
+    let mixed = run(&system, &c).unwrap();
+    assert!(mixed.stopped.is_none(), "{:?}", mixed.stopped);
+    assert_identical(
+        &fly("PaperExperiment.ssp", &c).unwrap(),
+        &mixed,
+        "2.0 controller, 3.0 plant",
+    );
 }
 
 #[test]
