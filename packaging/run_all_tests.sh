@@ -30,5 +30,7 @@ echo "== cargo test"
 cargo test --workspace
 echo "== mac-adapter for aarch64: the lockstep square under qemu-aarch64"
 bash crates/adapter/cross/aarch64-square.sh
+echo "== cosim-native for aarch64: the FMI 3.0 paper flight under qemu-aarch64"
+bash crates/cosim-native/cross/aarch64-fmi3.sh
 echo "== pytest"
 PYTHONPATH=packaging .venv/bin/python -m pytest -q tests/python
