@@ -3,7 +3,8 @@
 # the Python venv, mdBook), checks formatting, lints and the API docs, renders the book and checks
 # its links, builds every FMU (linux64 and win64; FMI 3.0 also aarch64-linux), the baseline, the
 # native masters and the cross-check bundle, runs the Rust tests (unit, integration, and those
-# against the packaged FMUs), then the Python tests (fmpy, libcosim).
+# against the packaged FMUs), flies the aarch64 adapter and native master under qemu, then the
+# Python tests (fmpy, libcosim).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source packaging/lib/setup.sh
