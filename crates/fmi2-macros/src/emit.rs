@@ -23,9 +23,15 @@ pub fn emit(model: &Model, vars: &[Var], sets: &[Vec<u32>]) -> TokenStream {
         }
     });
     let arrays = array_consts(model);
-    let variables3 = match variables3(model, vars) {
-        Ok(v) => quote!(Ok(&[#(#v),*])),
-        Err(why) => quote!(Err(#why)),
+    let (variables3, index3_arms) = match variables3(model, vars) {
+        Ok((v, vrs)) => {
+            let arms = vrs
+                .iter()
+                .enumerate()
+                .map(|(i, vr)| quote!(#vr => Some(#i),));
+            (quote!(Ok(&[#(#v),*])), quote!(#(#arms)*))
+        }
+        Err(why) => (quote!(Err(#why)), quote!()),
     };
     let sets = model.sets.iter().zip(sets).map(|(s, vrs)| {
         let name = &s.name;
@@ -102,6 +108,15 @@ pub fn emit(model: &Model, vars: &[Var], sets: &[Vec<u32>]) -> TokenStream {
         /// The FMI 3.0 variables (scalars and arrays), sorted by value reference; or why the
         /// declarations give no FMI 3.0 interface.
         pub static VARIABLES3: Result<&[::fmi2::Variable3], &str> = #variables3;
+
+        /// Index into `VARIABLES3` of a value reference; the match compiles to a jump table.
+        #[allow(dead_code)]
+        pub fn variable3_index(vr: u32) -> Option<usize> {
+            match vr {
+                #index3_arms
+                _ => None,
+            }
+        }
 
         /// Every declaration, in the order of the model description.
         pub static DECLARATIONS: &[::fmi2::declare::Declaration] = &[#(#declarations),*];
@@ -395,6 +410,10 @@ fn interface(model: &Model, vars: &[Var], hook: Option<&Ident>) -> TokenStream {
                 VARIABLES3
             }
 
+            fn variable3_index(vr: u32) -> Option<usize> {
+                variable3_index(vr)
+            }
+
             #(#methods)*
         }
 
@@ -405,7 +424,7 @@ fn interface(model: &Model, vars: &[Var], hook: Option<&Ident>) -> TokenStream {
 /// One `Variable3` per scalar and per array, sorted by value reference. FMI 3.0 wants value
 /// references unique across types, and 0 is `time`'s: declarations that break either (FMI 2.0
 /// allows both) give no 3.0 interface, and the message says why.
-fn variables3(model: &Model, vars: &[Var]) -> Result<Vec<TokenStream>, String> {
+fn variables3(model: &Model, vars: &[Var]) -> Result<(Vec<TokenStream>, Vec<u32>), String> {
     let mut out: Vec<(u32, TokenStream)> = Vec::new();
     let mut seen = std::collections::HashMap::new();
     // Each 2.0 value reference to the 3.0 variable it is an element of.
@@ -486,7 +505,8 @@ fn variables3(model: &Model, vars: &[Var]) -> Result<Vec<TokenStream>, String> {
         }
     }
     out.sort_by_key(|(vr, _)| *vr);
-    Ok(out.into_iter().map(|(_, t)| t).collect())
+    let vrs = out.iter().map(|(vr, _)| *vr).collect();
+    Ok((out.into_iter().map(|(_, t)| t).collect(), vrs))
 }
 
 /// The constant of every array: its elements' value references in order.

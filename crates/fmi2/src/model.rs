@@ -53,6 +53,12 @@ pub trait Interface: Sized {
         Err("no FMI 3.0 variable table: the model is not declared with fmi2::declare!")
     }
 
+    /// Position of the 3.0 variable `vr` in [`Interface::variables3`]. The default is a binary
+    /// search; bindings return the declared `variable3_index`, a jump table.
+    fn variable3_index(vr: u32) -> Option<usize> {
+        crate::variables::position3(Self::variables3().ok()?, vr)
+    }
+
     fn get_real(&self, vr: u32) -> Result<f64, ModelError>;
     fn set_real(&mut self, vr: u32, v: f64) -> Result<(), ModelError>;
 

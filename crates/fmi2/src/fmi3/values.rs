@@ -6,7 +6,7 @@ use crate::instance::Instance;
 use crate::model::{FmuModel, ModelError};
 use crate::state_machine::{Call, Phase};
 use crate::types::Status;
-use crate::variables::{position3, Variable3, TIME_VR};
+use crate::variables::{Variable3, TIME_VR};
 use crate::{Causality, VarType};
 
 /// The FMI 3.0 name of a type.
@@ -36,60 +36,43 @@ pub fn variable<M: FmuModel>(vr: u32) -> Option<&'static Variable3> {
     if vr == TIME_VR {
         return Some(&TIME);
     }
-    let table = M::variables3().unwrap_or(&[]);
-    position3(table, vr).map(|i| &table[i])
+    let table = M::variables3().ok()?;
+    M::variable3_index(vr).and_then(|i| table.get(i))
 }
 
 impl<M: FmuModel> Instance<M> {
-    /// The variables of `vrs`, each of type `ty`, and their number of values in total; or the
-    /// failed call's status, logged.
-    fn resolve3(
-        &self,
-        call: Call,
-        ty: VarType,
-        vrs: &[u32],
-        n_values: usize,
-    ) -> Result<(), Status> {
-        let mut total = 0usize;
-        for &vr in vrs {
-            let Some(v) = variable::<M>(vr) else {
-                return Err(self.fail_msg(call, &format!("unknown value reference {vr}")));
-            };
-            if v.ty != ty {
-                return Err(self.fail_msg(
-                    call,
-                    &format!(
-                        "variable '{}' (value reference {vr}) is a {}, not a {}",
-                        v.name,
-                        type_name(v.ty),
-                        call.name
-                            .trim_start_matches("fmi3Get")
-                            .trim_start_matches("fmi3Set")
-                    ),
-                ));
-            }
-            total += if v.vr == TIME_VR { 1 } else { v.elements.len() };
-        }
-        if total != n_values {
+    /// The 3.0 variable `vr`, which must be of type `ty`; or the failed call's status, logged.
+    fn typed3(&self, call: Call, ty: VarType, vr: u32) -> Result<&'static Variable3, Status> {
+        let Some(v) = variable::<M>(vr) else {
+            return Err(self.fail_msg(call, &format!("unknown value reference {vr}")));
+        };
+        if v.ty != ty {
             return Err(self.fail_msg(
                 call,
                 &format!(
-                    "nValues = {n_values}, but the {} variable(s) asked for hold {total} value(s)",
-                    vrs.len()
+                    "variable '{}' (value reference {vr}) is a {}, not a {}",
+                    v.name,
+                    type_name(v.ty),
+                    call.name
+                        .trim_start_matches("fmi3Get")
+                        .trim_start_matches("fmi3Set")
                 ),
             ));
         }
-        Ok(())
+        Ok(v)
     }
 
-    /// The element value references of `vrs`, in order (`time` excluded: callers check it).
-    fn elements3(vrs: &[u32]) -> impl Iterator<Item = u32> + Clone + '_ {
-        vrs.iter()
-            .flat_map(|&vr| variable::<M>(vr).map_or(&[][..], |v| v.elements))
-            .copied()
+    fn wrong_count(&self, call: Call, n_values: usize, nvr: usize, total: usize) -> Status {
+        self.fail_msg(
+            call,
+            &format!(
+                "nValues = {n_values}, but the {nvr} variable(s) asked for hold {total} value(s)"
+            ),
+        )
     }
 
-    /// fmi3Get* of a type the model declares.
+    /// fmi3Get* of a type the model declares: one pass over the variables, element by element
+    /// through the model's 2.0 getter. No allocation unless something fails.
     pub(crate) fn get3<T: Copy>(
         &self,
         call: Call,
@@ -99,32 +82,38 @@ impl<M: FmuModel> Instance<M> {
         time: impl Fn(f64) -> T,
         get: impl Fn(&M, u32) -> Result<T, ModelError>,
     ) -> Status {
-        if let Err(s) = self.resolve3(call, ty, vrs, out.len()) {
-            return s;
-        }
-        if vrs.contains(&TIME_VR) {
-            // Rare (a master reading time): walk variable by variable.
-            let mut at = 0;
-            for &vr in vrs {
-                if vr == TIME_VR {
-                    out[at] = time(self.layer.time);
-                    at += 1;
-                    continue;
+        let mut at = 0;
+        for &vr in vrs {
+            let v = match self.typed3(call, ty, vr) {
+                Ok(v) => v,
+                Err(s) => return s,
+            };
+            if vr == TIME_VR {
+                if let Some(slot) = out.get_mut(at) {
+                    *slot = time(self.layer.time);
                 }
-                let els = variable::<M>(vr).map_or(&[][..], |v| v.elements);
-                let pairs = els.iter().copied().zip(out[at..at + els.len()].iter_mut());
-                let s = self.get_values(call, ty, pairs, &get);
-                if s != Status::Ok {
-                    return s;
-                }
-                at += els.len();
+                at += 1;
+                continue;
             }
-            return Status::Ok;
+            for &e in v.elements {
+                if let Some(slot) = out.get_mut(at) {
+                    match get(&self.model, e) {
+                        Ok(x) => *slot = x,
+                        Err(err) => return self.fail(call, &err),
+                    }
+                }
+                at += 1;
+            }
         }
-        self.get_values(call, ty, Self::elements3(vrs).zip(out.iter_mut()), get)
+        if at != out.len() {
+            return self.wrong_count(call, out.len(), vrs.len(), at);
+        }
+        Status::Ok
     }
 
-    /// fmi3Set* of a type the model declares: all or nothing.
+    /// fmi3Set* of a type the model declares, all or nothing: every element is checked (state,
+    /// causality and variability, then the model's own check) before any is set. No
+    /// allocation unless something fails.
     pub(crate) fn set3<T: Copy>(
         &mut self,
         call: Call,
@@ -134,17 +123,57 @@ impl<M: FmuModel> Instance<M> {
         check: impl Fn(&M, u32, T) -> Result<(), ModelError>,
         set: impl Fn(&mut M, u32, T) -> Result<(), ModelError>,
     ) -> Status {
-        if let Err(s) = self.resolve3(call, ty, vrs, values.len()) {
-            return s;
+        let phase = self.layer.phase;
+        let mut at = 0;
+        for &vr in vrs {
+            let v = match self.typed3(call, ty, vr) {
+                Ok(v) => v,
+                Err(s) => return s,
+            };
+            if vr == TIME_VR {
+                return self.fail_msg(
+                    call,
+                    "variable 'time' (independent) cannot be set: it advances with fmi3DoStep",
+                );
+            }
+            for &e in v.elements {
+                let Some(info) = crate::variables::lookup::<M>(ty, e) else {
+                    return self.fail_msg(call, &format!("unknown value reference {e}"));
+                };
+                if !crate::variables::settable(info, phase) {
+                    return self.fail_msg(
+                        call,
+                        &format!(
+                            "variable '{}' ({} {}) cannot be set in state {}",
+                            v.name,
+                            info.variability.as_str(),
+                            info.causality.as_str(),
+                            self.std.phase_name(phase)
+                        ),
+                    );
+                }
+                if let Some(&x) = values.get(at) {
+                    if let Err(err) = check(&self.model, e, x) {
+                        return self.fail(call, &err);
+                    }
+                }
+                at += 1;
+            }
         }
-        if vrs.contains(&TIME_VR) {
-            return self.fail_msg(
-                call,
-                "variable 'time' (independent) cannot be set: it advances with fmi3DoStep",
-            );
+        if at != values.len() {
+            return self.wrong_count(call, values.len(), vrs.len(), at);
         }
-        let pairs = Self::elements3(vrs).zip(values.iter().copied());
-        self.set_values(call, ty, pairs, check, set)
+        let mut values = values.iter();
+        for &vr in vrs {
+            for &e in variable::<M>(vr).map_or(&[][..], |v| v.elements) {
+                if let Some(&x) = values.next() {
+                    if let Err(err) = set(&mut self.model, e, x) {
+                        return self.fail(call, &err);
+                    }
+                }
+            }
+        }
+        Status::Ok
     }
 
     /// fmi3Get*/fmi3Set* of a type the model declares no variable of: any value reference is
