@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Long run of the call-sequence fuzzer of the packaged FMUs (crates/fmu-conformance/tests/fmu_fuzz_calls.rs): batch
-# after batch of random fmi2 call sequences, each batch with a fresh seed, for N minutes. The
-# first finding stops the run and prints the command that replays it (same seed, same cases).
+# Long run of the call-sequence fuzzers of the packaged FMUs (crates/fmu-conformance/tests/
+# fmu_fuzz_calls.rs for FMI 2.0, fmu3_fuzz_calls.rs for FMI 3.0): batch after batch of random call
+# sequences of both standards, each batch with a fresh seed, for N minutes. The first finding
+# stops the run and prints the command that replays it (same seed, same cases).
 #
 #   packaging/fuzz_fmus.sh --minutes N [--cases K] [--max-len L] [--debug] [--no-build]
 #
@@ -24,7 +25,7 @@ while [ $# -gt 0 ]; do
         --max-len) max_len="$2"; shift 2 ;;
         --debug) profile=(); shift ;;
         --no-build) build=0; shift ;;
-        -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
+        -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
         *) echo "unknown option $1 (see --help)" >&2; exit 2 ;;
     esac
 done
@@ -36,7 +37,7 @@ fi
 if [ "$build" -eq 1 ]; then
     bash packaging/build_fmus.sh
 fi
-cargo test "${profile[@]}" --no-run -p fmu-conformance --test fmu_fuzz_calls
+cargo test "${profile[@]}" --no-run -p fmu-conformance --test fmu_fuzz_calls --test fmu3_fuzz_calls
 
 end=$(( $(date +%s) + 60 * minutes ))
 batch=0
@@ -49,6 +50,14 @@ while [ "$(date +%s)" -lt "$end" ]; do
         echo
         echo "FINDING in batch $batch. Replay it (prints the minimal sequence) with:"
         echo "  FUZZ_SEED=$seed FUZZ_CASES=$cases FUZZ_MAX_LEN=$max_len cargo test ${profile[*]} -p fmu-conformance --test fmu_fuzz_calls"
+        exit 1
+    fi
+    echo "== batch $batch (FMI 3.0): FUZZ3_SEED=$seed, $cases sequences"
+    if ! FUZZ3_SEED="$seed" FUZZ3_CASES="$cases" \
+        cargo test "${profile[@]}" -q -p fmu-conformance --test fmu3_fuzz_calls; then
+        echo
+        echo "FINDING in batch $batch (FMI 3.0). Replay it with:"
+        echo "  FUZZ3_SEED=$seed FUZZ3_CASES=$cases cargo test ${profile[*]} -p fmu-conformance --test fmu3_fuzz_calls"
         exit 1
     fi
 done
