@@ -38,7 +38,7 @@ mod iface {
     fmi2::declare! {
         /// A lag y' = (k1 + k2 + k3) u - y, for the tests of the FMI 3.0 layer.
         model Lag("lag3") as s, config s.config, experiment(0.0, 1.0, 0.01),
-            guid("{5b1d7c2e-3a4f-5c6d-8e9f-0a1b2c3d4e5f}"), exported;
+            guid("{5b1d7c2e-3a4f-5c6d-8e9f-0a1b2c3d4e5f}");
 
         /// input
         VR_U = 1 "u": Real input continuous => s.u;
@@ -53,6 +53,48 @@ mod iface {
     }
 }
 use iface::*;
+
+// By hand rather than `exported`: exports would clash with those of the FMU crates that the
+// test support links into this binary. The calls go through the generic functions instead.
+impl fmi2::Interface for Lag {
+    const GUID: &'static str = GUID;
+    const MODEL_IDENTIFIER: &'static str = MODEL_IDENTIFIER;
+
+    fn variables() -> &'static [fmi2::VariableInfo] {
+        VARIABLES
+    }
+    fn variable_index(ty: fmi2::VarType, vr: u32) -> Option<usize> {
+        variable_index(ty, vr)
+    }
+    fn variables3() -> Result<&'static [fmi2::Variable3], &'static str> {
+        VARIABLES3
+    }
+    fn variable3_index(vr: u32) -> Option<usize> {
+        variable3_index(vr)
+    }
+    fn get_real(&self, vr: u32) -> Result<f64, ModelError> {
+        self.declared_get_real(vr)
+    }
+    fn set_real(&mut self, vr: u32, v: f64) -> Result<(), ModelError> {
+        Self::declared_check_real(vr, v)?;
+        self.declared_set_real(vr, v)
+    }
+    fn check_real(&self, vr: u32, v: f64) -> Result<(), ModelError> {
+        Self::declared_check_real(vr, v)
+    }
+    fn get_integer(&self, vr: u32) -> Result<i32, ModelError> {
+        self.declared_get_integer(vr)
+    }
+    fn set_integer(&mut self, vr: u32, v: i32) -> Result<(), ModelError> {
+        self.declared_set_integer(vr, v)
+    }
+    fn get_boolean(&self, vr: u32) -> Result<bool, ModelError> {
+        self.declared_get_boolean(vr)
+    }
+    fn set_boolean(&mut self, vr: u32, v: bool) -> Result<(), ModelError> {
+        self.declared_set_boolean(vr, v)
+    }
+}
 
 impl FmuModel for Lag {
     fn instantiate(_resources: Option<&std::path::Path>) -> Self {
