@@ -2,7 +2,8 @@
 //! the checked configuration it does it with.
 //!
 //! - [`tick`]: one period's decisions (take the sample, the safety step, the controller
-//!   step, the motor command, the log record), for the runner in mac-adapter
+//!   step, the motor command, the log record), for the runner in mac-adapter;
+//!   [`controller`]: the controller it steps (the linked core, or a controller FMU)
 //! - [`safety`]: arming, watchdog, failsafe and its descent, the state-rate check;
 //!   [`envelope`]: the flight envelope; [`link_delay`]: the link's round trip and the delay
 //!   designed for
@@ -21,6 +22,7 @@
 #![deny(rustdoc::broken_intra_doc_links)]
 
 pub mod config;
+pub mod controller;
 pub mod envelope;
 pub mod link_delay;
 pub mod log_record;

@@ -6,6 +6,7 @@
 //! controller for a measured delay at the first arm, before any motor turns.
 
 use crate::config::AdapterConfig;
+use crate::controller::FlightController;
 use crate::envelope::{self, Violation};
 use crate::link_delay::LinkDelay;
 use crate::log_record::LogRecord;
@@ -48,11 +49,11 @@ impl DelayDesign {
     /// waiting (`link_delay`). At the first arm with "auto" the controller is designed for it:
     /// the one period of a run that allocates, before any motor turns. Later arms keep that
     /// design and only check the link against it. `Err`: the refusal, with the numbers.
-    fn for_the_link(
+    fn for_the_link<C: FlightController>(
         &mut self,
         cfg: &AdapterConfig,
         ts: f64,
-        ctrl: &mut Controller,
+        ctrl: &mut C,
     ) -> Result<(), String> {
         let configured = cfg.configured_delay_samples().map_err(|e| e.to_string())?;
         let configured =
@@ -60,15 +61,15 @@ impl DelayDesign {
         let configured = configured.map(|d| (d, self.margin));
         let decision = self.link.decide(configured, self.probes_answered)?;
         let d = decision.design_samples;
-        if d != ctrl.design().delay_samples {
-            *ctrl = Controller::new(&cfg.controller_for(d)).map_err(|e| {
+        if d != ctrl.delay_samples() {
+            ctrl.redesign(cfg, d).map_err(|e| {
                 format!(
                     "the design for the measured command delay of {d} samples ({:.1} ms) is \
-                     refused: controller.{e}",
+                     refused: {e}",
                     1e3 * d as f64 * ts
                 )
             })?;
-            self.margin = ctrl.design().delay_margin_samples(MARGIN_SCAN);
+            self.margin = ctrl.delay_margin_samples(MARGIN_SCAN);
         }
         self.designed_for_link = true;
         self.link.fly_with(self.margin);
@@ -113,10 +114,11 @@ pub struct Timing {
 }
 
 /// Everything the decisions carry from one period to the next; built once, before the first
-/// period, so a period only reads and writes fields.
-pub struct Tick {
+/// period, so a period only reads and writes fields. `C`: the controller flown (the linked
+/// core unless a controller FMU is flown).
+pub struct Tick<C = Controller> {
     cfg: AdapterConfig,
-    ctrl: Controller,
+    ctrl: C,
     safety: Safety,
     ts: f64,
     /// The square (controller time) or the hold point is the reference.
@@ -131,15 +133,19 @@ pub struct Tick {
     flight: u64,
     /// The link's round trip and the delay the controller is designed for.
     delay: DelayDesign,
+    /// The controller failed (the next safety step enters the failsafe), and its message.
+    fault: Option<String>,
+    /// A failure is pending for the next safety step.
+    fault_pending: bool,
 }
 
-impl Tick {
+impl<C: FlightController> Tick<C> {
     /// The decisions of a valid configuration's parts ([`crate::config::ValidConfig::into_parts`]):
     /// the controller designed for `designed` samples of delay (0 for "auto" until the link is
     /// measured before the first arm).
-    pub fn new(cfg: AdapterConfig, ctrl: Controller, designed: usize) -> Self {
+    pub fn new(cfg: AdapterConfig, ctrl: C, designed: usize) -> Self {
         let ts = cfg.sample_period();
-        let margin = ctrl.design().delay_margin_samples(MARGIN_SCAN);
+        let margin = ctrl.delay_margin_samples(MARGIN_SCAN);
         let vp = &cfg.controller.vehicle;
         let h = cfg.reference;
         Tick {
@@ -169,6 +175,8 @@ impl Tick {
                 },
                 designed_for_link: false,
             },
+            fault: None,
+            fault_pending: false,
             cfg,
         }
     }
@@ -182,7 +190,7 @@ impl Tick {
         self.ts
     }
 
-    pub fn controller(&self) -> &Controller {
+    pub fn controller(&self) -> &C {
         &self.ctrl
     }
 
@@ -239,6 +247,7 @@ impl Tick {
             operator: link.operator,
             arm_refused: link.arm_refused,
             link_too_slow: self.delay.link.too_slow(),
+            controller_failed: std::mem::take(&mut self.fault_pending),
             state: State {
                 x: m.x,
                 y: m.y,
@@ -263,7 +272,8 @@ impl Tick {
         match out.action {
             Action::Control => {
                 self.flight += 1;
-                (Command::Pwm(self.ctrl.step(&self.meas, &given).pwm), given)
+                let pwm = self.controlled(&given, None);
+                (pwm, given)
             }
             Action::Descend([x, y, vz, psi]) => {
                 // The controller keeps x, y, ψ and the attitude (its altitude error is held at
@@ -279,12 +289,33 @@ impl Tick {
                 let u_z = descent::collective(hover, vz, self.meas.vz);
                 // The descent's collective is what acts: the controller's delay line and
                 // actuator model must know it.
-                let o = self.ctrl.step_with_collective(&self.meas, &r, |_| u_z);
-                (Command::Pwm(o.pwm), r)
+                let pwm = self.controlled(&r, Some(u_z));
+                (pwm, r)
             }
             Action::Equal(u) => (Command::Pwm([u; 4]), given),
             Action::MotorsOff => (Command::MotorsOff, given),
         }
+    }
+
+    /// The controller's command for reference `r` (`collective`: the descent's). A failed
+    /// step sends hover PWM on all four rotors this one period (the open-loop descent's
+    /// start) and takes its message; the next safety step enters the failsafe.
+    fn controlled(&mut self, r: &References, collective: Option<f64>) -> Command {
+        match self.ctrl.step(&self.meas, r, collective) {
+            Ok(o) => Command::Pwm(o.pwm),
+            Err(why) => {
+                if self.fault.is_none() {
+                    self.fault = Some(why.to_owned());
+                }
+                self.fault_pending = true;
+                Command::Pwm([self.cfg.controller.vehicle.hover_pwm(); 4])
+            }
+        }
+    }
+
+    /// The controller's failure, if it failed (its message, as it gave it).
+    pub fn controller_fault(&self) -> Option<&str> {
+        self.fault.as_deref()
     }
 
     /// Whether a round-trip probe is due this period (the safety's output says if flying).

@@ -3,6 +3,7 @@
 
 use crate::flight_loop::{AdapterError, StopReason};
 use mac_adapter_core::config::{AdapterConfig, FieldError, ValidConfig, VehicleKind};
+use mac_adapter_core::controller::FlightController;
 use mac_adapter_core::vehicle::Vehicle;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -108,12 +109,35 @@ pub fn adapter_main(name: &str, build: impl FnOnce(&AdapterConfig) -> BuiltVehic
 pub fn fly(
     name: &str,
     path: &Path,
-    mut valid: ValidConfig,
+    valid: ValidConfig,
+    log: Option<String>,
+    vehicle: impl Vehicle,
+) -> ExitCode {
+    if valid.config().fmu.is_some() {
+        eprintln!(
+            "{name}: {}: controller.fmu: {name} flies the linked core: fly a controller FMU \
+             with mac-adapter-fmu",
+            path.display()
+        );
+        return ExitCode::from(2);
+    }
+    let (cfg, ctrl, designed) = valid.into_parts();
+    fly_controller(name, path, cfg, ctrl, designed, log, vehicle)
+}
+
+/// [`fly`] with the controller given (`designed`: the command delay it is designed for,
+/// samples); `cfg` is a validated configuration.
+pub fn fly_controller<C: FlightController>(
+    name: &str,
+    path: &Path,
+    mut cfg: AdapterConfig,
+    ctrl: C,
+    designed: usize,
     log: Option<String>,
     vehicle: impl Vehicle,
 ) -> ExitCode {
     if let Some(log) = log {
-        valid.log_to(PathBuf::from(log));
+        cfg.log.path = Some(PathBuf::from(log));
     }
     // Signals only set a flag; the loop sends zero PWM before anything else on its way out.
     let stop = Arc::new(AtomicBool::new(false));
@@ -129,9 +153,12 @@ pub fn fly(
         Some(s) => eprintln!("{name}: real time: {s}"),
         None => eprintln!("{name}: lockstep (no real-time scheduling needed)"),
     };
-    match crate::flight_loop::run_valid(valid, vehicle, &stop, &rearm, ready) {
+    match crate::flight_loop::run_controller(cfg, ctrl, designed, vehicle, &stop, &rearm, ready) {
         Ok(report) => {
             println!("{report}");
+            if let Some(e) = &report.controller_fault {
+                eprintln!("{name}: the controller failed in flight: {e}");
+            }
             if let StopReason::Error(e) = &report.stopped_by {
                 eprintln!("{name}: stopped by an error after a clean shutdown: {e}");
                 return ExitCode::FAILURE;

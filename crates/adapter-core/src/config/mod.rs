@@ -6,6 +6,7 @@
 pub mod bandwidth;
 mod delay;
 mod error;
+mod fmu;
 mod log;
 mod mavlink;
 mod safety;
@@ -15,6 +16,7 @@ mod vehicle;
 
 pub use delay::{DelayConfig, HoldReference};
 pub use error::{err, non_negative, positive, prefixed, FieldError};
+pub use fmu::{FmuSection, ParameterValue, ADAPTER_OWNED_PARAMETERS};
 pub use log::{LogConfig, OnFull, MAX_QUEUE_CAPACITY};
 pub use mavlink::{
     AuthorityConfig, GeoOrigin, OperatorId, SigningConfig, GROUND_STATION, SIGNATURE_LEN,
@@ -48,6 +50,10 @@ pub struct AdapterConfig {
     pub log: LogConfig,
     pub reference: HoldReference,
     pub delay: DelayConfig,
+    /// `[controller] fmu` and `[controller.parameters]`: the controller FMU flown in place of
+    /// the linked core (only mac-adapter-fmu flies it; mac-adapter refuses such a file).
+    #[serde(skip)]
+    pub fmu: Option<FmuSection>,
 }
 
 /// Keys an adapter file must set: an empty file would otherwise fly the defaults at
@@ -59,7 +65,10 @@ const REQUIRED_SERIAL: &str = "vehicle.serial.device";
 impl AdapterConfig {
     /// Parses and validates an adapter file; the keys every file must set (`REQUIRED`) must be there.
     pub fn from_toml(text: &str) -> Result<ValidConfig, FieldError> {
+        let (text, fmu) = fmu::split(text)?;
+        let text = text.as_str();
         let mut c: AdapterConfig = parse_toml(text)?;
+        c.fmu = fmu;
         // A real link has a delay: unless the file gives one, the adapter measures it.
         if !has_key(text, "controller.command_delay") {
             c.controller.command_delay = CommandDelay::Auto;
@@ -168,6 +177,13 @@ impl ValidConfig {
     /// log is created, not here).
     pub fn log_to(&mut self, path: PathBuf) {
         self.config.log.path = Some(path);
+    }
+
+    /// Resolves `controller.fmu` against `dir` (the file's directory) unless absolute.
+    pub fn resolve_fmu(&mut self, dir: &std::path::Path) {
+        if let Some(f) = &mut self.config.fmu {
+            f.resolve(dir);
+        }
     }
 
     /// The configuration, the designed controller, and the command delay it is designed for

@@ -28,6 +28,8 @@ pub enum Cause {
     /// A GCS disarm in flight: land, then hold (never a recovery).
     Gcs,
     Link,
+    /// The controller failed: the descent is open loop (it is stepped no more).
+    Controller,
 }
 
 /// Open-loop descent plan, in periods from its start.

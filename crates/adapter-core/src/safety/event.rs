@@ -25,6 +25,7 @@ pub enum Event {
     ShutdownDisarm = 17,
     RearmRefused = 18,
     FailsafeRoundTrip = 19,
+    FailsafeController = 20,
 }
 
 impl Event {
@@ -56,6 +57,7 @@ impl Event {
             Event::ShutdownDisarm => "shutdown: disarm",
             Event::RearmRefused => "re-arm refused: the failsafe is latched until restart",
             Event::FailsafeRoundTrip => "failsafe: the link's round trip is longer than the design stands",
+            Event::FailsafeController => "failsafe: the controller failed (its message is in the run report): open-loop descent",
         }
     }
 }

@@ -121,6 +121,9 @@ pub struct Input {
     pub arm_refused: Option<u8>,
     /// The link's round trip is longer than the flying design stands (`crate::link_delay`).
     pub link_too_slow: bool,
+    /// The controller's last step failed (an FMU's error, a non-finite output, a step over
+    /// its budget): the failsafe, open loop, never a recovery.
+    pub controller_failed: bool,
     /// Last valid state (held when no valid sample came).
     pub state: State,
 }
@@ -374,6 +377,9 @@ impl Safety {
                     self.counts.vehicle_disarms += 1;
                     return self.hold_motors(out, Event::VehicleDisarmed);
                 }
+                None if input.controller_failed => {
+                    (Cause::Controller, Event::FailsafeController, false)
+                }
                 None if input.link_too_slow => (Cause::Link, Event::FailsafeRoundTrip, false),
                 None => {
                     out.action = Action::Control;
@@ -404,8 +410,14 @@ impl Safety {
             }
             _ => {}
         }
+        if input.controller_failed && d.cause != Cause::Controller {
+            // The controller failed during the descent: the rest of it is open loop.
+            d.cause = Cause::Controller;
+            out.event = Event::FailsafeController;
+        }
         let recovered = self.cfg.recovery == Recovery::Resume
             && d.cause != Cause::Gcs
+            && d.cause != Cause::Controller
             && !stale
             && !self.violating
             && !input.link_too_slow
@@ -432,7 +444,8 @@ impl Safety {
 
     /// The descent's period into `out`.
     fn descend(&self, d: &mut Descent, input: &Input, stale: bool, out: &mut Output) {
-        let valid = !stale && !self.violating;
+        // A failed controller is stepped no more: its descent is the open-loop one.
+        let valid = !stale && !self.violating && d.cause != Cause::Controller;
         let step = d.step(&self.law, self.k, &input.state, valid);
         out.action = step.action;
         if step.disarm {

@@ -17,6 +17,8 @@ use crate::flight_loop::clock::{enter_realtime, now_ns, RealtimeRequest, Realtim
 use crate::flight_loop::pacing::{Deadlines, Lockstep, Pacer};
 use crate::flight_loop::stats::LoopStats;
 use mac_adapter_core::config::{AdapterConfig, Clocking, FieldError, ValidConfig};
+use mac_adapter_core::controller::FlightController;
+use mac_adapter_core::controller::LinkedCore;
 use mac_adapter_core::safety::{Event, Output};
 use mac_adapter_core::tick::{LinkInput, Reading, Tick, Timing};
 use mac_adapter_core::vehicle::{
@@ -68,7 +70,27 @@ pub fn run_valid<V: Vehicle>(
     rearm: &AtomicBool,
     on_ready: impl FnOnce(&Option<RealtimeStatus>),
 ) -> Result<RunReport, AdapterError> {
-    let cfg = valid.config();
+    if valid.config().fmu.is_some() {
+        return Err(AdapterError::Config(FieldError::new(
+            "controller.fmu",
+            "this runner flies the linked core: fly a controller FMU with mac-adapter-fmu",
+        )));
+    }
+    let (cfg, ctrl, designed) = valid.into_parts();
+    run_controller(cfg, ctrl, designed, vehicle, stop, rearm, on_ready)
+}
+
+/// [`run_valid`] with the controller given: `ctrl` (designed for `designed` samples of
+/// command delay) is the one flown, `cfg` a validated configuration.
+pub fn run_controller<V: Vehicle, C: FlightController>(
+    cfg: AdapterConfig,
+    ctrl: C,
+    designed: usize,
+    vehicle: V,
+    stop: &AtomicBool,
+    rearm: &AtomicBool,
+    on_ready: impl FnOnce(&Option<RealtimeStatus>),
+) -> Result<RunReport, AdapterError> {
     let lockstep = cfg.loop_timing.mode == Clocking::Lockstep;
     let realtime = RealtimeRequest {
         fifo_priority: cfg.realtime.fifo_priority,
@@ -76,7 +98,7 @@ pub fn run_valid<V: Vehicle>(
         cpu: cfg.realtime.cpu,
     };
     let (timeout_s, ts) = (cfg.loop_timing.lockstep_timeout_s, cfg.sample_period());
-    let mut fl = FlightLoop::new(valid, vehicle, rearm, lockstep)?;
+    let mut fl = FlightLoop::with_controller(cfg, ctrl, designed, vehicle, rearm, lockstep)?;
     let rt = (!lockstep).then(|| enter_realtime(&realtime));
     fl.activate()?;
     on_ready(&rt);
@@ -92,9 +114,9 @@ pub fn run_valid<V: Vehicle>(
 
 /// The vehicle, the log and the loop's statistics around the period's decisions ([`Tick`]);
 /// built once, before the first period, so a tick only reads and writes fields.
-pub struct FlightLoop<'a, V> {
+pub struct FlightLoop<'a, V, C = LinkedCore> {
     session: VehicleSession<V>,
-    tick: Tick,
+    tick: Tick<C>,
     log: FlightLog,
     stats: LoopStats,
     rearm: &'a AtomicBool,
@@ -112,8 +134,22 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
         lockstep: bool,
     ) -> Result<Self, AdapterError> {
         let (cfg, ctrl, designed) = valid.into_parts();
+        FlightLoop::with_controller(cfg, ctrl, designed, vehicle, rearm, lockstep)
+    }
+}
+
+impl<'a, V: Vehicle, C: FlightController> FlightLoop<'a, V, C> {
+    /// [`FlightLoop::new`] with the controller given (designed for `designed` samples).
+    pub fn with_controller(
+        cfg: AdapterConfig,
+        ctrl: C,
+        designed: usize,
+        vehicle: V,
+        rearm: &'a AtomicBool,
+        lockstep: bool,
+    ) -> Result<Self, AdapterError> {
         let ts = cfg.sample_period();
-        let candidates = ctrl.design().candidates.len();
+        let candidates = ctrl.candidates();
         let mut session =
             VehicleSession::new(vehicle, cfg.controller.pwm_min, cfg.controller.pwm_max);
         session.configure(lockstep)?;
@@ -318,6 +354,7 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
             wall_s,
             loop_s: k as f64 * self.ts,
             final_alpha_hat: [o.alpha_hat_pitch, o.alpha_hat_roll],
+            controller_fault: self.tick.controller_fault().map(str::to_owned),
             link_delay: self.tick.link_delay(),
         })
     }

@@ -77,6 +77,8 @@ pub struct RunReport {
     pub loop_s: f64,
     pub final_alpha_hat: [f64; 2],
     pub link_delay: LinkDelayReport,
+    /// The controller's failure that started a failsafe, in its own words.
+    pub controller_fault: Option<String>,
 }
 
 impl fmt::Display for RunReport {
@@ -146,6 +148,9 @@ impl fmt::Display for RunReport {
         )?;
         for e in &self.shutdown_errors {
             writeln!(f, "shutdown error: {e}")?;
+        }
+        if let Some(e) = &self.controller_fault {
+            writeln!(f, "controller failed: {e}")?;
         }
         writeln!(
             f,

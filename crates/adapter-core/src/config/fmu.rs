@@ -1,0 +1,160 @@
+//! `[controller] fmu = "..."` and `[controller.parameters]`: a controller FMU flown in place of
+//! the linked core (by mac-adapter-fmu). Parsed here from the `[controller]` table before the
+//! rest of it, which stays the core's `ControllerConfig`.
+
+use super::error::{err, FieldError};
+use std::path::PathBuf;
+
+/// A value of `[controller.parameters]`, typed as the TOML gave it (the FMU's declared type
+/// decides how it is set).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ParameterValue {
+    Real(f64),
+    Integer(i64),
+    Boolean(bool),
+}
+
+/// Parameters the adapter sets itself: a file may not give them in `[controller.parameters]`.
+pub const ADAPTER_OWNED_PARAMETERS: [(&str, &str); 3] = [
+    (
+        "sample_period",
+        "controller.sample_period (the loop's period)",
+    ),
+    (
+        "command_delay",
+        "controller.command_delay (\"auto\": measured before arming)",
+    ),
+    (
+        "trajectory",
+        "controller.reference (the adapter gives the references)",
+    ),
+];
+
+/// The controller FMU and how it is flown.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FmuSection {
+    /// The `.fmu` archive, as the file gave it (relative to the file's directory: the reader
+    /// resolves it, [`FmuSection::resolve`]).
+    pub path: PathBuf,
+    /// `[controller.parameters]`, in the file's order, set before initialisation.
+    pub parameters: Vec<(String, ParameterValue)>,
+    /// The share of the period one FMU step (inputs, doStep, outputs) may take: a longer step
+    /// in flight is a failsafe; a p99 longer than it before arming refuses the FMU.
+    pub step_budget: f64,
+}
+
+/// The FMU keys of `[controller]`.
+const KEYS: [&str; 3] = ["fmu", "parameters", "fmu_step_budget"];
+
+impl FmuSection {
+    /// `path` relative to `dir` (the configuration file's directory) unless absolute.
+    pub fn resolve(&mut self, dir: &std::path::Path) {
+        if self.path.is_relative() {
+            self.path = dir.join(&self.path);
+        }
+    }
+}
+
+/// Takes the FMU keys out of `[controller]` of `text`: the text without them (for the core's
+/// parser, unchanged when there are none) and the section they give.
+pub(super) fn split(text: &str) -> Result<(String, Option<FmuSection>), FieldError> {
+    let Ok(mut table) = text.parse::<toml::Table>() else {
+        return Ok((text.to_string(), None)); // the parser names the error
+    };
+    let Some(toml::Value::Table(ctrl)) = table.get_mut("controller") else {
+        return Ok((text.to_string(), None));
+    };
+    if !KEYS.iter().any(|k| ctrl.contains_key(*k)) {
+        return Ok((text.to_string(), None));
+    }
+    let fmu = ctrl.remove("fmu");
+    let parameters = ctrl.remove("parameters");
+    let budget = ctrl.remove("fmu_step_budget");
+    let rest = toml::to_string(&table).map_err(|e| FieldError::new("(file)", e.to_string()))?;
+    let path = match fmu {
+        Some(toml::Value::String(p)) if !p.is_empty() => PathBuf::from(p),
+        Some(_) => return err("controller.fmu", "must be the path of a .fmu file"),
+        None => {
+            return err(
+                "controller.fmu",
+                "is required with controller.parameters or controller.fmu_step_budget",
+            )
+        }
+    };
+    let step_budget = match budget {
+        None => 0.5,
+        Some(toml::Value::Float(f)) if f > 0.0 && f <= 1.0 => f,
+        Some(v) => {
+            return err(
+                "controller.fmu_step_budget",
+                format!("{v} must be a share of the period in (0, 1]"),
+            )
+        }
+    };
+    let mut list = Vec::new();
+    match parameters {
+        None => {}
+        Some(toml::Value::Table(t)) => {
+            for (name, v) in t {
+                let field = format!("controller.parameters.{name}");
+                if let Some((_, owner)) = ADAPTER_OWNED_PARAMETERS.iter().find(|(n, _)| *n == name)
+                {
+                    return err(&field, format!("is set by the adapter from {owner}"));
+                }
+                let value = match v {
+                    toml::Value::Float(f) => ParameterValue::Real(f),
+                    toml::Value::Integer(i) => ParameterValue::Integer(i),
+                    toml::Value::Boolean(b) => ParameterValue::Boolean(b),
+                    other => return err(&field, format!("{other} must be a number or a boolean")),
+                };
+                list.push((name, value));
+            }
+        }
+        Some(_) => return err("controller.parameters", "must be a table (name = value)"),
+    }
+    Ok((
+        rest,
+        Some(FmuSection {
+            path,
+            parameters: list,
+            step_budget,
+        }),
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_fmu_keys_are_taken_out_and_checked() {
+        let (rest, s) = split(
+            "[controller]\nfmu = \"c.fmu\"\nsample_period = 0.002\n[controller.parameters]\nJx = 0.03\nadaptive = false\nfixed_candidate = 3\n",
+        )
+        .unwrap();
+        let s = s.unwrap();
+        assert_eq!(s.path, PathBuf::from("c.fmu"));
+        assert_eq!(s.step_budget, 0.5);
+        assert_eq!(
+            s.parameters,
+            vec![
+                ("Jx".into(), ParameterValue::Real(0.03)),
+                ("adaptive".into(), ParameterValue::Boolean(false)),
+                ("fixed_candidate".into(), ParameterValue::Integer(3)),
+            ]
+        );
+        assert!(rest.contains("sample_period") && !rest.contains("fmu"));
+        let e =
+            split("[controller]\nfmu = \"c.fmu\"\n[controller.parameters]\ncommand_delay = 0.1\n")
+                .unwrap_err();
+        assert_eq!(e.field, "controller.parameters.command_delay");
+        let e = split("[controller]\nfmu = \"c.fmu\"\n[controller.parameters]\nJx = \"a\"\n")
+            .unwrap_err();
+        assert_eq!(e.field, "controller.parameters.Jx");
+        let e = split("[controller.parameters]\nJx = 1.0\n").unwrap_err();
+        assert_eq!(e.field, "controller.fmu");
+        let e = split("[controller]\nfmu = \"c.fmu\"\nfmu_step_budget = 2.0\n").unwrap_err();
+        assert_eq!(e.field, "controller.fmu_step_budget");
+        assert!(split("[loop]\nmode = \"lockstep\"\n").unwrap().1.is_none());
+    }
+}
