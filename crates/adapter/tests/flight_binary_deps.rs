@@ -1,6 +1,7 @@
 //! The flight binary links no simulator: mac-adapter's normal dependency tree holds
 //! neither the simulated vehicle's crate nor, through its FMU plant, the FMI importer, zip,
-//! tempfile or the packager. The simulator reaches the adapter's tests only as a dev-dependency.
+//! tempfile or the packager. The FMI importer is linked by mac-adapter-fmu only, the binary
+//! that flies a controller FMU. The simulator reaches the adapter's tests only as a dev-dependency.
 //! And mac-adapter-core does no I/O: its normal tree holds no MAVLink, serial port, signal,
 //! queue or libc crate.
 
@@ -54,6 +55,25 @@ fn the_flight_binary_links_no_simulator_and_no_fmi_importer() {
         "zip",
         "tempfile",
     ] {
+        assert!(
+            !deps.iter().any(|d| d == absent),
+            "{absent} is linked: {deps:?}"
+        );
+    }
+}
+
+/// The FMU path is the one binary that links the FMI importer: mac-adapter-fmu's tree has
+/// the fmi crate and the adapter, and no simulator.
+#[test]
+fn the_fmu_binary_is_the_one_that_links_the_fmi_importer() {
+    let deps = normal_dependencies("mac-adapter-fmu");
+    for present in ["mac-adapter-fmu", "mac-adapter", "mac-adapter-core", "fmi"] {
+        assert!(
+            deps.iter().any(|d| d == present),
+            "{present} missing: {deps:?}"
+        );
+    }
+    for absent in ["mac-adapter-sim", "mac-test-support", "fmu-plant"] {
         assert!(
             !deps.iter().any(|d| d == absent),
             "{absent} is linked: {deps:?}"
