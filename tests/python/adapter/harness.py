@@ -58,13 +58,14 @@ class Child:
 class Adapter(Child):
     """mac-adapter as a child process, configured for one test."""
 
-    def __init__(self, binary, tmp, port, vehicle_port, mode="lockstep", extra="", max_run_s=60.0):
+    def __init__(self, binary, tmp, port, vehicle_port, mode="lockstep", extra="", max_run_s=60.0, controller=""):
         self.log = os.path.join(tmp, "flight.csv")
         config = os.path.join(tmp, "adapter.toml")
         with open(config, "w") as f:
             f.write(
                 f"""[controller]
 reference = "inputs"
+{controller}
 [vehicle]
 kind = "mavlink"
 [vehicle.mavlink]
