@@ -36,7 +36,8 @@ pub struct FmuSection {
     /// The `.fmu` archive, as the file gave it (relative to the file's directory: the reader
     /// resolves it, [`FmuSection::resolve`]).
     pub path: PathBuf,
-    /// `[controller.parameters]`, in the file's order, set before initialisation.
+    /// `[controller.parameters]`, in name order (FMI 2.0 leaves the order of parameters set
+    /// before initialisation free), set before initialisation.
     pub parameters: Vec<(String, ParameterValue)>,
     /// The share of the period one FMU step (inputs, doStep, outputs) may take: a longer step
     /// in flight is a failsafe; a p99 longer than it before arming refuses the FMU.

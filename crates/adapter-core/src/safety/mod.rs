@@ -410,10 +410,10 @@ impl Safety {
             }
             _ => {}
         }
-        if input.controller_failed && d.cause != Cause::Controller {
+        let failed_now = input.controller_failed && d.cause != Cause::Controller;
+        if failed_now {
             // The controller failed during the descent: the rest of it is open loop.
             d.cause = Cause::Controller;
-            out.event = Event::FailsafeController;
         }
         let recovered = self.cfg.recovery == Recovery::Resume
             && d.cause != Cause::Gcs
@@ -435,6 +435,10 @@ impl Safety {
             return;
         }
         self.descend(&mut d, input, stale, out);
+        if failed_now {
+            // The cause is told (its text says the descent is open loop now).
+            out.event = Event::FailsafeController;
+        }
         self.mode = if d.cause == Cause::Gcs && d.disarm_sent {
             Mode::Held
         } else {
@@ -730,6 +734,57 @@ mod tests {
             (o.event, o.action, o.arm_request),
             (Event::FailsafeTilt, Action::MotorsOff, Some(false))
         );
+    }
+
+    #[test]
+    fn a_failed_controller_descends_open_loop_and_never_recovers() {
+        let mut c = cfg();
+        c.recovery = Recovery::Resume;
+        let mut s = Safety::new(&c, TS, 0.03, G);
+        fly(&mut s);
+        let o = s.tick(Input {
+            fresh_valid: true,
+            vehicle_armed: true,
+            controller_failed: true,
+            state: at(1.0),
+            ..Input::default()
+        });
+        assert!(matches!(o.mode, Mode::Failsafe(_)));
+        assert_eq!(o.event, Event::FailsafeController);
+        // Open loop although the state is valid: the controller is stepped no more.
+        assert_eq!(o.action, Action::Equal(0.95 * 0.03));
+        assert_eq!(s.counts().failsafes, 1);
+        for _ in 0..10_000 {
+            let o = tick(&mut s, true, true);
+            assert!(matches!(o.mode, Mode::Failsafe(_)), "recovered");
+            assert!(!matches!(o.action, Action::Control | Action::Descend(_)));
+        }
+    }
+
+    #[test]
+    fn a_controller_failing_in_a_descent_turns_it_open_loop() {
+        let mut s = Safety::new(&cfg(), TS, 0.03, G);
+        fly(&mut s);
+        let o = s.tick(Input {
+            violation: Some(Violation::Position),
+            vehicle_armed: true,
+            state: at(1.0),
+            ..Input::default()
+        });
+        assert_eq!(o.event, Event::FailsafeEnvelope);
+        assert!(matches!(
+            tick(&mut s, true, true).action,
+            Action::Descend(_)
+        ));
+        let o = s.tick(Input {
+            fresh_valid: true,
+            vehicle_armed: true,
+            controller_failed: true,
+            state: at(1.0),
+            ..Input::default()
+        });
+        assert_eq!(o.event, Event::FailsafeController);
+        assert!(matches!(o.action, Action::Equal(_)));
     }
 
     #[test]
