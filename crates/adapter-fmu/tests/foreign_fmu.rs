@@ -96,6 +96,11 @@ fn fmi2_error_is_a_failsafe_with_the_fmus_message() {
 }
 
 #[test]
+fn fmi2_fatal_is_a_failsafe_with_the_fmus_message() {
+    fails_safe(Variant::Fatal, "the model is corrupted (test fault)");
+}
+
+#[test]
 fn a_step_over_the_budget_is_a_failsafe() {
     fails_safe(Variant::Slow, "over the budget");
 }

@@ -1,7 +1,7 @@
 """mac-adapter-fmu (the adapter flying a controller FMU) against the independent pymavlink
 vehicle (peer.py): the packaged MixingAdaptiveController.fmu flies as mac-adapter's linked core
 does, bit for bit; a foreign PD controller in C (crates/adapter-fmu/tests/foreign, compiled and
-zipped here) flies a hover; its NaN, fmi2Error and slow-step variants end in the failsafe with
+zipped here) flies a hover; its NaN, fmi2Error, fmi2Fatal and slow-step variants end in the failsafe with
 the FMU's message; an FMU without u4 is refused before arming (exit 2, naming u4).
 
 Needs dist/MixingAdaptiveController.fmu (bash packaging/build_fmus.sh --linux64) and cc."""
@@ -101,6 +101,7 @@ def test_a_foreign_pd_fmu_flies_a_hover(fmu_bin, tmp_path):
     [
         ("FAULT_NAN", "u1 is NaN"),
         ("FAULT_ERROR", "the altitude loop diverged (test fault)"),
+        ("FAULT_FATAL", "the model is corrupted (test fault)"),
         ("FAULT_SLOW", "over the budget"),
     ],
 )

@@ -19,6 +19,7 @@ pub enum Variant {
     Healthy,
     Nan,
     Error,
+    Fatal,
     Slow,
     /// Slow (2 ms) from its first step.
     SlowAlways,
@@ -47,6 +48,9 @@ pub fn foreign_fmu(dir: &Path, v: Variant) -> PathBuf {
         }
         Variant::Error => {
             cc.arg("-DFAULT_ERROR");
+        }
+        Variant::Fatal => {
+            cc.arg("-DFAULT_FATAL");
         }
         Variant::Slow => {
             cc.arg("-DFAULT_SLOW");

@@ -2,8 +2,8 @@
  * hover controller in C, sharing no code with the mixing adaptive controller. The tests
  * compile it with `cc -shared -fPIC` and zip it with modelDescription.xml into an .fmu.
  *
- * Variants (-D): FAULT_NAN (u1 is NaN), FAULT_ERROR (fmi2DoStep returns fmi2Error with a
- * logged message), FAULT_SLOW (fmi2DoStep busy-waits SLOW_NS, 20 ms); each from step FAULT_AFTER on.
+ * Variants (-D): FAULT_NAN (u1 is NaN), FAULT_ERROR and FAULT_FATAL (fmi2DoStep returns
+ * fmi2Error or fmi2Fatal with a logged message), FAULT_SLOW (fmi2DoStep busy-waits SLOW_NS, 20 ms); each from step FAULT_AFTER on.
  *
  * Value references: 1..20 the contract's inputs, 21..24 u1..u4, 25 saturated, 26.. the
  * parameters. */
@@ -172,6 +172,9 @@ EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolea
 #elif defined(FAULT_ERROR)
         say(d, fmi2Error, "pd_hover: the altitude loop diverged (test fault)");
         return fmi2Error;
+#elif defined(FAULT_FATAL)
+        say(d, fmi2Fatal, "pd_hover: the model is corrupted (test fault)");
+        return fmi2Fatal;
 #elif defined(FAULT_SLOW)
         struct timespec a, b;
         clock_gettime(CLOCK_MONOTONIC, &a);
