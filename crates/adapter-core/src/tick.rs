@@ -3,7 +3,9 @@
 //! trip and the delay the controller is designed for, and the period's log record. The runner
 //! (mac-adapter's `flight_loop`) reads the vehicle, passes what it brought here, writes the
 //! command and queues the record; nothing here allocates, except the one redesign of the
-//! controller for a measured delay at the first arm, before any motor turns.
+//! controller for a measured delay at the first arm, before any motor turns, and the copy of a
+//! failed controller's message, once. The controller is any [`FlightController`]: the linked
+//! core, or a controller FMU (mac-adapter-fmu).
 
 use crate::config::AdapterConfig;
 use crate::controller::FlightController;

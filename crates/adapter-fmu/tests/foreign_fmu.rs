@@ -109,6 +109,8 @@ fn a_step_over_the_budget_is_a_failsafe() {
 fn refused(v: Variant, params: &[(&str, ParameterValue)], field: &str, text: &str) {
     let dir = temp_dir(&format!("fmu-refused-{v:?}-{}", params.len()));
     let mut cfg = hover_config(&dir, v, 1.0);
+    // The period itself (the slow variant's 2 ms steps are over it).
+    cfg.fmu.as_mut().unwrap().step_budget = 1.0;
     if !params.is_empty() {
         cfg.fmu.as_mut().unwrap().parameters =
             params.iter().map(|(n, x)| (n.to_string(), *x)).collect();

@@ -40,14 +40,39 @@ pub struct FmuSection {
     /// before initialisation free), set before initialisation.
     pub parameters: Vec<(String, ParameterValue)>,
     /// The share of the period one FMU step (inputs, doStep, outputs) may take: a longer step
-    /// in flight is a failsafe; a p99 longer than it before arming refuses the FMU.
+    /// in flight is a failsafe; a p99 longer than it before arming refuses the FMU. In (0, 1]
+    /// in real time; in lockstep, where the vehicle waits for the command, up to
+    /// [`MAX_LOCKSTEP_STEP_BUDGET`] (a machine shared with other work may need more than the
+    /// period).
     pub step_budget: f64,
 }
+
+/// The largest `controller.fmu_step_budget` in lockstep, periods.
+pub const MAX_LOCKSTEP_STEP_BUDGET: f64 = 100.0;
 
 /// The FMU keys of `[controller]`.
 const KEYS: [&str; 3] = ["fmu", "parameters", "fmu_step_budget"];
 
 impl FmuSection {
+    /// The budget's range for the loop's clocking.
+    pub(super) fn validate(&self, lockstep: bool) -> Result<(), FieldError> {
+        let hi = if lockstep {
+            MAX_LOCKSTEP_STEP_BUDGET
+        } else {
+            1.0
+        };
+        let b = self.step_budget;
+        if !(b > 0.0 && b <= hi) {
+            let why = if lockstep {
+                format!("{b} must be in (0, {hi}] periods in lockstep")
+            } else {
+                format!("{b} must be a share of the period in (0, 1] in real time")
+            };
+            return err("controller.fmu_step_budget", why);
+        }
+        Ok(())
+    }
+
     /// `path` relative to `dir` (the configuration file's directory) unless absolute.
     pub fn resolve(&mut self, dir: &std::path::Path) {
         if self.path.is_relative() {
@@ -84,11 +109,12 @@ pub(super) fn split(text: &str) -> Result<(String, Option<FmuSection>), FieldErr
     };
     let step_budget = match budget {
         None => 0.5,
-        Some(toml::Value::Float(f)) if f > 0.0 && f <= 1.0 => f,
+        Some(toml::Value::Float(f)) => f,
+        Some(toml::Value::Integer(i)) => i as f64,
         Some(v) => {
             return err(
                 "controller.fmu_step_budget",
-                format!("{v} must be a share of the period in (0, 1]"),
+                format!("{v} must be a share of the period"),
             )
         }
     };
@@ -154,8 +180,15 @@ mod tests {
         assert_eq!(e.field, "controller.parameters.Jx");
         let e = split("[controller.parameters]\nJx = 1.0\n").unwrap_err();
         assert_eq!(e.field, "controller.fmu");
-        let e = split("[controller]\nfmu = \"c.fmu\"\nfmu_step_budget = 2.0\n").unwrap_err();
+        let e = split("[controller]\nfmu = \"c.fmu\"\nfmu_step_budget = \"a\"\n").unwrap_err();
         assert_eq!(e.field, "controller.fmu_step_budget");
+        let (_, s) = split("[controller]\nfmu = \"c.fmu\"\nfmu_step_budget = 2.0\n").unwrap();
+        let s = s.unwrap();
+        assert!(s.validate(true).is_ok());
+        assert_eq!(
+            s.validate(false).unwrap_err().field,
+            "controller.fmu_step_budget"
+        );
         assert!(split("[loop]\nmode = \"lockstep\"\n").unwrap().1.is_none());
     }
 }

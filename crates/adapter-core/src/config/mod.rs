@@ -16,7 +16,7 @@ mod vehicle;
 
 pub use delay::{DelayConfig, HoldReference};
 pub use error::{err, non_negative, positive, prefixed, FieldError};
-pub use fmu::{FmuSection, ParameterValue, ADAPTER_OWNED_PARAMETERS};
+pub use fmu::{FmuSection, ParameterValue, ADAPTER_OWNED_PARAMETERS, MAX_LOCKSTEP_STEP_BUDGET};
 pub use log::{LogConfig, OnFull, MAX_QUEUE_CAPACITY};
 pub use mavlink::{
     AuthorityConfig, GeoOrigin, OperatorId, SigningConfig, GROUND_STATION, SIGNATURE_LEN,
@@ -139,6 +139,9 @@ impl AdapterConfig {
         self.envelope.validate()?;
         self.log.validate()?;
         self.vehicle.validate()?;
+        if let Some(f) = &self.fmu {
+            f.validate(self.loop_timing.mode == Clocking::Lockstep)?;
+        }
         if self.vehicle.kind == VehicleKind::Serial {
             bandwidth::check(self)?;
         }

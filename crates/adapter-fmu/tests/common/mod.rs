@@ -115,8 +115,12 @@ pub fn packaged_fmu() -> PathBuf {
     p
 }
 
-/// The FMU section of a test configuration: `path`, a step budget of the whole period (the
-/// tests share cores with compilers), and `parameters`.
+/// The lockstep tests' step budget, periods (10 ms at 2 kHz): the tests share two cores with
+/// compilers, whose load shows in a step's CPU time on a virtual machine too. The slow variant's
+/// 20 ms step is over it.
+pub const TEST_BUDGET: f64 = 20.0;
+
+/// The FMU section of a test configuration: `path`, [`TEST_BUDGET`], and `parameters`.
 pub fn section(path: &Path, parameters: &[(&str, ParameterValue)]) -> FmuSection {
     FmuSection {
         path: path.to_path_buf(),
@@ -124,7 +128,7 @@ pub fn section(path: &Path, parameters: &[(&str, ParameterValue)]) -> FmuSection
             .iter()
             .map(|(n, v)| (n.to_string(), *v))
             .collect(),
-        step_budget: 1.0,
+        step_budget: TEST_BUDGET,
     }
 }
 

@@ -3,7 +3,8 @@
  * compile it with `cc -shared -fPIC` and zip it with modelDescription.xml into an .fmu.
  *
  * Variants (-D): FAULT_NAN (u1 is NaN), FAULT_ERROR and FAULT_FATAL (fmi2DoStep returns
- * fmi2Error or fmi2Fatal with a logged message), FAULT_SLOW (fmi2DoStep busy-waits SLOW_NS, 20 ms); each from step FAULT_AFTER on.
+ * fmi2Error or fmi2Fatal with a logged message), FAULT_SLOW (fmi2DoStep computes for SLOW_NS,
+ * 20 ms, of the thread's CPU time); each from step FAULT_AFTER on.
  *
  * Value references: 1..20 the contract's inputs, 21..24 u1..u4, 25 saturated, 26.. the
  * parameters. */
@@ -177,8 +178,8 @@ EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolea
         return fmi2Fatal;
 #elif defined(FAULT_SLOW)
         struct timespec a, b;
-        clock_gettime(CLOCK_MONOTONIC, &a);
-        do clock_gettime(CLOCK_MONOTONIC, &b);
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &a);
+        do clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b);
         while ((b.tv_sec - a.tv_sec) * 1e9 + (b.tv_nsec - a.tv_nsec) < SLOW_NS);
 #endif
     }
