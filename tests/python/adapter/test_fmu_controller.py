@@ -1,8 +1,9 @@
 """mac-adapter-fmu (the adapter flying a controller FMU) against the independent pymavlink
 vehicle (peer.py): the packaged MixingAdaptiveController.fmu flies as mac-adapter's linked core
 does, bit for bit; a foreign PD controller in C (crates/adapter-fmu/tests/foreign, compiled and
-zipped here) flies a hover; its NaN, fmi2Error, fmi2Fatal and slow-step variants end in the failsafe with
-the FMU's message; an FMU without u4 is refused before arming (exit 2, naming u4).
+zipped here) flies a hover; its NaN, fmi2Error, fmi2Fatal and slow-step variants end in the
+failsafe with the FMU's message; an FMU without u4 is refused before arming (exit 2, naming
+u4); mac-adapter refuses a file that names an FMU.
 
 Needs dist/MixingAdaptiveController.fmu (bash packaging/build_fmus.sh --linux64) and cc."""
 
@@ -129,3 +130,11 @@ def test_an_fmu_without_u4_is_refused_before_arming(fmu_bin, tmp_path):
     assert rc == 2, (rc, a.err)
     assert "u4: the FMU has no variable u4" in a.err, a.err
     assert not os.path.exists(a.log) or os.path.getsize(a.log) == 0
+
+
+def test_the_linked_core_binary_refuses_a_file_with_an_fmu(adapter_bin, tmp_path):
+    tmp = str(tmp_path)
+    a = Adapter(adapter_bin, tmp, free_port(), free_port(), controller=pd(foreign_fmu(tmp)))
+    a.out, a.err = a.proc.communicate(timeout=60)
+    assert a.proc.returncode == 2, (a.proc.returncode, a.err)
+    assert "controller.fmu" in a.err and "mac-adapter-fmu" in a.err, a.err
