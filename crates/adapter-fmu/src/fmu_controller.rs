@@ -282,8 +282,28 @@ fn instantiate(setup: &Setup) -> Result<(Unit, Mapping), FieldError> {
 impl FmuController {
     /// Loads the FMU of `cfg.fmu` for the design delay `delay_samples`, times
     /// [`TIMING_STEPS`] steps on a scratch instance (refused when their p99 is over the
-    /// budget), and instantiates the one that flies. All of it before the loop starts.
+    /// budget), and instantiates the one that flies. All of it before the loop starts. An
+    /// FMU that makes the importer panic (a status it does not know) is refused like any other.
     pub fn load(cfg: &AdapterConfig, delay_samples: usize) -> Result<Self, FieldError> {
+        std::panic::catch_unwind(|| Self::load_unguarded(cfg, delay_samples)).unwrap_or_else(
+            |payload| {
+                let what = payload
+                    .downcast_ref::<&str>()
+                    .map(|s| s.to_string())
+                    .or_else(|| payload.downcast_ref::<String>().cloned())
+                    .unwrap_or_else(|| "a non-text panic".into());
+                Err(FieldError::new(
+                    "controller.fmu",
+                    format!(
+                        "the FMU made the importer panic before arming ({what}): it answered \
+                         a status the standard does not allow there, such as fmi2Pending"
+                    ),
+                ))
+            },
+        )
+    }
+
+    fn load_unguarded(cfg: &AdapterConfig, delay_samples: usize) -> Result<Self, FieldError> {
         let Some(section) = cfg.fmu.clone() else {
             return Err(FieldError::new(
                 "controller.fmu",
@@ -466,7 +486,23 @@ impl FlightController for FmuController {
             return Err(&self.fault);
         }
         let start = self.clock.now_ns();
-        let r = self.exchange(measured, given);
+        // The importer panics on a status it does not know (fmi2Pending from a synchronous
+        // doStep): that is this FMU failing, a failsafe like any other, not the end of the
+        // process. Nothing is allocated unless it panics.
+        let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            self.exchange(measured, given)
+        }))
+        .unwrap_or_else(|payload| {
+            let what = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "a non-text panic".into());
+            Err(format!(
+                "the FMU's step panicked in the importer ({what}): it answered a status \
+                 the standard does not allow there, such as fmi2Pending"
+            ))
+        });
         let took = self.clock.now_ns() - start;
         match r {
             Err(e) => self.fault = e,

@@ -101,6 +101,11 @@ fn fmi2_fatal_is_a_failsafe_with_the_fmus_message() {
 }
 
 #[test]
+fn fmi2_pending_is_a_failsafe_not_a_crash() {
+    fails_safe(Variant::Pending, "panicked in the importer");
+}
+
+#[test]
 fn a_step_over_the_budget_is_a_failsafe() {
     fails_safe(Variant::Slow, "over the budget");
 }
@@ -122,6 +127,16 @@ fn refused(v: Variant, params: &[(&str, ParameterValue)], field: &str, text: &st
     assert_eq!(e.field, field, "{e}");
     assert!(e.message.contains(text), "{e}");
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn fmi2_pending_before_arming_is_a_refusal_not_a_crash() {
+    refused(
+        Variant::PendingAlways,
+        &[],
+        "controller.fmu",
+        "made the importer panic before arming",
+    );
 }
 
 #[test]

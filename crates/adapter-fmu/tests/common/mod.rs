@@ -20,6 +20,10 @@ pub enum Variant {
     Nan,
     Error,
     Fatal,
+    /// fmi2DoStep answers fmi2Pending, which no synchronous step may.
+    Pending,
+    /// Pending from its first step (before arming, too).
+    PendingAlways,
     Slow,
     /// Slow (2 ms) from its first step.
     SlowAlways,
@@ -51,6 +55,12 @@ pub fn foreign_fmu(dir: &Path, v: Variant) -> PathBuf {
         }
         Variant::Fatal => {
             cc.arg("-DFAULT_FATAL");
+        }
+        Variant::Pending => {
+            cc.arg("-DFAULT_PENDING");
+        }
+        Variant::PendingAlways => {
+            cc.args(["-DFAULT_PENDING", "-DFAULT_AFTER=0"]);
         }
         Variant::Slow => {
             cc.arg("-DFAULT_SLOW");

@@ -3,7 +3,8 @@
  * compile it with `cc -shared -fPIC` and zip it with modelDescription.xml into an .fmu.
  *
  * Variants (-D): FAULT_NAN (u1 is NaN), FAULT_ERROR and FAULT_FATAL (fmi2DoStep returns
- * fmi2Error or fmi2Fatal with a logged message), FAULT_SLOW (fmi2DoStep computes for SLOW_NS,
+ * fmi2Error or fmi2Fatal with a logged message), FAULT_PENDING (fmi2DoStep returns fmi2Pending,
+ * which a synchronous step never may), FAULT_SLOW (fmi2DoStep computes for SLOW_NS,
  * 20 ms, of the thread's CPU time); each from step FAULT_AFTER on.
  *
  * Value references: 1..20 the contract's inputs, 21..24 u1..u4, 25 saturated, 26.. the
@@ -176,6 +177,8 @@ EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolea
 #elif defined(FAULT_FATAL)
         say(d, fmi2Fatal, "pd_hover: the model is corrupted (test fault)");
         return fmi2Fatal;
+#elif defined(FAULT_PENDING)
+        return fmi2Pending;
 #elif defined(FAULT_SLOW)
         struct timespec a, b;
         clock_gettime(CLOCK_THREAD_CPUTIME_ID, &a);
