@@ -52,12 +52,7 @@ pub fn model_description<M: Declared>() -> Result<String, String> {
         r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{PLACEHOLDER_GUID}""#,
         model.identifier
     );
-    let _ = writeln!(s, r#"  description="{}""#, escape(&model.description()));
-    let _ = writeln!(
-        s,
-        "  generationTool=\"mixing-adaptive (written by crates/fmi2-description from the \
-         declarations of the FMU crate; do not edit)\""
-    );
+    write_about(&mut s, &model);
     let _ = writeln!(
         s,
         r#"  variableNamingConvention="flat" numberOfEventIndicators="0">"#
@@ -73,25 +68,7 @@ pub fn model_description<M: Declared>() -> Result<String, String> {
         ),
         model.identifier
     );
-    write_units_to(&mut s, decls)?;
-    let _ = writeln!(s, "  <LogCategories>");
-    for c in Category::ALL {
-        let _ = writeln!(
-            s,
-            r#"    <Category name="{}" description="{}"/>"#,
-            c.name().to_string_lossy(),
-            escape(c.description())
-        );
-    }
-    let _ = writeln!(s, "  </LogCategories>");
-    let [start, stop, step] = model.default_experiment;
-    let _ = writeln!(
-        s,
-        r#"  <DefaultExperiment startTime="{}" stopTime="{}" stepSize="{}"/>"#,
-        bound(start),
-        bound(stop),
-        bound(step)
-    );
+    write_common(&mut s, &model, decls)?;
     let _ = writeln!(s, "  <ModelVariables>");
     for (i, d) in decls.iter().enumerate() {
         write_variable(&mut s, i + 1, d, &fresh)?;
@@ -116,9 +93,16 @@ pub fn model_description<M: Declared>() -> Result<String, String> {
 /// The committed description at `path` must be what `M` declares; with [`WRITE_ENV`] set it
 /// is rewritten instead. `Err` says what differs and how to rewrite it.
 pub fn check_committed<M: Declared>(path: &Path) -> Result<(), String> {
-    let fresh = model_description::<M>()?;
+    compare_committed(path, &model_description::<M>()?, M::MODEL.identifier)
+}
+
+/// `fresh` against the committed file at `path` (or written there with [`WRITE_ENV`] set).
+pub(crate) fn compare_committed(path: &Path, fresh: &str, identifier: &str) -> Result<(), String> {
     if std::env::var_os(WRITE_ENV).is_some() {
-        return std::fs::write(path, &fresh).map_err(|e| format!("{}: {e}", path.display()));
+        if let Some(dir) = path.parent() {
+            std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        }
+        return std::fs::write(path, fresh).map_err(|e| format!("{}: {e}", path.display()));
     }
     let committed = std::fs::read_to_string(path).unwrap_or_default();
     if committed == fresh {
@@ -133,15 +117,53 @@ pub fn check_committed<M: Declared>(path: &Path) -> Result<(), String> {
         "{} is not what the declarations of {} generate (first difference at line {}:\n  \
          committed: {}\n  generated: {})\nrewrite it with: {WRITE_COMMAND}",
         path.display(),
-        M::MODEL.identifier,
+        identifier,
         first + 1,
         committed.lines().nth(first).unwrap_or("(end of file)"),
         fresh.lines().nth(first).unwrap_or("(end of file)"),
     ))
 }
 
+/// The root element's description and generationTool (both standards).
+pub(crate) fn write_about(s: &mut String, model: &declare::ModelInfo) {
+    let _ = writeln!(s, r#"  description="{}""#, escape(&model.description()));
+    let _ = writeln!(
+        s,
+        "  generationTool=\"mixing-adaptive (written by crates/fmi2-description from the \
+         declarations of the FMU crate; do not edit)\""
+    );
+}
+
+/// UnitDefinitions, LogCategories and DefaultExperiment: the same elements in FMI 2.0 and 3.0.
+pub(crate) fn write_common(
+    s: &mut String,
+    model: &declare::ModelInfo,
+    decls: &[Declaration],
+) -> Result<(), String> {
+    write_units_to(s, decls)?;
+    let _ = writeln!(s, "  <LogCategories>");
+    for c in Category::ALL {
+        let _ = writeln!(
+            s,
+            r#"    <Category name="{}" description="{}"/>"#,
+            c.name().to_string_lossy(),
+            escape(c.description())
+        );
+    }
+    let _ = writeln!(s, "  </LogCategories>");
+    let [start, stop, step] = model.default_experiment;
+    let _ = writeln!(
+        s,
+        r#"  <DefaultExperiment startTime="{}" stopTime="{}" stepSize="{}"/>"#,
+        bound(start),
+        bound(stop),
+        bound(step)
+    );
+    Ok(())
+}
+
 /// The UnitDefinitions of the units `decls` use (the same element in FMI 2.0 and 3.0).
-pub(crate) fn write_units_to(s: &mut String, decls: &[Declaration]) -> Result<(), String> {
+fn write_units_to(s: &mut String, decls: &[Declaration]) -> Result<(), String> {
     if let Some(d) = decls
         .iter()
         .find(|d| d.unit.is_some_and(|u| UNITS.iter().all(|(n, _)| *n != u)))

@@ -9,10 +9,9 @@ use std::path::Path;
 
 use fmi2::declare::{self, Bounds, Declaration, Declared, Value};
 use fmi2::fmi3::{type_name, TIME};
-use fmi2::logger::Category;
 use fmi2::{Causality, Initial, Variable3};
 
-use crate::write::{bound, escape, repr, write_units_to, WRITE_COMMAND, WRITE_ENV};
+use crate::write::{bound, compare_committed, escape, repr, write_about, write_common};
 use crate::{model_description, parse};
 
 /// The FMI 3.0 model description of `M`.
@@ -33,12 +32,7 @@ pub fn model_description3<M: Declared>() -> Result<String, String> {
         r#"<fmiModelDescription fmiVersion="3.0" modelName="{}" instantiationToken="{guid}""#,
         model.identifier
     );
-    let _ = writeln!(s, r#"  description="{}""#, escape(&model.description()));
-    let _ = writeln!(
-        s,
-        "  generationTool=\"mixing-adaptive (written by crates/fmi2-description from the \
-         declarations of the FMU crate; do not edit)\""
-    );
+    write_about(&mut s, &model);
     let _ = writeln!(s, r#"  variableNamingConvention="flat">"#);
     let _ = writeln!(
         s,
@@ -53,25 +47,7 @@ pub fn model_description3<M: Declared>() -> Result<String, String> {
         ),
         model.identifier
     );
-    write_units_to(&mut s, decls)?;
-    let _ = writeln!(s, "  <LogCategories>");
-    for c in Category::ALL {
-        let _ = writeln!(
-            s,
-            r#"    <Category name="{}" description="{}"/>"#,
-            c.name().to_string_lossy(),
-            escape(c.description())
-        );
-    }
-    let _ = writeln!(s, "  </LogCategories>");
-    let [start, stop, step] = model.default_experiment;
-    let _ = writeln!(
-        s,
-        r#"  <DefaultExperiment startTime="{}" stopTime="{}" stepSize="{}"/>"#,
-        bound(start),
-        bound(stop),
-        bound(step)
-    );
+    write_common(&mut s, &model, decls)?;
     let _ = writeln!(s, "  <ModelVariables>");
     let _ = writeln!(
         s,
@@ -197,32 +173,8 @@ fn write_variable<M: Declared>(
     Ok(())
 }
 
-/// The committed 3.0 description at `path` must be what `M` declares; with [`WRITE_ENV`] set
+/// The committed 3.0 description at `path` must be what `M` declares; with [`crate::WRITE_ENV`] set
 /// it is rewritten instead.
 pub fn check_committed3<M: Declared>(path: &Path) -> Result<(), String> {
-    let fresh = model_description3::<M>()?;
-    if std::env::var_os(WRITE_ENV).is_some() {
-        if let Some(dir) = path.parent() {
-            std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-        }
-        return std::fs::write(path, &fresh).map_err(|e| format!("{}: {e}", path.display()));
-    }
-    let committed = std::fs::read_to_string(path).unwrap_or_default();
-    if committed == fresh {
-        return Ok(());
-    }
-    let first = committed
-        .lines()
-        .zip(fresh.lines())
-        .position(|(a, b)| a != b)
-        .unwrap_or(committed.lines().count().min(fresh.lines().count()));
-    Err(format!(
-        "{} is not what the declarations of {} generate (first difference at line {}:\n  \
-         committed: {}\n  generated: {})\nrewrite it with: {WRITE_COMMAND}",
-        path.display(),
-        M::MODEL.identifier,
-        first + 1,
-        committed.lines().nth(first).unwrap_or("(end of file)"),
-        fresh.lines().nth(first).unwrap_or("(end of file)"),
-    ))
+    compare_committed(path, &model_description3::<M>()?, M::MODEL.identifier)
 }

@@ -458,41 +458,127 @@ pub unsafe fn set_string<M: FmuModel>(
 
 /// `*mut FmuStatePtr` out-parameter as a reference, or an error.
 unsafe fn with_slot<M: FmuModel>(
-    c: Component,
+    c: *mut std::ffi::c_void,
+    std: &Standard,
     call: Call,
     slot: *mut FmuStatePtr,
     f: impl FnOnce(&mut Instance<M>, &mut FmuStatePtr) -> Status,
 ) -> Status {
     // SAFETY: caller contract; NULL is checked.
     unsafe {
-        with_instance::<M>(c, call, |inst| match slot.as_mut() {
+        with_instance_of::<M>(c, std, call, |inst| match slot.as_mut() {
             Some(s) => f(inst, s),
             None => {
                 inst.logger
-                    .error(format_args!("{}: FMUstate pointer is NULL", call.name));
+                    .error(format_args!("{}: FMU state pointer is NULL", call.name));
                 Status::Error
             }
         })
     }
 }
 
-pub unsafe fn get_fmu_state<M: FmuModel>(c: Component, state: *mut FmuStatePtr) -> Status {
+// The FMU state calls of both standards (FMI 3.0's differ from 2.0's in names and in the
+// instance they accept, which `std` gives).
+
+pub(crate) unsafe fn get_fmu_state_of<M: FmuModel>(
+    c: *mut std::ffi::c_void,
+    std: &Standard,
+    state: *mut FmuStatePtr,
+) -> Status {
     // SAFETY: caller contract.
-    unsafe { with_slot::<M>(c, sm::GET_FMU_STATE, state, |i, s| i.get_fmu_state(s)) }
+    unsafe { with_slot::<M>(c, std, std.get_fmu_state, state, |i, s| i.get_fmu_state(s)) }
 }
 
-pub unsafe fn set_fmu_state<M: FmuModel>(c: Component, state: FmuStatePtr) -> Status {
+pub(crate) unsafe fn set_fmu_state_of<M: FmuModel>(
+    c: *mut std::ffi::c_void,
+    std: &Standard,
+    state: FmuStatePtr,
+) -> Status {
     // SAFETY: caller contract.
-    unsafe { with_instance::<M>(c, sm::SET_FMU_STATE, |i| i.set_fmu_state(state)) }
+    unsafe { with_instance_of::<M>(c, std, std.set_fmu_state, |i| i.set_fmu_state(state)) }
 }
 
 /// Freeing NULL, or a pointer to NULL, is harmless.
-pub unsafe fn free_fmu_state<M: FmuModel>(c: Component, state: *mut FmuStatePtr) -> Status {
+pub(crate) unsafe fn free_fmu_state_of<M: FmuModel>(
+    c: *mut std::ffi::c_void,
+    std: &Standard,
+    state: *mut FmuStatePtr,
+) -> Status {
     if state.is_null() {
         return Status::Ok;
     }
     // SAFETY: caller contract.
-    unsafe { with_slot::<M>(c, sm::FREE_FMU_STATE, state, |i, s| i.free_fmu_state(s)) }
+    unsafe {
+        with_slot::<M>(c, std, std.free_fmu_state, state, |i, s| {
+            i.free_fmu_state(s)
+        })
+    }
+}
+
+pub(crate) unsafe fn serialized_fmu_state_size_of<M: FmuModel>(
+    c: *mut std::ffi::c_void,
+    std: &Standard,
+    state: FmuStatePtr,
+    size: *mut usize,
+) -> Status {
+    let call = std.serialized_fmu_state_size;
+    // SAFETY: caller contract; NULL is checked.
+    unsafe {
+        with_instance_of::<M>(c, std, call, |i| match size.as_mut() {
+            Some(size) => i.serialized_size(state, size),
+            None => null_arg(i, call),
+        })
+    }
+}
+
+pub(crate) unsafe fn serialize_fmu_state_of<M: FmuModel>(
+    c: *mut std::ffi::c_void,
+    std: &Standard,
+    state: FmuStatePtr,
+    bytes: *mut u8,
+    size: usize,
+) -> Status {
+    let call = std.serialize_fmu_state;
+    // SAFETY: caller contract: `bytes` valid for `size` bytes.
+    unsafe {
+        with_instance_of::<M>(c, std, call, |i| match slice_mut(bytes, size) {
+            Some(out) => i.serialize(state, out),
+            None => null_arg(i, call),
+        })
+    }
+}
+
+pub(crate) unsafe fn deserialize_fmu_state_of<M: FmuModel>(
+    c: *mut std::ffi::c_void,
+    std: &Standard,
+    bytes: *const u8,
+    size: usize,
+    state: *mut FmuStatePtr,
+) -> Status {
+    let call = std.deserialize_fmu_state;
+    // SAFETY: caller contract: `bytes` valid for `size` bytes.
+    unsafe {
+        with_slot::<M>(c, std, call, state, |i, s| match slice(bytes, size) {
+            Some(b) => i.deserialize(b, s),
+            None => null_arg(i, call),
+        })
+    }
+}
+
+pub unsafe fn get_fmu_state<M: FmuModel>(c: Component, state: *mut FmuStatePtr) -> Status {
+    // SAFETY: caller contract.
+    unsafe { get_fmu_state_of::<M>(c, &sm::FMI2, state) }
+}
+
+pub unsafe fn set_fmu_state<M: FmuModel>(c: Component, state: FmuStatePtr) -> Status {
+    // SAFETY: caller contract.
+    unsafe { set_fmu_state_of::<M>(c, &sm::FMI2, state) }
+}
+
+/// Freeing NULL, or a pointer to NULL, is harmless.
+pub unsafe fn free_fmu_state<M: FmuModel>(c: Component, state: *mut FmuStatePtr) -> Status {
+    // SAFETY: caller contract.
+    unsafe { free_fmu_state_of::<M>(c, &sm::FMI2, state) }
 }
 
 pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
@@ -500,14 +586,8 @@ pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
     state: FmuStatePtr,
     size: *mut usize,
 ) -> Status {
-    let call = sm::SERIALIZED_FMU_STATE_SIZE;
-    // SAFETY: caller contract; NULL is checked.
-    unsafe {
-        with_instance::<M>(c, call, |i| match size.as_mut() {
-            Some(size) => i.serialized_size(state, size),
-            None => null_arg(i, call),
-        })
-    }
+    // SAFETY: caller contract.
+    unsafe { serialized_fmu_state_size_of::<M>(c, &sm::FMI2, state, size) }
 }
 
 pub unsafe fn serialize_fmu_state<M: FmuModel>(
@@ -516,14 +596,8 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
     bytes: *mut Byte,
     size: usize,
 ) -> Status {
-    let call = sm::SERIALIZE_FMU_STATE;
     // SAFETY: caller contract: `bytes` valid for `size` bytes.
-    unsafe {
-        with_instance::<M>(c, call, |i| match slice_mut(bytes.cast::<u8>(), size) {
-            Some(out) => i.serialize(state, out),
-            None => null_arg(i, call),
-        })
-    }
+    unsafe { serialize_fmu_state_of::<M>(c, &sm::FMI2, state, bytes.cast(), size) }
 }
 
 pub unsafe fn deserialize_fmu_state<M: FmuModel>(
@@ -532,16 +606,8 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(
     size: usize,
     state: *mut FmuStatePtr,
 ) -> Status {
-    let call = sm::DESERIALIZE_FMU_STATE;
     // SAFETY: caller contract: `bytes` valid for `size` bytes.
-    unsafe {
-        with_slot::<M>(c, call, state, |i, s| {
-            match slice(bytes.cast::<u8>(), size) {
-                Some(b) => i.deserialize(b, s),
-                None => null_arg(i, call),
-            }
-        })
-    }
+    unsafe { deserialize_fmu_state_of::<M>(c, &sm::FMI2, bytes.cast(), size, state) }
 }
 
 #[allow(clippy::too_many_arguments)]

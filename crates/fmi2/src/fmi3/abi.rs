@@ -644,39 +644,20 @@ pub unsafe fn get_variable_dependencies<M: FmuModel>(
     }
 }
 
-/// `*mut FmuState` out-parameter as a reference, or an error.
-unsafe fn with_slot<M: FmuModel>(
-    c: Instance,
-    call: Call,
-    slot: *mut FmuState,
-    f: impl FnOnce(&mut Inner<M>, &mut FmuState) -> Status2,
-) -> Status {
-    // SAFETY: caller contract; NULL is checked.
-    unsafe {
-        with_instance::<M>(c, call, |inst| match slot.as_mut() {
-            Some(s) => f(inst, s),
-            None => inst.fail_msg(call, "FMUState pointer is NULL"),
-        })
-    }
-}
-
 pub unsafe fn get_fmu_state<M: FmuModel>(c: Instance, state: *mut FmuState) -> Status {
     // SAFETY: caller contract.
-    unsafe { with_slot::<M>(c, sm::GET_FMU_STATE, state, |i, s| i.get_fmu_state(s)) }
+    unsafe { crate::abi::get_fmu_state_of::<M>(c, &FMI3, state) }.into()
 }
 
 pub unsafe fn set_fmu_state<M: FmuModel>(c: Instance, state: FmuState) -> Status {
     // SAFETY: caller contract.
-    unsafe { with_instance::<M>(c, sm::SET_FMU_STATE, |i| i.set_fmu_state(state)) }
+    unsafe { crate::abi::set_fmu_state_of::<M>(c, &FMI3, state) }.into()
 }
 
 /// Freeing NULL, or a pointer to NULL, is harmless.
 pub unsafe fn free_fmu_state<M: FmuModel>(c: Instance, state: *mut FmuState) -> Status {
-    if state.is_null() {
-        return Status::Ok;
-    }
     // SAFETY: caller contract.
-    unsafe { with_slot::<M>(c, sm::FREE_FMU_STATE, state, |i, s| i.free_fmu_state(s)) }
+    unsafe { crate::abi::free_fmu_state_of::<M>(c, &FMI3, state) }.into()
 }
 
 pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
@@ -684,14 +665,8 @@ pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
     state: FmuState,
     size: *mut usize,
 ) -> Status {
-    let call = sm::SERIALIZED_FMU_STATE_SIZE;
-    // SAFETY: caller contract; NULL is checked.
-    unsafe {
-        with_instance::<M>(c, call, |i| match size.as_mut() {
-            Some(size) => i.serialized_size(state, size),
-            None => null_arg(i, call),
-        })
-    }
+    // SAFETY: caller contract.
+    unsafe { crate::abi::serialized_fmu_state_size_of::<M>(c, &FMI3, state, size) }.into()
 }
 
 pub unsafe fn serialize_fmu_state<M: FmuModel>(
@@ -700,14 +675,8 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
     bytes: *mut Byte,
     size: usize,
 ) -> Status {
-    let call = sm::SERIALIZE_FMU_STATE;
     // SAFETY: caller contract: `bytes` valid for `size` bytes.
-    unsafe {
-        with_instance::<M>(c, call, |i| match slice_mut(bytes, size) {
-            Some(out) => i.serialize(state, out),
-            None => null_arg(i, call),
-        })
-    }
+    unsafe { crate::abi::serialize_fmu_state_of::<M>(c, &FMI3, state, bytes, size) }.into()
 }
 
 pub unsafe fn deserialize_fmu_state<M: FmuModel>(
@@ -716,14 +685,8 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(
     size: usize,
     state: *mut FmuState,
 ) -> Status {
-    let call = sm::DESERIALIZE_FMU_STATE;
     // SAFETY: caller contract: `bytes` valid for `size` bytes.
-    unsafe {
-        with_slot::<M>(c, call, state, |i, s| match slice(bytes, size) {
-            Some(b) => i.deserialize(b, s),
-            None => null_arg(i, call),
-        })
-    }
+    unsafe { crate::abi::deserialize_fmu_state_of::<M>(c, &FMI3, bytes, size, state) }.into()
 }
 
 /// fmi3DoStep: synchronous, never early, never asking for event handling or termination.
