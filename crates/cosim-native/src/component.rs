@@ -51,6 +51,9 @@ pub trait Component {
     fn set_value(&mut self, vr: u32, value: Value) -> Result<(), String>;
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), String>;
     fn terminate(&mut self);
+    /// Back to the state right after instantiation (fmi2Reset, fmi3Reset): start values, no
+    /// experiment. The next flight of a batch starts from here.
+    fn reset(&mut self) -> Result<(), String>;
 }
 
 /// "`component` refused `what`: the message the FMU logged" (its status when it logged none).
@@ -140,6 +143,13 @@ impl Component for Fmi2 {
 
     fn terminate(&mut self) {
         let _ = self.instance.terminate();
+    }
+
+    fn reset(&mut self) -> Result<(), String> {
+        self.instance
+            .reset()
+            .map(|_| ())
+            .map_err(|e| refused(&self.name, "fmi2Reset", &e))
     }
 }
 
@@ -426,6 +436,8 @@ pub struct Fmi3 {
     name: String,
     instance: InstanceCS3,
     layout: Layout,
+    /// The layout as instantiated (start values), restored by a reset.
+    start_layout: Layout,
     /// Scratch for the calls on element handles, kept between calls (no allocation per step).
     vrs: Vec<u32>,
     reals: Vec<f64>,
@@ -447,6 +459,7 @@ impl Fmi3 {
         Ok(Fmi3 {
             name: name.to_string(),
             instance,
+            start_layout: layout.clone(),
             layout,
             vrs: Vec::new(),
             reals: Vec::new(),
@@ -681,6 +694,15 @@ impl Component for Fmi3 {
 
     fn terminate(&mut self) {
         let _ = fmi::fmi3::Common::terminate(&mut self.instance);
+    }
+
+    fn reset(&mut self) -> Result<(), String> {
+        let mark = fmu_log::fmi3_mark();
+        fmi::fmi3::Common::reset(&mut self.instance)
+            .map_err(|e| self.refused(mark, "fmi3Reset", &e))?;
+        // The arrays' values as the master set them go back to their start values too.
+        self.layout = self.start_layout.clone();
+        Ok(())
     }
 }
 

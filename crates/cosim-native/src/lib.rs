@@ -20,6 +20,7 @@ use std::sync::{Arc, OnceLock};
 pub mod archive;
 pub mod component;
 mod fmu_log;
+pub mod metrics;
 
 /// The error of a run stopped by SIGINT or SIGTERM (the temporary files are removed by then).
 pub const INTERRUPTED_MESSAGE: &str = "interrupted";
@@ -137,6 +138,11 @@ impl Unit {
     /// Terminates the instance (errors are ignored: the run is over).
     pub fn terminate(&mut self) {
         self.component.terminate();
+    }
+
+    /// Back to the state right after instantiation (see [`Component::reset`]).
+    pub fn reset(&mut self) -> Result<(), String> {
+        self.component.reset()
     }
 
     pub fn vr(&self, name: &str) -> Result<u32, String> {
@@ -504,13 +510,27 @@ fn recordings(units: &[Unit], select: &[String]) -> Result<(Vec<String>, Vec<Rec
 /// it otherwise (for the paper's system: the plant's state at t_k and the controller's command
 /// for [t_k, t_k + h)).
 pub fn run(system: &System, case: &Case) -> Result<Run, String> {
+    check_case(system, case)?;
+    let mut loaded = Loaded::new(system, &case.record)?;
+    let mut data = Vec::new();
+    let flown = loaded.fly(case, &mut |row| data.extend_from_slice(row))?;
+    Ok(Run {
+        columns: loaded.columns,
+        data,
+        wall_time: flown.wall_time,
+        stopped: flown.stopped.map(|(_, e)| e),
+    })
+}
+
+/// The step and stop time of a case, and its overrides of inputs that a connection feeds
+/// (their override would be ignored): refused before anything is loaded. Returns the stop time.
+fn check_case(system: &System, case: &Case) -> Result<f64, String> {
     if !(case.step.is_finite() && case.step > 0.0) {
         return Err(format!(
             "communication step must be positive, got {}",
             case.step
         ));
     }
-    let h = case.step;
     let stop = case
         .stop_time
         .or(system.description.stop_time)
@@ -518,7 +538,6 @@ pub fn run(system: &System, case: &Case) -> Result<Run, String> {
     if !(stop.is_finite() && stop > 0.0) {
         return Err(format!("stop time must be positive, got {stop}"));
     }
-    // An input a connection sets every step would ignore its override: refused before loading.
     for o in &case.overrides {
         let fed = system
             .description
@@ -532,101 +551,166 @@ pub fn run(system: &System, case: &Case) -> Result<Run, String> {
             ));
         }
     }
-    let mut units = Vec::new();
-    for (name, path) in &system.fmu_paths {
-        units.push(load(name, path)?);
-    }
-    let models: Vec<_> = units.iter().map(|u| (u.name.as_str(), &u.md)).collect();
-    packager::ssp::check_connections(&system.description.connections, &models)?;
-    // Parameters right after instantiation (the SSP's bindings, then the overrides), as
-    // importers commonly do, then initialisation.
-    for (comp, described) in units.iter_mut().zip(&system.description.components) {
-        for p in &described.parameters {
-            comp.set_by_name(&p.name, &p.value)?;
+    Ok(stop)
+}
+
+/// How one flight of [`Loaded::fly`] ended.
+pub struct Flown {
+    /// Rows given to the callback.
+    pub rows: usize,
+    pub wall_time: f64,
+    /// The refused step (its index) and its error, with its time.
+    pub stopped: Option<(usize, String)>,
+}
+
+/// A system's components loaded and wired once, to fly many cases one after the other (the
+/// batch mode): the SSP is extracted and every FMU loaded and instantiated once; each flight
+/// after the first starts from a reset of every instance (fmi2Reset, fmi3Reset), which brings
+/// back the state right after instantiation. Should a reset be refused, the components are
+/// loaded again.
+pub struct Loaded<'s> {
+    system: &'s System,
+    units: Vec<Unit>,
+    feeds: Vec<Vec<Feed>>,
+    read_later: Vec<bool>,
+    plans: Vec<Recording>,
+    /// The recorded columns: "time", then the outputs (see [`Case::record`]).
+    pub columns: Vec<String>,
+    /// The instances are as instantiated (no flight since).
+    fresh: bool,
+}
+
+impl<'s> Loaded<'s> {
+    /// Loads every component of `system`, checks the connections and plans the wiring and the
+    /// recording of `record` (see [`Case::record`]).
+    pub fn new(system: &'s System, record: &[String]) -> Result<Self, String> {
+        let mut units = Vec::new();
+        for (name, path) in &system.fmu_paths {
+            units.push(load(name, path)?);
         }
+        let models: Vec<_> = units.iter().map(|u| (u.name.as_str(), &u.md)).collect();
+        packager::ssp::check_connections(&system.description.connections, &models)?;
+        // Wiring from the SSP, grouped per receiving component and source.
+        let mut feeds: Vec<Vec<Feed>> = units.iter().map(|_| Vec::new()).collect();
+        for c in &system.description.connections {
+            let (from, to) = (
+                index(&units, &c.from_element)?,
+                index(&units, &c.to_element)?,
+            );
+            let (from_vr, to_vr) = (
+                units[from].vr(&c.from_connector)?,
+                units[to].vr(&c.to_connector)?,
+            );
+            let group = match feeds[to].iter_mut().position(|f| f.from == from) {
+                Some(g) => g,
+                None => {
+                    feeds[to].push(Feed {
+                        from,
+                        from_vrs: Vec::new(),
+                        to_vrs: Vec::new(),
+                        buffer: Vec::new(),
+                    });
+                    feeds[to].len() - 1
+                }
+            };
+            let f = &mut feeds[to][group];
+            f.from_vrs.push(from_vr);
+            f.to_vrs.push(to_vr);
+            f.buffer.push(0.0);
+        }
+        // Record after the step when a later component reads the outputs in the same round.
+        let read_later: Vec<bool> = (0..units.len())
+            .map(|i| feeds[i + 1..].iter().flatten().any(|f| f.from == i))
+            .collect();
+        let (columns, plans) = recordings(&units, record)?;
+        Ok(Loaded {
+            system,
+            units,
+            feeds,
+            read_later,
+            plans,
+            columns,
+            fresh: true,
+        })
     }
-    for o in &case.overrides {
-        let i = units
-            .iter()
-            .position(|u| u.name == o.component)
-            .ok_or_else(|| {
-                let names: Vec<_> = units.iter().map(|u| u.name.as_str()).collect();
-                format!(
-                    "override '{o}': no component '{}' (the system has {})",
-                    o.component,
-                    names.join(", ")
-                )
-            })?;
-        units[i].set_by_name(&o.variable, &o.value)?;
-    }
-    for u in units.iter_mut() {
-        u.initialise(0.0)?;
-    }
-    // Wiring from the SSP, grouped per receiving component and source.
-    let mut feeds: Vec<Vec<Feed>> = units.iter().map(|_| Vec::new()).collect();
-    for c in &system.description.connections {
-        let (from, to) = (
-            index(&units, &c.from_element)?,
-            index(&units, &c.to_element)?,
-        );
-        let (from_vr, to_vr) = (
-            units[from].vr(&c.from_connector)?,
-            units[to].vr(&c.to_connector)?,
-        );
-        let group = match feeds[to].iter_mut().position(|f| f.from == from) {
-            Some(g) => g,
-            None => {
-                feeds[to].push(Feed {
-                    from,
-                    from_vrs: Vec::new(),
-                    to_vrs: Vec::new(),
-                    buffer: Vec::new(),
-                });
-                feeds[to].len() - 1
+
+    /// Flies one case (its `record` is the one given to [`Loaded::new`]): every row, "time"
+    /// then the recorded outputs, goes to `on_row` as it is made; none is kept. A refused step
+    /// ends the flight (in [`Flown::stopped`]); an error before the first step is an `Err`.
+    pub fn fly(&mut self, case: &Case, on_row: &mut dyn FnMut(&[f64])) -> Result<Flown, String> {
+        let stop = check_case(self.system, case)?;
+        let h = case.step;
+        if !self.fresh {
+            let reset: Result<(), String> = self.units.iter_mut().try_for_each(|u| u.reset());
+            if reset.is_err() {
+                // Fresh instances instead (the FMUs are extracted and loaded again).
+                let again = Loaded::new(self.system, &[])?;
+                self.units = again.units;
             }
-        };
-        let f = &mut feeds[to][group];
-        f.from_vrs.push(from_vr);
-        f.to_vrs.push(to_vr);
-        f.buffer.push(0.0);
-    }
-    // Record after the step when a later component reads the outputs in the same round.
-    let read_later: Vec<bool> = (0..units.len())
-        .map(|i| feeds[i + 1..].iter().flatten().any(|f| f.from == i))
-        .collect();
-    let (columns, mut plans) = recordings(&units, &case.record)?;
-    let width = columns.len();
-    let steps = (stop / h).round() as usize;
-    let mut data = vec![0.0; steps * width];
-    let mut stopped = None;
-    let started = std::time::Instant::now();
-    for (k, row) in data.chunks_mut(width).enumerate() {
-        if interrupted() {
-            return Err(INTERRUPTED_MESSAGE.into());
         }
-        let t = k as f64 * h;
-        row[0] = t;
-        if let Err(e) =
-            exchange_and_step(&mut units, &mut feeds, &mut plans, &read_later, row, t, h)
-        {
-            stopped = Some((k, format!("{e} at t = {t}")));
-            break;
+        self.fresh = false;
+        let units = &mut self.units;
+        // Parameters right after instantiation (the SSP's bindings, then the overrides), as
+        // importers commonly do, then initialisation.
+        for (comp, described) in units.iter_mut().zip(&self.system.description.components) {
+            for p in &described.parameters {
+                comp.set_by_name(&p.name, &p.value)?;
+            }
         }
+        for o in &case.overrides {
+            let i = units
+                .iter()
+                .position(|u| u.name == o.component)
+                .ok_or_else(|| {
+                    let names: Vec<_> = units.iter().map(|u| u.name.as_str()).collect();
+                    format!(
+                        "override '{o}': no component '{}' (the system has {})",
+                        o.component,
+                        names.join(", ")
+                    )
+                })?;
+            units[i].set_by_name(&o.variable, &o.value)?;
+        }
+        for u in units.iter_mut() {
+            u.initialise(0.0)?;
+        }
+        let width = self.columns.len();
+        let steps = (stop / h).round() as usize;
+        let mut row = vec![0.0; width];
+        let mut stopped = None;
+        let mut rows = 0;
+        let started = std::time::Instant::now();
+        for k in 0..steps {
+            if interrupted() {
+                return Err(INTERRUPTED_MESSAGE.into());
+            }
+            let t = k as f64 * h;
+            row[0] = t;
+            if let Err(e) = exchange_and_step(
+                units,
+                &mut self.feeds,
+                &mut self.plans,
+                &self.read_later,
+                &mut row,
+                t,
+                h,
+            ) {
+                stopped = Some((k, format!("{e} at t = {t}")));
+                break;
+            }
+            on_row(&row);
+            rows += 1;
+        }
+        let wall_time = started.elapsed().as_secs_f64();
+        for u in units.iter_mut() {
+            u.terminate();
+        }
+        Ok(Flown {
+            rows,
+            wall_time,
+            stopped,
+        })
     }
-    let wall_time = started.elapsed().as_secs_f64();
-    for u in units.iter_mut() {
-        u.terminate();
-    }
-    let stopped = stopped.map(|(k, e)| {
-        data.truncate(k * width);
-        e
-    });
-    Ok(Run {
-        columns,
-        data,
-        wall_time,
-        stopped,
-    })
 }
 
 /// One Gauss–Seidel round at t: each component in order takes its inputs, then steps and

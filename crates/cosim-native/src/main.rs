@@ -6,10 +6,16 @@
 //! `cosim-native --fmu FILE.fmu --inputs IN.csv --stop-time T [--step H] --out FILE.csv` runs one
 //! FMU on recorded inputs, as the FMI cross-check does (its reference results come from this).
 //! FMI 2.0 and FMI 3.0 FMUs are both accepted (see the library's `component` module).
+//! `cosim-native --batch [--ssp FILE] [--record ...]` flies many runs in one process (a sweep's
+//! batch): run descriptions as JSON lines on standard input, one JSON line of metrics per run
+//! on standard output as it finishes (see `batch` below and the library's `metrics` module).
 
 #![deny(rustdoc::broken_intra_doc_links)]
 
-use cosim_native::{open_ssp, run, run_standalone, Case, InputTable, Run};
+use cosim_native::metrics::{FlightMetrics, Truth, SIGNALS};
+use cosim_native::{open_ssp, run, run_standalone, Case, InputTable, Loaded, Run};
+use serde_json::{json, Map, Value};
+use std::io::BufRead;
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -17,6 +23,7 @@ use std::process::ExitCode;
 const USAGE: &str = "\
 Usage: cosim-native [--ssp FILE] [--step H] [--stop-time T] [--set comp.name=value]...
                     [--record a,b,...] [--format csv|binary] [--out FILE.csv|-]
+       cosim-native --batch [--ssp FILE] [--record x,y,...]
        cosim-native --describe [--ssp FILE]
        cosim-native --fmu FILE.fmu --inputs IN.csv --stop-time T [--step H] --out FILE.csv
 
@@ -26,6 +33,18 @@ fmiVersion says; one system may mix them.
 --record keeps only those outputs (by name or component.name); --format binary writes the CSV
 header line, then the rows as little-endian f64; --out - writes to standard output.
 --describe prints the structure read from the SSD as JSON. --fmu runs one FMU on recorded inputs.
+--batch flies many runs in this one process (the SSP and FMUs loaded once, each run from a
+reset of the instances) and computes each flight's metrics as it flies (no rows kept). It reads
+one run a line on standard input, as JSON:
+  {\"id\": \"r1\", \"set\": [\"plant.Jx=0.03\", ...], \"step\": \"0.001\", \"stop_time\": \"93\" or null,
+   \"true_alpha_pitch\": \"33.3\", \"true_alpha_roll\": \"33.3\", \"estimating\": true}
+(numbers as JSON numbers or as text; \"set\" in the --set grammar) and writes one line a run, flushed:
+  {\"id\": \"r1\", \"flown\": true, \"error\": null, \"wall_time\": 0.19, \"peak_rss_kb\": 9000,
+   \"metrics\": {\"xy_rms\": ...}}
+\"flown\": false when the run was refused before its first step (\"error\" says why); a refused
+step is a divergence at its time. Non-finite metrics are the texts \"nan\", \"inf\". --record names
+the outputs the metrics read, in this order (default:
+x,y,z,x_ref_active,y_ref_active,z_ref_active,theta,phi,alpha_hat_pitch,alpha_hat_roll,saturated).
 ";
 
 fn number(flag: &str, v: Option<String>) -> Result<f64, String> {
@@ -46,6 +65,7 @@ fn main_inner() -> Result<(), String> {
     let mut binary = false;
     let mut out: Option<PathBuf> = None;
     let mut describe = false;
+    let mut batch_mode = false;
     let mut fmu: Option<PathBuf> = None;
     let mut inputs: Option<PathBuf> = None;
     while let Some(a) = args.next() {
@@ -76,6 +96,7 @@ fn main_inner() -> Result<(), String> {
             }
             "--out" => out = Some(args.next().ok_or("--out needs a file")?.into()),
             "--describe" => describe = true,
+            "--batch" => batch_mode = true,
             "--fmu" => fmu = Some(args.next().ok_or("--fmu needs a file")?.into()),
             "--inputs" => inputs = Some(args.next().ok_or("--inputs needs a file")?.into()),
             "--help" | "-h" => {
@@ -96,6 +117,9 @@ fn main_inner() -> Result<(), String> {
             .map_err(|e| format!("cannot write the description as JSON: {e}"))?;
         println!("{json}");
         return Ok(());
+    }
+    if batch_mode {
+        return batch(&system, &case.record);
     }
     let r = run(&system, &case)?;
     let to_stdout = out.as_deref() == Some(std::path::Path::new("-"));
@@ -144,6 +168,132 @@ fn write_run(r: &Run, out: Option<PathBuf>, binary: bool) -> Result<(), String> 
         }
     }
     w.flush().map_err(io)
+}
+
+/// A number of a batch line: a JSON number, or text (parsed as Rust parses `--step`, exactly).
+fn line_number(v: Option<&Value>, what: &str) -> Result<Option<f64>, String> {
+    match v {
+        None | Some(Value::Null) => Ok(None),
+        Some(Value::Number(n)) => Ok(n.as_f64()),
+        Some(Value::String(s)) => s
+            .parse()
+            .map(Some)
+            .map_err(|_| format!("{what}: '{s}' is not a number")),
+        Some(other) => Err(format!("{what}: {other} is not a number")),
+    }
+}
+
+/// A metric as JSON: a number, or "nan", "inf", "-inf" (JSON has no such numbers).
+fn metric_value(x: f64) -> Value {
+    if x.is_finite() {
+        json!(x)
+    } else if x.is_nan() {
+        json!("nan")
+    } else if x > 0.0 {
+        json!("inf")
+    } else {
+        json!("-inf")
+    }
+}
+
+/// One batch line: the case, the truth its metrics compare against, or why it is refused.
+fn batch_case(line: &Value, record: &[String]) -> Result<(Case, Truth), String> {
+    let mut overrides = Vec::new();
+    for item in line["set"].as_array().map(Vec::as_slice).unwrap_or(&[]) {
+        let text = item
+            .as_str()
+            .ok_or("\"set\" holds a value that is not text")?;
+        overrides.push(text.parse()?);
+    }
+    let case = Case {
+        step: line_number(line.get("step"), "step")?.unwrap_or(0.001),
+        stop_time: line_number(line.get("stop_time"), "stop_time")?,
+        overrides,
+        record: record.to_vec(),
+    };
+    let truth = Truth {
+        alpha_pitch: line_number(line.get("true_alpha_pitch"), "true_alpha_pitch")?
+            .unwrap_or(f64::NAN),
+        alpha_roll: line_number(line.get("true_alpha_roll"), "true_alpha_roll")?
+            .unwrap_or(f64::NAN),
+        estimating: line["estimating"].as_bool().unwrap_or(false),
+    };
+    Ok((case, truth))
+}
+
+/// This process's peak resident memory (kB, VmHWM of /proc/self/status), where Linux tells it.
+fn peak_rss_kb() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    line.split_whitespace().nth(1)?.parse().ok()
+}
+
+/// `--batch`: every run of standard input through one [`Loaded`] system, one line out each.
+fn batch(system: &cosim_native::System, record: &[String]) -> Result<(), String> {
+    let record: Vec<String> = if record.is_empty() {
+        SIGNALS.iter().map(|s| s.to_string()).collect()
+    } else {
+        record.to_vec()
+    };
+    if record.len() != SIGNALS.len() {
+        return Err(format!(
+            "--batch --record names the {} outputs the metrics read ({}), not {}",
+            SIGNALS.len(),
+            SIGNALS.join(","),
+            record.len()
+        ));
+    }
+    let mut loaded = Loaded::new(system, &record)?;
+    let stdin = std::io::stdin();
+    let mut out = std::io::stdout().lock();
+    for (n, line) in stdin.lock().lines().enumerate() {
+        let line = line.map_err(|e| format!("standard input: {e}"))?;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let parsed: Value = serde_json::from_str(&line)
+            .map_err(|e| format!("standard input, line {}: not JSON: {e}", n + 1))?;
+        let id = parsed["id"].clone();
+        let mut answer = Map::new();
+        answer.insert("id".into(), id);
+        let mut metrics = FlightMetrics::new(
+            0.001,
+            Truth {
+                alpha_pitch: f64::NAN,
+                alpha_roll: f64::NAN,
+                estimating: false,
+            },
+        );
+        let mut stopped_at = None;
+        let (flown, error, wall_time) = match batch_case(&parsed, &record) {
+            Err(e) => (false, Some(e), 0.0),
+            Ok((case, truth)) => {
+                metrics = FlightMetrics::new(case.step, truth);
+                match loaded.fly(&case, &mut |row| metrics.push(row)) {
+                    Err(e) if cosim_native::interrupted() => return Err(e),
+                    Err(e) => (false, Some(e), 0.0),
+                    Ok(f) => {
+                        stopped_at = f.stopped.as_ref().map(|_| f.rows as f64 * case.step);
+                        (true, f.stopped.map(|(_, e)| e), f.wall_time)
+                    }
+                }
+            }
+        };
+        answer.insert("flown".into(), json!(flown));
+        answer.insert("error".into(), json!(error));
+        answer.insert("wall_time".into(), json!(wall_time));
+        answer.insert("peak_rss_kb".into(), json!(peak_rss_kb()));
+        let values: Map<String, Value> = metrics
+            .finish(stopped_at)
+            .into_iter()
+            .map(|(k, v)| (k, metric_value(v)))
+            .collect();
+        answer.insert("metrics".into(), Value::Object(values));
+        let io = |e: std::io::Error| format!("standard output: {e}");
+        writeln!(out, "{}", Value::Object(answer)).map_err(io)?;
+        out.flush().map_err(io)?;
+    }
+    Ok(())
 }
 
 fn main() -> ExitCode {
