@@ -5,6 +5,7 @@ import argparse
 import json
 import os
 import sys
+import time
 
 from . import UserError
 
@@ -81,6 +82,11 @@ def _sweep_common(p):
     p.add_argument("--scheduler", default=None, help="address of an existing dask scheduler (default: a LocalCluster)")
     p.add_argument("--workers", type=int, default=None, help="LocalCluster worker processes (default: one per core)")
     p.add_argument("--resume", action="store_true", help="skip the runs already in --out")
+    p.add_argument("--batch", default="auto",
+                   help="native master: runs per task, flown in one process: auto (about 1.5 s of flights, from a "
+                        "measured flight), a number, or off (a task and a process per run) (default: %(default)s)")
+    p.add_argument("--memory-limit", default="2GiB",
+                   help="LocalCluster: memory of each worker, beyond which its nanny restarts it (default: %(default)s)")
     p.add_argument("--no-progress", action="store_true")
 
 
@@ -121,8 +127,16 @@ def _sweep(args):
         suffix = f"_{args.wind}" if args.wind else ""
         out = args.out or f"out/robustness_map{suffix}.parquet"
     print(f"cosim sweep: {len(runs)} runs of {os.path.basename(ssp_path)} through {args.master} -> {out}")
+    batch = None if args.batch == "off" else args.batch if args.batch == "auto" else int(args.batch)
+    stats = {}
+    started = time.monotonic()
     done, skipped = sweep.run_sweep(ssp_path, runs, out, args.scheduler, args.workers, args.native, args.resume,
-                                    not args.no_progress)
+                                    not args.no_progress, batch=batch, memory_limit=args.memory_limit, stats=stats)
+    elapsed = time.monotonic() - started
+    if stats.get("tasks"):
+        print(f"cosim sweep: {stats['tasks']} tasks of up to {stats['batch_size']} runs; {done} flights in "
+              f"{elapsed:.1f} s ({60 * done / elapsed:.0f} flights/min with the cluster's start); peak memory "
+              f"{stats['worker_rss_mb']:.0f} MB a worker process, {stats['master_rss_mb']:.0f} MB a master process")
     rows = sweep.read_results(out).to_pylist()
     mine = {r.run_id for r in runs}
     rows = [r for r in rows if r["run_id"] in mine]

@@ -205,6 +205,105 @@ def run_flight(desc, ssp_bytes, native_bytes=None, native_digest=None):
 _ROLES = {}
 
 
+def _base_row(desc):
+    row = {"run_id": desc.run_id, "ssp": desc.ssp_name, "ssp_sha256": desc.ssp_sha256,
+           "overrides": "\n".join(desc.overrides), "seed": desc.seed, "master": desc.master,
+           "master_version": None, "step": desc.step, "stop_time": desc.stop_time,
+           "status": "failed", "error": None, "worker": f"{socket.gethostname()}:{os.getpid()}"}
+    row.update(metrics.flight_metrics({"time": np.empty(0)}, desc.step, 0.0, 0.0, False))
+    row["wall_time"] = 0.0
+    return row
+
+
+def _batch_line(roles, desc):
+    """The batch mode's description of one run (see `cosim-native --help`); numbers as text,
+    which the master parses exactly."""
+    overrides = all_overrides(roles, desc)
+    values = effective(roles, overrides)
+    return {"id": desc.run_id, "set": overrides, "step": repr(desc.step),
+            "stop_time": None if desc.stop_time is None else repr(desc.stop_time),
+            "true_alpha_pitch": repr(1.0 / float(values[f"{roles.plant}.Jx"])),
+            "true_alpha_roll": repr(1.0 / float(values[f"{roles.plant}.Jy"])),
+            "estimating": _flag(values[f"{roles.controller}.adaptive"])}
+
+
+def _batch_process(binary, ssp_path, roles, lines):
+    """Flies `lines` in one `cosim-native --batch` process: (answers by id, the process's error
+    or None). The answers are flushed line by line, so those of the runs flown before a crash
+    are there."""
+    import json
+
+    args = [binary, "--batch", "--ssp", ssp_path, "--record", ",".join(_record_names(roles))]
+    text = "".join(json.dumps(line) + "\n" for line in lines).encode()
+    p = subprocess.run(args, input=text, capture_output=True)
+    answers = {}
+    for raw in p.stdout.split(b"\n"):
+        try:
+            answer = json.loads(raw)
+        except ValueError:  # the last line of a process that died while writing it
+            continue
+        answers[answer["id"]] = answer
+    error = None
+    if p.returncode:
+        why = p.stderr.decode("utf-8", "replace").strip().removeprefix("cosim-native: error: ")
+        signal = f"killed by signal {-p.returncode}" if p.returncode < 0 else f"exit status {p.returncode}"
+        error = f"cosim-native --batch ended ({signal}){': ' + why if why else ''}"
+    return answers, error
+
+
+def run_batch(descs, ssp_bytes, native_bytes, native_digest):
+    """Flies a batch of native-master runs in one `cosim-native --batch` process and returns
+    their rows, in order. A run that fails or diverges is a row; a process that dies (an FMU
+    that crashes it) loses only the runs it had not answered yet, which are flown again, each
+    in a process of its own, and are failed rows only if that one dies too. Also returns the
+    batch's time and resources: {"seconds": the batch's time here, "rss_mb": the peak resident
+    MB of this worker process, "child_rss_mb": of the master process, as it reports it}."""
+    import resource
+
+    started = time.perf_counter()
+    rows = {d.run_id: _base_row(d) for d in descs}
+    lines = {}
+    try:
+        if native_bytes is None:
+            raise UserError("the native master was not shipped to the worker")
+        ssp_path = cached(ssp_bytes, descs[0].ssp_sha256, ".ssp")
+        roles = _roles(ssp_path, descs[0].ssp_sha256)
+        binary = own_program(native_bytes, native_digest)
+    except Exception as e:
+        for row in rows.values():
+            row["error"] = f"{type(e).__name__}: {e}" if not isinstance(e, UserError) else str(e)
+        return [rows[d.run_id] for d in descs], _resources(resource, started)
+    for d in descs:
+        rows[d.run_id]["master_version"] = f"cosim-native sha256:{native_digest[:16]}"
+        try:
+            lines[d.run_id] = _batch_line(roles, d)
+        except Exception as e:
+            rows[d.run_id]["error"] = f"{type(e).__name__}: {e}" if not isinstance(e, UserError) else str(e)
+    todo = [lines[d.run_id] for d in descs if d.run_id in lines]
+    answers, error = _batch_process(binary, ssp_path, roles, todo) if todo else ({}, None)
+    for line in todo:
+        if line["id"] not in answers:  # the process died before this run's answer
+            again, again_error = _batch_process(binary, ssp_path, roles, [line])
+            if line["id"] in again:
+                answers[line["id"]] = again[line["id"]]
+            else:
+                rows[line["id"]]["error"] = again_error or error or "cosim-native --batch gave no answer"
+    peak = max([0] + [a.get("peak_rss_kb") or 0 for a in answers.values()])
+    for run_id, answer in answers.items():
+        row = rows[run_id]
+        row.update({k: float(v) for k, v in answer["metrics"].items()})
+        row["error"] = answer["error"]
+        row["wall_time"] = answer["wall_time"]
+        if answer["flown"]:
+            row["status"] = "ok" if np.isnan(row["divergence_time"]) else "diverged"
+    return [rows[d.run_id] for d in descs], _resources(resource, started, peak / 1024)
+
+
+def _resources(resource, started, master_mb=0.0):
+    return {"seconds": time.perf_counter() - started,
+            "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, "child_rss_mb": master_mb}
+
+
 def _roles(ssp_path, digest):
     if digest not in _ROLES:
         _ROLES[digest] = Roles(ssp_path)

@@ -1,6 +1,9 @@
-"""Parameter sweeps on dask.distributed: every run description becomes one task on a worker
-(a LocalCluster of one single-threaded process per core by default, or any scheduler by its
-address), and each finished run is appended to a Parquet dataset at once, with a progress bar.
+"""Parameter sweeps on dask.distributed: the run descriptions become tasks on workers (a
+LocalCluster of one single-threaded process per core by default, or any scheduler by its
+address), and each finished task's rows are appended to a Parquet dataset, with a progress bar
+in flights/min. Through the native master a task flies a batch of runs in one `cosim-native
+--batch` process (flight.run_batch), sized from a measured flight time so that it lasts about
+BATCH_SECONDS; through fmpy (or with batch=None) a task is one run (flight.run_flight).
 `run_sweep` is the API; `python -m cosim sweep` the command line (see __main__.py)."""
 
 import json
@@ -18,6 +21,9 @@ DESCRIPTION = [("run_id", "string"), ("ssp", "string"), ("ssp_sha256", "string")
                ("stop_time", "float64")]
 STATUS = [("status", "string"), ("error", "string"), ("worker", "string"), ("wall_time", "float64")]
 DEFAULT_NATIVE = "target/release/cosim-native"
+BATCH_SECONDS = 1.5  # what a batch task should last: long beside the scheduler's ~1 ms a task
+MAX_BATCH = 500
+DEFAULT_MEMORY_LIMIT = "2GiB"  # per LocalCluster worker: its nanny restarts a worker beyond it
 
 
 def metric_names():
@@ -49,7 +55,12 @@ class ResultsWriter:
         os.makedirs(path, exist_ok=True)
 
     def add(self, row):
-        self.rows.append(row)
+        self.add_batch([row])
+
+    def add_batch(self, rows):
+        """A task's rows, together: a part file holds whole batches (resume continues from
+        batch boundaries)."""
+        self.rows.extend(rows)
         if len(self.rows) >= self.flush_rows or time.monotonic() - self.last >= self.flush_seconds:
             self.flush()
 
@@ -158,19 +169,28 @@ def _payload(ssp_path, master, native):
     return ssp_bytes, native_bytes, sha256(native_bytes)
 
 
-def run_serial(ssp_path, runs, native=DEFAULT_NATIVE):
-    """The same flights in this process, one after the other (the reference for the sweep)."""
+def run_serial(ssp_path, runs, native=DEFAULT_NATIVE, batch=True):
+    """The same flights from this process, one after the other (the reference for the sweep):
+    through the native master as one batch (batch=True) or a process each, as the sweep's
+    path; through fmpy, in this process."""
     masters = {r.master for r in runs}
     payloads = {m: _payload(ssp_path, m, native) for m in masters}
-    return [flight.run_flight(r, *payloads[r.master]) for r in runs]
+    native_runs = [r for r in runs if r.master == "native"]
+    rows = {}
+    if batch and native_runs:
+        rows = {row["run_id"]: row for row in flight.run_batch(native_runs, *payloads["native"])[0]}
+    return [rows[r.run_id] if r.run_id in rows else flight.run_flight(r, *payloads[r.master]) for r in runs]
 
 
 def run_sweep(ssp_path, runs, out, scheduler=None, workers=None, native=DEFAULT_NATIVE, resume=False, progress=True,
-              client=None):
+              client=None, batch="auto", memory_limit=DEFAULT_MEMORY_LIMIT, stats=None):
     """Runs the descriptions on dask and appends one row per run to the Parquet dataset `out`.
     `scheduler`: address of an existing cluster; else a LocalCluster with `workers` processes
-    (default: one per core), or the given `client`. `resume`: skip the runs already in `out`.
-    Returns (rows run now, runs skipped)."""
+    (default: one per core) of at most `memory_limit` each, or the given `client`. `resume`:
+    skip the runs already in `out`. `batch` (native master): "auto" (sized from the first
+    batches' flight time), a number of runs a task, or None (a task and a process per run,
+    the fmpy path's way). `stats`: a dict to fill with the batch size and the workers' peak
+    memory. Returns (rows run now, runs skipped)."""
     if not runs:
         return 0, 0
     if len({(r.ssp_sha256, r.master) for r in runs}) != 1:
@@ -196,10 +216,16 @@ def run_sweep(ssp_path, runs, out, scheduler=None, workers=None, native=DEFAULT_
         else:
             n = workers or os.cpu_count() or 1
             _package_on_path()
-            own = Client(LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None))
+            own = Client(LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                                      memory_limit=memory_limit))
             client = own
     try:
-        return _submit(client, todo, ssp_bytes, native_bytes, native_digest, writer, progress), len(runs) - len(todo)
+        if runs[0].master == "native" and batch is not None:
+            done = _submit_batches(client, todo, ssp_bytes, native_bytes, native_digest, writer, progress, batch,
+                                   {} if stats is None else stats)
+        else:
+            done = _submit(client, todo, ssp_bytes, native_bytes, native_digest, writer, progress)
+        return done, len(runs) - len(todo)
     finally:
         writer.flush()
         if own is not None:
@@ -260,6 +286,76 @@ def _submit(client, todo, ssp_bytes, native_bytes, native_digest, writer, progre
             bar.update(1)
     finally:
         bar.close()
+    return n
+
+
+def _batch_size(per_flight, remaining, workers):
+    """Runs a task: about BATCH_SECONDS of flights, and at least two tasks a worker for what
+    remains (so that the last ones end together)."""
+    size = int(round(BATCH_SECONDS / max(per_flight, 1e-6)))
+    size = min(size, -(-remaining // (2 * max(workers, 1))))
+    return max(1, min(size, MAX_BATCH))
+
+
+def _submit_batches(client, todo, ssp_bytes, native_bytes, native_digest, writer, progress, batch, stats):
+    """Batches of runs as tasks (flight.run_batch). With batch="auto", a first task of 2 runs
+    per worker measures the time of a flight, which sizes the rest. A batch whose worker died
+    is re-run by the scheduler (dask's allowed-failures); one that keeps killing workers comes
+    back as one failed row per run."""
+    from dask.distributed import as_completed
+
+    ssp_future = client.scatter(ssp_bytes, broadcast=True, hash=False)
+    native_future = client.scatter(native_bytes, broadcast=True, hash=False)
+    workers = max(1, len(client.scheduler_info().get("workers", {})))
+    batches = {}
+    pending = list(todo)
+
+    def submit(descs):
+        future = client.submit(flight.run_batch, descs, ssp_future, native_future, native_digest,
+                               key=f"flights-{descs[0].run_id}-{len(descs)}-{uuid.uuid4().hex[:8]}", pure=False,
+                               retries=0)
+        batches[future] = descs
+        return future
+
+    def take(size):
+        out = pending[:size]
+        del pending[:size]
+        return out
+
+    if batch == "auto":
+        first = [submit(take(2)) for _ in range(workers) if pending]
+        size = None
+    else:
+        size = max(1, int(batch))
+        first = [submit(take(size)) for _ in range(len(pending) // size + 1) if pending]
+    queue = as_completed(first)
+    bar = _bar(len(todo), progress)
+    n, started = 0, time.monotonic()
+    stats.update({"batch_size": size, "tasks": 0, "worker_rss_mb": 0.0, "master_rss_mb": 0.0})
+    try:
+        for future in queue:
+            descs = batches.pop(future)
+            try:
+                rows, used = future.result()
+            except Exception as e:  # the batch killed its workers, or was lost with them
+                rows, used = [_lost(d, e) for d in descs], {}
+            if size is None:  # the measured flights size every further batch
+                size = _batch_size(used.get("seconds", 1.0) / len(descs), len(pending), workers)
+                stats["batch_size"] = size
+                while pending:
+                    queue.add(submit(take(size)))
+            writer.add_batch(rows)
+            stats["tasks"] += 1
+            stats["worker_rss_mb"] = max(stats["worker_rss_mb"], used.get("rss_mb", 0.0))
+            stats["master_rss_mb"] = max(stats["master_rss_mb"], used.get("child_rss_mb", 0.0))
+            n += len(rows)
+            bar.update(len(rows))
+            elapsed = time.monotonic() - started
+            if elapsed > 0:
+                bar.set_postfix_str(f"{60.0 * n / elapsed:.0f} flights/min, batch {size}", refresh=False)
+    finally:
+        bar.close()
+    stats["flights_per_min"] = 60.0 * n / max(time.monotonic() - started, 1e-9)
     return n
 
 
