@@ -22,8 +22,11 @@ from cosim import flight, sweep, sweep_spec as sp
 PYTHON = sys.executable
 METRICS = sweep.metric_names()
 # The RMS errors: numpy's mean sums pairwise, the master's streaming sums are compensated; both
-# are within a few units in the last place of the exact sum. Every other metric: bit for bit.
-RMS_ULPS = 4
+# are within a few units in the last place (ulp) of the exact sum. max_tilt: numpy's own cos and
+# arccos against the C library's. Over the robustness map's 1200 flights the largest differences
+# were 2 ulp (RMS, in 18 % of the flights) and 1 ulp (max_tilt, in 31 flights). Every other
+# metric: bit for bit.
+TOLERANCE_ULPS = {"xy_rms": 4, "z_rms": 4, "max_tilt": 2}
 
 
 def _payload():
@@ -89,12 +92,12 @@ def test_the_master_s_metrics_equal_metrics_py_s_on_the_same_flights(batched):
         assert piped["status"] == streamed["status"], name
         for m in METRICS:
             a, b = piped[m], streamed[m]
-            if m in ("xy_rms", "z_rms") and not math.isnan(a):
+            if m in TOLERANCE_ULPS and not math.isnan(a):
                 worst = max(worst, _ulps(a, b))
-                assert _ulps(a, b) <= RMS_ULPS, (name, m, a, b)
+                assert _ulps(a, b) <= TOLERANCE_ULPS[m], (name, m, a, b)
             else:
                 assert np.array_equal(a, b, equal_nan=True), (name, m, a, b)
-    print(f"largest difference of the RMS errors: {worst} units in the last place")
+    print(f"largest difference of the RMS errors and max_tilt: {worst} ulp")
 
 
 def _crashing_master(tmp_path):

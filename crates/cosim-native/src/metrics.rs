@@ -11,8 +11,10 @@
 //!   a non-finite state), or the time of a refused step, whichever is first.
 //!
 //! numpy's `mean` sums pairwise; these sums are compensated (Neumaier), so the RMS errors may
-//! differ from metrics.py's in the last bits (tests/python/test_sweep_batch.py measures it: at
-//! most a few units in the last place). Every other metric is bit for bit the same.
+//! differ from metrics.py's in the last bits, and `max_tilt` may too (numpy's own cos and arccos
+//! against the C library's). tests/python/test_sweep_batch.py allows 4 units in the last place
+//! for the RMS errors and 2 for `max_tilt`; over the robustness map's 1200 flights the largest
+//! differences were 2 and 1. Every other metric is bit for bit the same.
 
 /// The RMS errors leave out the first second (the start from hover).
 pub const SETTLE: f64 = 1.0;
