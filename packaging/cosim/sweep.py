@@ -298,40 +298,47 @@ def _batch_size(per_flight, remaining, workers):
 
 
 def _submit_batches(client, todo, ssp_bytes, native_bytes, native_digest, writer, progress, batch, stats):
-    """Batches of runs as tasks (flight.run_batch). With batch="auto", a first task of 2 runs
-    per worker measures the time of a flight, which sizes the rest. A batch whose worker died
-    is re-run by the scheduler (dask's allowed-failures); one that keeps killing workers comes
-    back as one failed row per run."""
+    """Batches of runs as tasks (flight.run_batch), two tasks a worker in flight. With
+    batch="auto", the first task of each worker flies 2 runs, and every further batch is sized
+    from the flights measured so far (their tasks' time per flight, see _batch_size). A batch
+    whose worker died is re-run by the scheduler (dask's allowed-failures); one that keeps
+    killing workers comes back as one failed row per run."""
     from dask.distributed import as_completed
 
     ssp_future = client.scatter(ssp_bytes, broadcast=True, hash=False)
     native_future = client.scatter(native_bytes, broadcast=True, hash=False)
-    workers = max(1, len(client.scheduler_info().get("workers", {})))
     batches = {}
     pending = list(todo)
+    measured = {"seconds": 0.0, "flights": 0}
 
-    def submit(descs):
+    def workers():
+        return max(1, len(client.nthreads()))
+
+    def size_now(n_workers):
+        if batch != "auto":
+            return max(1, int(batch))
+        if not measured["flights"]:
+            return 2
+        return _batch_size(measured["seconds"] / measured["flights"], len(pending), n_workers)
+
+    def submit(queue):
+        size = size_now(workers())
+        descs = pending[:size]
+        del pending[:size]
         future = client.submit(flight.run_batch, descs, ssp_future, native_future, native_digest,
                                key=f"flights-{descs[0].run_id}-{len(descs)}-{uuid.uuid4().hex[:8]}", pure=False,
                                retries=0)
         batches[future] = descs
+        stats["batch_size"] = max(stats.get("batch_size") or 0, size)
+        if queue is not None:
+            queue.add(future)
         return future
 
-    def take(size):
-        out = pending[:size]
-        del pending[:size]
-        return out
-
-    if batch == "auto":
-        first = [submit(take(2)) for _ in range(workers) if pending]
-        size = None
-    else:
-        size = max(1, int(batch))
-        first = [submit(take(size)) for _ in range(len(pending) // size + 1) if pending]
+    stats.update({"batch_size": None, "tasks": 0, "worker_rss_mb": 0.0, "master_rss_mb": 0.0})
+    first = [submit(None) for _ in range(2 * workers()) if pending]
     queue = as_completed(first)
     bar = _bar(len(todo), progress)
     n, started = 0, time.monotonic()
-    stats.update({"batch_size": size, "tasks": 0, "worker_rss_mb": 0.0, "master_rss_mb": 0.0})
     try:
         for future in queue:
             descs = batches.pop(future)
@@ -339,11 +346,13 @@ def _submit_batches(client, todo, ssp_bytes, native_bytes, native_digest, writer
                 rows, used = future.result()
             except Exception as e:  # the batch killed its workers, or was lost with them
                 rows, used = [_lost(d, e) for d in descs], {}
-            if size is None:  # the measured flights size every further batch
-                size = _batch_size(used.get("seconds", 1.0) / len(descs), len(pending), workers)
-                stats["batch_size"] = size
-                while pending:
-                    queue.add(submit(take(size)))
+            if "seconds" in used:
+                measured["seconds"] += used["seconds"]
+                measured["flights"] += len(descs)
+            in_flight = len(batches)
+            while pending and in_flight < 2 * workers():
+                submit(queue)
+                in_flight += 1
             writer.add_batch(rows)
             stats["tasks"] += 1
             stats["worker_rss_mb"] = max(stats["worker_rss_mb"], used.get("rss_mb", 0.0))
@@ -352,7 +361,7 @@ def _submit_batches(client, todo, ssp_bytes, native_bytes, native_digest, writer
             bar.update(len(rows))
             elapsed = time.monotonic() - started
             if elapsed > 0:
-                bar.set_postfix_str(f"{60.0 * n / elapsed:.0f} flights/min, batch {size}", refresh=False)
+                bar.set_postfix_str(f"{60.0 * n / elapsed:.0f} flights/min, batch {stats['batch_size']}", refresh=False)
     finally:
         bar.close()
     stats["flights_per_min"] = 60.0 * n / max(time.monotonic() - started, 1e-9)
