@@ -4,7 +4,7 @@
 # its links, builds every FMU (linux64 and win64; FMI 3.0 also aarch64-linux), the baseline, the
 # native masters and the cross-check bundle, runs the Rust tests (unit, integration, and those
 # against the packaged FMUs), flies the aarch64 adapter and native master under qemu, then the
-# Python tests (fmpy, libcosim).
+# Python tests (fmpy, libcosim; the sweeps also on a cluster of separate dask processes).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source packaging/lib/setup.sh
