@@ -33,6 +33,14 @@ def _runs(base, n, first_seed):
     return sp.expand(base, seeds=tuple(range(first_seed, first_seed + n)), fixed=noise)
 
 
+def _cpu_seconds():
+    """CPU time of this process and of its finished children (user + system)."""
+    import resource
+
+    return sum(resource.getrusage(who).ru_utime + resource.getrusage(who).ru_stime
+               for who in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN))
+
+
 def measure(ssp, workers, flights, batch):
     """Flights/min on a LocalCluster of `workers` processes (batch: "auto" or None)."""
     from dask.distributed import Client, LocalCluster
@@ -46,17 +54,21 @@ def measure(ssp, workers, flights, batch):
         sweep.run_sweep(ssp, warm, os.path.join(out, "warm"), client=client, progress=False, batch=None)
         runs = _runs(base, flights, 1)
         stats = {}
+        cpu = sum(client.run(_cpu_seconds).values()) + _cpu_seconds()
         started = time.perf_counter()
         done, _ = sweep.run_sweep(ssp, runs, os.path.join(out, "timed"), client=client, progress=False, batch=batch,
                                   stats=stats)
         elapsed = time.perf_counter() - started
+        cpu = sum(client.run(_cpu_seconds).values()) + _cpu_seconds() - cpu
         rows = sweep.read_results(os.path.join(out, "timed")).to_pylist()
     bad = sum(r["status"] != "ok" for r in rows)
     rate = 60.0 * done / elapsed
     path = "batch" if batch else "per flight"
     size = f", batches of {stats.get('batch_size')}" if batch else ""
     print(f"{path}, {workers} worker(s): {done} flights of 93 s in {elapsed:.1f} s = {rate:.1f} flights/min{size}"
-          f"{f' ({bad} not ok)' if bad else ''}", flush=True)
+          f"{f' ({bad} not ok)' if bad else ''}; {cpu / done:.3f} CPU s a flight (workers, masters, client)",
+          flush=True)
+    stats["cpu_per_flight"] = cpu / done
     return rate, stats.get("batch_size"), stats
 
 
@@ -78,14 +90,22 @@ def robustness_map():
 
 
 def table(results, map_result, cores, load):
-    lines = [BEGIN, "", "| path | flights | 1 worker | 2 workers | 1 → 2 workers |", "|---|---|---|---|---|"]
+    lines = [BEGIN, "", "| path | flights | 1 worker | 2 workers | 1 → 2 workers | CPU a flight, 2 workers | "
+             f"{cores} cores' worth of that |", "|---|---|---|---|---|---|---|"]
     names = {"batch": "batches in one `cosim-native --batch` process a task (default)",
              "per flight": "a task and a process per flight (`--batch off`, the earlier path)"}
-    for path, (flights, rates, size) in results.items():
+    for path, (flights, rates, size, cpu) in results.items():
         cells = [f"{rates[w]:.1f} flights/min" if w in rates else "—" for w in (1, 2)]
         scaling = f"**{rates[2] / rates[1]:.2f}×**" if 1 in rates and 2 in rates else "—"
-        label = names[path] + (f", batches of {size}" if size else "")
-        lines.append(f"| {label} | {flights} | {cells[0]} | {cells[1]} | {scaling} |")
+        label = names[path] + (f", batches of up to {size}" if size else "")
+        c = cpu.get(2, cpu.get(1))
+        lines.append(f"| {label} | {flights} | {cells[0]} | {cells[1]} | {scaling} | {c:.3f} s | "
+                     f"{60 * cores / c:.0f} flights/min |")
+    lines.append("")
+    lines.append("The CPU a flight is the user and system time of the sweep's processes (the workers, the master "
+                 "processes they start, this client with the scheduler) over the timed flights; the last column is "
+                 "the rate that CPU cost allows on all the machine's cores, what the sweep would reach with the "
+                 "cores to itself.")
     lines.append("")
     if map_result:
         elapsed, flights, _ = map_result
@@ -99,7 +119,7 @@ def table(results, map_result, cores, load):
         lines.append(f"A load average above the {cores} cores means that other jobs shared them: the sweep got "
                      "less than its cores, the rates are lower bounds, and the scaling says little.")
     lines.append("")
-    if 1 in results.get("batch", (0, {}, 0))[1] and 1 in results.get("per flight", (0, {}, 0))[1]:
+    if 1 in results.get("batch", (0, {}))[1] and 1 in results.get("per flight", (0, {}))[1]:
         lines += cluster_arithmetic(60.0 / results["batch"][1][1], 60.0 / results["per flight"][1][1])
     lines.append(END)
     return "\n".join(lines)
@@ -171,11 +191,11 @@ def main():
     results = {}
     for path in args.paths.split(","):
         batch, flights = ("auto", args.batch_flights) if path == "batch" else (None, args.flights)
-        rates, size = {}, None
+        rates, size, cpu = {}, None, {}
         for n in workers:
-            rates[n], s, _ = measure(args.ssp, n, flights, batch)
-            size = size or s
-        results[path] = (flights, rates, size)
+            rates[n], s, st = measure(args.ssp, n, flights, batch)
+            size, cpu[n] = size or s, st["cpu_per_flight"]
+        results[path] = (flights, rates, size, cpu)
         if 1 in rates and 2 in rates:
             print(f"{path}: scaling 1 -> 2 workers {rates[2] / rates[1]:.2f}x", flush=True)
     map_result = None if args.no_map else robustness_map()
