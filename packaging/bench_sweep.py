@@ -1,7 +1,7 @@
 """Sweep throughput: flights per minute of the paper's 93 s square through the native master on
 a dask LocalCluster of 1 and of 2 worker processes, for both paths: batches of runs in one
 `cosim-native --batch` process a task (the sweep's default), and a task and a process per flight
-(`--batch off`, the earlier path). The cluster's start and one warm-up task per worker are not
+(`--batch off`). The cluster's start and one warm-up task per worker are not
 timed: the time is from the first submission to the last row written. Then the robustness map
 (1200 flights) from its one command, timed whole (cluster start included). The table goes into
 docs/src/performance.md between its bench_sweep markers (--no-write: print only).
@@ -93,7 +93,7 @@ def table(results, map_result, cores, load):
     lines = [BEGIN, "", "| path | flights | 1 worker | 2 workers | 1 → 2 workers | CPU a flight, 2 workers | "
              f"{cores} cores' worth of that |", "|---|---|---|---|---|---|---|"]
     names = {"batch": "batches in one `cosim-native --batch` process a task (default)",
-             "per flight": "a task and a process per flight (`--batch off`, the earlier path)"}
+             "per flight": "a task and a process per flight (`--batch off`)"}
     for path, (flights, rates, size, cpu) in results.items():
         cells = [f"{rates[w]:.1f} flights/min" if w in rates else "—" for w in (1, 2)]
         scaling = f"**{rates[2] / rates[1]:.2f}×**" if 1 in rates and 2 in rates else "—"

@@ -81,7 +81,7 @@ def _ulps(a, b):
 
 
 def test_the_master_s_metrics_equal_metrics_py_s_on_the_same_flights(batched):
-    """metrics.py on every row piped out of a process per run (today's path) against the
+    """metrics.py on every row piped out of a process per run (`--batch off`) against the
     master's streaming metrics of the same flights."""
     together, _, _ = batched
     ssp_bytes, native, digest = _payload()
