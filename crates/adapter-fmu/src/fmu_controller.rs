@@ -279,6 +279,15 @@ fn instantiate(setup: &Setup) -> Result<(Unit, Mapping), FieldError> {
     Ok((unit, map))
 }
 
+/// The text of a panic payload (the importer's message).
+fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "a non-text panic".into())
+}
+
 impl FmuController {
     /// Loads the FMU of `cfg.fmu` for the design delay `delay_samples`, times
     /// [`TIMING_STEPS`] steps on a scratch instance (refused when their p99 is over the
@@ -287,11 +296,7 @@ impl FmuController {
     pub fn load(cfg: &AdapterConfig, delay_samples: usize) -> Result<Self, FieldError> {
         std::panic::catch_unwind(|| Self::load_unguarded(cfg, delay_samples)).unwrap_or_else(
             |payload| {
-                let what = payload
-                    .downcast_ref::<&str>()
-                    .map(|s| s.to_string())
-                    .or_else(|| payload.downcast_ref::<String>().cloned())
-                    .unwrap_or_else(|| "a non-text panic".into());
+                let what = panic_text(payload.as_ref());
                 Err(FieldError::new(
                     "controller.fmu",
                     format!(
@@ -493,11 +498,7 @@ impl FlightController for FmuController {
             self.exchange(measured, given)
         }))
         .unwrap_or_else(|payload| {
-            let what = payload
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| payload.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "a non-text panic".into());
+            let what = panic_text(payload.as_ref());
             Err(format!(
                 "the FMU's step panicked in the importer ({what}): it answered a status \
                  the standard does not allow there, such as fmi2Pending"
