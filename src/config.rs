@@ -15,8 +15,8 @@ use crate::reference::SquareTrajectory;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
-/// Table I of the paper, reordered into the state order [∫e, e, ė, v] (NOTES.md: the printed
-/// columns are [e, ė, v, ∫e]).
+/// Table I of the paper, reordered into the state order [∫e, e, ė, v] (the printed columns are
+/// [e, ė, v, ∫e]: see the book, "The paper's equations as implemented").
 pub const TABLE_I: [Gain; 7] = [
     [0.0183, 0.0644, 0.0221, 0.7547],
     [0.0183, 0.0636, 0.0194, 0.8188],
@@ -65,8 +65,8 @@ pub enum CandidateDesign {
 #[serde(rename_all = "snake_case")]
 pub enum GainDesign {
     /// The paper's continuous-time gains (Table I, continuous LQR), run sampled at Ts.
-    /// Refused at a Ts where a sampled loop is unstable or barely stable (NOTES.md: the yaw
-    /// loop needs Ts ≤ ~1 ms).
+    /// Refused at a Ts where a sampled loop is unstable or barely stable (the yaw loop
+    /// needs Ts ≤ ~1 ms: the book, "The paper's equations as implemented").
     #[default]
     Paper,
     /// Every fixed loop and candidate synthesised by discrete LQR (DARE) on its axis model
@@ -135,7 +135,8 @@ impl Default for EstimatorConfig {
     }
 }
 
-/// Outer position loop (NOTES.md defaults).
+/// Outer position loop; the paper leaves it open, these defaults are in the book's "The paper's
+/// equations as implemented".
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct OuterLoopConfig {

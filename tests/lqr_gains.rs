@@ -52,7 +52,7 @@ fn yaw_gains_match_the_paper() {
 
 #[test]
 fn integrator_gain_is_sqrt_q1_over_r() {
-    // A structural fact of this model (NOTES.md): k1 = √(q1/R).
+    // A structural fact of this model (docs/src/control/equations.md): k1 = √(q1/R).
     let sol = design_axis(1600.0, 15.0, &[1.0, 10.0, 0.0, 2200.0], 3000.0).unwrap();
     assert!((sol.gain[0] - (1.0f64 / 3000.0).sqrt()).abs() < 1e-10);
 }

@@ -74,7 +74,7 @@ fn paper_gains_are_refused_at_100_250_and_500_hz_as_unstable() {
 
 #[test]
 fn paper_gains_are_refused_at_1_khz_as_barely_stable() {
-    // NOTES.md: at 1 kHz the yaw loop rings near z = −0.95; 2 % slower it is unstable.
+    // docs/src/control/equations.md: at 1 kHz the yaw loop rings near z = −0.95; 2 % slower it is unstable.
     let e = Controller::new(&controller_at(1000.0, GainDesign::Paper)).unwrap_err();
     assert_eq!(e.field, "sample_period");
     let m = &e.message;
@@ -132,7 +132,7 @@ fn design_is_read_from_configuration_files_and_a_bad_name_is_an_error() {
 
 #[test]
 fn discrete_candidates_tend_to_table_one_as_the_sample_period_shrinks() {
-    // Table I's weights (NOTES.md) reproduce rows 3–7 in continuous time within 0.7 %; the
+    // Table I's weights (docs/src/control/equations.md) reproduce rows 3–7 in continuous time within 0.7 %; the
     // discrete design at 10 µs must land as close, and at 10 ms visibly elsewhere.
     let design = |ts: f64| {
         ControllerConfig {

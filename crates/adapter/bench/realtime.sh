@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Benchmark of the adapter on loopback: real time at 2 kHz for DURATION s (default 30) with and
 # without a busy loop on the other core, and the lockstep speed over the paper's 93 s square
-# (the report's "× real time"; the tests no longer assert a speed).
+# (the report's "× real time"; speeds are measured here, never asserted by a test).
 # Usage: crates/adapter/bench/realtime.sh [DURATION_S]      (release build, ~2 min in all)
 set -euo pipefail
 DURATION=${1:-30}
