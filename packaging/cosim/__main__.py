@@ -254,6 +254,18 @@ def _fmu_identities(system, paths, models):
     return out
 
 
+def _run_label(args, mode, jx, jy):
+    """What a figure says the run was: its mode, the fixed candidate, the true 1/J and the wind."""
+    from .plots import RunLabel
+
+    case = f"true 1/Jx = {1 / jx:.1f}" if abs(jx - jy) > 1e-12 else f"true 1/J = {1 / jx:.1f}"
+    if abs(jx - jy) > 1e-12:
+        case += f", 1/Jy = {1 / jy:.1f}"
+    if args.wind:
+        case += f", wind {args.wind}"
+    return RunLabel(mode=mode, fixed_candidate=args.fixed_candidate, case=case)
+
+
 def _run_one(args, mode):
     from . import csv_out, metrics, plots, ssp
 
@@ -291,15 +303,16 @@ def _run_loaded(args, mode, ssp_path, system):
             raise UserError("the libcosim master runs the SSP as it is: use the fmpy master for overrides")
         result = libcosim_master.run(ssp_path, args.step, args.stop_time)
     jx, jy = _true_inertias(models, overrides)
+    result.true_inertias = (jx, jy)
     suffix = "" if mode == "adaptive" else "_fixed"
     name = f"{args.name}{suffix}"
     csv_path = csv_out.write(result, os.path.join(args.out, f"{name}.csv"))
-    s = metrics.summary(result, jx, jy)
+    s = metrics.summary(result, jx, jy, adaptive=mode == "adaptive")
     case = {k: v for k, v in result.case.items() if k != "fmus"}  # extracted paths, gone after the run
     record = {"ssp": _ssp_identity(ssp_path), "fmus": _fmu_identities(system, paths, models), "case": case}
     with open(os.path.join(args.out, f"{name}_summary.json"), "w") as f:
         json.dump({**record, "mode": mode, "master": args.master, "summary": s}, f, indent=2, default=str)
-    figures = [] if args.no_plots else plots.experiment_figures(result, jx, jy, args.out, name)
+    figures = [] if args.no_plots else plots.experiment_figures(result, jx, jy, args.out, name, _run_label(args, mode, jx, jy))
     print(metrics.format_summary(f"{mode} ({args.master}, h = {args.step} s)", s, mode == "adaptive"))
     print(f"  wrote {csv_path}" + (f" and {len(figures)} figures" if figures else ""))
     return result
@@ -328,7 +341,9 @@ def main(argv=None):
         if len(results) > 1 and not args.no_plots:
             from . import plots
 
-            path = plots.comparison_figure(results, args.out, f"{args.name}_comparison.png")
+            jx, jy = results["adaptive"].true_inertias
+            labels = {m: _run_label(args, m, jx, jy) for m in results}
+            path = plots.comparison_figure(results, jx, jy, args.out, f"{args.name}_comparison.png", labels)
             print(f"  wrote {path}")
     except UserError as e:
         print(f"cosim: error: {e}", file=sys.stderr)

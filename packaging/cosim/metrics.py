@@ -84,8 +84,9 @@ def flight_metrics(signals, step, true_alpha_pitch, true_alpha_roll, estimating,
     return out
 
 
-def summary(result, true_jx, true_jy, settle=SETTLE):
-    """Dict of RMS errors (after `settle` s), final estimates and timing."""
+def summary(result, true_jx, true_jy, settle=SETTLE, adaptive=True):
+    """Dict of RMS errors (after `settle` s), final estimates and timing. A fixed-mode run does
+    not estimate: its estimates are None, not the estimator's untouched initial value."""
     t = result.column("time")
     keep = settled(t, settle)
     ex = result.column("x") - result.column("x_ref_active")
@@ -96,8 +97,8 @@ def summary(result, true_jx, true_jy, settle=SETTLE):
         "xy_rms": xy_rms(t, ex, ey, settle),
         "z_rms": z_rms(t, ez, settle),
         "z_max_error": float(np.max(np.abs(ez[keep]))),
-        "alpha_hat_pitch": float(result.column("alpha_hat_pitch")[-1]),
-        "alpha_hat_roll": float(result.column("alpha_hat_roll")[-1]),
+        "alpha_hat_pitch": float(result.column("alpha_hat_pitch")[-1]) if adaptive else None,
+        "alpha_hat_roll": float(result.column("alpha_hat_roll")[-1]) if adaptive else None,
         "true_alpha_pitch": 1.0 / true_jx,
         "true_alpha_roll": 1.0 / true_jy,
         "wall_time": result.wall_time,
