@@ -15,6 +15,9 @@ use crate::reference::SquareTrajectory;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
+pub use crate::control::estimator::EstimatorMethod;
+pub use crate::error::ConfigError;
+
 /// Table I of the paper, reordered into the state order [∫e, e, ė, v] (the printed columns are
 /// [e, ė, v, ∫e]: see the book, "The paper's equations as implemented").
 pub const TABLE_I: [Gain; 7] = [
@@ -82,20 +85,6 @@ pub enum GainDesign {
 pub struct LoopWeights {
     pub q: [f64; 4],
     pub r: f64,
-}
-
-/// Which estimator of α = 1/J the adaptive controller runs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum EstimatorMethod {
-    /// The paper's least squares with projection (eqs. 21–23). Sensor noise on the rate biases
-    /// it high (`crate::control::instrumental` says why).
-    #[default]
-    LeastSquares,
-    /// The same model and filters, with instruments from a noise-free shadow of the loop that
-    /// flies the reference: unbiased under sensor noise, as long as the reference does not
-    /// depend on the measurements.
-    InstrumentalVariable,
 }
 
 /// Estimator settings (eqs. 22–23).
@@ -306,21 +295,6 @@ impl Default for ControllerConfig {
         }
     }
 }
-
-/// A configuration value that cannot be used, naming the field (dotted path).
-#[derive(Debug, Clone, PartialEq)]
-pub struct ConfigError {
-    pub field: String,
-    pub message: String,
-}
-
-impl fmt::Display for ConfigError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", self.field, self.message)
-    }
-}
-
-impl std::error::Error for ConfigError {}
 
 fn err<T>(field: impl Into<String>, message: impl Into<String>) -> Result<T, ConfigError> {
     Err(ConfigError {

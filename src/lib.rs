@@ -10,6 +10,7 @@
 pub mod closed_loop;
 pub mod config;
 pub mod control;
+pub mod error;
 pub mod limits;
 pub mod params;
 pub mod plant;

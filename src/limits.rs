@@ -8,7 +8,7 @@
 //! constant in `in(...)`, and crates/fmu-conformance/tests/fmu_limits.rs checks that the packaged
 //! FMUs enforce them.
 
-use crate::config::ConfigError;
+use crate::error::ConfigError;
 
 /// A closed interval [min, max].
 #[derive(Debug, Clone, Copy, PartialEq)]

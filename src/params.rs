@@ -1,6 +1,6 @@
 //! Physical parameters of the Qball-X4 (paper section IV), shared by controller and plant.
 
-use crate::config::ConfigError;
+use crate::error::ConfigError;
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

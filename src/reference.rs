@@ -1,7 +1,7 @@
 //! The reference of the paper's experiment: hover at a corner, then a 1 m square in x–y flown as
 //! four minimum-jerk (quintic) legs, altitude and yaw constant, 93 s in all.
 
-use crate::config::ConfigError;
+use crate::error::ConfigError;
 use serde::{Deserialize, Serialize};
 
 /// Position/yaw references with velocity and acceleration feed-forward (z-up frame).

@@ -18,6 +18,20 @@
 //! and u (`advance`). Both sides go through the same stable filter, the discrete 1/(s+λ) with
 //! the continuous one's DC gain, so z = α μ holds at the samples for any Ts.
 
+/// Which estimator of α = 1/J the adaptive controller runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EstimatorMethod {
+    /// The paper's least squares with projection (eqs. 21–23). Sensor noise on the rate biases
+    /// it high (`crate::control::instrumental` says why).
+    #[default]
+    LeastSquares,
+    /// The same model and filters, with instruments from a noise-free shadow of the loop that
+    /// flies the reference: unbiased under sensor noise, as long as the reference does not
+    /// depend on the measurements.
+    InstrumentalVariable,
+}
+
 /// Estimator settings (see [`crate::config::EstimatorConfig`] for the defaults).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EstimatorParams {
@@ -35,7 +49,7 @@ pub struct EstimatorParams {
     /// filters on held inputs.
     pub exact_sampling: bool,
     /// The estimator this axis runs (the instrumental one always samples exactly).
-    pub method: crate::config::EstimatorMethod,
+    pub method: EstimatorMethod,
 }
 
 /// State of one estimator; plain data so it can be copied into an FMU state.
@@ -212,7 +226,7 @@ mod tests {
             p_max: 1e12,
             alpha_hat0: 25.0,
             exact_sampling: false,
-            method: crate::config::EstimatorMethod::LeastSquares,
+            method: EstimatorMethod::LeastSquares,
         }
     }
 
