@@ -3,7 +3,8 @@
 
 use std::fmt;
 
-/// A configuration value that cannot be used, naming the field (dotted path).
+/// A configuration value that cannot be used, naming the field (dotted path). The one field error
+/// of the workspace: the adapter's configuration checks give it too.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ConfigError {
     pub field: String,
@@ -17,3 +18,12 @@ impl fmt::Display for ConfigError {
 }
 
 impl std::error::Error for ConfigError {}
+
+impl ConfigError {
+    pub fn new(field: &str, message: impl Into<String>) -> Self {
+        ConfigError {
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+}

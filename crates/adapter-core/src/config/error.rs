@@ -2,31 +2,9 @@
 //! and the helpers every section's check uses.
 
 use mixing_adaptive::ConfigError;
-use std::fmt;
 
-/// A configuration problem, naming the field by its dotted path.
-#[derive(Debug, Clone, PartialEq)]
-pub struct FieldError {
-    pub field: String,
-    pub message: String,
-}
-
-impl fmt::Display for FieldError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", self.field, self.message)
-    }
-}
-
-impl std::error::Error for FieldError {}
-
-impl FieldError {
-    pub fn new(field: &str, message: impl Into<String>) -> Self {
-        FieldError {
-            field: field.into(),
-            message: message.into(),
-        }
-    }
-}
+/// A configuration problem, naming the field by its dotted path: the core's field error.
+pub use mixing_adaptive::ConfigError as FieldError;
 
 /// `Err` naming `field`: the one way the configuration's checks fail.
 pub fn err<T>(field: &str, message: impl Into<String>) -> Result<T, FieldError> {
