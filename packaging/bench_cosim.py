@@ -14,10 +14,9 @@ import subprocess
 import sys
 import time
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(ROOT, "packaging"))
+from cosim import fmpy_master, libcosim_master, ssp
 
-from cosim import fmpy_master, libcosim_master, ssp  # noqa: E402
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 SSP = os.path.join(ROOT, "dist", "PaperExperiment.ssp")
 NATIVE = os.path.join(ROOT, "target", "release", "cosim-native")
@@ -34,7 +33,7 @@ def native_time():
 
 
 FMPY_RUN = (
-    "import sys; sys.path.insert(0, {pkg!r}); from cosim import ssp, fmpy_master; "
+    "from cosim import ssp, fmpy_master; "
     "fmpy_master.run(ssp.load({ssp!r}), 0.001)"
 )
 
@@ -47,7 +46,7 @@ def perf_share():
     if shutil.which("perf") is None:
         return None
     data = os.path.join(tempfile.mkdtemp(), "fmpy.perf")
-    code = FMPY_RUN.format(pkg=os.path.join(ROOT, "packaging"), ssp=SSP)
+    code = FMPY_RUN.format(ssp=SSP)
     rec = subprocess.run(["perf", "record", "-F", "2000", "-o", data, sys.executable, "-c", code],
                          capture_output=True, text=True)
     if rec.returncode != 0:

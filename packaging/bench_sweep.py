@@ -17,11 +17,10 @@ import sys
 import tempfile
 import time
 
+from cosim import sweep, sweep_spec as sp
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-sys.path.insert(0, HERE)
-
-from cosim import sweep, sweep_spec as sp  # noqa: E402
 
 BOOK = os.path.join(ROOT, "docs", "src", "performance.md")
 BEGIN, END = "<!-- bench_sweep.py writes this table: begin -->", "<!-- bench_sweep.py: end -->"
@@ -78,7 +77,7 @@ def robustness_map():
     args = [sys.executable, "-m", "cosim", "robustness-map", "--out", os.path.join(out, "map.parquet"), "--figure",
             os.path.join(out, "map.png"), "--no-progress"]
     started = time.perf_counter()
-    p = subprocess.run(args, cwd=ROOT, env=dict(os.environ, PYTHONPATH=HERE), capture_output=True, text=True)
+    p = subprocess.run(args, cwd=ROOT, capture_output=True, text=True)
     elapsed = time.perf_counter() - started
     if p.returncode:
         raise SystemExit(f"the robustness map failed:\n{p.stderr}")

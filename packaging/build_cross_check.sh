@@ -6,4 +6,4 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 rm -rf dist/cross-check
-PYTHONPATH=packaging .venv/bin/python -m cosim crosscheck-bundle --dist dist --out dist/cross-check "$@"
+.venv/bin/python -m cosim crosscheck-bundle --dist dist --out dist/cross-check "$@"

@@ -13,4 +13,4 @@ ensure_debian_packages
 build_fmus
 ensure_venv
 echo "== running the robustness map"
-PYTHONPATH=packaging exec .venv/bin/python -m cosim robustness-map "$@"
+exec .venv/bin/python -m cosim robustness-map "$@"

@@ -34,4 +34,4 @@ bash crates/adapter/cross/aarch64-square.sh
 echo "== cosim-native for aarch64: the FMI 3.0 paper flight under qemu-aarch64"
 bash crates/cosim-native/cross/aarch64-fmi3.sh
 echo "== pytest"
-PYTHONPATH=packaging .venv/bin/python -m pytest -q tests/python
+.venv/bin/python -m pytest -q tests/python

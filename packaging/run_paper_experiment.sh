@@ -5,7 +5,7 @@
 # and the baseline come from packaging/build_fmus.sh (without options) or the test command.
 # Extra arguments go to the co-simulation tool, e.g.
 #   packaging/run_paper_experiment.sh --inverse-inertia 15 --mode both
-# (`.venv/bin/python -m cosim run --help` with PYTHONPATH=packaging lists every option).
+# (`.venv/bin/mixing-adaptive run --help` lists every option).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source packaging/lib/setup.sh
@@ -13,4 +13,4 @@ source packaging/lib/setup.sh
 build_experiment_fmus
 ensure_venv
 echo "== running the paper's experiment"
-PYTHONPATH=packaging exec .venv/bin/python -m cosim run "$@"
+exec .venv/bin/python -m cosim run "$@"

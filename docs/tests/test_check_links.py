@@ -1,5 +1,6 @@
 """The book's link check: it passes on the book, and fails on each kind of broken link."""
 
+import importlib.util
 import os
 import subprocess
 import sys
@@ -7,9 +8,10 @@ import sys
 import pytest
 
 DOCS = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, DOCS)
-
-import check_links  # noqa: E402
+# docs/check_links.py is a script beside the book, loaded from its file.
+_spec = importlib.util.spec_from_file_location("check_links", os.path.join(DOCS, "check_links.py"))
+check_links = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(check_links)
 
 
 def book(tmp_path, pages):

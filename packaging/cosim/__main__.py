@@ -7,7 +7,7 @@ import os
 import sys
 import time
 
-from . import UserError
+from . import UserError, paths
 
 # The WindDisturbance FMU's turbulence_level for each preset.
 WIND_LEVELS = {"light": 1, "moderate": 2, "severe": 3}
@@ -18,7 +18,7 @@ def _parser():
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="run the closed loop of the paper's experiment")
     r.add_argument("--ssp", default=None,
-                   help="system description (default: dist/PaperExperiment.ssp, with --wind dist/PaperExperimentWind.ssp)")
+                   help="system description (default: the checkout's dist/PaperExperiment.ssp, with --wind dist/PaperExperimentWind.ssp)")
     r.add_argument("--wind", choices=list(WIND_LEVELS), default=None,
                    help="Dryden turbulence preset (W20 = 15/30/45 kn): sets the wind component's turbulence_level")
     r.add_argument("--controller-fmu", help="use this controller FMU instead of the SSP's")
@@ -40,9 +40,9 @@ def _parser():
     r.add_argument("--profile", action="store_true", help="measure the time spent inside the FMUs")
     _sweep_parsers(sub)
     b = sub.add_parser("crosscheck-bundle", help="write the FMI cross-check bundle for importer tests")
-    b.add_argument("--dist", default="dist", help="where the FMUs are (default: %(default)s)")
-    b.add_argument("--out", default="dist/cross-check", help="bundle root (default: %(default)s)")
-    b.add_argument("--native", default="target/release/cosim-native", help="native master (default: %(default)s)")
+    b.add_argument("--dist", default=paths.DIST, help="where the FMUs are (default: %(default)s)")
+    b.add_argument("--out", default=paths.dist("cross-check"), help="bundle root (default: %(default)s)")
+    b.add_argument("--native", default=paths.NATIVE, help="native master (default: %(default)s)")
     c = sub.add_parser("crosscheck", help="validate an importer's result against a bundle reference")
     c.add_argument("result", help="the importer's result CSV (time first, one column per variable)")
     c.add_argument("--reference", required=True, help="a bundle model folder, or a *_ref.csv beside its *_ref.opt")
@@ -72,10 +72,10 @@ def _sweep_parsers(sub):
 
 
 def _sweep_common(p):
-    p.add_argument("--ssp", default=None, help="system description (default: dist/PaperExperiment.ssp)")
+    p.add_argument("--ssp", default=None, help="system description (default: the checkout's dist/PaperExperiment.ssp)")
     p.add_argument("--master", choices=["native", "fmpy"], default="native",
                    help="native Rust master (fast) or fmpy (the reference) (default: %(default)s)")
-    p.add_argument("--native", default="target/release/cosim-native", help="native master binary (default: %(default)s)")
+    p.add_argument("--native", default=paths.NATIVE, help="native master binary (default: %(default)s)")
     p.add_argument("--step", type=float, default=0.001, help="communication step in s (default: %(default)s)")
     p.add_argument("--stop-time", type=float, default=None, help="default: the SSP's stop time")
     p.add_argument("--set", action="append", default=[], metavar="COMPONENT.NAME=VALUE", help="fixed override (repeatable)")
@@ -93,7 +93,7 @@ def _sweep_common(p):
 def _sweep(args):
     from . import sweep, sweep_spec as sp
 
-    ssp_path = args.ssp or ("dist/PaperExperimentWind.ssp" if getattr(args, "wind", None) else "dist/PaperExperiment.ssp")
+    ssp_path = args.ssp or paths.dist("PaperExperimentWind.ssp" if getattr(args, "wind", None) else "PaperExperiment.ssp")
     fixed = list(args.set)
     if getattr(args, "wind", None):
         fixed = [f"wind.turbulence_level={WIND_LEVELS[args.wind]}"] + fixed
@@ -158,8 +158,7 @@ def _crosscheck(args):
     from . import crosscheck
 
     if args.command == "crosscheck-bundle":
-        root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-        for folder in crosscheck.write_bundle(args.dist, args.out, args.native, root):
+        for folder in crosscheck.write_bundle(args.dist, args.out, args.native, paths.ROOT):
             print(f"wrote {folder}")
         return 0
     problems = crosscheck.check(args.result, args.reference)
@@ -257,7 +256,7 @@ def _fmu_identities(system, paths, models):
 def _run_one(args, mode):
     from . import csv_out, metrics, plots, ssp
 
-    ssp_path = args.ssp or ("dist/PaperExperimentWind.ssp" if args.wind else "dist/PaperExperiment.ssp")
+    ssp_path = args.ssp or paths.dist("PaperExperimentWind.ssp" if args.wind else "PaperExperiment.ssp")
     with ssp.load(ssp_path) as system:
         return _run_loaded(args, mode, ssp_path, system)
 

@@ -13,14 +13,14 @@ import uuid
 
 import numpy as np
 
-from . import UserError, flight
+from . import UserError, flight, paths
 from .sweep_spec import RunDescription, sha256
 
 DESCRIPTION = [("run_id", "string"), ("ssp", "string"), ("ssp_sha256", "string"), ("overrides", "string"),
                ("seed", "int64"), ("master", "string"), ("master_version", "string"), ("step", "float64"),
                ("stop_time", "float64")]
 STATUS = [("status", "string"), ("error", "string"), ("worker", "string"), ("wall_time", "float64")]
-DEFAULT_NATIVE = "target/release/cosim-native"
+DEFAULT_NATIVE = paths.NATIVE
 BATCH_SECONDS = 1.5  # what a batch task should last: long beside the scheduler's ~1 ms a task
 MAX_BATCH = 500
 DEFAULT_MEMORY_LIMIT = "2GiB"  # per LocalCluster worker: its nanny restarts a worker beyond it

@@ -17,18 +17,20 @@ ensure_debian_packages() {
     fi
 }
 
-# The project's Python venv (.venv) with packaging/requirements.txt; reinstalled when the
-# requirements change.
+# The project's Python venv (.venv): the pinned packages of packaging/requirements-test.txt and
+# the cosim package itself, installed editable (pyproject.toml). Reinstalled when any of those
+# files changes: the stamp is their concatenation.
 ensure_venv() {
     local stamp=.venv/.requirements
     if [ ! -x .venv/bin/python ]; then
         echo "== creating the Python venv .venv"
         python3 -m venv .venv
     fi
-    if ! cmp -s packaging/requirements.txt "$stamp"; then
-        echo "== installing Python packages into .venv"
-        .venv/bin/pip install --quiet --disable-pip-version-check -r packaging/requirements.txt
-        cp packaging/requirements.txt "$stamp"
+    if ! cat pyproject.toml packaging/requirements*.txt | cmp -s - "$stamp"; then
+        echo "== installing Python packages and the cosim package (editable) into .venv"
+        .venv/bin/pip install --quiet --disable-pip-version-check -r packaging/requirements-test.txt -e . ||
+            return 1  # no stamp: the next call installs again
+        cat pyproject.toml packaging/requirements*.txt >"$stamp"
     fi
 }
 

@@ -5,14 +5,12 @@ import functools
 import glob
 import os
 import subprocess
-import sys
 import tempfile
 
 import numpy as np
 import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(ROOT, "packaging"))
 
 DIST = os.path.join(ROOT, "dist")
 SSP = os.path.join(DIST, "PaperExperiment.ssp")

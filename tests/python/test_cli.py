@@ -14,8 +14,7 @@ PYTHON = os.path.join(ROOT, ".venv", "bin", "python")
 
 
 def cosim(*args, cwd=ROOT):
-    env = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "packaging"))
-    return subprocess.run([PYTHON, "-m", "cosim", "run", *args], cwd=cwd, env=env, capture_output=True, text=True)
+    return subprocess.run([PYTHON, "-m", "cosim", "run", *args], cwd=cwd, capture_output=True, text=True)
 
 
 def test_both_modes_write_csv_with_the_columns_and_non_trivial_figures(tmp_path):

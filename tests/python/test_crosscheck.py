@@ -81,7 +81,7 @@ def run_fmpy(d, model, out):
 
 def checker(result, reference):
     return subprocess.run([sys.executable, "-m", "cosim", "crosscheck", str(result), "--reference", reference],
-                          capture_output=True, text=True, env=dict(os.environ, PYTHONPATH=os.path.join(ROOT, "packaging")))
+                          capture_output=True, text=True)
 
 
 @pytest.mark.parametrize("fmi", FMI)

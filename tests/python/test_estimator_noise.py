@@ -2,15 +2,23 @@
 row of the book's bias table (sigma_rate = 0.01 rad/s, 1/J = 33.33, seeds 1-3), and the
 noise-free flight. The figures are those `packaging/estimator_bias.py table` prints."""
 
+import importlib.util
 import os
-import sys
 
 import pytest
 
 from conftest import NATIVE_BIN, ROOT, SSP
 
-sys.path.insert(0, os.path.join(ROOT, "packaging"))
-import estimator_bias  # noqa: E402
+
+def _script(name):
+    """A script of packaging/ as a module (it is a command, not part of the cosim package)."""
+    spec = importlib.util.spec_from_file_location(name, os.path.join(ROOT, "packaging", f"{name}.py"))
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+estimator_bias = _script("estimator_bias")
 
 TRUTH = 100.0 / 3.0
 SEEDS = (1, 2, 3)

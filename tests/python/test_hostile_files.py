@@ -15,7 +15,7 @@ import pytest
 from conftest import NATIVE_BIN, PLANT_FMU, ROOT, SSP
 
 PYTHON = os.path.join(ROOT, ".venv", "bin", "python")
-ENV = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "packaging"))
+ENV = dict(os.environ)
 ENTRY_LIMIT = 256 * 1024 * 1024  # the documented limit of one inflated entry, bytes
 
 

@@ -14,7 +14,7 @@ from conftest import DIST, NATIVE_BIN, ROOT, SSP, make_ssp
 from cosim import flight, sweep, sweep_spec as sp
 
 PYTHON = os.path.join(ROOT, ".venv", "bin", "python")
-ENV = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "packaging"))
+ENV = dict(os.environ)
 WIND_SSP = os.path.join(DIST, "PaperExperimentWind.ssp")
 
 

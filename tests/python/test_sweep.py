@@ -204,16 +204,15 @@ def test_sweep_on_two_workers_records_every_run_resumes_and_equals_the_serial_ru
 
 def test_sweep_command_line_with_a_scheduler_address(cluster, tmp_path):
     out = tmp_path / "cli.parquet"
-    env = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "packaging"))
     args = [PYTHON, "-m", "cosim", "sweep", "--ssp", SSP, "--native", NATIVE_BIN, "--stop-time", "1", "--sobol",
             "plant.Jx,plant.Jy=0.02:0.05", "--samples", "4", "--seeds", "1:2", "--scheduler", cluster.scheduler_address,
             "--out", str(out), "--no-progress"]
-    p = subprocess.run(args, cwd=ROOT, env=env, capture_output=True, text=True)
+    p = subprocess.run(args, cwd=ROOT, capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     assert "ran 8, skipped 0" in p.stdout and '"ok": 8' in p.stdout
     assert len(sweep.read_results(str(out))) == 8
     bad = subprocess.run([PYTHON, "-m", "cosim", "sweep", "--ssp", SSP, "--grid", "plant.nope=1,2", "--out", str(tmp_path / "x")],
-                         cwd=ROOT, env=env, capture_output=True, text=True)
+                         cwd=ROOT, capture_output=True, text=True)
     assert bad.returncode == 2 and "plant.nope" in bad.stderr
 
 
