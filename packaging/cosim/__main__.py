@@ -81,7 +81,11 @@ def _sweep_common(p):
     p.add_argument("--set", action="append", default=[], metavar="COMPONENT.NAME=VALUE", help="fixed override (repeatable)")
     p.add_argument("--scheduler", default=None, help="address of an existing dask scheduler (default: a LocalCluster)")
     p.add_argument("--workers", type=int, default=None, help="LocalCluster worker processes (default: one per core)")
-    p.add_argument("--resume", action="store_true", help="skip the runs already in --out")
+    p.add_argument("--resume", action="store_true",
+                   help="skip the runs already in --out (each row checked against its run description)")
+    p.add_argument("--accept-failed", action="store_true",
+                   help="exit 0 even when runs failed (status 'failed': never flown); diverged runs are results "
+                        "and never make the exit status non-zero")
     p.add_argument("--batch", default="auto",
                    help="native master: runs per task, flown in one process: auto (about 1.5 s of flights, from a "
                         "measured flight), a number, or off (a task and a process per run) (default: %(default)s)")
@@ -122,6 +126,8 @@ def _sweep(args):
 
         settings += [("the robustness map", n) for n in robustness.swept_names(roles.plant, roles.controller)]
         sweep.check_settings(roles, settings, True)
+        if args.points < 1:
+            raise UserError(f"--points {args.points}: the map needs at least one value of 1/J")
         grid = np.linspace(1.0, 50.0, args.points)
         runs = robustness.runs(base, grid, sp.parse_seeds(args.seeds), roles.plant, roles.controller)
         suffix = f"_{args.wind}" if args.wind else ""
@@ -136,11 +142,14 @@ def _sweep(args):
     if stats.get("tasks"):
         print(f"cosim sweep: {stats['tasks']} tasks of up to {stats['batch_size']} runs; {done} flights in "
               f"{elapsed:.1f} s ({60 * done / elapsed:.0f} flights/min with the cluster's start); peak memory "
-              f"{stats['worker_rss_mb']:.0f} MB a worker process, {stats['master_rss_mb']:.0f} MB a master process")
+              f"{_megabytes(stats['worker_rss_mb'])} a worker process, {_megabytes(stats['master_rss_mb'])} a master "
+              "process")
     rows = sweep.read_results(out).to_pylist()
     mine = {r.run_id for r in runs}
     rows = [r for r in rows if r["run_id"] in mine]
     print(f"cosim sweep: ran {done}, skipped {skipped} already done; by status {sweep.summarize(rows)}")
+    failed = sum(n for status, n in sweep.counts(rows).items() if status not in sweep.RESULTS)
+    missing = len(mine) - len({r["run_id"] for r in rows})
     if args.command == "robustness-map":
         from . import robustness
 
@@ -151,7 +160,24 @@ def _sweep(args):
         robustness.figure(summary, figure, title)
         print(f"  wrote {figure}")
         print(robustness.format_table(robustness.wins_ties_losses(summary)))
+    return _sweep_status(failed, missing, len(mine), args.accept_failed)
+
+
+def _sweep_status(failed, missing, total, accept_failed):
+    """The exit status of a sweep: 1 when a run has no row, or failed and --accept-failed was
+    not given (the rows are kept either way)."""
+    if missing:
+        print(f"cosim sweep: error: {missing} of {total} runs have no row in the dataset", file=sys.stderr)
+        return 1
+    if failed and not accept_failed:
+        print(f"cosim sweep: error: {failed} of {total} runs failed (their `error` column says why); pass "
+              "--accept-failed to take them as they are", file=sys.stderr)
+        return 1
     return 0
+
+
+def _megabytes(value):
+    return "unknown" if value is None else f"{value:.0f} MB"
 
 
 def _crosscheck(args):

@@ -257,7 +257,7 @@ def run_batch(descs, ssp_bytes, native_bytes, native_digest):
     that crashes it) loses only the runs it had not answered yet, which are flown again, each
     in a process of its own, and are failed rows only if that one dies too. Also returns the
     batch's time and resources: {"seconds": the batch's time here, "rss_mb": the peak resident
-    MB of this worker process, "child_rss_mb": of the master process, as it reports it}."""
+    MB of this worker process, "child_rss_mb": of the master process, as it reports it, or None}."""
     import resource
 
     started = time.perf_counter()
@@ -288,7 +288,7 @@ def run_batch(descs, ssp_bytes, native_bytes, native_digest):
                 answers[line["id"]] = again[line["id"]]
             else:
                 rows[line["id"]]["error"] = again_error or error or "cosim-native --batch gave no answer"
-    peak = max([0] + [a.get("peak_rss_kb") or 0 for a in answers.values()])
+    reported = [a["peak_rss_kb"] for a in answers.values() if a.get("peak_rss_kb")]  # null where unknown
     for run_id, answer in answers.items():
         row = rows[run_id]
         row.update({k: float(v) for k, v in answer["metrics"].items()})
@@ -296,10 +296,10 @@ def run_batch(descs, ssp_bytes, native_bytes, native_digest):
         row["wall_time"] = answer["wall_time"]
         if answer["flown"]:
             row["status"] = "ok" if np.isnan(row["divergence_time"]) else "diverged"
-    return [rows[d.run_id] for d in descs], _resources(resource, started, peak / 1024)
+    return [rows[d.run_id] for d in descs], _resources(resource, started, max(reported) / 1024 if reported else None)
 
 
-def _resources(resource, started, master_mb=0.0):
+def _resources(resource, started, master_mb=None):
     return {"seconds": time.perf_counter() - started,
             "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, "child_rss_mb": master_mb}
 

@@ -19,6 +19,7 @@ other elements as last set) and is recorded, but it cannot be the end of a conne
 """
 
 import ctypes
+import itertools
 import os
 import shutil
 import time
@@ -38,6 +39,24 @@ from fmpy.fmi3 import FMU3Slave, fmi3Boolean, fmi3Float64
 import fmpy
 
 from . import UserError, archive, overrides as override_text, ssp
+
+
+# FMI 2.0 messages: fmpy's logger proxy (fmpy.logging.addLoggerProxy, which formats the FMU's
+# printf arguments) keeps one logger for the whole process, the last one given to it. So every
+# instance gets the same one, _route, and its own componentEnvironment, by which _route files
+# each message with the instance that logged it (a message lost to another instance would
+# leave "no message logged" in an error).
+_SINKS = {}  # componentEnvironment -> the message list of the instance it stands for
+_ENVIRONMENTS = itertools.count(1)
+
+
+def _route(env, instance, status, category, message):
+    sink = _SINKS.get(env)
+    if sink is not None:
+        sink.append(message.decode("utf-8", "replace"))
+
+
+_ROUTER = fmi2CallbackLoggerTYPE(_route)  # lives as long as the module: the proxy may call it any time
 
 
 @dataclass
@@ -90,9 +109,11 @@ class _Fmu:
         except Exception as e:  # fmpy raises plain Exceptions for a missing or unloadable binary
             raise UserError(f"{self.path}: cannot load the FMU's binary ({e})")
         # Keep references to the callbacks: ctypes must not free them while the FMU lives.
-        self._logger = fmi2CallbackLoggerTYPE(self._log)
+        self._environment = next(_ENVIRONMENTS)
+        _SINKS[self._environment] = self.messages
         self.callbacks = fmi2CallbackFunctions()
-        self.callbacks.logger = self._logger
+        self.callbacks.logger = _ROUTER
+        self.callbacks.componentEnvironment = self._environment
         self.callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(fmpy.calloc)
         self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(fmpy.free)
         try:
@@ -105,9 +126,6 @@ class _Fmu:
             self.slave.instantiate(callbacks=self.callbacks)
         except Exception as e:
             raise UserError(f"{self.path}: fmi2Instantiate failed ({e}; {self.last_error()})")
-
-    def _log(self, env, instance, status, category, message):
-        self.messages.append(message.decode("utf-8", "replace"))
 
     def _open3(self, instance_name):
         """The FMI 3.0 FMU: its variables as FMI 2.0 scalars, the instance, and the raw calls in
@@ -262,6 +280,7 @@ class _Fmu:
         except FMICallException:
             pass
         self.slave.freeInstance()
+        _SINKS.pop(getattr(self, "_environment", None), None)
         shutil.rmtree(self.unzipdir, ignore_errors=True)  # a sweep runs many flights per process
 
 

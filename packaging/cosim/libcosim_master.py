@@ -39,7 +39,7 @@ def run(ssp_path, step=None, stop_time=None):
             version = archive.model_description(path, f"{ssp_path}: {name}").fmiVersion
             if not version.startswith(("1.", "2.")):
                 raise UserError(f"{ssp_path}: component '{name}' is an FMI {version} FMU, which libcosim does not "
-                                "load (fly the system with the fmpy or the native master)")
+                                "load (fly the system with `--master fmpy`, or with `cosim-native --ssp`)")
     # The bindings as the other masters read them: libcosim would take what they refuse.
     for name, comp in system.components.items():
         for pname, (kind, text) in comp.parameters.items():

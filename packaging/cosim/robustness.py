@@ -4,7 +4,7 @@ each fixed candidate, over several noise seeds; a figure and a wins/ties/losses 
 
 import numpy as np
 
-from . import sweep_spec as sp
+from . import UserError, sweep_spec as sp
 
 CONTROLLERS = ["adaptive"] + [f"fixed {k}" for k in range(1, 8)]
 # Measurement noise of the map's flights (a motion-capture-like sensor): the seed then matters.
@@ -26,7 +26,13 @@ def swept_names(plant="plant", controller="controller"):
 
 
 def runs(base, inverse_inertias, seeds, plant="plant", controller="controller"):
-    """Every (1/J, controller, seed) as a run description; Jx = Jy = 1/(1/J)."""
+    """Every (1/J, controller, seed) as a run description; Jx = Jy = 1/(1/J). Refused beyond
+    a sweep's limit of runs, before the list is built."""
+    count = len(inverse_inertias) * len(CONTROLLERS) * len(seeds)
+    if count > sp.MAX_RUNS:
+        raise UserError(f"the robustness map would list {count} runs ({len(inverse_inertias)} values of 1/J x "
+                        f"{len(CONTROLLERS)} controllers x {len(seeds)} seeds), more than {sp.MAX_RUNS}: "
+                        "fewer --points or --seeds")
     out = []
     noise = [f"{plant}.{k}={v}" for k, v in NOISE.items()]
     for a in inverse_inertias:

@@ -13,12 +13,13 @@ import uuid
 
 import numpy as np
 
-from . import UserError, flight, paths
-from .sweep_spec import RunDescription, sha256
+from . import UserError, cluster, flight, paths
+from .dataset_lock import DatasetLock
+from .sweep_spec import MAX_RUNS, RunDescription, sha256
 
 DESCRIPTION = [("run_id", "string"), ("ssp", "string"), ("ssp_sha256", "string"), ("overrides", "string"),
                ("seed", "int64"), ("master", "string"), ("master_version", "string"), ("step", "float64"),
-               ("stop_time", "float64")]
+               ("stop_time", "float64"), ("description_sha256", "string")]
 STATUS = [("status", "string"), ("error", "string"), ("worker", "string"), ("wall_time", "float64")]
 DEFAULT_NATIVE = paths.NATIVE
 BATCH_SECONDS = 1.5  # what a batch task should last: long beside the scheduler's ~1 ms a task
@@ -45,8 +46,9 @@ class ResultsWriter:
     far as one more complete part file (written aside, then renamed), so an interrupted sweep
     leaves readable results that `--resume` continues from."""
 
-    def __init__(self, path, flush_rows=64, flush_seconds=5.0):
+    def __init__(self, path, flush_rows=64, flush_seconds=5.0, proofs=None):
         self.path = path
+        self.proofs = proofs or {}  # run_id -> its description_sha256, stamped on its row
         self.rows = []
         self.flush_rows, self.flush_seconds = flush_rows, flush_seconds
         self.last = time.monotonic()
@@ -60,6 +62,8 @@ class ResultsWriter:
     def add_batch(self, rows):
         """A task's rows, together: a part file holds whole batches (resume continues from
         batch boundaries)."""
+        for row in rows:
+            row["description_sha256"] = self.proofs.get(row["run_id"])
         self.rows.extend(rows)
         if len(self.rows) >= self.flush_rows or time.monotonic() - self.last >= self.flush_seconds:
             self.flush()
@@ -93,9 +97,10 @@ def done_ids(path):
     return set(read_results(path).column("run_id").to_pylist())
 
 
-def _resumable(path, runs):
+def _resumable(path, runs, master_sha256):
     """The run ids already in `path`, which must hold results of this SSP through this master
-    (a resumed sweep appends to it: rows of another system would mix in unnoticed)."""
+    binary, each row matching its description (a resumed sweep appends to it: rows of another
+    system, of another build of the master, or edited would mix in unnoticed)."""
     try:
         table = read_results(path)
     except Exception as e:  # pyarrow: not Parquet, or another schema
@@ -107,7 +112,29 @@ def _resumable(path, runs):
         sha, master = sorted(foreign, key=str)[0]
         raise UserError(f"--resume: {path} holds runs of another SSP or master (sha256 {str(sha)[:16]}..., {master}), "
                         f"not of this one ({ours[0][:16]}..., {ours[1]}): choose another --out")
+    bad = [r for r in table.to_pylist() if not _row_matches(r, master_sha256)]
+    if bad:
+        raise UserError(f"--resume: {len(bad)} row(s) of {path} do not match their run description (the first: run "
+                        f"{bad[0]['run_id']}): flown by another build of the master, or edited since; "
+                        "choose another --out")
     return set(table.column("run_id").to_pylist())
+
+
+def _row_matches(row, master_sha256):
+    """Whether the row's description, with this sweep's master, gives its run_id and its
+    description_sha256 again."""
+    desc = description_of(row)
+    return desc.run_id == row["run_id"] and desc.proof(master_sha256) == row["description_sha256"]
+
+
+def master_sha256(master, native_digest):
+    """What identifies the master: the native binary's SHA-256; for fmpy, one over fmpy's
+    version and this package's sources (cluster.identity, the same on every worker)."""
+    if master == "native":
+        return native_digest
+    import fmpy
+
+    return sha256(f"fmpy {fmpy.__version__}\0cosim {cluster.identity()['source_sha256']}".encode())
 
 
 def describe_base(ssp_path, master, step=0.001, stop_time=None, overrides=()):
@@ -184,95 +211,76 @@ def run_serial(ssp_path, runs, native=DEFAULT_NATIVE, batch=True):
 
 def run_sweep(ssp_path, runs, out, scheduler=None, workers=None, native=DEFAULT_NATIVE, resume=False, progress=True,
               client=None, batch="auto", memory_limit=DEFAULT_MEMORY_LIMIT, stats=None):
-    """Runs the descriptions on dask and appends one row per run to the Parquet dataset `out`.
-    `scheduler`: address of an existing cluster; else a LocalCluster with `workers` processes
-    (default: one per core) of at most `memory_limit` each, or the given `client`. `resume`:
-    skip the runs already in `out`. `batch` (native master): "auto" (sized from the first
-    batches' flight time), a number of runs a task, or None (a task and a process per run,
-    the fmpy path's way). `stats`: a dict to fill with the batch size and the workers' peak
-    memory. Returns (rows run now, runs skipped)."""
+    """Runs the descriptions on dask and appends one row per run to the Parquet dataset `out`,
+    which it holds locked for its whole life (one writer per dataset). `scheduler`: address of
+    an existing cluster; else a LocalCluster with `workers` processes (default: one per core)
+    of at most `memory_limit` each, or the given `client`. The cluster is checked before the
+    first run (cluster.py): a scheduler or worker that cannot run the tasks is refused.
+    `resume`: skip the runs already in `out` (each row checked against its description).
+    `batch` (native master): "auto" (sized from the first batches' flight time), a number of
+    runs a task, or None (a task and a process per run, the fmpy path's way). `stats`: a dict
+    to fill with the batch size and the workers' peak memory (None where unknown). Returns
+    (rows run now, runs skipped)."""
     if not runs:
         return 0, 0
+    if len(runs) > MAX_RUNS:
+        raise UserError(f"the sweep lists {len(runs)} runs, more than {MAX_RUNS}: split it into several sweeps")
     if len({(r.ssp_sha256, r.master) for r in runs}) != 1:
         raise UserError("one sweep runs one SSP through one master")
-    if not resume and os.path.isdir(out) and done_ids(out):
-        raise UserError(f"{out} already holds results: pass --resume to continue it, or choose another --out")
-    skip = _resumable(out, runs) if resume else set()
-    todo = [r for r in runs if r.run_id not in skip]
-    ids = [r.run_id for r in todo]
+    ids = [r.run_id for r in runs]
     if len(set(ids)) != len(ids):
         raise UserError("the sweep lists the same run twice (same SSP, overrides and seed)")
-    writer = ResultsWriter(out)
-    if not todo:
-        return 0, len(runs)
     ssp_bytes, native_bytes, native_digest = _payload(ssp_path, runs[0].master, native)
-    own = None
-    if client is None:
-        from dask.distributed import Client, LocalCluster
+    proof_master = master_sha256(runs[0].master, native_digest)
+    with DatasetLock(out):
+        if not resume and done_ids(out):
+            raise UserError(f"{out} already holds results: pass --resume to continue it, or choose another --out")
+        skip = _resumable(out, runs, proof_master) if resume else set()
+        todo = [r for r in runs if r.run_id not in skip]
+        if not todo:
+            return 0, len(runs)
+        writer = ResultsWriter(out, proofs={r.run_id: r.proof(proof_master) for r in todo})
+        own = None
+        if client is None:
+            from dask.distributed import Client, LocalCluster
 
-        if scheduler:
-            client = own = Client(scheduler)
-            _upload_package(client)
-        else:
-            n = workers or os.cpu_count() or 1
-            _package_on_path()
-            own = Client(LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                                      memory_limit=memory_limit))
-            client = own
-    try:
-        if runs[0].master == "native" and batch is not None:
-            done = _submit_batches(client, todo, ssp_bytes, native_bytes, native_digest, writer, progress, batch,
-                                   {} if stats is None else stats)
-        else:
-            done = _submit(client, todo, ssp_bytes, native_bytes, native_digest, writer, progress)
-        return done, len(runs) - len(todo)
-    finally:
-        writer.flush()
-        if own is not None:
-            cluster = own.cluster
-            own.close()
-            if cluster is not None:
-                cluster.close()
-
-
-def _package_on_path():
-    """Local worker processes import this package from where this process has it."""
-    here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    paths = os.environ.get("PYTHONPATH", "").split(os.pathsep)
-    if here not in paths:
-        os.environ["PYTHONPATH"] = os.pathsep.join([here] + [p for p in paths if p])
-
-
-def _upload_package(client):
-    """Remote workers get this package as a zip (they need the Python requirements installed).
-    Workers only: a worker plugin, not Client.upload_file, which also loads the zip into the
-    scheduler's process (the client's own, for a LocalCluster started here)."""
-    import tempfile
-    import zipfile
-
-    from distributed.diagnostics.plugin import UploadFile
-
-    here = os.path.dirname(os.path.abspath(__file__))
-    with tempfile.TemporaryDirectory(prefix="cosim-upload-") as d:
-        path = os.path.join(d, "cosim.zip")
-        with zipfile.ZipFile(path, "w") as z:
-            for name in sorted(os.listdir(here)):
-                if name.endswith(".py"):
-                    z.write(os.path.join(here, name), f"cosim/{name}")
-        plugin = UploadFile(path)  # holds the bytes: the file may go
-    client.register_plugin(plugin, name="cosim-package")
+            if scheduler:
+                client = own = Client(scheduler)
+            else:
+                own = Client(LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
+                                          processes=True, dashboard_address=None, memory_limit=memory_limit))
+                client = own
+        try:
+            names = cluster.check_package(client)
+            # The FMUs and the master go to every worker once, as bytes: no shared filesystem.
+            # Unique keys (hash=False): with content-hashed keys, a sweep that ships the same
+            # bytes as the one before it could find them released under it ("Could not find
+            # data"), and lose every run.
+            ssp_future = client.scatter(ssp_bytes, broadcast=True, hash=False)
+            native_future = None
+            if native_bytes is not None:
+                native_future = client.scatter(native_bytes, broadcast=True, hash=False)
+                cluster.check_master(client, names, native_future, native_digest)
+            shipped = (ssp_future, native_future, native_digest)
+            if runs[0].master == "native" and batch is not None:
+                done = _submit_batches(client, todo, shipped, writer, progress, batch, {} if stats is None else stats)
+            else:
+                done = _submit(client, todo, shipped, writer, progress)
+            return done, len(runs) - len(todo)
+        finally:
+            writer.flush()
+            if own is not None:
+                local = own.cluster
+                own.close()
+                if local is not None:
+                    local.close()
 
 
-def _submit(client, todo, ssp_bytes, native_bytes, native_digest, writer, progress):
+def _submit(client, todo, shipped, writer, progress):
     from dask.distributed import as_completed
 
-    # The FMUs and the master go to every worker once, as bytes: no shared filesystem. Unique
-    # keys (hash=False): with content-hashed keys, a sweep that ships the same bytes as the one
-    # before it could find them released under it ("Could not find data"), and lose every run.
-    ssp_future = client.scatter(ssp_bytes, broadcast=True, hash=False)
-    native_future = client.scatter(native_bytes, broadcast=True, hash=False) if native_bytes is not None else None
-    futures = [client.submit(flight.run_flight, r, ssp_future, native_future, native_digest, key=f"flight-{r.run_id}",
-                             pure=False, retries=0) for r in todo]
+    futures = [client.submit(flight.run_flight, r, *shipped, key=f"flight-{r.run_id}", pure=False, retries=0)
+               for r in todo]
     bar = _bar(len(futures), progress)
     n = 0
     try:
@@ -297,7 +305,7 @@ def _batch_size(per_flight, remaining, workers):
     return max(1, min(size, MAX_BATCH))
 
 
-def _submit_batches(client, todo, ssp_bytes, native_bytes, native_digest, writer, progress, batch, stats):
+def _submit_batches(client, todo, shipped, writer, progress, batch, stats):
     """Batches of runs as tasks (flight.run_batch), two tasks a worker in flight. With
     batch="auto", the first task of each worker flies 2 runs, and every further batch is sized
     from the flights measured so far (their tasks' time per flight, see _batch_size). A batch
@@ -305,8 +313,6 @@ def _submit_batches(client, todo, ssp_bytes, native_bytes, native_digest, writer
     killing workers comes back as one failed row per run."""
     from dask.distributed import as_completed
 
-    ssp_future = client.scatter(ssp_bytes, broadcast=True, hash=False)
-    native_future = client.scatter(native_bytes, broadcast=True, hash=False)
     batches = {}
     pending = list(todo)
     measured = {"seconds": 0.0, "flights": 0}
@@ -325,7 +331,7 @@ def _submit_batches(client, todo, ssp_bytes, native_bytes, native_digest, writer
         size = size_now(workers())
         descs = pending[:size]
         del pending[:size]
-        future = client.submit(flight.run_batch, descs, ssp_future, native_future, native_digest,
+        future = client.submit(flight.run_batch, descs, *shipped,
                                key=f"flights-{descs[0].run_id}-{len(descs)}-{uuid.uuid4().hex[:8]}", pure=False,
                                retries=0)
         batches[future] = descs
@@ -334,7 +340,7 @@ def _submit_batches(client, todo, ssp_bytes, native_bytes, native_digest, writer
             queue.add(future)
         return future
 
-    stats.update({"batch_size": None, "tasks": 0, "worker_rss_mb": 0.0, "master_rss_mb": 0.0})
+    stats.update({"batch_size": None, "tasks": 0, "worker_rss_mb": None, "master_rss_mb": None})
     first = [submit(None) for _ in range(2 * workers()) if pending]
     queue = as_completed(first)
     bar = _bar(len(todo), progress)
@@ -355,8 +361,8 @@ def _submit_batches(client, todo, ssp_bytes, native_bytes, native_digest, writer
                 in_flight += 1
             writer.add_batch(rows)
             stats["tasks"] += 1
-            stats["worker_rss_mb"] = max(stats["worker_rss_mb"], used.get("rss_mb", 0.0))
-            stats["master_rss_mb"] = max(stats["master_rss_mb"], used.get("child_rss_mb", 0.0))
+            for key, measured_key in (("worker_rss_mb", "rss_mb"), ("master_rss_mb", "child_rss_mb")):
+                stats[key] = _known_max(stats[key], used.get(measured_key))
             n += len(rows)
             bar.update(len(rows))
             elapsed = time.monotonic() - started
@@ -368,11 +374,18 @@ def _submit_batches(client, todo, ssp_bytes, native_bytes, native_digest, writer
     return n
 
 
+def _known_max(known, value):
+    """The larger of two peak memories, either of which may be unknown (None)."""
+    if value is None:
+        return known
+    return value if known is None else max(known, value)
+
+
 def _lost(desc, error):
     """The row of a run whose worker died under it (the task raised on the scheduler's side)."""
     return {"run_id": desc.run_id, "ssp": desc.ssp_name, "ssp_sha256": desc.ssp_sha256,
             "overrides": "\n".join(desc.overrides), "seed": desc.seed, "master": desc.master, "step": desc.step,
-            "stop_time": desc.stop_time, "status": "failed", "error": f"worker lost: {type(error).__name__}: {error}"}
+            "stop_time": desc.stop_time, "status": "failed", "error": f"task lost: {type(error).__name__}: {error}"}
 
 
 def _bar(total, enabled):
@@ -387,9 +400,21 @@ def description_of(row):
                           row["seed"], row["master"], row["step"], row["stop_time"])
 
 
+# What a row's status means: a result (the flight was flown, and its metrics say how it went:
+# a map's diverged flights are what it measures) or a failure (no flight: a refused setting, a
+# master or worker that died).
+RESULTS = ("ok", "diverged")
+FAILURES = ("failed",)
+
+
+def counts(rows):
+    """Rows by status."""
+    out = {}
+    for r in rows:
+        out[r["status"]] = out.get(r["status"], 0) + 1
+    return out
+
+
 def summarize(rows):
     """Counts by status, for the command's last line."""
-    counts = {}
-    for r in rows:
-        counts[r["status"]] = counts.get(r["status"], 0) + 1
-    return json.dumps(counts, sort_keys=True)
+    return json.dumps(counts(rows), sort_keys=True)

@@ -32,6 +32,15 @@ class RunDescription:
         text = json.dumps(asdict(self), sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:20]
 
+    def proof(self, master_sha256):
+        """SHA-256 of the full run description: this description and the hash of the master
+        that flies it (the native binary's, or fmpy's version with this package's sources).
+        Each result row stores it; `--resume` derives it again from the row and refuses a row
+        where the two differ (an edited row, or one flown by another master)."""
+        text = json.dumps({**asdict(self), "overrides": list(self.overrides), "master_sha256": master_sha256},
+                          sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()
+
 
 @dataclass(frozen=True)
 class Axis:
