@@ -150,10 +150,29 @@ def _free_port():
         return s.getsockname()[1]
 
 
-def _dask(*args, log):
-    command = [os.path.join(os.path.dirname(PYTHON), "dask"), *args]  # the dask command of this environment
-    env = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "packaging"))
-    return subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
+# The dask command of this environment with the cosim package made unimportable: its path
+# (the editable install's) taken out of sys.path, and checked gone.
+WITHOUT_PACKAGE = """
+import importlib.util, os, sys
+package_dir = os.path.realpath(sys.argv.pop(1))
+sys.path[:] = [p for p in sys.path if os.path.realpath(p or ".") != package_dir]
+assert importlib.util.find_spec("cosim") is None, "cosim is still importable"
+from dask.cli import run_cli
+sys.argv[0] = "dask"
+run_cli()
+"""
+
+
+def _dask(*args, log, package=True):
+    """A `dask` process as dask documents them: no PYTHONPATH, no project path. It imports
+    the cosim package from the environment (installed there, as dask asks of every process
+    of a cluster), or, with package=False, cannot import it at all."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    if package:
+        command = [os.path.join(os.path.dirname(PYTHON), "dask"), *args]
+    else:
+        command = [PYTHON, "-c", WITHOUT_PACKAGE, os.path.join(ROOT, "packaging"), *args]
+    return subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True, cwd="/")
 
 
 def _stop(p):
@@ -190,10 +209,8 @@ def test_a_multi_process_cluster_loses_no_run_when_a_worker_is_killed(tmp_path):
                     "--grid", "plant.Jx,plant.Jy=0.02,0.03,0.04,0.05", "--grid", "controller.adaptive=true,false",
                     "--seeds", "1:3", "--set", "plant.noise_position_std=0.001", "--batch", "4",
                     "--scheduler", address, "--out", str(out), "--no-progress"]
-            env = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "packaging"))
             started = time.monotonic()
-            sweep_proc = subprocess.Popen(args, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                          text=True)
+            sweep_proc = subprocess.Popen(args, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
             victim, lost = None, []
             while victim is None and time.monotonic() - started < 60 and sweep_proc.poll() is None:
                 busy = {w: keys for w, keys in client.processing().items() if keys}
@@ -229,3 +246,47 @@ def test_a_multi_process_cluster_loses_no_run_when_a_worker_is_killed(tmp_path):
         for p in reversed(procs):
             _stop(p)
         log.close()
+
+
+def _cluster(tmp_path, name, scheduler_package, worker_package):
+    port = _free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    log = open(tmp_path / f"{name}.log", "w")
+    procs = [_dask("scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard", log=log,
+                   package=scheduler_package)]
+    for _ in range(2):
+        procs.append(_dask("worker", address, "--nthreads", "1", "--no-nanny", "--no-dashboard", "--host", "127.0.0.1",
+                           log=log, package=worker_package))
+    return address, procs, log
+
+
+@pytest.mark.parametrize("scheduler_package, worker_package, refused", [
+    (True, True, None),  # the issue's reproduction: 4 of 4 ok
+    (False, True, "the scheduler"),
+    (True, False, "worker tcp://127.0.0.1:"),
+])
+def test_a_cluster_started_as_dask_documents_runs_the_sweep_or_is_refused_naming_what_it_lacks(
+        tmp_path, scheduler_package, worker_package, refused):
+    from dask.distributed import Client
+
+    address, procs, log = _cluster(tmp_path, "cluster", scheduler_package, worker_package)
+    try:
+        with Client(address, timeout=30) as client:
+            client.wait_for_workers(2, timeout=60)
+        out = tmp_path / "x.parquet"
+        args = [PYTHON, "-m", "cosim", "sweep", "--ssp", SSP, "--native", NATIVE_BIN, "--stop-time", "2",
+                "--grid", "controller.adaptive=true,false", "--seeds", "1:2", "--scheduler", address,
+                "--out", str(out), "--no-progress"]
+        p = subprocess.run(args, cwd=ROOT, capture_output=True, text=True, timeout=300)
+    finally:
+        for proc in reversed(procs):
+            _stop(proc)
+        log.close()
+    if refused is None:
+        assert p.returncode == 0, p.stderr
+        assert '"ok": 4' in p.stdout, p.stdout
+        return
+    assert p.returncode == 2, (p.stdout, p.stderr)
+    assert "cannot import the cosim package" in p.stderr and refused in p.stderr, p.stderr
+    assert "pip install -e ." in p.stderr, p.stderr
+    assert len(sweep.read_results(str(out))) == 0  # refused before any run
