@@ -170,7 +170,19 @@ FMI {fmi} co-simulation FMU from the {TOOL} project, for importer tests.
 """
 
 
-def _band_outliers(t, y, t_ref, y_ref, t_start, t_stop, num=1000, width=21, height=0.1):
+BAND_WIDTH = 21  # samples: the cross-check rules' band is this wide
+
+
+def _not_finite(names, data, columns, what):
+    """A problem line for the first value of `columns` that is not a finite number, or None."""
+    bad = ~np.isfinite(data[:, columns])
+    if not bad.any():
+        return None
+    row, k = np.argwhere(bad)[0]
+    return f"{what} '{names[columns[k]]}' is {data[row, columns[k]]} in row {row + 1}: not a finite number"
+
+
+def _band_outliers(t, y, t_ref, y_ref, t_start, t_stop, num=1000, width=BAND_WIDTH, height=0.1):
     """Fraction of the result's samples outside the band around the reference."""
     t_band = np.linspace(t_start, t_stop, num)
     keep = np.concatenate(([True], np.diff(t_ref) > 0))
@@ -218,6 +230,19 @@ def check(result_csv, reference):
     missing = [n for n in ref_names[1:] if n not in names]
     if missing:
         return [f"variable '{n}' is missing" for n in missing]
+    # A NaN is neither above nor below the band: it would pass unseen. So would a result with
+    # too few samples inside the interval to be compared with a band this wide.
+    broken = _not_finite(ref_names, ref, list(range(len(ref_names))), f"{reference}: the reference's")
+    if broken:
+        raise UserError(broken)
+    compared = [0] + [names.index(n) for n in ref_names[1:]]
+    broken = _not_finite(names, res, compared, "the result's")
+    if broken:
+        return [broken]
+    inside = int(np.sum((t > t_start) & (t < t_stop)))
+    if inside < BAND_WIDTH:
+        return [f"the result has {inside} samples between the start and the stop time, fewer than the band's "
+                f"width of {BAND_WIDTH}: too few to compare"]
     problems = []
     for i, name in enumerate(ref_names[1:], start=1):
         share = _band_outliers(t, res[:, names.index(name)], ref[:, 0], ref[:, i], t_start, t_stop)
