@@ -14,6 +14,7 @@
 
 use cosim_native::metrics::{FlightMetrics, Truth, SIGNALS};
 use cosim_native::{open_ssp, run, run_standalone, Case, InputTable, Loaded, Run};
+use serde::Deserialize;
 use serde_json::{json, Map, Value};
 use std::io::BufRead;
 use std::io::{BufWriter, Write};
@@ -171,16 +172,51 @@ fn write_run(r: &Run, out: Option<PathBuf>, binary: bool) -> Result<(), String> 
 }
 
 /// A number of a batch line: a JSON number, or text (parsed as Rust parses `--step`, exactly).
-fn line_number(v: Option<&Value>, what: &str) -> Result<Option<f64>, String> {
-    match v {
-        None | Some(Value::Null) => Ok(None),
-        Some(Value::Number(n)) => Ok(n.as_f64()),
-        Some(Value::String(s)) => s
-            .parse()
-            .map(Some)
-            .map_err(|_| format!("{what}: '{s}' is not a number")),
-        Some(other) => Err(format!("{what}: {other} is not a number")),
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum NumberText {
+    Number(f64),
+    Text(String),
+}
+
+impl NumberText {
+    fn value(&self, key: &str) -> Result<f64, String> {
+        let x = match self {
+            NumberText::Number(x) => *x,
+            NumberText::Text(s) => s
+                .parse()
+                .map_err(|_| format!("batch line, key \"{key}\": '{s}' is not a number"))?,
+        };
+        if x.is_finite() {
+            Ok(x)
+        } else {
+            Err(format!(
+                "batch line, key \"{key}\": {x} is not a finite number"
+            ))
+        }
     }
+}
+
+/// One line of `--batch` input (the keys of the help text, no other). A misspelt key or a value
+/// of the wrong type is refused, naming the key: it would otherwise fly with a default.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BatchLine {
+    #[allow(dead_code)] // answered from the raw line, so that a refused line keeps its id
+    id: Value,
+    #[serde(default)]
+    set: Vec<String>,
+    step: Option<NumberText>,
+    stop_time: Option<NumberText>,
+    true_alpha_pitch: Option<NumberText>,
+    true_alpha_roll: Option<NumberText>,
+    #[serde(default)]
+    estimating: bool,
+}
+
+/// `key: the value`, or `default` when the line leaves the key out (or gives null).
+fn line_number(v: &Option<NumberText>, key: &str) -> Result<Option<f64>, String> {
+    v.as_ref().map(|n| n.value(key)).transpose()
 }
 
 /// A metric as JSON: a number, or "nan", "inf", "-inf" (JSON has no such numbers).
@@ -198,25 +234,31 @@ fn metric_value(x: f64) -> Value {
 
 /// One batch line: the case, the truth its metrics compare against, or why it is refused.
 fn batch_case(line: &Value, record: &[String]) -> Result<(Case, Truth), String> {
+    if !line.is_object() {
+        return Err(format!("batch line: {line} is not a JSON object"));
+    }
+    let line: BatchLine = serde_path_to_error::deserialize(line).map_err(|e| {
+        let path = e.path().to_string();
+        if path == "." {
+            format!("batch line: {}", e.inner())
+        } else {
+            format!("batch line, key \"{path}\": {}", e.inner())
+        }
+    })?;
     let mut overrides = Vec::new();
-    for item in line["set"].as_array().map(Vec::as_slice).unwrap_or(&[]) {
-        let text = item
-            .as_str()
-            .ok_or("\"set\" holds a value that is not text")?;
+    for text in &line.set {
         overrides.push(text.parse()?);
     }
     let case = Case {
-        step: line_number(line.get("step"), "step")?.unwrap_or(0.001),
-        stop_time: line_number(line.get("stop_time"), "stop_time")?,
+        step: line_number(&line.step, "step")?.unwrap_or(0.001),
+        stop_time: line_number(&line.stop_time, "stop_time")?,
         overrides,
         record: record.to_vec(),
     };
     let truth = Truth {
-        alpha_pitch: line_number(line.get("true_alpha_pitch"), "true_alpha_pitch")?
-            .unwrap_or(f64::NAN),
-        alpha_roll: line_number(line.get("true_alpha_roll"), "true_alpha_roll")?
-            .unwrap_or(f64::NAN),
-        estimating: line["estimating"].as_bool().unwrap_or(false),
+        alpha_pitch: line_number(&line.true_alpha_pitch, "true_alpha_pitch")?.unwrap_or(f64::NAN),
+        alpha_roll: line_number(&line.true_alpha_roll, "true_alpha_roll")?.unwrap_or(f64::NAN),
+        estimating: line.estimating,
     };
     Ok((case, truth))
 }
