@@ -65,10 +65,30 @@ def _sweep_parsers(sub):
     m = sub.add_parser("robustness-map", help="the paper's square over 1/J in [1, 50] x {adaptive, fixed 1..7} x seeds")
     _sweep_common(m)
     m.add_argument("--wind", choices=list(WIND_LEVELS), default=None, help="fly in Dryden turbulence (the wind SSP)")
-    m.add_argument("--points", type=int, default=50, help="values of 1/J, evenly spaced in [1, 50] (default: %(default)s)")
+    m.add_argument("--points", type=_positive_int, default=50, help="values of 1/J, evenly spaced in [1, 50] (default: %(default)s)")
     m.add_argument("--seeds", default="1:3", help="noise seeds (default: %(default)s)")
     m.add_argument("--out", default=None, help="Parquet dataset (default: out/robustness_map[_WIND].parquet)")
     m.add_argument("--figure", default=None, help="figure (default: out/robustness_map[_WIND].png)")
+
+
+def _positive_int(text):
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number")
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"{n}: give 1 or more")
+    return n
+
+
+def _batch(text):
+    """--batch: "auto", "off" (None: a task per run) or a positive number of runs a task."""
+    if text in ("auto", "off"):
+        return None if text == "off" else text
+    try:
+        return _positive_int(text)
+    except argparse.ArgumentTypeError:
+        raise argparse.ArgumentTypeError(f"'{text}': give auto, off or a number of runs (1 or more)")
 
 
 def _sweep_common(p):
@@ -80,13 +100,13 @@ def _sweep_common(p):
     p.add_argument("--stop-time", type=float, default=None, help="default: the SSP's stop time")
     p.add_argument("--set", action="append", default=[], metavar="COMPONENT.NAME=VALUE", help="fixed override (repeatable)")
     p.add_argument("--scheduler", default=None, help="address of an existing dask scheduler (default: a LocalCluster)")
-    p.add_argument("--workers", type=int, default=None, help="LocalCluster worker processes (default: one per core)")
+    p.add_argument("--workers", type=_positive_int, default=None, help="LocalCluster worker processes (default: one per core)")
     p.add_argument("--resume", action="store_true",
                    help="skip the runs already in --out (each row checked against its run description)")
     p.add_argument("--accept-failed", action="store_true",
                    help="exit 0 even when runs failed (status 'failed': never flown); diverged runs are results "
                         "and never make the exit status non-zero")
-    p.add_argument("--batch", default="auto",
+    p.add_argument("--batch", type=_batch, default="auto",
                    help="native master: runs per task, flown in one process: auto (about 1.5 s of flights, from a "
                         "measured flight), a number, or off (a task and a process per run) (default: %(default)s)")
     p.add_argument("--memory-limit", default="2GiB",
@@ -126,14 +146,12 @@ def _sweep(args):
 
         settings += [("the robustness map", n) for n in robustness.swept_names(roles.plant, roles.controller)]
         sweep.check_settings(roles, settings, True)
-        if args.points < 1:
-            raise UserError(f"--points {args.points}: the map needs at least one value of 1/J")
         grid = np.linspace(1.0, 50.0, args.points)
         runs = robustness.runs(base, grid, sp.parse_seeds(args.seeds), roles.plant, roles.controller)
         suffix = f"_{args.wind}" if args.wind else ""
         out = args.out or f"out/robustness_map{suffix}.parquet"
     print(f"cosim sweep: {len(runs)} runs of {os.path.basename(ssp_path)} through {args.master} -> {out}")
-    batch = None if args.batch == "off" else args.batch if args.batch == "auto" else int(args.batch)
+    batch = args.batch
     stats = {}
     started = time.monotonic()
     done, skipped = sweep.run_sweep(ssp_path, runs, out, args.scheduler, args.workers, args.native, args.resume,

@@ -143,6 +143,10 @@ def describe_base(ssp_path, master, step=0.001, stop_time=None, overrides=()):
         raise UserError(f"system description not found: {ssp_path} (build it with packaging/build_fmus.sh)")
     if master not in ("native", "fmpy"):
         raise UserError(f"unknown master '{master}' (native or fmpy)")
+    if not (np.isfinite(step) and step > 0):
+        raise UserError(f"--step must be a positive number of seconds, got {step}")
+    if stop_time is not None and not (np.isfinite(stop_time) and stop_time > 0):
+        raise UserError(f"--stop-time must be a positive number of seconds, got {stop_time}")
     with open(ssp_path, "rb") as f:
         digest = sha256(f.read())
     name = os.path.splitext(os.path.basename(ssp_path))[0]

@@ -175,7 +175,22 @@ def test_the_robustness_map_keeps_the_limit_of_runs():
     assert f"160000 runs" in p.stderr and f"more than {sp.MAX_RUNS}" in p.stderr, p.stderr
     assert "cosim sweep:" not in p.stdout  # refused before the sweep started
     p = cosim("robustness-map", "--points", "0", "--out", "/nonexistent/map.parquet")
-    assert p.returncode == 2 and "at least one value" in p.stderr, p.stderr
+    assert p.returncode == 2 and "--points: 0: give 1 or more" in p.stderr, p.stderr
+
+
+@pytest.mark.parametrize("option, value, why", [
+    ("--batch", "many", "give auto, off or a number of runs"),
+    ("--batch", "0", "give auto, off or a number of runs"),
+    ("--workers", "0", "give 1 or more"),
+    ("--step", "0", "--step must be a positive number"),
+    ("--stop-time", "nan", "--stop-time must be a positive number"),
+])
+def test_sweep_options_that_cannot_be_honoured_are_refused_naming_the_option(option, value, why, tmp_path):
+    out = tmp_path / "never.parquet"
+    p = cosim("sweep", "--ssp", SSP, "--seeds", "1:2", option, value, "--out", str(out), "--no-progress")
+    assert p.returncode == 2, (p.stdout, p.stderr)
+    assert why in p.stderr and "Traceback" not in p.stderr, p.stderr
+    assert not out.exists()
 
 
 def test_every_path_that_builds_runs_keeps_the_limit():
