@@ -172,7 +172,7 @@ def test_the_robustness_map_keeps_the_limit_of_runs():
     p = cosim("robustness-map", "--points", "20000", "--seeds", "1", "--out", "/nonexistent/map.parquet",
               timeout=120)
     assert p.returncode == 2, (p.stdout, p.stderr)
-    assert f"160000 runs" in p.stderr and f"more than {sp.MAX_RUNS}" in p.stderr, p.stderr
+    assert "160000 runs" in p.stderr and f"more than {sp.MAX_RUNS}" in p.stderr, p.stderr
     assert "cosim sweep:" not in p.stdout  # refused before the sweep started
     p = cosim("robustness-map", "--points", "0", "--out", "/nonexistent/map.parquet")
     assert p.returncode == 2 and "--points: 0: give 1 or more" in p.stderr, p.stderr
