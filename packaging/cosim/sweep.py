@@ -249,7 +249,11 @@ def run_sweep(ssp_path, runs, out, scheduler=None, workers=None, native=DEFAULT_
             from dask.distributed import Client, LocalCluster
 
             if scheduler:
-                client = own = Client(scheduler)
+                try:
+                    client = own = Client(scheduler, timeout=cluster.WORKER_WAIT)
+                except (OSError, TimeoutError, ValueError) as e:
+                    raise UserError(f"cannot reach the dask scheduler {scheduler} ({type(e).__name__}: {e}): "
+                                    "start one with `dask scheduler`, or leave out --scheduler for a LocalCluster")
             else:
                 own = Client(LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
                                           processes=True, dashboard_address=None, memory_limit=memory_limit))
