@@ -10,6 +10,7 @@ the part, the processes and the fix; nothing is submitted."""
 import hashlib
 import os
 import subprocess
+import time
 import uuid
 
 from . import UserError
@@ -18,6 +19,7 @@ DISTRIBUTION = "mixing-adaptive"  # the pip name of this package (pyproject.toml
 INSTALL = ("install the same mixing-adaptive package in the environment of every dask process "
            "(`pip install -e .` from the checkout, or its wheel) and restart them")
 WORKER_WAIT = 30.0  # s: how long a scheduler may take to report its first worker
+MASTER_CHECK_SECONDS = 120.0  # s: for every worker to run the master once, on a loaded machine
 
 
 def identity():
@@ -90,6 +92,22 @@ def master_identity(native_bytes, native_digest):
         return hashlib.sha256(f.read()).hexdigest()
 
 
+def _result_unless_gone(client, worker, future, deadline):
+    """The check's answer from `worker`, or None once the worker has left the cluster (a task
+    pinned to it would wait for it for ever)."""
+    from dask.distributed import TimeoutError as DaskTimeout
+
+    while True:
+        try:
+            return future.result(timeout=1.0)
+        except (DaskTimeout, TimeoutError):
+            if worker not in client.scheduler_info(n_workers=-1)["workers"]:
+                future.cancel()
+                return None
+            if time.monotonic() > deadline:
+                raise TimeoutError(f"no answer in {MASTER_CHECK_SECONDS:.0f} s")
+
+
 def check_master(client, workers, native_future, native_digest):
     """Refuses a cluster any of whose workers cannot run the native master shipped to it, or
     runs one with another hash."""
@@ -97,11 +115,14 @@ def check_master(client, workers, native_future, native_digest):
                                 pure=False, key=f"cosim-master-check-{i}-{uuid.uuid4().hex[:12]}")
                for i, w in enumerate(workers)}
     problems = []
+    deadline = time.monotonic() + MASTER_CHECK_SECONDS
     for worker, future in futures.items():
         try:
-            digest = future.result(timeout=120)
+            digest = _result_unless_gone(client, worker, future, deadline)
         except Exception as e:
             problems.append(f"worker {worker} cannot run the native master ({type(e).__name__}: {e})")
+            continue
+        if digest is None:  # the worker left the cluster: it runs no task of this sweep
             continue
         if digest != native_digest:
             problems.append(f"worker {worker} runs a native master of sha256 {digest[:16]}..., not {native_digest[:16]}...")

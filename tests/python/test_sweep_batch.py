@@ -213,7 +213,10 @@ def test_a_multi_process_cluster_loses_no_run_when_a_worker_is_killed(tmp_path):
             sweep_proc = subprocess.Popen(args, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
             victim, lost = None, []
             while victim is None and time.monotonic() - started < 60 and sweep_proc.poll() is None:
-                busy = {w: keys for w, keys in client.processing().items() if keys}
+                # Batches only: the cluster check's own tasks (flights-... are the sweep's).
+                busy = {w: [k for k in keys if str(k).startswith("flights-")]
+                        for w, keys in client.processing().items()}
+                busy = {w: keys for w, keys in busy.items() if keys}
                 # A worker whose master process is flying its batch: killed then.
                 flying = [w for w in sorted(busy) if _children(pids[w])]
                 if flying:
