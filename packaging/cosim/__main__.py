@@ -7,7 +7,7 @@ import os
 import sys
 import time
 
-from . import UserError
+from . import UserError, paths
 
 # The WindDisturbance FMU's turbulence_level for each preset.
 WIND_LEVELS = {"light": 1, "moderate": 2, "severe": 3}
@@ -18,7 +18,7 @@ def _parser():
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="run the closed loop of the paper's experiment")
     r.add_argument("--ssp", default=None,
-                   help="system description (default: dist/PaperExperiment.ssp, with --wind dist/PaperExperimentWind.ssp)")
+                   help="system description (default: the checkout's dist/PaperExperiment.ssp, with --wind dist/PaperExperimentWind.ssp)")
     r.add_argument("--wind", choices=list(WIND_LEVELS), default=None,
                    help="Dryden turbulence preset (W20 = 15/30/45 kn): sets the wind component's turbulence_level")
     r.add_argument("--controller-fmu", help="use this controller FMU instead of the SSP's")
@@ -40,9 +40,9 @@ def _parser():
     r.add_argument("--profile", action="store_true", help="measure the time spent inside the FMUs")
     _sweep_parsers(sub)
     b = sub.add_parser("crosscheck-bundle", help="write the FMI cross-check bundle for importer tests")
-    b.add_argument("--dist", default="dist", help="where the FMUs are (default: %(default)s)")
-    b.add_argument("--out", default="dist/cross-check", help="bundle root (default: %(default)s)")
-    b.add_argument("--native", default="target/release/cosim-native", help="native master (default: %(default)s)")
+    b.add_argument("--dist", default=paths.DIST, help="where the FMUs are (default: %(default)s)")
+    b.add_argument("--out", default=paths.dist("cross-check"), help="bundle root (default: %(default)s)")
+    b.add_argument("--native", default=paths.NATIVE, help="native master (default: %(default)s)")
     c = sub.add_parser("crosscheck", help="validate an importer's result against a bundle reference")
     c.add_argument("result", help="the importer's result CSV (time first, one column per variable)")
     c.add_argument("--reference", required=True, help="a bundle model folder, or a *_ref.csv beside its *_ref.opt")
@@ -65,24 +65,48 @@ def _sweep_parsers(sub):
     m = sub.add_parser("robustness-map", help="the paper's square over 1/J in [1, 50] x {adaptive, fixed 1..7} x seeds")
     _sweep_common(m)
     m.add_argument("--wind", choices=list(WIND_LEVELS), default=None, help="fly in Dryden turbulence (the wind SSP)")
-    m.add_argument("--points", type=int, default=50, help="values of 1/J, evenly spaced in [1, 50] (default: %(default)s)")
+    m.add_argument("--points", type=_positive_int, default=50, help="values of 1/J, evenly spaced in [1, 50] (default: %(default)s)")
     m.add_argument("--seeds", default="1:3", help="noise seeds (default: %(default)s)")
     m.add_argument("--out", default=None, help="Parquet dataset (default: out/robustness_map[_WIND].parquet)")
     m.add_argument("--figure", default=None, help="figure (default: out/robustness_map[_WIND].png)")
 
 
+def _positive_int(text):
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number")
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"{n}: give 1 or more")
+    return n
+
+
+def _batch(text):
+    """--batch: "auto", "off" (None: a task per run) or a positive number of runs a task."""
+    if text in ("auto", "off"):
+        return None if text == "off" else text
+    try:
+        return _positive_int(text)
+    except argparse.ArgumentTypeError:
+        raise argparse.ArgumentTypeError(f"'{text}': give auto, off or a number of runs (1 or more)")
+
+
 def _sweep_common(p):
-    p.add_argument("--ssp", default=None, help="system description (default: dist/PaperExperiment.ssp)")
+    p.add_argument("--ssp", default=None, help="system description (default: the checkout's dist/PaperExperiment.ssp)")
     p.add_argument("--master", choices=["native", "fmpy"], default="native",
                    help="native Rust master (fast) or fmpy (the reference) (default: %(default)s)")
-    p.add_argument("--native", default="target/release/cosim-native", help="native master binary (default: %(default)s)")
+    p.add_argument("--native", default=paths.NATIVE, help="native master binary (default: %(default)s)")
     p.add_argument("--step", type=float, default=0.001, help="communication step in s (default: %(default)s)")
     p.add_argument("--stop-time", type=float, default=None, help="default: the SSP's stop time")
     p.add_argument("--set", action="append", default=[], metavar="COMPONENT.NAME=VALUE", help="fixed override (repeatable)")
     p.add_argument("--scheduler", default=None, help="address of an existing dask scheduler (default: a LocalCluster)")
-    p.add_argument("--workers", type=int, default=None, help="LocalCluster worker processes (default: one per core)")
-    p.add_argument("--resume", action="store_true", help="skip the runs already in --out")
-    p.add_argument("--batch", default="auto",
+    p.add_argument("--workers", type=_positive_int, default=None, help="LocalCluster worker processes (default: one per core)")
+    p.add_argument("--resume", action="store_true",
+                   help="skip the runs already in --out (each row checked against its run description)")
+    p.add_argument("--accept-failed", action="store_true",
+                   help="exit 0 even when runs failed (status 'failed': never flown); diverged runs are results "
+                        "and never make the exit status non-zero")
+    p.add_argument("--batch", type=_batch, default="auto",
                    help="native master: runs per task, flown in one process: auto (about 1.5 s of flights, from a "
                         "measured flight), a number, or off (a task and a process per run) (default: %(default)s)")
     p.add_argument("--memory-limit", default="2GiB",
@@ -93,7 +117,7 @@ def _sweep_common(p):
 def _sweep(args):
     from . import sweep, sweep_spec as sp
 
-    ssp_path = args.ssp or ("dist/PaperExperimentWind.ssp" if getattr(args, "wind", None) else "dist/PaperExperiment.ssp")
+    ssp_path = args.ssp or paths.dist("PaperExperimentWind.ssp" if getattr(args, "wind", None) else "PaperExperiment.ssp")
     fixed = list(args.set)
     if getattr(args, "wind", None):
         fixed = [f"wind.turbulence_level={WIND_LEVELS[args.wind]}"] + fixed
@@ -127,7 +151,7 @@ def _sweep(args):
         suffix = f"_{args.wind}" if args.wind else ""
         out = args.out or f"out/robustness_map{suffix}.parquet"
     print(f"cosim sweep: {len(runs)} runs of {os.path.basename(ssp_path)} through {args.master} -> {out}")
-    batch = None if args.batch == "off" else args.batch if args.batch == "auto" else int(args.batch)
+    batch = args.batch
     stats = {}
     started = time.monotonic()
     done, skipped = sweep.run_sweep(ssp_path, runs, out, args.scheduler, args.workers, args.native, args.resume,
@@ -136,11 +160,14 @@ def _sweep(args):
     if stats.get("tasks"):
         print(f"cosim sweep: {stats['tasks']} tasks of up to {stats['batch_size']} runs; {done} flights in "
               f"{elapsed:.1f} s ({60 * done / elapsed:.0f} flights/min with the cluster's start); peak memory "
-              f"{stats['worker_rss_mb']:.0f} MB a worker process, {stats['master_rss_mb']:.0f} MB a master process")
+              f"{_megabytes(stats['worker_rss_mb'])} a worker process, {_megabytes(stats['master_rss_mb'])} a master "
+              "process")
     rows = sweep.read_results(out).to_pylist()
     mine = {r.run_id for r in runs}
     rows = [r for r in rows if r["run_id"] in mine]
     print(f"cosim sweep: ran {done}, skipped {skipped} already done; by status {sweep.summarize(rows)}")
+    failed = sum(n for status, n in sweep.counts(rows).items() if status not in sweep.RESULTS)
+    missing = len(mine) - len({r["run_id"] for r in rows})
     if args.command == "robustness-map":
         from . import robustness
 
@@ -151,15 +178,31 @@ def _sweep(args):
         robustness.figure(summary, figure, title)
         print(f"  wrote {figure}")
         print(robustness.format_table(robustness.wins_ties_losses(summary)))
+    return _sweep_status(failed, missing, len(mine), args.accept_failed)
+
+
+def _sweep_status(failed, missing, total, accept_failed):
+    """The exit status of a sweep: 1 when a run has no row, or failed and --accept-failed was
+    not given (the rows are kept either way)."""
+    if missing:
+        print(f"cosim sweep: error: {missing} of {total} runs have no row in the dataset", file=sys.stderr)
+        return 1
+    if failed and not accept_failed:
+        print(f"cosim sweep: error: {failed} of {total} runs failed (their `error` column says why); pass "
+              "--accept-failed to take them as they are", file=sys.stderr)
+        return 1
     return 0
+
+
+def _megabytes(value):
+    return "unknown" if value is None else f"{value:.0f} MB"
 
 
 def _crosscheck(args):
     from . import crosscheck
 
     if args.command == "crosscheck-bundle":
-        root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-        for folder in crosscheck.write_bundle(args.dist, args.out, args.native, root):
+        for folder in crosscheck.write_bundle(args.dist, args.out, args.native, paths.ROOT):
             print(f"wrote {folder}")
         return 0
     problems = crosscheck.check(args.result, args.reference)
@@ -269,7 +312,7 @@ def _run_label(args, mode, jx, jy):
 def _run_one(args, mode):
     from . import csv_out, metrics, plots, ssp
 
-    ssp_path = args.ssp or ("dist/PaperExperimentWind.ssp" if args.wind else "dist/PaperExperiment.ssp")
+    ssp_path = args.ssp or paths.dist("PaperExperimentWind.ssp" if args.wind else "PaperExperiment.ssp")
     with ssp.load(ssp_path) as system:
         return _run_loaded(args, mode, ssp_path, system)
 
