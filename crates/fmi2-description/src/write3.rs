@@ -1,8 +1,10 @@
-//! The FMI 3.0 `modelDescription.xml`, written from the same declarations as the 2.0 one: a
-//! 2.0 array `k_v[1]`…`k_v[7]` is the 3.0 array `k_v` with `<Dimension start="7"/>`, Real is
-//! Float64, Integer Int32. Value references, units, ranges, start values and log categories
-//! are the 2.0 description's; so is the GUID, which is the 3.0 `instantiationToken` (one
-//! interface hash for one set of declarations). Adding a variable stays one declaration.
+//! The FMI 3.0 `modelDescription.xml`, written from the same declarations as the 2.0 one: Real
+//! is Float64, Integer Int32, and a declared array is the 2.0 scalars `k_v[1]`…`k_v[7]` or, in
+//! a build that presents arrays (`fmi3_arrays` of `fmi2::declare!`), the 3.0 array `k_v` with
+//! `<Dimension start="7"/>`. Value references, ranges, start values and log categories are the
+//! 2.0 description's; each unit is a `Float64Type` of its quantity that the variables reference
+//! by `declaredType`. The GUID is the 3.0 `instantiationToken` (one interface hash for one set
+//! of declarations). Adding a variable stays one declaration.
 
 use std::fmt::Write;
 use std::path::Path;
@@ -12,7 +14,7 @@ use fmi2::fmi3::{type_name, TIME};
 use fmi2::{Causality, Initial, Variable3};
 
 use crate::write::{bound, compare_committed, escape, repr, write_about, write_common};
-use crate::{model_description, parse};
+use crate::{model_description, parse, units};
 
 /// The FMI 3.0 model description of `M`.
 pub fn model_description3<M: Declared>() -> Result<String, String> {
@@ -33,7 +35,13 @@ pub fn model_description3<M: Declared>() -> Result<String, String> {
         model.identifier
     );
     write_about(&mut s, &model);
-    let _ = writeln!(s, r#"  variableNamingConvention="flat">"#);
+    // Elements of arrays presented as scalars carry the structured convention's `name[n]`.
+    let convention = if variables.iter().any(|v| v.name.contains('[')) {
+        "structured"
+    } else {
+        "flat"
+    };
+    let _ = writeln!(s, r#"  variableNamingConvention="{convention}">"#);
     let _ = writeln!(
         s,
         concat!(
@@ -47,7 +55,7 @@ pub fn model_description3<M: Declared>() -> Result<String, String> {
         ),
         model.identifier
     );
-    write_common(&mut s, &model, decls)?;
+    write_common(&mut s, &model, decls, true)?;
     let _ = writeln!(s, "  <ModelVariables>");
     let _ = writeln!(
         s,
@@ -129,8 +137,9 @@ fn write_variable<M: Declared>(
     if let Some(i) = d.initial {
         let _ = write!(attrs, r#" initial="{}""#, i.as_str());
     }
-    if let Some(u) = d.unit {
-        let _ = write!(attrs, r#" unit="{}""#, escape(u));
+    // The unit through its type, as importers whose schemas know no `unit` on a variable read it.
+    if let Some(u) = d.unit.and_then(units::of) {
+        let _ = write!(attrs, r#" declaredType="{}""#, u.quantity);
     }
     match d.bounds {
         Bounds::None => {}

@@ -23,15 +23,13 @@ pub fn emit(model: &Model, vars: &[Var], sets: &[Vec<u32>]) -> TokenStream {
         }
     });
     let arrays = array_consts(model);
-    let (variables3, index3_arms) = match variables3(model, vars) {
-        Ok((v, vrs)) => {
-            let arms = vrs
-                .iter()
-                .enumerate()
-                .map(|(i, vr)| quote!(#vr => Some(#i),));
-            (quote!(Ok(&[#(#v),*])), quote!(#(#arms)*))
+    let fmi3 = match &model.fmi3_arrays {
+        None => interface3(model, vars, false, quote!()),
+        Some(pred) => {
+            let arrays = interface3(model, vars, true, quote!(#[cfg(#pred)]));
+            let scalars = interface3(model, vars, false, quote!(#[cfg(not(#pred))]));
+            quote!(#arrays #scalars)
         }
-        Err(why) => (quote!(Err(#why)), quote!()),
     };
     let sets = model.sets.iter().zip(sets).map(|(s, vrs)| {
         let name = &s.name;
@@ -105,18 +103,7 @@ pub fn emit(model: &Model, vars: &[Var], sets: &[Vec<u32>]) -> TokenStream {
             }
         }
 
-        /// The FMI 3.0 variables (scalars and arrays), sorted by value reference; or why the
-        /// declarations give no FMI 3.0 interface.
-        pub static VARIABLES3: Result<&[::fmi2::Variable3], &str> = #variables3;
-
-        /// Index into `VARIABLES3` of a value reference; the match compiles to a jump table.
-        #[allow(dead_code)]
-        pub fn variable3_index(vr: u32) -> Option<usize> {
-            match vr {
-                #index3_arms
-                _ => None,
-            }
-        }
+        #fmi3
 
         /// Every declaration, in the order of the model description.
         pub static DECLARATIONS: &[::fmi2::declare::Declaration] = &[#(#declarations),*];
@@ -421,19 +408,25 @@ fn interface(model: &Model, vars: &[Var], hook: Option<&Ident>) -> TokenStream {
     }
 }
 
-/// One `Variable3` per scalar and per array, sorted by value reference. FMI 3.0 wants value
-/// references unique across types, and 0 is `time`'s: declarations that break either (FMI 2.0
-/// allows both) give no 3.0 interface, and the message says why.
-fn variables3(model: &Model, vars: &[Var]) -> Result<(Vec<TokenStream>, Vec<u32>), String> {
+/// One `Variable3` per scalar and, with `arrays`, per array (without, per array element: the
+/// FMI 2.0 scalar `base[n]`), sorted by value reference. FMI 3.0 wants value references unique
+/// across types, and 0 is `time`'s: declarations that break either (FMI 2.0 allows both) give
+/// no 3.0 interface, and the message says why.
+fn variables3(
+    model: &Model,
+    vars: &[Var],
+    arrays: bool,
+) -> Result<(Vec<TokenStream>, Vec<u32>), String> {
     let mut out: Vec<(u32, TokenStream)> = Vec::new();
     let mut seen = std::collections::HashMap::new();
-    // Each 2.0 value reference to the 3.0 variable it is an element of.
+    // Each 2.0 value reference to the 3.0 variable it is (an element of).
     let mut variable_of = std::collections::HashMap::new();
     for g in &model.groups {
         let width = g.members.len() as u32;
         for k in 0..width {
             for j in 0..g.len.unwrap_or(1) as u32 {
-                variable_of.insert(g.first + k + j * width, g.first + k);
+                let vr = g.first + k + j * width;
+                variable_of.insert(vr, if arrays { g.first + k } else { vr });
             }
         }
     }
@@ -458,55 +451,103 @@ fn variables3(model: &Model, vars: &[Var]) -> Result<(Vec<TokenStream>, Vec<u32>
                 }
             }
             let doc = m.doc.iter().map(|l| l.trim()).collect::<Vec<_>>().join(" ");
-            let doc = match g.len {
-                Some(n) => doc.replace("{n}", &format!("1..{n}")),
-                None => doc,
-            };
-            let dimension = match g.len {
-                Some(n) => {
-                    let n = n as u32;
-                    quote!(Some(#n))
-                }
-                None => quote!(None),
-            };
-            let (name, ty) = (m.name.value(), &m.ty);
             let causality = m.causality.to_string();
             let exact = m.initial.as_ref().is_some_and(|i| i == "exact");
             let initial_unknown =
                 (causality == "output" && !exact) || causality == "calculatedParameter";
-            let after = vars
-                .iter()
-                .find(|v| v.vr == vr0)
-                .and_then(|v| v.after.as_ref());
-            let initial_dependencies = match after {
-                None => quote!(None),
-                Some(deps) => {
-                    let mut deps: Vec<u32> = deps.iter().map(|d| variable_of[d]).collect();
-                    deps.sort_unstable();
-                    deps.dedup();
-                    quote!(Some(&[#(#deps),*]))
+            let initial_dependencies = |vr: u32| {
+                let after = vars
+                    .iter()
+                    .find(|v| v.vr == vr)
+                    .and_then(|v| v.after.as_ref());
+                match after {
+                    None => quote!(None),
+                    Some(deps) => {
+                        let mut deps: Vec<u32> = deps.iter().map(|d| variable_of[d]).collect();
+                        deps.sort_unstable();
+                        deps.dedup();
+                        quote!(Some(&[#(#deps),*]))
+                    }
                 }
             };
-            out.push((
-                vr0,
+            let ty = &m.ty;
+            let variable = |name: String, vr: u32, elements: &[u32], dimension, doc: String| {
+                let deps = initial_dependencies(vr);
                 quote! {
                     ::fmi2::Variable3 {
                         name: #name,
-                        vr: #vr0,
+                        vr: #vr,
                         ty: ::fmi2::VarType::#ty,
                         elements: &[#(#elements),*],
                         dimension: #dimension,
                         doc: #doc,
                         initial_unknown: #initial_unknown,
-                        initial_dependencies: #initial_dependencies,
+                        initial_dependencies: #deps,
                     }
-                },
-            ));
+                }
+            };
+            match g.len {
+                None => out.push((
+                    vr0,
+                    variable(m.name.value(), vr0, &elements, quote!(None), doc),
+                )),
+                Some(n) if arrays => {
+                    let n = n as u32;
+                    let doc = doc.replace("{n}", &format!("1..{n}"));
+                    out.push((
+                        vr0,
+                        variable(m.name.value(), vr0, &elements, quote!(Some(#n)), doc),
+                    ));
+                }
+                Some(_) => {
+                    for (j, &vr) in elements.iter().enumerate() {
+                        let name = format!("{}[{}]", m.name.value(), j + 1);
+                        let doc = doc.replace("{n}", &(j + 1).to_string());
+                        out.push((vr, variable(name, vr, &[vr], quote!(None), doc)));
+                    }
+                }
+            }
         }
     }
     out.sort_by_key(|(vr, _)| *vr);
     let vrs = out.iter().map(|(vr, _)| *vr).collect();
     Ok((out.into_iter().map(|(_, t)| t).collect(), vrs))
+}
+
+/// `VARIABLES3` and `variable3_index` of one presentation of the arrays, under `cfg`.
+fn interface3(model: &Model, vars: &[Var], arrays: bool, cfg: TokenStream) -> TokenStream {
+    let (variables3, index3_arms) = match variables3(model, vars, arrays) {
+        Ok((v, vrs)) => {
+            let arms = vrs
+                .iter()
+                .enumerate()
+                .map(|(i, vr)| quote!(#vr => Some(#i),));
+            (quote!(Ok(&[#(#v),*])), quote!(#(#arms)*))
+        }
+        Err(why) => (quote!(Err(#why)), quote!()),
+    };
+    quote! {
+        /// The FMI 3.0 variables (scalars and arrays), sorted by value reference; or why the
+        /// declarations give no FMI 3.0 interface.
+        #cfg
+        pub static VARIABLES3: Result<&[::fmi2::Variable3], &str> = #variables3;
+
+        /// Index into `VARIABLES3` of a value reference; the match compiles to a jump table.
+        #cfg
+        #[allow(dead_code)]
+        pub fn variable3_index(vr: u32) -> Option<usize> {
+            match vr {
+                #index3_arms
+                _ => None,
+            }
+        }
+
+        /// Whether the FMI 3.0 interface presents the declared arrays as arrays (otherwise as
+        /// the FMI 2.0 scalars `base[n]`).
+        #cfg
+        #[allow(dead_code)]
+        pub const FMI3_ARRAYS: bool = #arrays;
+    }
 }
 
 /// The constant of every array: its elements' value references in order.

@@ -15,6 +15,10 @@ pub struct Model {
     pub guid: Option<Guid>,
     /// `exported`: the model is wired (interface trait and C exports); the hook, if given.
     pub exported: Option<Option<Ident>>,
+    /// `fmi3_arrays(<cfg predicate>)`: where the predicate holds, the FMI 3.0 interface presents
+    /// each declared array as one array variable; elsewhere (and without the clause) as the
+    /// FMI 2.0 scalars `base[n]`.
+    pub fmi3_arrays: Option<TokenStream>,
     pub sets: Vec<Set>,
     pub groups: Vec<Group>,
 }
@@ -138,6 +142,7 @@ impl Parse for Model {
         };
         let mut guid = None;
         let mut exported = None;
+        let mut fmi3_arrays = None;
         while input.peek(Token![,]) {
             input.parse::<Token![,]>()?;
             let clause: Ident = input.parse()?;
@@ -163,10 +168,16 @@ impl Parse for Model {
                     }
                     exported = Some(hook);
                 }
+                "fmi3_arrays" => {
+                    let c;
+                    parenthesized!(c in input);
+                    fmi3_arrays = Some(c.parse::<TokenStream>()?);
+                }
                 _ => {
                     return Err(syn::Error::new(
                         clause.span(),
-                        "expected guid_from(\"…xml\"), guid(\"{…}\") or exported",
+                        "expected guid_from(\"…xml\"), guid(\"{…}\"), exported or \
+                         fmi3_arrays(<cfg predicate>)",
                     ))
                 }
             }
@@ -248,6 +259,7 @@ impl Parse for Model {
             experiment,
             guid,
             exported,
+            fmi3_arrays,
             sets,
             groups,
         })

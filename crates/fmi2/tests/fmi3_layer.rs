@@ -38,7 +38,7 @@ mod iface {
     fmi2::declare! {
         /// A lag y' = (k1 + k2 + k3) u - y, for the tests of the FMI 3.0 layer.
         model Lag("lag3") as s, config s.config, experiment(0.0, 1.0, 0.01),
-            guid("{5b1d7c2e-3a4f-5c6d-8e9f-0a1b2c3d4e5f}");
+            guid("{5b1d7c2e-3a4f-5c6d-8e9f-0a1b2c3d4e5f}"), fmi3_arrays(all());
 
         /// input
         VR_U = 1 "u": Real input continuous => s.u;

@@ -19,7 +19,8 @@ fmi2::declare! {
     model ControllerFmu("MixingAdaptiveController") as s, config s.config,
         experiment(0.0, 93.0, 0.001),
         guid_from("../../../modelDescription/MixingAdaptiveController.xml"),
-        exported(on_parameter_set = refresh_preview);
+        exported(on_parameter_set = refresh_preview),
+        fmi3_arrays(feature = "fmi3-arrays");
 
     /// what the initial PWM and altitude commands depend on: the hover thrust m g / K
     set HOVER = [VR_K, VR_M, VR_G];

@@ -370,10 +370,18 @@ mod tests {
 
     #[test]
     fn committed_model_description_fmi3_is_current() {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../modelDescription/fmi3/MixingAdaptiveController.xml"
-        );
+        // The opt-in build of arrays (feature fmi3-arrays) has its own committed description.
+        let path = if crate::interface::FMI3_ARRAYS {
+            concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../../modelDescription/fmi3-arrays/MixingAdaptiveController.xml"
+            )
+        } else {
+            concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../../modelDescription/fmi3/MixingAdaptiveController.xml"
+            )
+        };
         fmi2_description::check_committed3::<ControllerFmu>(path.as_ref())
             .unwrap_or_else(|e| panic!("{e}"));
     }
