@@ -7,6 +7,7 @@
 mod guid;
 pub mod model;
 pub mod rules;
+mod units;
 mod validate;
 mod write;
 mod write3;

@@ -11,7 +11,7 @@ use fmi2::declare::{self, Bounds, Declaration, Declared, Value};
 use fmi2::logger::Category;
 use fmi2::{Causality, Initial};
 
-use crate::{interface_guid, parse, set_guid_in_xml, validate};
+use crate::{interface_guid, parse, set_guid_in_xml, units, validate};
 
 /// Set to rewrite the committed descriptions instead of comparing them (see
 /// [`check_committed`]).
@@ -20,22 +20,6 @@ pub const WRITE_ENV: &str = "WRITE_MODEL_DESCRIPTIONS";
 /// The command that rewrites every committed model description.
 pub const WRITE_COMMAND: &str = "WRITE_MODEL_DESCRIPTIONS=1 cargo test -p fmu-wind -p fmu-plant \
                                  -p fmu-controller committed_model_description";
-
-/// Base units of the units a variable may declare (FMI 2.0 `BaseUnit` exponents).
-const UNITS: &[(&str, &[(&str, i32)])] = &[
-    ("m", &[("m", 1)]),
-    ("m/s", &[("m", 1), ("s", -1)]),
-    ("m/s2", &[("m", 1), ("s", -2)]),
-    ("rad", &[("rad", 1)]),
-    ("rad/s", &[("rad", 1), ("s", -1)]),
-    ("s", &[("s", 1)]),
-    ("kg", &[("kg", 1)]),
-    ("kg.m2", &[("kg", 1), ("m", 2)]),
-    ("N", &[("kg", 1), ("m", 1), ("s", -2)]),
-    ("m/N", &[("kg", -1), ("s", 2)]),
-    ("1/s", &[("s", -1)]),
-    ("1/kg.m2", &[("kg", -1), ("m", -2)]),
-];
 
 const PLACEHOLDER_GUID: &str = "{00000000-0000-0000-0000-000000000000}";
 
@@ -68,7 +52,7 @@ pub fn model_description<M: Declared>() -> Result<String, String> {
         ),
         model.identifier
     );
-    write_common(&mut s, &model, decls)?;
+    write_common(&mut s, &model, decls, false)?;
     let _ = writeln!(s, "  <ModelVariables>");
     for (i, d) in decls.iter().enumerate() {
         write_variable(&mut s, i + 1, d, &fresh)?;
@@ -124,23 +108,34 @@ pub(crate) fn compare_committed(path: &Path, fresh: &str, identifier: &str) -> R
     ))
 }
 
-/// The root element's description and generationTool (both standards).
+/// The project that writes the descriptions: `generationTool` is its name and version.
+pub const GENERATION_TOOL: &str = "mixing-adaptive";
+
+/// The root element's description, author, version, copyright, license and generationTool
+/// (both standards), the last five from the workspace's Cargo metadata.
 pub(crate) fn write_about(s: &mut String, model: &declare::ModelInfo) {
+    let authors = env!("CARGO_PKG_AUTHORS").replace(':', ", ");
+    let version = env!("CARGO_PKG_VERSION");
     let _ = writeln!(s, r#"  description="{}""#, escape(&model.description()));
+    let _ = writeln!(s, r#"  author="{}" version="{version}""#, escape(&authors));
     let _ = writeln!(
         s,
-        "  generationTool=\"mixing-adaptive (written by crates/fmi2-description from the \
-         declarations of the FMU crate; do not edit)\""
+        r#"  copyright="Copyright {}" license="{}""#,
+        escape(&authors),
+        escape(env!("CARGO_PKG_LICENSE"))
     );
+    let _ = writeln!(s, r#"  generationTool="{GENERATION_TOOL} {version}""#);
 }
 
-/// UnitDefinitions, LogCategories and DefaultExperiment: the same elements in FMI 2.0 and 3.0.
+/// UnitDefinitions, LogCategories and DefaultExperiment: the same elements in FMI 2.0 and 3.0;
+/// with `types` (FMI 3.0) the TypeDefinitions of the units too.
 pub(crate) fn write_common(
     s: &mut String,
     model: &declare::ModelInfo,
     decls: &[Declaration],
+    types: bool,
 ) -> Result<(), String> {
-    write_units_to(s, decls)?;
+    write_units_to(s, decls, types)?;
     let _ = writeln!(s, "  <LogCategories>");
     for c in Category::ALL {
         let _ = writeln!(
@@ -162,36 +157,41 @@ pub(crate) fn write_common(
     Ok(())
 }
 
-/// The UnitDefinitions of the units `decls` use (the same element in FMI 2.0 and 3.0).
-fn write_units_to(s: &mut String, decls: &[Declaration]) -> Result<(), String> {
-    if let Some(d) = decls
-        .iter()
-        .find(|d| d.unit.is_some_and(|u| UNITS.iter().all(|(n, _)| *n != u)))
-    {
-        return Err(format!(
-            "variable '{}': unit '{}' is not in the unit table of fmi2-description (write.rs)",
-            d.info.name,
-            d.unit.unwrap_or("")
-        ));
-    }
-    let used: Vec<_> = UNITS
-        .iter()
-        .filter(|(n, _)| decls.iter().any(|d| d.unit == Some(*n)))
-        .collect();
+/// The UnitDefinitions of the units `decls` use (the same element in FMI 2.0 and 3.0); with
+/// `types`, the FMI 3.0 TypeDefinitions after it: one `Float64Type` per unit, named by its
+/// quantity, which the variables of that unit declare as their `declaredType`.
+fn write_units_to(s: &mut String, decls: &[Declaration], types: bool) -> Result<(), String> {
+    let used = units::used(decls)?;
     if used.is_empty() {
         return Ok(());
     }
     let _ = writeln!(s, "  <UnitDefinitions>");
-    for (name, base) in used {
-        let exps: Vec<String> = base.iter().map(|(b, e)| format!(r#"{b}="{e}""#)).collect();
+    for u in &used {
+        let exps: Vec<String> = u
+            .base
+            .iter()
+            .map(|(b, e)| format!(r#"{b}="{e}""#))
+            .collect();
         let _ = writeln!(
             s,
             r#"    <Unit name="{}"><BaseUnit {}/></Unit>"#,
-            escape(name),
+            escape(u.name),
             exps.join(" ")
         );
     }
     let _ = writeln!(s, "  </UnitDefinitions>");
+    if types {
+        let _ = writeln!(s, "  <TypeDefinitions>");
+        for u in &used {
+            let _ = writeln!(
+                s,
+                r#"    <Float64Type name="{q}" quantity="{q}" unit="{}"/>"#,
+                escape(u.name),
+                q = u.quantity
+            );
+        }
+        let _ = writeln!(s, "  </TypeDefinitions>");
+    }
     Ok(())
 }
 
