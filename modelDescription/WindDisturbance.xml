@@ -1,7 +1,9 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="WindDisturbance" guid="{bf1a968c-2e92-5da5-b75c-704d30a9825e}"
   description="Wind in the world frame (x, y, z up): steady wind, Dryden turbulence in the low-altitude forms of MIL-F-8785C / MIL-HDBK-1797 (scale lengths and intensities from the altitude input z and the wind speed at 6 m, W20; light/moderate/severe = W20 of 15/30/45 kn; seeded ChaCha8 white noise, exact sampled discretisation) and discrete 1-cos gusts per axis. Samples on a fixed grid of sample_period from the start time; the outputs after a step are the sample at its end. Gust start times count from the start time."
-  generationTool="mixing-adaptive (written by crates/fmi2-description from the declarations of the FMU crate; do not edit)"
+  author="The mixing-adaptive contributors" version="0.1.0"
+  copyright="Copyright The mixing-adaptive contributors" license="MIT OR Apache-2.0"
+  generationTool="mixing-adaptive 0.1.0"
   variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="WindDisturbance" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>

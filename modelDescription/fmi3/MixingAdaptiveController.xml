@@ -1,8 +1,10 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="3.0" modelName="MixingAdaptiveController" instantiationToken="{6de7b6cf-b4a8-5b64-b785-f0412f60bdb2}"
   description="Mixing adaptive controller for the Quanser Qball-X4 quadrotor (Büyükkabasakal et al., ECC 2015): seven LQR candidate pitch/roll controllers blended by bump functions of a least-squares estimate of 1/J, fixed LQR altitude and yaw loops, an outer position loop, PWM outputs u1..u4 (eq. 5). Sample-and-hold on the grid startTime + k*sample_period: a communication step runs every sample inside it on the inputs held at its start. trajectory = 1 flies the paper's square."
-  generationTool="mixing-adaptive (written by crates/fmi2-description from the declarations of the FMU crate; do not edit)"
-  variableNamingConvention="flat">
+  author="The mixing-adaptive contributors" version="0.1.0"
+  copyright="Copyright The mixing-adaptive contributors" license="MIT OR Apache-2.0"
+  generationTool="mixing-adaptive 0.1.0"
+  variableNamingConvention="structured">
   <CoSimulation modelIdentifier="MixingAdaptiveController" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -17,6 +19,19 @@
     <Unit name="1/s"><BaseUnit s="-1"/></Unit>
     <Unit name="1/kg.m2"><BaseUnit kg="-1" m="-2"/></Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <Float64Type name="Length" quantity="Length" unit="m"/>
+    <Float64Type name="Velocity" quantity="Velocity" unit="m/s"/>
+    <Float64Type name="Acceleration" quantity="Acceleration" unit="m/s2"/>
+    <Float64Type name="Angle" quantity="Angle" unit="rad"/>
+    <Float64Type name="AngularVelocity" quantity="AngularVelocity" unit="rad/s"/>
+    <Float64Type name="Time" quantity="Time" unit="s"/>
+    <Float64Type name="Mass" quantity="Mass" unit="kg"/>
+    <Float64Type name="MomentOfInertia" quantity="MomentOfInertia" unit="kg.m2"/>
+    <Float64Type name="Force" quantity="Force" unit="N"/>
+    <Float64Type name="Frequency" quantity="Frequency" unit="1/s"/>
+    <Float64Type name="InverseMomentOfInertia" quantity="InverseMomentOfInertia" unit="1/kg.m2"/>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Events: initialisation, resets, state restores"/>
     <Category name="logStatusWarning" description="Warnings"/>
@@ -28,115 +43,151 @@
   <DefaultExperiment startTime="0" stopTime="93" stepSize="0.001"/>
   <ModelVariables>
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous"/>
-    <Float64 name="x" valueReference="1" description="measured x position (world, z up)" causality="input" variability="continuous" unit="m" min="-10000" max="10000" start="-0.5"/>
-    <Float64 name="y" valueReference="2" description="measured y position" causality="input" variability="continuous" unit="m" min="-10000" max="10000" start="-0.5"/>
-    <Float64 name="z" valueReference="3" description="measured altitude" causality="input" variability="continuous" unit="m" min="-10000" max="10000" start="0.45"/>
-    <Float64 name="vx" valueReference="4" description="measured x velocity" causality="input" variability="continuous" unit="m/s" min="-1000" max="1000" start="0.0"/>
-    <Float64 name="vy" valueReference="5" description="measured y velocity" causality="input" variability="continuous" unit="m/s" min="-1000" max="1000" start="0.0"/>
-    <Float64 name="vz" valueReference="6" description="measured z velocity" causality="input" variability="continuous" unit="m/s" min="-1000" max="1000" start="0.0"/>
-    <Float64 name="theta" valueReference="7" description="measured pitch angle" causality="input" variability="continuous" unit="rad" min="-1000" max="1000" start="0.0"/>
-    <Float64 name="phi" valueReference="8" description="measured roll angle" causality="input" variability="continuous" unit="rad" min="-1000" max="1000" start="0.0"/>
-    <Float64 name="psi" valueReference="9" description="measured yaw angle" causality="input" variability="continuous" unit="rad" min="-1000" max="1000" start="0.0"/>
-    <Float64 name="theta_dot" valueReference="10" description="measured pitch rate" causality="input" variability="continuous" unit="rad/s" min="-1000" max="1000" start="0.0"/>
-    <Float64 name="phi_dot" valueReference="11" description="measured roll rate" causality="input" variability="continuous" unit="rad/s" min="-1000" max="1000" start="0.0"/>
-    <Float64 name="psi_dot" valueReference="12" description="measured yaw rate" causality="input" variability="continuous" unit="rad/s" min="-1000" max="1000" start="0.0"/>
-    <Float64 name="x_ref" valueReference="13" description="x position reference (used when trajectory = 0)" causality="input" variability="continuous" unit="m" min="-10000" max="10000" start="-0.5"/>
-    <Float64 name="y_ref" valueReference="14" description="y position reference (used when trajectory = 0)" causality="input" variability="continuous" unit="m" min="-10000" max="10000" start="-0.5"/>
-    <Float64 name="z_ref" valueReference="15" description="altitude reference (used when trajectory = 0)" causality="input" variability="continuous" unit="m" min="-10000" max="10000" start="0.45"/>
-    <Float64 name="psi_ref" valueReference="16" description="yaw reference (used when trajectory = 0)" causality="input" variability="continuous" unit="rad" min="-1000" max="1000" start="0.0"/>
-    <Float64 name="vx_ref" valueReference="17" description="x velocity feed-forward (used when trajectory = 0)" causality="input" variability="continuous" unit="m/s" min="-1000" max="1000" start="0.0"/>
-    <Float64 name="vy_ref" valueReference="18" description="y velocity feed-forward (used when trajectory = 0)" causality="input" variability="continuous" unit="m/s" min="-1000" max="1000" start="0.0"/>
-    <Float64 name="ax_ref" valueReference="19" description="x acceleration feed-forward (used when trajectory = 0)" causality="input" variability="continuous" unit="m/s2" min="-1000" max="1000" start="0.0"/>
-    <Float64 name="ay_ref" valueReference="20" description="y acceleration feed-forward (used when trajectory = 0)" causality="input" variability="continuous" unit="m/s2" min="-1000" max="1000" start="0.0"/>
+    <Float64 name="x" valueReference="1" description="measured x position (world, z up)" causality="input" variability="continuous" declaredType="Length" min="-10000" max="10000" start="-0.5"/>
+    <Float64 name="y" valueReference="2" description="measured y position" causality="input" variability="continuous" declaredType="Length" min="-10000" max="10000" start="-0.5"/>
+    <Float64 name="z" valueReference="3" description="measured altitude" causality="input" variability="continuous" declaredType="Length" min="-10000" max="10000" start="0.45"/>
+    <Float64 name="vx" valueReference="4" description="measured x velocity" causality="input" variability="continuous" declaredType="Velocity" min="-1000" max="1000" start="0.0"/>
+    <Float64 name="vy" valueReference="5" description="measured y velocity" causality="input" variability="continuous" declaredType="Velocity" min="-1000" max="1000" start="0.0"/>
+    <Float64 name="vz" valueReference="6" description="measured z velocity" causality="input" variability="continuous" declaredType="Velocity" min="-1000" max="1000" start="0.0"/>
+    <Float64 name="theta" valueReference="7" description="measured pitch angle" causality="input" variability="continuous" declaredType="Angle" min="-1000" max="1000" start="0.0"/>
+    <Float64 name="phi" valueReference="8" description="measured roll angle" causality="input" variability="continuous" declaredType="Angle" min="-1000" max="1000" start="0.0"/>
+    <Float64 name="psi" valueReference="9" description="measured yaw angle" causality="input" variability="continuous" declaredType="Angle" min="-1000" max="1000" start="0.0"/>
+    <Float64 name="theta_dot" valueReference="10" description="measured pitch rate" causality="input" variability="continuous" declaredType="AngularVelocity" min="-1000" max="1000" start="0.0"/>
+    <Float64 name="phi_dot" valueReference="11" description="measured roll rate" causality="input" variability="continuous" declaredType="AngularVelocity" min="-1000" max="1000" start="0.0"/>
+    <Float64 name="psi_dot" valueReference="12" description="measured yaw rate" causality="input" variability="continuous" declaredType="AngularVelocity" min="-1000" max="1000" start="0.0"/>
+    <Float64 name="x_ref" valueReference="13" description="x position reference (used when trajectory = 0)" causality="input" variability="continuous" declaredType="Length" min="-10000" max="10000" start="-0.5"/>
+    <Float64 name="y_ref" valueReference="14" description="y position reference (used when trajectory = 0)" causality="input" variability="continuous" declaredType="Length" min="-10000" max="10000" start="-0.5"/>
+    <Float64 name="z_ref" valueReference="15" description="altitude reference (used when trajectory = 0)" causality="input" variability="continuous" declaredType="Length" min="-10000" max="10000" start="0.45"/>
+    <Float64 name="psi_ref" valueReference="16" description="yaw reference (used when trajectory = 0)" causality="input" variability="continuous" declaredType="Angle" min="-1000" max="1000" start="0.0"/>
+    <Float64 name="vx_ref" valueReference="17" description="x velocity feed-forward (used when trajectory = 0)" causality="input" variability="continuous" declaredType="Velocity" min="-1000" max="1000" start="0.0"/>
+    <Float64 name="vy_ref" valueReference="18" description="y velocity feed-forward (used when trajectory = 0)" causality="input" variability="continuous" declaredType="Velocity" min="-1000" max="1000" start="0.0"/>
+    <Float64 name="ax_ref" valueReference="19" description="x acceleration feed-forward (used when trajectory = 0)" causality="input" variability="continuous" declaredType="Acceleration" min="-1000" max="1000" start="0.0"/>
+    <Float64 name="ay_ref" valueReference="20" description="y acceleration feed-forward (used when trajectory = 0)" causality="input" variability="continuous" declaredType="Acceleration" min="-1000" max="1000" start="0.0"/>
     <Float64 name="u1" valueReference="21" description="PWM command of rotor 1 (eq. 5, saturated)" causality="output" variability="discrete" initial="calculated"/>
     <Float64 name="u2" valueReference="22" description="PWM command of rotor 2 (eq. 5, saturated)" causality="output" variability="discrete" initial="calculated"/>
     <Float64 name="u3" valueReference="23" description="PWM command of rotor 3 (eq. 5, saturated)" causality="output" variability="discrete" initial="calculated"/>
     <Float64 name="u4" valueReference="24" description="PWM command of rotor 4 (eq. 5, saturated)" causality="output" variability="discrete" initial="calculated"/>
-    <Float64 name="alpha_hat_pitch" valueReference="25" description="estimate of 1/Jx" causality="output" variability="discrete" initial="calculated" unit="1/kg.m2"/>
-    <Float64 name="alpha_hat_roll" valueReference="26" description="estimate of 1/Jy" causality="output" variability="discrete" initial="calculated" unit="1/kg.m2"/>
-    <Float64 name="theta_ref" valueReference="27" description="pitch reference from the outer loop" causality="output" variability="discrete" initial="calculated" unit="rad"/>
-    <Float64 name="phi_ref" valueReference="28" description="roll reference from the outer loop" causality="output" variability="discrete" initial="calculated" unit="rad"/>
+    <Float64 name="alpha_hat_pitch" valueReference="25" description="estimate of 1/Jx" causality="output" variability="discrete" initial="calculated" declaredType="InverseMomentOfInertia"/>
+    <Float64 name="alpha_hat_roll" valueReference="26" description="estimate of 1/Jy" causality="output" variability="discrete" initial="calculated" declaredType="InverseMomentOfInertia"/>
+    <Float64 name="theta_ref" valueReference="27" description="pitch reference from the outer loop" causality="output" variability="discrete" initial="calculated" declaredType="Angle"/>
+    <Float64 name="phi_ref" valueReference="28" description="roll reference from the outer loop" causality="output" variability="discrete" initial="calculated" declaredType="Angle"/>
     <Float64 name="u_theta" valueReference="29" description="virtual pitch input" causality="output" variability="discrete" initial="calculated"/>
     <Float64 name="u_phi" valueReference="30" description="virtual roll input" causality="output" variability="discrete" initial="calculated"/>
     <Float64 name="u_z" valueReference="31" description="virtual altitude input" causality="output" variability="discrete" initial="calculated"/>
     <Float64 name="u_psi" valueReference="32" description="virtual yaw input" causality="output" variability="discrete" initial="calculated"/>
-    <Float64 name="x_ref_active" valueReference="33" description="x reference in force" causality="output" variability="discrete" initial="calculated" unit="m"/>
-    <Float64 name="y_ref_active" valueReference="34" description="y reference in force" causality="output" variability="discrete" initial="calculated" unit="m"/>
-    <Float64 name="z_ref_active" valueReference="35" description="altitude reference in force" causality="output" variability="discrete" initial="calculated" unit="m"/>
-    <Float64 name="psi_ref_active" valueReference="36" description="yaw reference in force" causality="output" variability="discrete" initial="calculated" unit="rad"/>
-    <Float64 name="beta_pitch" valueReference="37" description="mixing weight of candidate 1..7, pitch" causality="output" variability="discrete" initial="calculated">
-      <Dimension start="7"/>
-    </Float64>
-    <Float64 name="beta_roll" valueReference="44" description="mixing weight of candidate 1..7, roll" causality="output" variability="discrete" initial="calculated">
-      <Dimension start="7"/>
-    </Float64>
+    <Float64 name="x_ref_active" valueReference="33" description="x reference in force" causality="output" variability="discrete" initial="calculated" declaredType="Length"/>
+    <Float64 name="y_ref_active" valueReference="34" description="y reference in force" causality="output" variability="discrete" initial="calculated" declaredType="Length"/>
+    <Float64 name="z_ref_active" valueReference="35" description="altitude reference in force" causality="output" variability="discrete" initial="calculated" declaredType="Length"/>
+    <Float64 name="psi_ref_active" valueReference="36" description="yaw reference in force" causality="output" variability="discrete" initial="calculated" declaredType="Angle"/>
+    <Float64 name="beta_pitch[1]" valueReference="37" description="mixing weight of candidate 1, pitch" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="beta_pitch[2]" valueReference="38" description="mixing weight of candidate 2, pitch" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="beta_pitch[3]" valueReference="39" description="mixing weight of candidate 3, pitch" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="beta_pitch[4]" valueReference="40" description="mixing weight of candidate 4, pitch" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="beta_pitch[5]" valueReference="41" description="mixing weight of candidate 5, pitch" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="beta_pitch[6]" valueReference="42" description="mixing weight of candidate 6, pitch" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="beta_pitch[7]" valueReference="43" description="mixing weight of candidate 7, pitch" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="beta_roll[1]" valueReference="44" description="mixing weight of candidate 1, roll" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="beta_roll[2]" valueReference="45" description="mixing weight of candidate 2, roll" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="beta_roll[3]" valueReference="46" description="mixing weight of candidate 3, roll" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="beta_roll[4]" valueReference="47" description="mixing weight of candidate 4, roll" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="beta_roll[5]" valueReference="48" description="mixing weight of candidate 5, roll" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="beta_roll[6]" valueReference="49" description="mixing weight of candidate 6, roll" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="beta_roll[7]" valueReference="50" description="mixing weight of candidate 7, roll" causality="output" variability="discrete" initial="calculated"/>
     <Boolean name="saturated" valueReference="51" description="a PWM command hit its limit at the last sample" causality="output" variability="discrete" initial="calculated"/>
-    <Float64 name="sample_period" valueReference="52" description="controller sample period Ts (communication steps are split into samples on this grid)" causality="parameter" variability="fixed" initial="exact" unit="s" min="1e-05" max="0.1" start="0.0005"/>
-    <Float64 name="Jx" valueReference="53" description="nominal pitch inertia (controller design value)" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" min="1e-06" max="100" start="0.03"/>
-    <Float64 name="Jy" valueReference="54" description="nominal roll inertia (controller design value)" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" min="1e-06" max="100" start="0.03"/>
-    <Float64 name="Jz" valueReference="55" description="nominal yaw inertia (controller design value)" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" min="1e-06" max="100" start="0.04"/>
-    <Float64 name="K" valueReference="56" description="actuator gain (N per unit PWM) (controller design value)" causality="parameter" variability="fixed" initial="exact" unit="N" min="0.001" max="100000" start="120.0"/>
+    <Float64 name="sample_period" valueReference="52" description="controller sample period Ts (communication steps are split into samples on this grid)" causality="parameter" variability="fixed" initial="exact" declaredType="Time" min="1e-05" max="0.1" start="0.0005"/>
+    <Float64 name="Jx" valueReference="53" description="nominal pitch inertia (controller design value)" causality="parameter" variability="fixed" initial="exact" declaredType="MomentOfInertia" min="1e-06" max="100" start="0.03"/>
+    <Float64 name="Jy" valueReference="54" description="nominal roll inertia (controller design value)" causality="parameter" variability="fixed" initial="exact" declaredType="MomentOfInertia" min="1e-06" max="100" start="0.03"/>
+    <Float64 name="Jz" valueReference="55" description="nominal yaw inertia (controller design value)" causality="parameter" variability="fixed" initial="exact" declaredType="MomentOfInertia" min="1e-06" max="100" start="0.04"/>
+    <Float64 name="K" valueReference="56" description="actuator gain (N per unit PWM) (controller design value)" causality="parameter" variability="fixed" initial="exact" declaredType="Force" min="0.001" max="100000" start="120.0"/>
     <Float64 name="K_psi" valueReference="57" description="thrust-to-moment gain (controller design value)" causality="parameter" variability="fixed" initial="exact" min="0.0001" max="100" start="4.0"/>
-    <Float64 name="w" valueReference="58" description="actuator bandwidth (controller design value)" causality="parameter" variability="fixed" initial="exact" unit="rad/s" min="0.01" max="10000" start="15.0"/>
-    <Float64 name="l" valueReference="59" description="arm length (controller design value)" causality="parameter" variability="fixed" initial="exact" unit="m" min="0.001" max="10" start="0.2"/>
-    <Float64 name="m" valueReference="60" description="mass (controller design value)" causality="parameter" variability="fixed" initial="exact" unit="kg" min="0.001" max="10000" start="1.4"/>
-    <Float64 name="g" valueReference="61" description="gravity (controller design value)" causality="parameter" variability="fixed" initial="exact" unit="m/s2" min="0.1" max="100" start="9.81"/>
-    <Float64 name="Omega_min" valueReference="62" description="lower bound of subset 1..7 of 1/J" causality="parameter" variability="fixed" initial="exact" unit="1/kg.m2" min="0" max="1000000" start="0.0 7.0 14.0 21.0 28.0 35.0 42.0">
-      <Dimension start="7"/>
-    </Float64>
-    <Float64 name="Omega_max" valueReference="63" description="upper bound of subset 1..7 of 1/J" causality="parameter" variability="fixed" initial="exact" unit="1/kg.m2" min="0" max="1000000" start="10.0 17.0 24.0 31.0 38.0 45.0 50.0">
-      <Dimension start="7"/>
-    </Float64>
+    <Float64 name="w" valueReference="58" description="actuator bandwidth (controller design value)" causality="parameter" variability="fixed" initial="exact" declaredType="AngularVelocity" min="0.01" max="10000" start="15.0"/>
+    <Float64 name="l" valueReference="59" description="arm length (controller design value)" causality="parameter" variability="fixed" initial="exact" declaredType="Length" min="0.001" max="10" start="0.2"/>
+    <Float64 name="m" valueReference="60" description="mass (controller design value)" causality="parameter" variability="fixed" initial="exact" declaredType="Mass" min="0.001" max="10000" start="1.4"/>
+    <Float64 name="g" valueReference="61" description="gravity (controller design value)" causality="parameter" variability="fixed" initial="exact" declaredType="Acceleration" min="0.1" max="100" start="9.81"/>
+    <Float64 name="Omega_min[1]" valueReference="62" description="lower bound of subset 1 of 1/J" causality="parameter" variability="fixed" initial="exact" declaredType="InverseMomentOfInertia" min="0" max="1000000" start="0.0"/>
+    <Float64 name="Omega_max[1]" valueReference="63" description="upper bound of subset 1 of 1/J" causality="parameter" variability="fixed" initial="exact" declaredType="InverseMomentOfInertia" min="0" max="1000000" start="10.0"/>
+    <Float64 name="Omega_min[2]" valueReference="64" description="lower bound of subset 2 of 1/J" causality="parameter" variability="fixed" initial="exact" declaredType="InverseMomentOfInertia" min="0" max="1000000" start="7.0"/>
+    <Float64 name="Omega_max[2]" valueReference="65" description="upper bound of subset 2 of 1/J" causality="parameter" variability="fixed" initial="exact" declaredType="InverseMomentOfInertia" min="0" max="1000000" start="17.0"/>
+    <Float64 name="Omega_min[3]" valueReference="66" description="lower bound of subset 3 of 1/J" causality="parameter" variability="fixed" initial="exact" declaredType="InverseMomentOfInertia" min="0" max="1000000" start="14.0"/>
+    <Float64 name="Omega_max[3]" valueReference="67" description="upper bound of subset 3 of 1/J" causality="parameter" variability="fixed" initial="exact" declaredType="InverseMomentOfInertia" min="0" max="1000000" start="24.0"/>
+    <Float64 name="Omega_min[4]" valueReference="68" description="lower bound of subset 4 of 1/J" causality="parameter" variability="fixed" initial="exact" declaredType="InverseMomentOfInertia" min="0" max="1000000" start="21.0"/>
+    <Float64 name="Omega_max[4]" valueReference="69" description="upper bound of subset 4 of 1/J" causality="parameter" variability="fixed" initial="exact" declaredType="InverseMomentOfInertia" min="0" max="1000000" start="31.0"/>
+    <Float64 name="Omega_min[5]" valueReference="70" description="lower bound of subset 5 of 1/J" causality="parameter" variability="fixed" initial="exact" declaredType="InverseMomentOfInertia" min="0" max="1000000" start="28.0"/>
+    <Float64 name="Omega_max[5]" valueReference="71" description="upper bound of subset 5 of 1/J" causality="parameter" variability="fixed" initial="exact" declaredType="InverseMomentOfInertia" min="0" max="1000000" start="38.0"/>
+    <Float64 name="Omega_min[6]" valueReference="72" description="lower bound of subset 6 of 1/J" causality="parameter" variability="fixed" initial="exact" declaredType="InverseMomentOfInertia" min="0" max="1000000" start="35.0"/>
+    <Float64 name="Omega_max[6]" valueReference="73" description="upper bound of subset 6 of 1/J" causality="parameter" variability="fixed" initial="exact" declaredType="InverseMomentOfInertia" min="0" max="1000000" start="45.0"/>
+    <Float64 name="Omega_min[7]" valueReference="74" description="lower bound of subset 7 of 1/J" causality="parameter" variability="fixed" initial="exact" declaredType="InverseMomentOfInertia" min="0" max="1000000" start="42.0"/>
+    <Float64 name="Omega_max[7]" valueReference="75" description="upper bound of subset 7 of 1/J" causality="parameter" variability="fixed" initial="exact" declaredType="InverseMomentOfInertia" min="0" max="1000000" start="50.0"/>
     <Int32 name="candidate_design" valueReference="76" description="0: candidate gains from the k_* parameters (Table I); 1: LQR at each subset centre with candidate_q, candidate_r" causality="parameter" variability="fixed" initial="exact" min="0" max="1" start="0"/>
-    <Float64 name="k_int" valueReference="77" description="candidate 1..7 gain on the integral state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.0183 0.0183 0.0183 0.0183 0.0183 0.0183 0.0183">
-      <Dimension start="7"/>
-    </Float64>
-    <Float64 name="k_err" valueReference="78" description="candidate 1..7 gain on the error state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.0644 0.0636 0.0626 0.062 0.0616 0.0613 0.0611">
-      <Dimension start="7"/>
-    </Float64>
-    <Float64 name="k_rate" valueReference="79" description="candidate 1..7 gain on the rate state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.0221 0.0194 0.0162 0.0141 0.0127 0.0117 0.011">
-      <Dimension start="7"/>
-    </Float64>
-    <Float64 name="k_v" valueReference="80" description="candidate 1..7 gain on the actuator state state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.7547 0.8188 0.9235 1.02 1.1 1.17 1.24">
-      <Dimension start="7"/>
-    </Float64>
-    <Float64 name="candidate_q" valueReference="105" description="LQR state weight 1..4 for synthesised candidates" causality="parameter" variability="fixed" initial="exact" min="0" max="1000000000000" start="1.0 10.0 0.0 2200.0">
-      <Dimension start="4"/>
-    </Float64>
+    <Float64 name="k_int[1]" valueReference="77" description="candidate 1 gain on the integral state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.0183"/>
+    <Float64 name="k_err[1]" valueReference="78" description="candidate 1 gain on the error state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.0644"/>
+    <Float64 name="k_rate[1]" valueReference="79" description="candidate 1 gain on the rate state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.0221"/>
+    <Float64 name="k_v[1]" valueReference="80" description="candidate 1 gain on the actuator state state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.7547"/>
+    <Float64 name="k_int[2]" valueReference="81" description="candidate 2 gain on the integral state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.0183"/>
+    <Float64 name="k_err[2]" valueReference="82" description="candidate 2 gain on the error state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.0636"/>
+    <Float64 name="k_rate[2]" valueReference="83" description="candidate 2 gain on the rate state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.0194"/>
+    <Float64 name="k_v[2]" valueReference="84" description="candidate 2 gain on the actuator state state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.8188"/>
+    <Float64 name="k_int[3]" valueReference="85" description="candidate 3 gain on the integral state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.0183"/>
+    <Float64 name="k_err[3]" valueReference="86" description="candidate 3 gain on the error state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.0626"/>
+    <Float64 name="k_rate[3]" valueReference="87" description="candidate 3 gain on the rate state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.0162"/>
+    <Float64 name="k_v[3]" valueReference="88" description="candidate 3 gain on the actuator state state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.9235"/>
+    <Float64 name="k_int[4]" valueReference="89" description="candidate 4 gain on the integral state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.0183"/>
+    <Float64 name="k_err[4]" valueReference="90" description="candidate 4 gain on the error state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.062"/>
+    <Float64 name="k_rate[4]" valueReference="91" description="candidate 4 gain on the rate state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.0141"/>
+    <Float64 name="k_v[4]" valueReference="92" description="candidate 4 gain on the actuator state state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="1.02"/>
+    <Float64 name="k_int[5]" valueReference="93" description="candidate 5 gain on the integral state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.0183"/>
+    <Float64 name="k_err[5]" valueReference="94" description="candidate 5 gain on the error state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.0616"/>
+    <Float64 name="k_rate[5]" valueReference="95" description="candidate 5 gain on the rate state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.0127"/>
+    <Float64 name="k_v[5]" valueReference="96" description="candidate 5 gain on the actuator state state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="1.1"/>
+    <Float64 name="k_int[6]" valueReference="97" description="candidate 6 gain on the integral state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.0183"/>
+    <Float64 name="k_err[6]" valueReference="98" description="candidate 6 gain on the error state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.0613"/>
+    <Float64 name="k_rate[6]" valueReference="99" description="candidate 6 gain on the rate state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.0117"/>
+    <Float64 name="k_v[6]" valueReference="100" description="candidate 6 gain on the actuator state state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="1.17"/>
+    <Float64 name="k_int[7]" valueReference="101" description="candidate 7 gain on the integral state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.0183"/>
+    <Float64 name="k_err[7]" valueReference="102" description="candidate 7 gain on the error state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.0611"/>
+    <Float64 name="k_rate[7]" valueReference="103" description="candidate 7 gain on the rate state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="0.011"/>
+    <Float64 name="k_v[7]" valueReference="104" description="candidate 7 gain on the actuator state state (Table I, state order)" causality="parameter" variability="fixed" initial="exact" min="-1000000" max="1000000" start="1.24"/>
+    <Float64 name="candidate_q[1]" valueReference="105" description="LQR state weight 1 for synthesised candidates" causality="parameter" variability="fixed" initial="exact" min="0" max="1000000000000" start="1.0"/>
+    <Float64 name="candidate_q[2]" valueReference="106" description="LQR state weight 2 for synthesised candidates" causality="parameter" variability="fixed" initial="exact" min="0" max="1000000000000" start="10.0"/>
+    <Float64 name="candidate_q[3]" valueReference="107" description="LQR state weight 3 for synthesised candidates" causality="parameter" variability="fixed" initial="exact" min="0" max="1000000000000" start="0.0"/>
+    <Float64 name="candidate_q[4]" valueReference="108" description="LQR state weight 4 for synthesised candidates" causality="parameter" variability="fixed" initial="exact" min="0" max="1000000000000" start="2200.0"/>
     <Float64 name="candidate_r" valueReference="109" description="LQR input weight for synthesised candidates" causality="parameter" variability="fixed" initial="exact" min="1e-06" max="1000000000000" start="3000.0"/>
-    <Float64 name="lambda" valueReference="110" description="pole of the estimator filter 1/(s+lambda)" causality="parameter" variability="fixed" initial="exact" unit="1/s" min="0.001" max="10000" start="15.0"/>
+    <Float64 name="lambda" valueReference="110" description="pole of the estimator filter 1/(s+lambda)" causality="parameter" variability="fixed" initial="exact" declaredType="Frequency" min="0.001" max="10000" start="15.0"/>
     <Float64 name="p0" valueReference="111" description="initial least-squares covariance" causality="parameter" variability="fixed" initial="exact" min="1e-06" max="1000000000000000" start="1000000000.0"/>
-    <Float64 name="alpha_hat0" valueReference="112" description="initial estimate of 1/J" causality="parameter" variability="fixed" initial="exact" unit="1/kg.m2" min="0" max="1000000" start="25.0"/>
-    <Float64 name="forgetting" valueReference="113" description="forgetting factor beta of eq. 23" causality="parameter" variability="fixed" initial="exact" unit="1/s" min="0" max="100" start="0.0"/>
-    <Float64 name="alpha_min" valueReference="114" description="lower projection bound of 1/J" causality="parameter" variability="fixed" initial="exact" unit="1/kg.m2" min="0" max="1000000" start="0.0"/>
-    <Float64 name="alpha_max" valueReference="115" description="upper projection bound of 1/J" causality="parameter" variability="fixed" initial="exact" unit="1/kg.m2" min="0" max="1000000" start="50.0"/>
-    <Float64 name="altitude_q" valueReference="116" description="altitude LQR state weight 1..4" causality="parameter" variability="fixed" initial="exact" min="0" max="1000000000000" start="180.0 0.0 25000.0 40.0">
-      <Dimension start="4"/>
-    </Float64>
+    <Float64 name="alpha_hat0" valueReference="112" description="initial estimate of 1/J" causality="parameter" variability="fixed" initial="exact" declaredType="InverseMomentOfInertia" min="0" max="1000000" start="25.0"/>
+    <Float64 name="forgetting" valueReference="113" description="forgetting factor beta of eq. 23" causality="parameter" variability="fixed" initial="exact" declaredType="Frequency" min="0" max="100" start="0.0"/>
+    <Float64 name="alpha_min" valueReference="114" description="lower projection bound of 1/J" causality="parameter" variability="fixed" initial="exact" declaredType="InverseMomentOfInertia" min="0" max="1000000" start="0.0"/>
+    <Float64 name="alpha_max" valueReference="115" description="upper projection bound of 1/J" causality="parameter" variability="fixed" initial="exact" declaredType="InverseMomentOfInertia" min="0" max="1000000" start="50.0"/>
+    <Float64 name="altitude_q[1]" valueReference="116" description="altitude LQR state weight 1" causality="parameter" variability="fixed" initial="exact" min="0" max="1000000000000" start="180.0"/>
+    <Float64 name="altitude_q[2]" valueReference="117" description="altitude LQR state weight 2" causality="parameter" variability="fixed" initial="exact" min="0" max="1000000000000" start="0.0"/>
+    <Float64 name="altitude_q[3]" valueReference="118" description="altitude LQR state weight 3" causality="parameter" variability="fixed" initial="exact" min="0" max="1000000000000" start="25000.0"/>
+    <Float64 name="altitude_q[4]" valueReference="119" description="altitude LQR state weight 4" causality="parameter" variability="fixed" initial="exact" min="0" max="1000000000000" start="40.0"/>
     <Float64 name="altitude_r" valueReference="120" description="altitude LQR input weight" causality="parameter" variability="fixed" initial="exact" min="1e-06" max="1000000000000" start="12000.0"/>
-    <Float64 name="yaw_q" valueReference="121" description="yaw LQR state weight 1..4" causality="parameter" variability="fixed" initial="exact" min="0" max="1000000000000" start="400.0 0.0 15000.0 40.0">
-      <Dimension start="4"/>
-    </Float64>
+    <Float64 name="yaw_q[1]" valueReference="121" description="yaw LQR state weight 1" causality="parameter" variability="fixed" initial="exact" min="0" max="1000000000000" start="400.0"/>
+    <Float64 name="yaw_q[2]" valueReference="122" description="yaw LQR state weight 2" causality="parameter" variability="fixed" initial="exact" min="0" max="1000000000000" start="0.0"/>
+    <Float64 name="yaw_q[3]" valueReference="123" description="yaw LQR state weight 3" causality="parameter" variability="fixed" initial="exact" min="0" max="1000000000000" start="15000.0"/>
+    <Float64 name="yaw_q[4]" valueReference="124" description="yaw LQR state weight 4" causality="parameter" variability="fixed" initial="exact" min="0" max="1000000000000" start="40.0"/>
     <Float64 name="yaw_r" valueReference="125" description="yaw LQR input weight" causality="parameter" variability="fixed" initial="exact" min="1e-06" max="1000000000000" start="2000.0"/>
     <Float64 name="kp" valueReference="126" description="outer loop position gain" causality="parameter" variability="fixed" initial="exact" min="0" max="1000" start="1.44"/>
-    <Float64 name="kd" valueReference="127" description="outer loop velocity gain" causality="parameter" variability="fixed" initial="exact" unit="1/s" min="0" max="1000" start="2.04"/>
-    <Float64 name="angle_limit" valueReference="128" description="limit on the pitch and roll references" causality="parameter" variability="fixed" initial="exact" unit="rad" min="0.001" max="1.5" start="0.2"/>
+    <Float64 name="kd" valueReference="127" description="outer loop velocity gain" causality="parameter" variability="fixed" initial="exact" declaredType="Frequency" min="0" max="1000" start="2.04"/>
+    <Float64 name="angle_limit" valueReference="128" description="limit on the pitch and roll references" causality="parameter" variability="fixed" initial="exact" declaredType="Angle" min="0.001" max="1.5" start="0.2"/>
     <Float64 name="pwm_min" valueReference="129" description="lower PWM limit" causality="parameter" variability="fixed" initial="exact" min="-1000" max="1000" start="0.0"/>
     <Float64 name="pwm_max" valueReference="130" description="upper PWM limit" causality="parameter" variability="fixed" initial="exact" min="-1000" max="1000" start="1.0"/>
     <Boolean name="adaptive" valueReference="131" description="true: mixing adaptive; false: fixed candidate fixed_candidate" causality="parameter" variability="fixed" initial="exact" start="true"/>
     <Int32 name="fixed_candidate" valueReference="132" description="candidate used when adaptive = false (1-based)" causality="parameter" variability="fixed" initial="exact" min="1" max="7" start="5"/>
     <Int32 name="trajectory" valueReference="133" description="0: follow the reference inputs; 1: built-in paper square" causality="parameter" variability="fixed" initial="exact" min="0" max="1" start="0"/>
-    <Float64 name="square_x0" valueReference="134" description="first corner x of the square" causality="parameter" variability="fixed" initial="exact" unit="m" min="-10000" max="10000" start="-0.5"/>
-    <Float64 name="square_y0" valueReference="135" description="first corner y of the square" causality="parameter" variability="fixed" initial="exact" unit="m" min="-10000" max="10000" start="-0.5"/>
-    <Float64 name="square_side" valueReference="136" description="side of the square" causality="parameter" variability="fixed" initial="exact" unit="m" min="-10000" max="10000" start="1.0"/>
-    <Float64 name="square_altitude" valueReference="137" description="altitude reference of the square" causality="parameter" variability="fixed" initial="exact" unit="m" min="-10000" max="10000" start="0.45"/>
-    <Float64 name="square_yaw" valueReference="138" description="yaw reference of the square" causality="parameter" variability="fixed" initial="exact" unit="rad" min="-1000" max="1000" start="0.0"/>
-    <Float64 name="leg_start" valueReference="139" description="start time of leg 1..4" causality="parameter" variability="fixed" initial="exact" unit="s" min="0" max="1000000" start="5.0 27.0 49.0 71.0">
-      <Dimension start="4"/>
-    </Float64>
-    <Float64 name="leg_duration" valueReference="143" description="duration of each minimum-jerk leg" causality="parameter" variability="fixed" initial="exact" unit="s" min="0.01" max="1000000" start="5.0"/>
+    <Float64 name="square_x0" valueReference="134" description="first corner x of the square" causality="parameter" variability="fixed" initial="exact" declaredType="Length" min="-10000" max="10000" start="-0.5"/>
+    <Float64 name="square_y0" valueReference="135" description="first corner y of the square" causality="parameter" variability="fixed" initial="exact" declaredType="Length" min="-10000" max="10000" start="-0.5"/>
+    <Float64 name="square_side" valueReference="136" description="side of the square" causality="parameter" variability="fixed" initial="exact" declaredType="Length" min="-10000" max="10000" start="1.0"/>
+    <Float64 name="square_altitude" valueReference="137" description="altitude reference of the square" causality="parameter" variability="fixed" initial="exact" declaredType="Length" min="-10000" max="10000" start="0.45"/>
+    <Float64 name="square_yaw" valueReference="138" description="yaw reference of the square" causality="parameter" variability="fixed" initial="exact" declaredType="Angle" min="-1000" max="1000" start="0.0"/>
+    <Float64 name="leg_start[1]" valueReference="139" description="start time of leg 1" causality="parameter" variability="fixed" initial="exact" declaredType="Time" min="0" max="1000000" start="5.0"/>
+    <Float64 name="leg_start[2]" valueReference="140" description="start time of leg 2" causality="parameter" variability="fixed" initial="exact" declaredType="Time" min="0" max="1000000" start="27.0"/>
+    <Float64 name="leg_start[3]" valueReference="141" description="start time of leg 3" causality="parameter" variability="fixed" initial="exact" declaredType="Time" min="0" max="1000000" start="49.0"/>
+    <Float64 name="leg_start[4]" valueReference="142" description="start time of leg 4" causality="parameter" variability="fixed" initial="exact" declaredType="Time" min="0" max="1000000" start="71.0"/>
+    <Float64 name="leg_duration" valueReference="143" description="duration of each minimum-jerk leg" causality="parameter" variability="fixed" initial="exact" declaredType="Time" min="0.01" max="1000000" start="5.0"/>
     <Int32 name="design" valueReference="144" description="0 (paper): the paper's continuous-time gains run sampled at sample_period, refused where a sampled loop is unstable or barely stable (Ts > ~1 ms); 1 (discrete): every fixed loop and candidate by discrete LQR on its axis sampled at sample_period" causality="parameter" variability="fixed" initial="exact" min="0" max="1" start="0"/>
-    <Float64 name="command_delay" valueReference="145" description="time from the measurement a command answers to the command acting on the plant (link, flight stack, ESCs); every loop is designed for it in whole samples, rounded up (0: none)" causality="parameter" variability="fixed" initial="exact" unit="s" min="0" max="1" start="0.0"/>
+    <Float64 name="command_delay" valueReference="145" description="time from the measurement a command answers to the command acting on the plant (link, flight stack, ESCs); every loop is designed for it in whole samples, rounded up (0: none)" causality="parameter" variability="fixed" initial="exact" declaredType="Time" min="0" max="1" start="0.0"/>
     <Int32 name="estimator" valueReference="146" description="0: the paper's least squares (eqs. 21-23); 1: instrumental variables, unbiased under sensor noise (instruments from a noise-free model loop on the reference, which must not depend on the measurements)" causality="parameter" variability="fixed" initial="exact" min="0" max="1" start="0"/>
   </ModelVariables>
   <ModelStructure>
@@ -157,7 +208,19 @@
     <Output valueReference="35" dependencies=""/>
     <Output valueReference="36" dependencies=""/>
     <Output valueReference="37" dependencies=""/>
+    <Output valueReference="38" dependencies=""/>
+    <Output valueReference="39" dependencies=""/>
+    <Output valueReference="40" dependencies=""/>
+    <Output valueReference="41" dependencies=""/>
+    <Output valueReference="42" dependencies=""/>
+    <Output valueReference="43" dependencies=""/>
     <Output valueReference="44" dependencies=""/>
+    <Output valueReference="45" dependencies=""/>
+    <Output valueReference="46" dependencies=""/>
+    <Output valueReference="47" dependencies=""/>
+    <Output valueReference="48" dependencies=""/>
+    <Output valueReference="49" dependencies=""/>
+    <Output valueReference="50" dependencies=""/>
     <Output valueReference="51" dependencies=""/>
     <InitialUnknown valueReference="21" dependencies="56 60 61" dependenciesKind="dependent dependent dependent"/>
     <InitialUnknown valueReference="22" dependencies="56 60 61" dependenciesKind="dependent dependent dependent"/>
@@ -171,12 +234,24 @@
     <InitialUnknown valueReference="30" dependencies="" dependenciesKind=""/>
     <InitialUnknown valueReference="31" dependencies="56 60 61" dependenciesKind="dependent dependent dependent"/>
     <InitialUnknown valueReference="32" dependencies="" dependenciesKind=""/>
-    <InitialUnknown valueReference="33" dependencies="13 133 134 136 139 143" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-    <InitialUnknown valueReference="34" dependencies="14 133 135 136 139 143" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="33" dependencies="13 133 134 136 139 140 141 142 143" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="34" dependencies="14 133 135 136 139 140 141 142 143" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
     <InitialUnknown valueReference="35" dependencies="15 133 137" dependenciesKind="dependent dependent dependent"/>
     <InitialUnknown valueReference="36" dependencies="16 133 138" dependenciesKind="dependent dependent dependent"/>
-    <InitialUnknown valueReference="37" dependencies="62 63 112 131 132" dependenciesKind="dependent dependent dependent dependent dependent"/>
-    <InitialUnknown valueReference="44" dependencies="62 63 112 131 132" dependenciesKind="dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="37" dependencies="62 63 64 65 66 67 68 69 70 71 72 73 74 75 112 131 132" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="38" dependencies="62 63 64 65 66 67 68 69 70 71 72 73 74 75 112 131 132" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="39" dependencies="62 63 64 65 66 67 68 69 70 71 72 73 74 75 112 131 132" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="40" dependencies="62 63 64 65 66 67 68 69 70 71 72 73 74 75 112 131 132" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="41" dependencies="62 63 64 65 66 67 68 69 70 71 72 73 74 75 112 131 132" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="42" dependencies="62 63 64 65 66 67 68 69 70 71 72 73 74 75 112 131 132" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="43" dependencies="62 63 64 65 66 67 68 69 70 71 72 73 74 75 112 131 132" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="44" dependencies="62 63 64 65 66 67 68 69 70 71 72 73 74 75 112 131 132" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="45" dependencies="62 63 64 65 66 67 68 69 70 71 72 73 74 75 112 131 132" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="46" dependencies="62 63 64 65 66 67 68 69 70 71 72 73 74 75 112 131 132" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="47" dependencies="62 63 64 65 66 67 68 69 70 71 72 73 74 75 112 131 132" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="48" dependencies="62 63 64 65 66 67 68 69 70 71 72 73 74 75 112 131 132" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="49" dependencies="62 63 64 65 66 67 68 69 70 71 72 73 74 75 112 131 132" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="50" dependencies="62 63 64 65 66 67 68 69 70 71 72 73 74 75 112 131 132" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
     <InitialUnknown valueReference="51" dependencies="" dependenciesKind=""/>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,7 +1,9 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="3.0" modelName="WindDisturbance" instantiationToken="{bf1a968c-2e92-5da5-b75c-704d30a9825e}"
   description="Wind in the world frame (x, y, z up): steady wind, Dryden turbulence in the low-altitude forms of MIL-F-8785C / MIL-HDBK-1797 (scale lengths and intensities from the altitude input z and the wind speed at 6 m, W20; light/moderate/severe = W20 of 15/30/45 kn; seeded ChaCha8 white noise, exact sampled discretisation) and discrete 1-cos gusts per axis. Samples on a fixed grid of sample_period from the start time; the outputs after a step are the sample at its end. Gust start times count from the start time."
-  generationTool="mixing-adaptive (written by crates/fmi2-description from the declarations of the FMU crate; do not edit)"
+  author="The mixing-adaptive contributors" version="0.1.0"
+  copyright="Copyright The mixing-adaptive contributors" license="MIT OR Apache-2.0"
+  generationTool="mixing-adaptive 0.1.0"
   variableNamingConvention="flat">
   <CoSimulation modelIdentifier="WindDisturbance" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
@@ -10,6 +12,12 @@
     <Unit name="rad"><BaseUnit rad="1"/></Unit>
     <Unit name="s"><BaseUnit s="1"/></Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <Float64Type name="Length" quantity="Length" unit="m"/>
+    <Float64Type name="Velocity" quantity="Velocity" unit="m/s"/>
+    <Float64Type name="Angle" quantity="Angle" unit="rad"/>
+    <Float64Type name="Time" quantity="Time" unit="s"/>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Events: initialisation, resets, state restores"/>
     <Category name="logStatusWarning" description="Warnings"/>
@@ -21,27 +29,27 @@
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.001"/>
   <ModelVariables>
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous"/>
-    <Float64 name="z" valueReference="1" description="altitude of the vehicle (the plant output z): sets the Dryden scales, held in [10, 1000] ft" causality="input" variability="continuous" unit="m" min="-10000" max="10000" start="0.0"/>
-    <Float64 name="wind_x" valueReference="2" description="air velocity along x (world frame)" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
-    <Float64 name="wind_y" valueReference="3" description="air velocity along y (world frame)" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
-    <Float64 name="wind_z" valueReference="4" description="air velocity along z (world frame)" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
-    <Float64 name="steady_x" valueReference="5" description="steady wind along x" causality="parameter" variability="fixed" initial="exact" unit="m/s" min="-100" max="100" start="0.0"/>
-    <Float64 name="steady_y" valueReference="6" description="steady wind along y" causality="parameter" variability="fixed" initial="exact" unit="m/s" min="-100" max="100" start="0.0"/>
-    <Float64 name="steady_z" valueReference="7" description="steady wind along z" causality="parameter" variability="fixed" initial="exact" unit="m/s" min="-100" max="100" start="0.0"/>
+    <Float64 name="z" valueReference="1" description="altitude of the vehicle (the plant output z): sets the Dryden scales, held in [10, 1000] ft" causality="input" variability="continuous" declaredType="Length" min="-10000" max="10000" start="0.0"/>
+    <Float64 name="wind_x" valueReference="2" description="air velocity along x (world frame)" causality="output" variability="continuous" initial="calculated" declaredType="Velocity"/>
+    <Float64 name="wind_y" valueReference="3" description="air velocity along y (world frame)" causality="output" variability="continuous" initial="calculated" declaredType="Velocity"/>
+    <Float64 name="wind_z" valueReference="4" description="air velocity along z (world frame)" causality="output" variability="continuous" initial="calculated" declaredType="Velocity"/>
+    <Float64 name="steady_x" valueReference="5" description="steady wind along x" causality="parameter" variability="fixed" initial="exact" declaredType="Velocity" min="-100" max="100" start="0.0"/>
+    <Float64 name="steady_y" valueReference="6" description="steady wind along y" causality="parameter" variability="fixed" initial="exact" declaredType="Velocity" min="-100" max="100" start="0.0"/>
+    <Float64 name="steady_z" valueReference="7" description="steady wind along z" causality="parameter" variability="fixed" initial="exact" declaredType="Velocity" min="-100" max="100" start="0.0"/>
     <Int32 name="turbulence_level" valueReference="8" description="0: W20 = w20; 1, 2, 3: light, moderate, severe (W20 = 15, 30, 45 kn)" causality="parameter" variability="fixed" initial="exact" min="0" max="3" start="0"/>
-    <Float64 name="w20" valueReference="9" description="wind speed at 6 m for turbulence_level = 0 (0 = no turbulence)" causality="parameter" variability="fixed" initial="exact" unit="m/s" min="0" max="100" start="0.0"/>
-    <Float64 name="heading" valueReference="10" description="direction of the turbulence longitudinal axis in the x-y plane, from +x" causality="parameter" variability="fixed" initial="exact" unit="rad" min="-1000" max="1000" start="0.0"/>
+    <Float64 name="w20" valueReference="9" description="wind speed at 6 m for turbulence_level = 0 (0 = no turbulence)" causality="parameter" variability="fixed" initial="exact" declaredType="Velocity" min="0" max="100" start="0.0"/>
+    <Float64 name="heading" valueReference="10" description="direction of the turbulence longitudinal axis in the x-y plane, from +x" causality="parameter" variability="fixed" initial="exact" declaredType="Angle" min="-1000" max="1000" start="0.0"/>
     <Int32 name="seed" valueReference="11" description="seed of the turbulence white noise" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="sample_period" valueReference="12" description="sample period of the wind" causality="parameter" variability="fixed" initial="exact" unit="s" min="1e-05" max="0.1" start="0.001"/>
-    <Float64 name="gust_x_amplitude" valueReference="13" description="peak of the 1-cos gust along x (0 = none)" causality="parameter" variability="fixed" initial="exact" unit="m/s" min="-100" max="100" start="0.0"/>
-    <Float64 name="gust_x_duration" valueReference="14" description="duration of the 1-cos gust along x" causality="parameter" variability="fixed" initial="exact" unit="s" min="0.001" max="1000000" start="1.0"/>
-    <Float64 name="gust_x_start" valueReference="15" description="start of the 1-cos gust along x, from the start time" causality="parameter" variability="fixed" initial="exact" unit="s" min="0" max="1000000" start="0.0"/>
-    <Float64 name="gust_y_amplitude" valueReference="16" description="peak of the 1-cos gust along y (0 = none)" causality="parameter" variability="fixed" initial="exact" unit="m/s" min="-100" max="100" start="0.0"/>
-    <Float64 name="gust_y_duration" valueReference="17" description="duration of the 1-cos gust along y" causality="parameter" variability="fixed" initial="exact" unit="s" min="0.001" max="1000000" start="1.0"/>
-    <Float64 name="gust_y_start" valueReference="18" description="start of the 1-cos gust along y, from the start time" causality="parameter" variability="fixed" initial="exact" unit="s" min="0" max="1000000" start="0.0"/>
-    <Float64 name="gust_z_amplitude" valueReference="19" description="peak of the 1-cos gust along z (0 = none)" causality="parameter" variability="fixed" initial="exact" unit="m/s" min="-100" max="100" start="0.0"/>
-    <Float64 name="gust_z_duration" valueReference="20" description="duration of the 1-cos gust along z" causality="parameter" variability="fixed" initial="exact" unit="s" min="0.001" max="1000000" start="1.0"/>
-    <Float64 name="gust_z_start" valueReference="21" description="start of the 1-cos gust along z, from the start time" causality="parameter" variability="fixed" initial="exact" unit="s" min="0" max="1000000" start="0.0"/>
+    <Float64 name="sample_period" valueReference="12" description="sample period of the wind" causality="parameter" variability="fixed" initial="exact" declaredType="Time" min="1e-05" max="0.1" start="0.001"/>
+    <Float64 name="gust_x_amplitude" valueReference="13" description="peak of the 1-cos gust along x (0 = none)" causality="parameter" variability="fixed" initial="exact" declaredType="Velocity" min="-100" max="100" start="0.0"/>
+    <Float64 name="gust_x_duration" valueReference="14" description="duration of the 1-cos gust along x" causality="parameter" variability="fixed" initial="exact" declaredType="Time" min="0.001" max="1000000" start="1.0"/>
+    <Float64 name="gust_x_start" valueReference="15" description="start of the 1-cos gust along x, from the start time" causality="parameter" variability="fixed" initial="exact" declaredType="Time" min="0" max="1000000" start="0.0"/>
+    <Float64 name="gust_y_amplitude" valueReference="16" description="peak of the 1-cos gust along y (0 = none)" causality="parameter" variability="fixed" initial="exact" declaredType="Velocity" min="-100" max="100" start="0.0"/>
+    <Float64 name="gust_y_duration" valueReference="17" description="duration of the 1-cos gust along y" causality="parameter" variability="fixed" initial="exact" declaredType="Time" min="0.001" max="1000000" start="1.0"/>
+    <Float64 name="gust_y_start" valueReference="18" description="start of the 1-cos gust along y, from the start time" causality="parameter" variability="fixed" initial="exact" declaredType="Time" min="0" max="1000000" start="0.0"/>
+    <Float64 name="gust_z_amplitude" valueReference="19" description="peak of the 1-cos gust along z (0 = none)" causality="parameter" variability="fixed" initial="exact" declaredType="Velocity" min="-100" max="100" start="0.0"/>
+    <Float64 name="gust_z_duration" valueReference="20" description="duration of the 1-cos gust along z" causality="parameter" variability="fixed" initial="exact" declaredType="Time" min="0.001" max="1000000" start="1.0"/>
+    <Float64 name="gust_z_start" valueReference="21" description="start of the 1-cos gust along z, from the start time" causality="parameter" variability="fixed" initial="exact" declaredType="Time" min="0" max="1000000" start="0.0"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="2" dependencies=""/>
