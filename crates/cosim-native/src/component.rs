@@ -190,59 +190,6 @@ pub struct Layout {
     elements: Vec<(usize, usize)>,
 }
 
-/// Attributes that FMI 3.0 allows on a Float32/Float64 variable but the `fmi` crate's schema
-/// (fmi-schema 0.8) does not know: it refuses the whole description for one of them. The master
-/// needs none of them (they describe units and scaling).
-pub const UNREAD_FLOAT_ATTRIBUTES: [&[u8]; 6] = [
-    b"unit",
-    b"displayUnit",
-    b"nominal",
-    b"unbounded",
-    b"relativeQuantity",
-    b"quantity",
-];
-
-/// The model description as the `fmi` crate's 3.0 schema reads it: the same XML (rewritten
-/// event by event by quick-xml) without [`UNREAD_FLOAT_ATTRIBUTES`] on Float32/Float64
-/// variables. The FMU's own modelDescription.xml is left as it is.
-pub fn readable_by_fmi_schema(xml: &str) -> Result<String, String> {
-    use quick_xml::events::Event;
-    let mut reader = quick_xml::Reader::from_str(xml);
-    let mut writer = quick_xml::Writer::new(Vec::with_capacity(xml.len()));
-    let err = |e: &dyn std::fmt::Display| format!("modelDescription.xml: {e}");
-    loop {
-        let event = reader.read_event().map_err(|e| err(&e))?;
-        let event = match event {
-            Event::Eof => break,
-            Event::Start(e) if is_float(&e) => Event::Start(without_unread(&e)?),
-            Event::Empty(e) if is_float(&e) => Event::Empty(without_unread(&e)?),
-            other => other,
-        };
-        writer.write_event(event).map_err(|e| err(&e))?;
-    }
-    String::from_utf8(writer.into_inner()).map_err(|e| err(&e))
-}
-
-fn is_float(e: &quick_xml::events::BytesStart<'_>) -> bool {
-    matches!(e.name().as_ref(), b"Float64" | b"Float32")
-}
-
-fn without_unread(
-    e: &quick_xml::events::BytesStart<'_>,
-) -> Result<quick_xml::events::BytesStart<'static>, String> {
-    let mut kept = quick_xml::events::BytesStart::from_content(
-        String::from_utf8_lossy(e.name().as_ref()).into_owned(),
-        e.name().as_ref().len(),
-    );
-    for a in e.attributes() {
-        let a = a.map_err(|x| format!("modelDescription.xml: {x}"))?;
-        if !UNREAD_FLOAT_ATTRIBUTES.contains(&a.key.as_ref()) {
-            kept.push_attribute(a);
-        }
-    }
-    Ok(kept)
-}
-
 /// The FMI 2.0 style, scalar-only description of a 3.0 FMU (see the module doc) and the layout
 /// of its arrays. Float64, Int32 and Boolean variables are described (an FMU's other types are
 /// left out: the master neither sets nor records them); an array must have fixed sizes.
@@ -712,11 +659,13 @@ mod tests {
     use fmi::schema::traits::FmiModelDescription;
 
     const XML: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="{t}" description="a &gt; b, unit=&quot;m&quot; > c">
+<fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="{t}" description="a &gt; b">
   <CoSimulation modelIdentifier="M"/>
+  <UnitDefinitions><Unit name="m"><BaseUnit m="1"/></Unit></UnitDefinitions>
+  <TypeDefinitions><Float64Type name="Length" quantity="Length" unit="m"/></TypeDefinitions>
   <ModelVariables>
     <Float64 name="time" valueReference="0" causality="independent" variability="continuous"/>
-    <Float64 name="x" valueReference="1" description="Ts > 1 ms" causality="input" unit="m" displayUnit="mm" nominal="2" start="0.5"/>
+    <Float64 name="x" valueReference="1" description="Ts > 1 ms" causality="input" declaredType="Length" start="0.5"/>
     <Int32 name="k" valueReference="2" causality="parameter" variability="fixed" start="1 2 3 4 5 6">
       <Dimension start="2"/>
       <Dimension start="3"/>
@@ -724,22 +673,15 @@ mod tests {
     <Boolean name="on" valueReference="3" causality="parameter" variability="fixed" start="true">
       <Dimension start="2"/>
     </Boolean>
-    <Float64 name="y" valueReference="4" causality="output" unit="m"><Dimension start="2"/></Float64>
+    <Float64 name="y" valueReference="4" causality="output" declaredType="Length"><Dimension start="2"/></Float64>
     <String name="s" valueReference="5" causality="parameter" variability="fixed"><Start value="a"/></String>
   </ModelVariables>
   <ModelStructure><Output valueReference="4"/></ModelStructure>
 </fmiModelDescription>"#;
 
     #[test]
-    fn the_fmi_schema_reads_the_rewritten_description_and_the_arrays_are_flattened() {
-        // As written, fmi-schema 0.8 refuses the description (the unit of x).
-        assert!(s3::Fmi3ModelDescription::deserialize(XML).is_err());
-        let readable = readable_by_fmi_schema(XML).unwrap();
-        assert!(!readable.contains("unit=\"m\" ") && !readable.contains("nominal"));
-        // Only attributes went: texts that look like them stay.
-        assert!(readable.contains(r#"description="a &gt; b, unit=&quot;m&quot; > c""#));
-        assert!(readable.contains(r#"description="Ts > 1 ms""#));
-        let md = s3::Fmi3ModelDescription::deserialize(&readable).unwrap();
+    fn units_through_declared_types_are_read_as_written_and_the_arrays_are_flattened() {
+        let md = s3::Fmi3ModelDescription::deserialize(XML).unwrap();
         let (flat, layout) = flatten(&md).unwrap();
         let names: Vec<&str> = flat
             .model_variables
@@ -757,6 +699,7 @@ mod tests {
             (v[1].value_reference, v[1].causality),
             (1, Causality::Input)
         );
+        assert_eq!(v[1].real.as_ref().unwrap().start, Some(0.5));
         assert_eq!(v[2].value_reference, ELEMENT);
         assert_eq!(v[7].value_reference, ELEMENT | 5);
         assert_eq!(v[7].integer.as_ref().unwrap().start, Some(6));
@@ -768,10 +711,26 @@ mod tests {
     }
 
     #[test]
+    fn every_committed_fmi3_description_is_read_as_written() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../modelDescription");
+        for sub in ["fmi3", "fmi3-arrays"] {
+            let Ok(entries) = std::fs::read_dir(dir.join(sub)) else {
+                continue;
+            };
+            for e in entries {
+                let path = e.unwrap().path();
+                let xml = std::fs::read_to_string(&path).unwrap();
+                let md = s3::Fmi3ModelDescription::deserialize(&xml)
+                    .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+                flatten(&md).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            }
+        }
+    }
+
+    #[test]
     fn a_start_value_per_element_or_one_for_all() {
         let xml = XML.replace(r#"start="1 2 3 4 5 6""#, r#"start="1 2""#);
-        let md =
-            s3::Fmi3ModelDescription::deserialize(&readable_by_fmi_schema(&xml).unwrap()).unwrap();
+        let md = s3::Fmi3ModelDescription::deserialize(&xml).unwrap();
         let e = flatten(&md).unwrap_err();
         assert!(e.contains("'k': 2 start values for 6 elements"), "{e}");
     }

@@ -275,9 +275,7 @@ pub fn load(name: &str, path: &Path) -> Result<Unit, String> {
             (md, "2.0", Box::new(unit))
         }
         3 => {
-            let readable =
-                component::readable_by_fmi_schema(&text).map_err(|e| format!("{label}: {e}"))?;
-            let import = <Fmi3Import as FmiImport>::new(dir, &readable)
+            let import = <Fmi3Import as FmiImport>::new(dir, &text)
                 .map_err(|e| format!("{label}: the FMI 3.0 model description: {e}"))?;
             let (md, layout) = component::flatten(import.model_description())
                 .map_err(|e| format!("{label}: {e}"))?;
