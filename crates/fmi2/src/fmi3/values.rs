@@ -6,7 +6,7 @@ use crate::instance::Instance;
 use crate::model::{FmuModel, ModelError};
 use crate::state_machine::{Call, Phase};
 use crate::types::Status;
-use crate::variables::{Variable3, TIME_VR};
+use crate::variables::{Variable3, VariableInfo, TIME_VR};
 use crate::{Causality, VarType};
 
 /// The FMI 3.0 name of a type.
@@ -32,6 +32,7 @@ pub static TIME: Variable3 = Variable3 {
 };
 
 /// The 3.0 variable `vr` of `M` (`time` included).
+#[inline]
 pub fn variable<M: FmuModel>(vr: u32) -> Option<&'static Variable3> {
     if vr == TIME_VR {
         return Some(&TIME);
@@ -42,31 +43,84 @@ pub fn variable<M: FmuModel>(vr: u32) -> Option<&'static Variable3> {
 
 impl<M: FmuModel> Instance<M> {
     /// The 3.0 variable `vr`, which must be of type `ty`; or the failed call's status, logged.
+    /// Small enough to inline into the getters and setters: every failure is worded out of line.
+    #[inline(always)]
     fn typed3(&self, call: Call, ty: VarType, vr: u32) -> Result<&'static Variable3, Status> {
-        let Some(v) = variable::<M>(vr) else {
-            return Err(self.fail_msg(call, &format!("unknown value reference {vr}")));
-        };
-        if v.ty != ty {
-            return Err(self.fail_msg(
-                call,
-                &format!(
-                    "variable '{}' (value reference {vr}) is a {}, not a {}",
-                    v.name,
-                    type_name(v.ty),
-                    call.name
-                        .trim_start_matches("fmi3Get")
-                        .trim_start_matches("fmi3Set")
-                ),
-            ));
+        match variable::<M>(vr) {
+            Some(v) if v.ty == ty => Ok(v),
+            other => Err(self.not_of_type(call, vr, other)),
         }
-        Ok(v)
     }
 
+    /// Why `vr` is no variable of type `ty` (unknown, or of another type), logged.
+    #[cold]
+    #[inline(never)]
+    fn not_of_type(
+        &self,
+        call: Call,
+        vr: u32,
+        found: Option<&'static Variable3>,
+    ) -> Status {
+        let Some(v) = found else {
+            return self.fail_msg(call, &format!("unknown value reference {vr}"));
+        };
+        self.fail_msg(
+            call,
+            &format!(
+                "variable '{}' (value reference {vr}) is a {}, not a {}",
+                v.name,
+                type_name(v.ty),
+                call.name
+                    .trim_start_matches("fmi3Get")
+                    .trim_start_matches("fmi3Set")
+            ),
+        )
+    }
+
+    #[cold]
+    #[inline(never)]
     fn wrong_count(&self, call: Call, n_values: usize, nvr: usize, total: usize) -> Status {
         self.fail_msg(
             call,
             &format!(
                 "nValues = {n_values}, but the {nvr} variable(s) asked for hold {total} value(s)"
+            ),
+        )
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn model_refused(&self, call: Call, err: &ModelError) -> Status {
+        self.fail(call, err)
+    }
+
+    /// Why element `e` of `v` cannot be set now (`info`: its 2.0 variable), logged.
+    #[cold]
+    #[inline(never)]
+    fn not_settable(
+        &self,
+        call: Call,
+        v: &Variable3,
+        e: u32,
+        info: Option<&VariableInfo>,
+    ) -> Status {
+        if v.vr == TIME_VR {
+            return self.fail_msg(
+                call,
+                "variable 'time' (independent) cannot be set: it advances with fmi3DoStep",
+            );
+        }
+        let Some(info) = info else {
+            return self.fail_msg(call, &format!("unknown value reference {e}"));
+        };
+        self.fail_msg(
+            call,
+            &format!(
+                "variable '{}' ({} {}) cannot be set in state {}",
+                v.name,
+                info.variability.as_str(),
+                info.causality.as_str(),
+                self.std.phase_name(self.layer.phase)
             ),
         )
     }
@@ -99,7 +153,7 @@ impl<M: FmuModel> Instance<M> {
                 if let Some(slot) = out.get_mut(at) {
                     match get(&self.model, e) {
                         Ok(x) => *slot = x,
-                        Err(err) => return self.fail(call, &err),
+                        Err(err) => return self.model_refused(call, &err),
                     }
                 }
                 at += 1;
@@ -125,36 +179,27 @@ impl<M: FmuModel> Instance<M> {
     ) -> Status {
         let phase = self.layer.phase;
         let mut at = 0;
+        // When every variable is a scalar, value k goes to vrs[k]: the second pass needs no
+        // lookup.
+        let mut scalars = true;
         for &vr in vrs {
             let v = match self.typed3(call, ty, vr) {
                 Ok(v) => v,
                 Err(s) => return s,
             };
             if vr == TIME_VR {
-                return self.fail_msg(
-                    call,
-                    "variable 'time' (independent) cannot be set: it advances with fmi3DoStep",
-                );
+                return self.not_settable(call, v, vr, None);
             }
+            scalars &= v.dimension.is_none();
             for &e in v.elements {
-                let Some(info) = crate::variables::lookup::<M>(ty, e) else {
-                    return self.fail_msg(call, &format!("unknown value reference {e}"));
-                };
-                if !crate::variables::settable(info, phase) {
-                    return self.fail_msg(
-                        call,
-                        &format!(
-                            "variable '{}' ({} {}) cannot be set in state {}",
-                            v.name,
-                            info.variability.as_str(),
-                            info.causality.as_str(),
-                            self.std.phase_name(phase)
-                        ),
-                    );
+                let info = crate::variables::lookup::<M>(ty, e);
+                match info {
+                    Some(info) if crate::variables::settable(info, phase) => {}
+                    _ => return self.not_settable(call, v, e, info),
                 }
                 if let Some(&x) = values.get(at) {
                     if let Err(err) = check(&self.model, e, x) {
-                        return self.fail(call, &err);
+                        return self.model_refused(call, &err);
                     }
                 }
                 at += 1;
@@ -163,12 +208,20 @@ impl<M: FmuModel> Instance<M> {
         if at != values.len() {
             return self.wrong_count(call, values.len(), vrs.len(), at);
         }
+        if scalars {
+            for (&vr, &x) in vrs.iter().zip(values) {
+                if let Err(err) = set(&mut self.model, vr, x) {
+                    return self.model_refused(call, &err);
+                }
+            }
+            return Status::Ok;
+        }
         let mut values = values.iter();
         for &vr in vrs {
             for &e in variable::<M>(vr).map_or(&[][..], |v| v.elements) {
                 if let Some(&x) = values.next() {
                     if let Err(err) = set(&mut self.model, e, x) {
-                        return self.fail(call, &err);
+                        return self.model_refused(call, &err);
                     }
                 }
             }
