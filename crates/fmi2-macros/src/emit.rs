@@ -401,6 +401,8 @@ fn interface(model: &Model, vars: &[Var], hook: Option<&Ident>) -> TokenStream {
                 variable3_index(vr)
             }
 
+            const FMI3_IS_FMI2: bool = self::FMI3_IS_FMI2;
+
             #(#methods)*
         }
 
@@ -516,15 +518,20 @@ fn variables3(
 
 /// `VARIABLES3` and `variable3_index` of one presentation of the arrays, under `cfg`.
 fn interface3(model: &Model, vars: &[Var], arrays: bool, cfg: TokenStream) -> TokenStream {
-    let (variables3, index3_arms) = match variables3(model, vars, arrays) {
+    let no_arrays = model.groups.iter().all(|g| g.len.is_none());
+    let (variables3, index3_arms, is_fmi2) = match variables3(model, vars, arrays) {
         Ok((v, vrs)) => {
             let arms = vrs
                 .iter()
                 .enumerate()
                 .map(|(i, vr)| quote!(#vr => Some(#i),));
-            (quote!(Ok(&[#(#v),*])), quote!(#(#arms)*))
+            (
+                quote!(Ok(&[#(#v),*])),
+                quote!(#(#arms)*),
+                !arrays || no_arrays,
+            )
         }
-        Err(why) => (quote!(Err(#why)), quote!()),
+        Err(why) => (quote!(Err(#why)), quote!(), false),
     };
     quote! {
         /// The FMI 3.0 variables (scalars and arrays), sorted by value reference; or why the
@@ -547,6 +554,12 @@ fn interface3(model: &Model, vars: &[Var], arrays: bool, cfg: TokenStream) -> To
         #cfg
         #[allow(dead_code)]
         pub const FMI3_ARRAYS: bool = #arrays;
+
+        /// Every FMI 3.0 variable but `time` is the FMI 2.0 variable of its value reference
+        /// (`fmi2::Interface::FMI3_IS_FMI2`).
+        #cfg
+        #[allow(dead_code)]
+        pub const FMI3_IS_FMI2: bool = #is_fmi2;
     }
 }
 

@@ -59,6 +59,10 @@ pub trait Interface: Sized {
         crate::variables::position3(Self::variables3().ok()?, vr)
     }
 
+    /// Every FMI 3.0 variable but `time` is the FMI 2.0 variable of its value reference (no
+    /// array is presented as one): the FMI 3.0 gets and sets then look up the 2.0 table alone.
+    const FMI3_IS_FMI2: bool = false;
+
     fn get_real(&self, vr: u32) -> Result<f64, ModelError>;
     fn set_real(&mut self, vr: u32, v: f64) -> Result<(), ModelError>;
 

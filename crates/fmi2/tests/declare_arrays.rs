@@ -125,3 +125,37 @@ fn the_accessors_reach_each_element_and_check_its_range() {
         "{00000000-0000-0000-0000-000000000001}"
     );
 }
+
+#[test]
+fn at_fmi3_the_arrays_are_the_fmi2_scalars_without_fmi3_arrays() {
+    assert!(!FMI3_ARRAYS);
+    let table = VARIABLES3.expect("the gains have a 3.0 interface");
+    let scalars: Vec<(&str, u32, &[u32])> =
+        table.iter().map(|v| (v.name, v.vr, v.elements)).collect();
+    assert_eq!(
+        scalars,
+        [
+            ("out", 1, &[1u32][..]),
+            ("kp[1]", 10, &[10][..]),
+            ("kd[1]", 11, &[11][..]),
+            ("kp[2]", 12, &[12][..]),
+            ("kd[2]", 13, &[13][..]),
+            ("kp[3]", 14, &[14][..]),
+            ("kd[3]", 15, &[15][..]),
+            ("w[1]", 20, &[20][..]),
+            ("w[2]", 21, &[21][..]),
+        ]
+    );
+    assert!(table.iter().all(|v| v.dimension.is_none()));
+    let kd2 = table.iter().find(|v| v.name == "kd[2]").unwrap();
+    assert_eq!(kd2.doc, "derivative gain 2");
+    // The dependencies are the 2.0 elements, not arrays.
+    let out = table.iter().find(|v| v.name == "out").unwrap();
+    assert_eq!(
+        out.initial_dependencies,
+        Some(&[10u32, 11, 12, 13, 14, 15, 21][..])
+    );
+    for (i, v) in table.iter().enumerate() {
+        assert_eq!(variable3_index(v.vr), Some(i));
+    }
+}

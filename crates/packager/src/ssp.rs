@@ -138,8 +138,8 @@ pub fn system_structure(
 
 /// The SystemStructure.ssd text of the system whose FMUs follow `standard`: the same for every
 /// standard but each component's source, `resources/` + [`Standard::fmu_file_name`]. The
-/// connectors are the FMI 2.0 descriptions' variables (an FMI 3.0 array's element is named
-/// `name[i]`, as its FMI 2.0 scalar).
+/// connectors are the FMI 2.0 descriptions' variables, which the FMI 3.0 descriptions present
+/// as the same scalars (`k_v[3]` included).
 pub fn system_structure_for(
     standard: Standard,
     name: &str,

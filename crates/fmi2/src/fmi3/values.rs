@@ -55,12 +55,7 @@ impl<M: FmuModel> Instance<M> {
     /// Why `vr` is no variable of type `ty` (unknown, or of another type), logged.
     #[cold]
     #[inline(never)]
-    fn not_of_type(
-        &self,
-        call: Call,
-        vr: u32,
-        found: Option<&'static Variable3>,
-    ) -> Status {
+    fn not_of_type(&self, call: Call, vr: u32, found: Option<&'static Variable3>) -> Status {
         let Some(v) = found else {
             return self.fail_msg(call, &format!("unknown value reference {vr}"));
         };
@@ -136,6 +131,9 @@ impl<M: FmuModel> Instance<M> {
         time: impl Fn(f64) -> T,
         get: impl Fn(&M, u32) -> Result<T, ModelError>,
     ) -> Status {
+        if M::FMI3_IS_FMI2 {
+            return self.get3_scalars(call, ty, vrs, out, time, get);
+        }
         let mut at = 0;
         for &vr in vrs {
             let v = match self.typed3(call, ty, vr) {
@@ -177,6 +175,9 @@ impl<M: FmuModel> Instance<M> {
         check: impl Fn(&M, u32, T) -> Result<(), ModelError>,
         set: impl Fn(&mut M, u32, T) -> Result<(), ModelError>,
     ) -> Status {
+        if M::FMI3_IS_FMI2 {
+            return self.set3_scalars(call, ty, vrs, values, check, set);
+        }
         let phase = self.layer.phase;
         let mut at = 0;
         // When every variable is a scalar, value k goes to vrs[k]: the second pass needs no
@@ -227,6 +228,98 @@ impl<M: FmuModel> Instance<M> {
             }
         }
         Status::Ok
+    }
+
+    /// [`Self::get3`] of a model whose 3.0 variables are its 2.0 ones (`FMI3_IS_FMI2`): one
+    /// lookup in the 2.0 table per value reference, as FMI 2.0 does; `time` besides.
+    #[inline(always)]
+    fn get3_scalars<T: Copy>(
+        &self,
+        call: Call,
+        ty: VarType,
+        vrs: &[u32],
+        out: &mut [T],
+        time: impl Fn(f64) -> T,
+        get: impl Fn(&M, u32) -> Result<T, ModelError>,
+    ) -> Status {
+        if vrs.len() != out.len() {
+            return self.count_or_variable(call, ty, vrs, out.len());
+        }
+        for (&vr, slot) in vrs.iter().zip(out) {
+            if crate::variables::lookup::<M>(ty, vr).is_some() {
+                match get(&self.model, vr) {
+                    Ok(x) => *slot = x,
+                    Err(err) => return self.model_refused(call, &err),
+                }
+            } else if vr == TIME_VR && TIME.ty == ty {
+                *slot = time(self.layer.time);
+            } else {
+                return self.not_of_type(call, vr, variable::<M>(vr));
+            }
+        }
+        Status::Ok
+    }
+
+    /// [`Self::set3`] of a model whose 3.0 variables are its 2.0 ones (`FMI3_IS_FMI2`): one
+    /// lookup in the 2.0 table per value reference, all or nothing, as FMI 2.0 does.
+    #[inline(always)]
+    fn set3_scalars<T: Copy>(
+        &mut self,
+        call: Call,
+        ty: VarType,
+        vrs: &[u32],
+        values: &[T],
+        check: impl Fn(&M, u32, T) -> Result<(), ModelError>,
+        set: impl Fn(&mut M, u32, T) -> Result<(), ModelError>,
+    ) -> Status {
+        if vrs.len() != values.len() {
+            return self.count_or_variable(call, ty, vrs, values.len());
+        }
+        let phase = self.layer.phase;
+        for (&vr, &x) in vrs.iter().zip(values) {
+            match crate::variables::lookup::<M>(ty, vr) {
+                Some(info) if crate::variables::settable(info, phase) => {}
+                info => return self.not_settable_scalar(call, ty, vr, info),
+            }
+            if let Err(err) = check(&self.model, vr, x) {
+                return self.model_refused(call, &err);
+            }
+        }
+        for (&vr, &x) in vrs.iter().zip(values) {
+            if let Err(err) = set(&mut self.model, vr, x) {
+                return self.model_refused(call, &err);
+            }
+        }
+        Status::Ok
+    }
+
+    /// A get or set of `n_values` values on scalars `vrs` (as many values as variables): the
+    /// first variable that is not of type `ty`, else the wrong count, logged.
+    #[cold]
+    #[inline(never)]
+    fn count_or_variable(&self, call: Call, ty: VarType, vrs: &[u32], n_values: usize) -> Status {
+        for &vr in vrs {
+            if let Err(s) = self.typed3(call, ty, vr) {
+                return s;
+            }
+        }
+        self.wrong_count(call, n_values, vrs.len(), vrs.len())
+    }
+
+    /// Why the scalar `vr` (`info`: its 2.0 variable of type `ty`, if any) cannot be set now.
+    #[cold]
+    #[inline(never)]
+    fn not_settable_scalar(
+        &self,
+        call: Call,
+        ty: VarType,
+        vr: u32,
+        info: Option<&VariableInfo>,
+    ) -> Status {
+        match self.typed3(call, ty, vr) {
+            Ok(v) => self.not_settable(call, v, vr, info),
+            Err(s) => s,
+        }
     }
 
     /// fmi3Get*/fmi3Set* of a type the model declares no variable of: any value reference is
