@@ -201,7 +201,7 @@ def test_a_wrong_instantiation_token_is_refused_with_a_message():
         s.close(instantiated=False)
 
 
-@pytest.mark.parametrize("model, parameter", [("QuadrotorPlant", "Jx"), ("MixingAdaptiveController", "k_v")])
+@pytest.mark.parametrize("model, parameter", [("QuadrotorPlant", "Jx"), ("MixingAdaptiveController", "k_v[2]")])
 def test_nan_on_a_parameter_is_an_error_naming_it(model, parameter):
     from fmpy.fmi1 import FMICallException
 

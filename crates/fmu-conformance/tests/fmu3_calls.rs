@@ -190,30 +190,67 @@ fn nulls_sizes_types_and_nan_are_refused_and_change_nothing() {
     }
 }
 
+/// The 2.0 value references a 3.0 variable stands for: itself (a scalar, `k_v[3]` included) or
+/// its elements `name[1]` ... `name[n]` (an array).
+fn fmi2_elements(f: &fmu_conformance::fmi3::Fmu3, name: &str, vr: u32, n: usize) -> Vec<u32> {
+    if n == 1 {
+        assert_eq!(
+            f.fmu.vr(name),
+            vr,
+            "{name}: the 2.0 and 3.0 value references differ"
+        );
+        return vec![vr];
+    }
+    (1..=n).map(|k| f.fmu.vr(&format!("{name}[{k}]"))).collect()
+}
+
 #[test]
-fn an_array_is_its_fmi2_elements_in_order() {
+fn every_real_parameter_is_its_fmi2_variables_in_order() {
     let f = fmu3(CONTROLLER);
-    let arrays: Vec<_> = f
+    let reals: Vec<_> = f
         .variables_with("causality=\"parameter\"")
         .into_iter()
-        .filter(|(_, _, n)| *n > 1)
+        .filter(|(name, _, _)| {
+            let base = name.split('[').next().unwrap_or(name);
+            f.fmu.variables().iter().any(|v| {
+                v.real.is_some() && (v.name == *name || v.name.starts_with(&format!("{base}[")))
+            })
+        })
         .collect();
-    assert!(
-        arrays.iter().any(|(name, _, _)| name == "k_v"),
-        "{arrays:?}"
-    );
+    // k_v: the scalars k_v[1] .. k_v[7] (the packaged build) or one array of 7 (fmi3-arrays).
+    let k_v: usize = reals
+        .iter()
+        .filter(|(name, _, _)| name == "k_v" || name.starts_with("k_v["))
+        .map(|(_, _, n)| n)
+        .sum();
+    assert_eq!(k_v, 7, "{reals:?}");
     let three = Instance3::new(f);
     let two = Instance::new(f.fmu);
-    for (name, vr, n) in arrays {
-        let elements: Vec<u32> = (1..=n).map(|k| f.fmu.vr(&format!("{name}[{k}]"))).collect();
+    for (name, vr, n) in reals {
+        let elements = fmi2_elements(f, &name, vr, n);
         let via2 = two.get_reals(&elements).unwrap();
         let via3 = three.get_f64(&[vr], n).unwrap();
         assert_eq!(via3, via2, "{name}");
-        // Setting the array sets the elements.
-        let doubled: Vec<f64> = via2.iter().map(|x| x * 0.5).collect();
-        three.expect(three.set_f64(&[vr], &doubled), OK, "set the array");
-        assert_eq!(three.get_f64(&[vr], n).unwrap(), doubled, "{name}");
+        // Setting the 3.0 variable sets the 2.0 elements.
+        let halved: Vec<f64> = via2.iter().map(|x| x * 0.5).collect();
+        three.expect(three.set_f64(&[vr], &halved), OK, "set the variable");
+        assert_eq!(three.get_f64(&[vr], n).unwrap(), halved, "{name}");
     }
+}
+
+#[test]
+fn the_packaged_controller_presents_its_arrays_as_the_fmi2_scalars() {
+    let f = fmu3(CONTROLLER);
+    let all = f.variables_with("causality=");
+    assert!(all.iter().all(|(_, _, n)| *n == 1), "an array: {all:?}");
+    for name in ["beta_pitch[1]", "beta_roll[7]", "k_v[3]", "Omega_min[2]"] {
+        let (_, vr, _) = all.iter().find(|(n, _, _)| n == name).unwrap();
+        assert_eq!(*vr, f.fmu.vr(name), "{name}");
+    }
+    assert!(f.xml.contains(r#"variableNamingConvention="structured""#));
+    // Asking an element's value reference for the seven values of an array is an error.
+    let three = Instance3::new(f);
+    assert!(three.get_f64(&[f.fmu.vr("beta_pitch[1]")], 7).is_err());
 }
 
 #[test]
