@@ -123,9 +123,12 @@ fn plant(standard: &str) -> Case {
     Case::new(label, unit, inputs)
 }
 
+/// Loads and initialises one model's case in a standard.
+type Maker = fn(&str) -> Case;
+
 /// Every case, or the one `only` names (`<model> <standard>`), each FMU loaded only if chosen.
 fn cases(only: Option<&str>) -> Vec<Case> {
-    let makers: [(&str, fn(&str) -> Case); 2] = [("controller", controller), ("plant", plant)];
+    let makers: [(&str, Maker); 2] = [("controller", controller), ("plant", plant)];
     let mut cases = Vec::new();
     for (model, make) in makers {
         for standard in ["2.0", "3.0"] {

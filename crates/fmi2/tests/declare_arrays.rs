@@ -128,7 +128,7 @@ fn the_accessors_reach_each_element_and_check_its_range() {
 
 #[test]
 fn at_fmi3_the_arrays_are_the_fmi2_scalars_without_fmi3_arrays() {
-    assert!(!FMI3_ARRAYS);
+    const { assert!(!FMI3_ARRAYS && FMI3_IS_FMI2) };
     let table = VARIABLES3.expect("the gains have a 3.0 interface");
     let scalars: Vec<(&str, u32, &[u32])> =
         table.iter().map(|v| (v.name, v.vr, v.elements)).collect();

@@ -230,7 +230,12 @@ fn without_a_logger_the_calls_still_answer() {
 
 #[test]
 fn the_array_and_its_dependencies_come_from_the_declaration() {
-    assert!(FMI3_ARRAYS, "fmi3_arrays(all()) presents the arrays");
+    const {
+        assert!(
+            FMI3_ARRAYS && !FMI3_IS_FMI2,
+            "fmi3_arrays(all()) presents the arrays"
+        )
+    };
     let table = VARIABLES3.expect("the lag has a 3.0 interface");
     let k = table.iter().find(|v| v.name == "k").unwrap();
     assert_eq!(
