@@ -159,6 +159,25 @@ def test_libcosim_names_the_fmi3_component_it_cannot_load():
         libcosim_master.run(SSP3, None, 1.0)
 
 
+@pytest.mark.parametrize("model", MODELS)
+def test_each_fmi3_variable_is_the_fmi2_one_with_its_unit_through_a_declared_type(model):
+    # Scalars where FMI 2.0 has them (no importer is locked out by arrays), and the unit on the
+    # variable's type, where every importer's schema reads it.
+    from fmpy import read_model_description
+
+    md2 = read_model_description(os.path.join(ROOT, "modelDescription", f"{model}.xml"))
+    md3 = read_model_description(os.path.join(ROOT, "modelDescription", "fmi3", f"{model}.xml"))
+    v2 = {v.name: v for v in md2.modelVariables}
+    v3 = {v.name: v for v in md3.modelVariables if v.name != "time"}
+    assert list(v3) == list(v2)
+    for name, v in v3.items():
+        assert v.valueReference == v2[name].valueReference and not v.dimensions, name
+        assert v.unit is None, f"{name}: a unit on the variable"
+        assert (v.declaredType.unit if v.declaredType else None) == v2[name].unit, name
+        if v.declaredType is not None:
+            assert v.declaredType.quantity == v.declaredType.name, name
+
+
 # Robustness through fmpy's low-level FMU3Slave.
 
 
