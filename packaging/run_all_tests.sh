@@ -29,6 +29,8 @@ echo "== writing the cross-check bundle"
 bash packaging/build_cross_check.sh
 echo "== cargo test"
 cargo test --workspace
+echo "== the controller's opt-in FMI 3.0 arrays (feature fmi3-arrays): its description is current"
+cargo test -p fmu-controller --features fmi3-arrays
 echo "== mac-adapter for aarch64: the lockstep square under qemu-aarch64"
 bash crates/adapter/cross/aarch64-square.sh
 echo "== cosim-native for aarch64: the FMI 3.0 paper flight under qemu-aarch64"

@@ -17,9 +17,12 @@ use crate::{interface_guid, parse, set_guid_in_xml, units, validate};
 /// [`check_committed`]).
 pub const WRITE_ENV: &str = "WRITE_MODEL_DESCRIPTIONS";
 
-/// The command that rewrites every committed model description.
+/// The command that rewrites every committed model description (the second run: the
+/// controller's opt-in build of FMI 3.0 arrays, `modelDescription/fmi3-arrays/`).
 pub const WRITE_COMMAND: &str = "WRITE_MODEL_DESCRIPTIONS=1 cargo test -p fmu-wind -p fmu-plant \
-                                 -p fmu-controller committed_model_description";
+                                 -p fmu-controller committed_model_description && \
+                                 WRITE_MODEL_DESCRIPTIONS=1 cargo test -p fmu-controller \
+                                 --features fmi3-arrays committed_model_description_fmi3";
 
 const PLACEHOLDER_GUID: &str = "{00000000-0000-0000-0000-000000000000}";
 
