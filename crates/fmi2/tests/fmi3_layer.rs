@@ -38,7 +38,7 @@ mod iface {
     fmi2::declare! {
         /// A lag y' = (k1 + k2 + k3) u - y, for the tests of the FMI 3.0 layer.
         model Lag("lag3") as s, config s.config, experiment(0.0, 1.0, 0.01),
-            guid("{5b1d7c2e-3a4f-5c6d-8e9f-0a1b2c3d4e5f}");
+            guid("{5b1d7c2e-3a4f-5c6d-8e9f-0a1b2c3d4e5f}"), fmi3_arrays(all());
 
         /// input
         VR_U = 1 "u": Real input continuous => s.u;
@@ -230,6 +230,12 @@ fn without_a_logger_the_calls_still_answer() {
 
 #[test]
 fn the_array_and_its_dependencies_come_from_the_declaration() {
+    const {
+        assert!(
+            FMI3_ARRAYS && !FMI3_IS_FMI2,
+            "fmi3_arrays(all()) presents the arrays"
+        )
+    };
     let table = VARIABLES3.expect("the lag has a 3.0 interface");
     let k = table.iter().find(|v| v.name == "k").unwrap();
     assert_eq!(
