@@ -9,7 +9,8 @@
 #   --cases K     sequences per batch (default 20000)
 #   --max-len L   calls per sequence (default 64)
 #   --debug       run the test binary in the debug profile (no release build of the test)
-#   --no-build    use dist/ as it is (default: rebuild it with packaging/build_fmus.sh)
+#   --no-build    use dist/ as it is (default: rebuild its linux64 FMUs, which the fuzzers load,
+#                 with packaging/build_fmus.sh --linux64)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -25,7 +26,7 @@ while [ $# -gt 0 ]; do
         --max-len) max_len="$2"; shift 2 ;;
         --debug) profile=(); shift ;;
         --no-build) build=0; shift ;;
-        -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+        -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
         *) echo "unknown option $1 (see --help)" >&2; exit 2 ;;
     esac
 done
@@ -35,7 +36,7 @@ if ! [[ "$minutes" =~ ^[0-9]+$ ]] || [ "$minutes" -eq 0 ]; then
 fi
 
 if [ "$build" -eq 1 ]; then
-    bash packaging/build_fmus.sh
+    bash packaging/build_fmus.sh --linux64
 fi
 cargo test "${profile[@]}" --no-run -p fmu-conformance --test fmu_fuzz_calls --test fmu3_fuzz_calls
 

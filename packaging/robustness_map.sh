@@ -5,12 +5,13 @@
 # the wins/ties/losses table. Extra arguments go to `python -m cosim robustness-map`, e.g.
 #   packaging/robustness_map.sh --wind moderate
 #   packaging/robustness_map.sh --scheduler tcp://host:8786 --resume
+# Builds what it flies and nothing more: the linux64 FMUs, the SSPs and the native master
+# (installing libclang-dev if missing, for the master's importer), and the venv.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source packaging/lib/setup.sh
 
-ensure_debian_packages
-build_fmus
+build_sweep_tools
 ensure_venv
 echo "== running the robustness map"
 PYTHONPATH=packaging exec .venv/bin/python -m cosim robustness-map "$@"

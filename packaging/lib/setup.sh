@@ -1,12 +1,18 @@
 # Shared set-up steps for the project's commands (sourced, not run).
 
-# Debian packages the build needs: libclang for the `fmi` crate's bindings, mingw-w64 for the
-# win64 FMU binaries; and the tests: wine to run a Windows importer on them (`wine`, the
-# command, is its own package; wine64 only recommends it).
+# Debian packages, installed when missing: the ones named, or with no argument those of the whole
+# test command (TEST_DEBIAN_PACKAGES). Prints what it installs.
+#   libclang-dev  the `fmi` crate's bindings (cosim-native, mac-adapter-sim)
+#   mingw-w64     the win64 FMU binaries and the Windows importer
+#   wine, wine64  running that importer on them (`wine`, the command, is its own package; wine64
+#                 only recommends it)
+TEST_DEBIAN_PACKAGES=(libclang-dev mingw-w64 wine wine64)
 ensure_debian_packages() {
+    local wanted=("$@")
+    [ ${#wanted[@]} -gt 0 ] || wanted=("${TEST_DEBIAN_PACKAGES[@]}")
     local missing=()
     local pkg
-    for pkg in libclang-dev mingw-w64 wine wine64 "$@"; do
+    for pkg in "${wanted[@]}"; do
         dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")
     done
     if [ ${#missing[@]} -gt 0 ]; then
@@ -35,8 +41,18 @@ ensure_venv() {
 # What the paper's experiment flies, and nothing more: the linux64 FMUs and the SSPs, built
 # into dist/ by the host toolchain (no Debian package, no extra Rust target).
 build_experiment_fmus() {
-    echo "== building the linux64 FMUs and the SSPs"
+    echo "== building the linux64 FMUs and the SSPs (dist/)"
     bash packaging/build_fmus.sh --linux64
+}
+
+# What a linux sweep flies (the robustness map, the benchmarks): the linux64 FMUs, the SSPs and
+# the native master (target/release/cosim-native; its importer's bindings need libclang-dev).
+# No cross target, no cross compiler.
+build_sweep_tools() {
+    ensure_debian_packages libclang-dev
+    build_experiment_fmus
+    echo "== building the native master (target/release/cosim-native)"
+    cargo build --release -p cosim-native
 }
 
 # Every FMU (linux64 and win64; the FMI 3.0 ones also aarch64-linux), every SSP, the in-process
@@ -77,15 +93,19 @@ ensure_aarch64_toolchain() {
     fi
 }
 
-# mdBook, pinned, for the book in docs/: built from crates.io into the project-local, git-ignored
-# .tools/ (no search index, no server: the test command only renders), skipped when that version
-# is already there. A debug build: it renders this book in well under a second and costs less
-# than half the CPU time of a release build to compile.
+# mdBook, pinned, for the book in docs/: built from crates.io once per machine into
+# $MAC_TOOLS_DIR (default ~/.cache/mac/tools, outside the clone, so every clone reuses it; no
+# search index, no server: the test command only renders), skipped when that version is already
+# there. A debug build: it renders this book in well under a second and costs less than half the
+# CPU time of a release build to compile.
 MDBOOK_VERSION=0.5.4
+MAC_TOOLS_DIR="${MAC_TOOLS_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/mac/tools}"
+MDBOOK="$MAC_TOOLS_DIR/bin/mdbook"
 ensure_mdbook() {
-    if [ "$(.tools/bin/mdbook --version 2>/dev/null)" != "mdbook v$MDBOOK_VERSION" ]; then
-        echo "== installing mdbook $MDBOOK_VERSION into .tools/"
-        cargo install mdbook --locked --no-default-features --debug --version "$MDBOOK_VERSION" --root .tools
+    if [ "$("$MDBOOK" --version 2>/dev/null)" != "mdbook v$MDBOOK_VERSION" ]; then
+        echo "== installing mdbook $MDBOOK_VERSION into $MAC_TOOLS_DIR"
+        cargo install mdbook --locked --no-default-features --debug --version "$MDBOOK_VERSION" \
+            --root "$MAC_TOOLS_DIR"
     fi
 }
 
@@ -94,7 +114,49 @@ ensure_mdbook() {
 build_book() {
     ensure_mdbook
     echo "== mdbook build docs"
-    .tools/bin/mdbook build docs
+    "$MDBOOK" build docs
     echo "== checking the book's links"
     .venv/bin/python docs/check_links.py docs/src
+}
+
+# The phase table of a long command: `phase NAME` ends the phase running and starts NAME;
+# `start_phase_table` (once, first) prints on exit, also when a phase fails, each phase's wall
+# time, the failed one marked, and the total.
+PHASE_NAMES=()
+PHASE_SECONDS=()
+PHASE_RUNNING=""
+PHASE_STARTED=0
+phase() {
+    end_phase
+    PHASE_RUNNING=$1
+    PHASE_STARTED=$SECONDS
+    echo "==== phase: $1"
+}
+end_phase() {
+    if [ -n "$PHASE_RUNNING" ]; then
+        PHASE_NAMES+=("$PHASE_RUNNING")
+        PHASE_SECONDS+=($((SECONDS - PHASE_STARTED)))
+        PHASE_RUNNING=""
+    fi
+}
+start_phase_table() {
+    PHASE_TABLE_START=$SECONDS
+    trap print_phase_table EXIT
+}
+print_phase_table() {
+    local status=$?
+    local failed="$PHASE_RUNNING"
+    end_phase
+    local i mark
+    echo
+    printf '%-34s %8s\n' "phase" "seconds"
+    for i in "${!PHASE_NAMES[@]}"; do
+        mark=""
+        if [ "$status" -ne 0 ] && [ "${PHASE_NAMES[$i]}" = "$failed" ]; then mark="  FAILED"; fi
+        printf '%-34s %8d%s\n' "${PHASE_NAMES[$i]}" "${PHASE_SECONDS[$i]}" "$mark"
+    done
+    printf '%-34s %8d  (%d min %02d s)%s\n' "total" "$((SECONDS - PHASE_TABLE_START))" \
+        "$(((SECONDS - PHASE_TABLE_START) / 60))" "$(((SECONDS - PHASE_TABLE_START) % 60))" \
+        "$([ "$status" -ne 0 ] && echo ", exit status $status")"
+    exit "$status"
 }
