@@ -5,6 +5,7 @@
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
 use fmi2_description::model::{Causality, Initial};
 use fmu_conformance::fmi3::FMI3_FUNCTIONS;
@@ -129,6 +130,34 @@ fn archive_has_documentation_index_and_license() {
     }
 }
 
+/// A copy of the linux64 cdylibs in `target/release` whose files carry `mtime`.
+fn libraries_dated(release: &Path, mtime: SystemTime) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    for entry in std::fs::read_dir(release).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        if name.starts_with("lib") && name.ends_with(".so") {
+            let copy = dir.path().join(&name);
+            std::fs::copy(&path, &copy).unwrap();
+            std::fs::File::options()
+                .write(true)
+                .open(&copy)
+                .unwrap()
+                .set_modified(mtime)
+                .unwrap();
+        }
+    }
+    dir
+}
+
+/// Two-second windows since the epoch: the resolution of a zip entry's timestamp.
+fn zip_time_window(t: SystemTime) -> u64 {
+    t.duration_since(UNIX_EPOCH).unwrap().as_secs() / 2
+}
+
+/// Packaged twice from the same cdylibs, once with the files dated 2001 and once 2011, the
+/// second run in a later zip timestamp window than the first ended in: the archives are equal
+/// byte for byte, so neither the inputs' dates nor the clock reaches them.
 #[test]
 fn packaging_is_deterministic() {
     let root = project_root();
@@ -138,25 +167,43 @@ fn packaging_is_deterministic() {
         "{} is missing: run packaging/build_fmus.sh first",
         bin.display()
     );
-    let outs: Vec<tempfile::TempDir> = (0..2)
-        .map(|_| {
+    let release = root.join("target/release");
+    let year = Duration::from_secs(365 * 24 * 3600);
+    let mut last_run_ended = None;
+    let outs: Vec<tempfile::TempDir> = [31, 41]
+        .into_iter()
+        .map(|years_after_1970| {
+            if let Some(ended) = last_run_ended {
+                while zip_time_window(SystemTime::now()) <= zip_time_window(ended) {
+                    std::thread::sleep(Duration::from_millis(50));
+                }
+            }
+            let libraries = libraries_dated(&release, UNIX_EPOCH + years_after_1970 * year);
             let out = tempfile::tempdir().unwrap();
             run(Command::new(&bin)
                 .current_dir(&root)
-                .args(["--target-dir", "target/release", "--out"])
+                .arg("--target-dir")
+                .arg(libraries.path())
+                .args(["--platforms", "linux64", "--out"])
                 .arg(out.path()));
+            last_run_ended = Some(SystemTime::now());
             out
         })
         .collect();
     for name in [
         "MixingAdaptiveController.fmu",
         "QuadrotorPlant.fmu",
+        "MixingAdaptiveController-fmi3.fmu",
         "PaperExperiment.ssp",
     ] {
         let a = std::fs::read(outs[0].path().join(name)).unwrap();
         let b = std::fs::read(outs[1].path().join(name)).unwrap();
         assert!(!a.is_empty());
-        assert!(a == b, "{name}: two packagings of the same build differ");
+        assert!(
+            a == b,
+            "{name}: two packagings of the same build, at other times and from files of other \
+             dates, differ"
+        );
     }
 }
 

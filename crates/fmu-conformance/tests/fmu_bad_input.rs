@@ -289,19 +289,49 @@ fn controller_overflowing_parameters_are_refused_instead_of_hanging() {
     }
 }
 
+/// The FMU's sub-step cap: with the smallest declared max_substep (accepted), a step that needs
+/// up to the cap of RK4 sub-steps is flown, and one that needs more is refused with a message,
+/// at once, instead of running for minutes.
 #[test]
-fn plant_tiny_max_substep_does_not_hang_do_step() {
-    let status = within(10, || {
+fn plant_do_step_beyond_the_sub_step_cap_is_refused_not_flown() {
+    let min_substep = mixing_adaptive::limits::MAX_SUBSTEP.min;
+    let cap = mixing_adaptive::plant::MAX_SUBSTEPS as f64;
+    // Half the cap and ten times it: clear of the rounding of ceil(h / max_substep) at the cap.
+    let within_cap = 0.5 * cap * min_substep;
+    let beyond_cap = 10.0 * cap * min_substep;
+    let statuses = within(60, move || {
         let i = Instance::new(plant());
-        let set = i.set_real_named("max_substep", 1e-300);
-        if set != OK {
-            return set;
-        }
+        i.expect(
+            i.set_real_named("max_substep", min_substep),
+            OK,
+            "max_substep at its declared minimum",
+        );
         i.init();
-        i.step(0.0, H)
+        // Thrust off its start value, so a flown step moves the plant.
+        i.drive_inputs(1, 0.0);
+        let initial = i.snapshot();
+        let flown = i.step(0.0, within_cap);
+        let after_flown = i.snapshot();
+        let refused = i.step(within_cap, beyond_cap);
+        if refused == ERROR {
+            i.assert_logged(ERROR, "sub-steps");
+        }
+        let moved = after_flown != initial;
+        (flown, moved, refused, after_flown == i.snapshot())
     });
-    let status = status.expect("fmi2DoStep did not return in 10 s");
-    assert!(status == OK || status == ERROR, "{}", status_name(status));
+    // Without the cap the refused step flies 1e7 RK4 sub-steps: tens of seconds, or minutes.
+    let (flown, flown_moved_the_plant, refused, refused_left_the_state) =
+        statuses.expect("fmi2DoStep beyond the sub-step cap did not return in 60 s");
+    assert_eq!(flown, OK, "a step of {within_cap} s (half the cap)");
+    assert!(flown_moved_the_plant, "the flown step left every variable as it was");
+    assert_eq!(
+        refused,
+        ERROR,
+        "a step of {beyond_cap} s ({} sub-steps): {}",
+        beyond_cap / min_substep,
+        status_name(refused)
+    );
+    assert!(refused_left_the_state, "the refused step changed the plant's variables");
 }
 
 #[test]

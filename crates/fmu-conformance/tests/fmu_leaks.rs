@@ -8,10 +8,16 @@ use std::sync::Mutex;
 
 use fmu_conformance::*;
 
-const CYCLES: usize = 2000;
+/// Cycles of each FMU in each of the two measured halves.
+const CYCLES: usize = 1000;
 const WARM_UP: usize = 200;
-/// Allowed RSS growth over CYCLES cycles of both FMUs. One leaked instance or FMU state per
-/// cycle would be at least a few hundred bytes × 4000, i.e. well above this.
+/// Allowed heap growth over the second half's CYCLES cycles of both FMUs: 8 bytes a cycle (the
+/// test harness's own buffers move by a few KiB). The smallest allocation malloc hands out takes
+/// 32 bytes, so one lost allocation in every cycle (of either FMU, or of the importer) grows the
+/// heap by at least 32 × CYCLES, four times this.
+const HEAP_TOLERANCE: usize = 8 * CYCLES;
+/// Allowed RSS growth over all 2 × CYCLES cycles: memory mapped outside malloc (a library loaded
+/// again, a thread's stack) comes in pages, and one page a cycle is 8 MiB.
 const RSS_TOLERANCE: u64 = 1 << 20;
 
 /// Each test measures the whole process: one at a time.
@@ -75,26 +81,38 @@ fn cycle(fmu: &'static Fmu, k: usize) {
     assert!(c.is_null());
 }
 
+fn cycles(fmus: &[&'static Fmu], ks: std::ops::Range<usize>) {
+    for k in ks {
+        for &f in fmus {
+            cycle(f, k);
+        }
+    }
+}
+
+/// The heap is measured after a first half, then after a second: what a first cycle or a
+/// growing cache allocates once lands in the first half; a leak in every cycle lands in both.
 #[test]
 fn two_thousand_instantiate_free_cycles_leak_no_memory_fds_or_threads() {
     let _turn = MEASURING.lock().unwrap_or_else(|e| e.into_inner());
     let fmus = all();
-    for k in 0..WARM_UP {
-        for &f in &fmus {
-            cycle(f, k);
-        }
-    }
+    cycles(&fmus, 0..WARM_UP);
     let (rss0, fds0, threads0) = (rss_bytes(), open_fds(), threads());
-    for k in 0..CYCLES {
-        for &f in &fmus {
-            cycle(f, k);
-        }
-    }
+    cycles(&fmus, WARM_UP..WARM_UP + CYCLES);
+    let heap_half = heap_in_use();
+    cycles(&fmus, WARM_UP + CYCLES..WARM_UP + 2 * CYCLES);
+    let heap_end = heap_in_use();
     let (rss1, fds1, threads1) = (rss_bytes(), open_fds(), threads());
+    let heap_growth = heap_end.saturating_sub(heap_half);
+    assert!(
+        heap_growth < HEAP_TOLERANCE,
+        "the heap grew by {heap_growth} bytes over {CYCLES} cycles of each FMU \
+         ({heap_half} -> {heap_end}): memory is lost in every cycle"
+    );
     let growth = rss1.saturating_sub(rss0);
     assert!(
         growth <= RSS_TOLERANCE,
-        "RSS grew by {growth} bytes over {CYCLES} cycles of each FMU ({rss0} -> {rss1})"
+        "RSS grew by {growth} bytes over {} cycles of each FMU ({rss0} -> {rss1})",
+        2 * CYCLES
     );
     assert_eq!(fds1, fds0, "open file descriptors changed");
     assert_eq!(threads1, threads0, "thread count changed");
@@ -102,11 +120,12 @@ fn two_thousand_instantiate_free_cycles_leak_no_memory_fds_or_threads() {
 
 const STATES: usize = 2000;
 
-/// Bytes the C allocator has handed out and not had back, over all threads (the FMUs allocate
-/// through it).
+/// Bytes the C allocator has handed out and not had back, over all threads and arenas, in its
+/// heaps and in the blocks it maps on its own (the FMUs and the importer allocate through it).
 fn heap_in_use() -> usize {
     // SAFETY: mallinfo2 has no preconditions.
-    unsafe { libc::mallinfo2() }.uordblks
+    let info = unsafe { libc::mallinfo2() };
+    info.uordblks + info.hblkhd
 }
 
 /// An instance that hands out STATES FMU states (GetFMUstate and DeSerializeFMUstate) and is
