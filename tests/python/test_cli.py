@@ -93,24 +93,61 @@ def _override_cases():
         return [(c["set"], c["error"]) for c in json.load(f)["cases"]]
 
 
+def _fly(master, settings, out_dir):
+    """Flies 10 ms of the paper's SSP through `master` with `settings` (--set each); returns
+    the finished process and, when it succeeded, the CSV's last row as {column: value}."""
+    import csv
+
+    from conftest import NATIVE_BIN, SSP
+
+    sets = [arg for item in settings for arg in ("--set", item)]
+    os.makedirs(out_dir, exist_ok=True)
+    if master == "fmpy":
+        p = cosim(*sets, "--stop-time", "0.01", "--no-plots", "--out", str(out_dir))
+        result = os.path.join(out_dir, "paper_experiment.csv")
+    else:
+        result = os.path.join(out_dir, "native.csv")
+        p = subprocess.run(
+            [NATIVE_BIN, "--ssp", SSP, *sets, "--stop-time", "0.01", "--out", result], capture_output=True, text=True
+        )
+    if p.returncode != 0:
+        return p, None
+    with open(result, newline="") as f:
+        last = list(csv.DictReader(f))[-1]
+    return p, {k: float(v) for k, v in last.items()}
+
+
+# How each accepted setting of the override table shows in a flight: the settings that make it
+# visible, and what its last row must show. Each is also checked against the same flight
+# without it, which must differ (a dropped override leaves the default's flight).
+ACCEPTED_OVERRIDE_EFFECTS = {
+    # Fixed mode flies the fixed candidate (5) alone; the adaptive mix starts on candidate 4.
+    "controller.adaptive=FALSE": ([], lambda row: row["beta_pitch[5]"] == 1.0 and row["beta_roll[5]"] == 1.0),
+    # Seeds draw other noise only where there is noise.
+    "plant.noise_seed=2147483647": (["plant.noise_position_std=0.01"], lambda row: True),
+}
+
+
 @pytest.mark.parametrize("master", ["fmpy", "native"])
 @pytest.mark.parametrize("setting, expected", _override_cases())
 def test_both_masters_answer_every_override_alike(master, setting, expected, tmp_path):
     """One table (tests/data/override_cases.json; its grammar cases are also the native
-    master's unit test): the same --set gets the same answer from both command lines."""
-    from conftest import NATIVE_BIN, SSP
-
+    master's unit test): the same --set gets the same answer from both command lines, and an
+    accepted one reaches the FMU: the flight shows it."""
+    if not expected:
+        assert setting in ACCEPTED_OVERRIDE_EFFECTS, f"{setting}: say in ACCEPTED_OVERRIDE_EFFECTS how a flight shows it"
+        visible_with, shows = ACCEPTED_OVERRIDE_EFFECTS[setting]
+        p, row = _fly(master, [*visible_with, setting], tmp_path / "with")
+        assert p.returncode == 0, p.stderr
+        _, default_row = _fly(master, visible_with, tmp_path / "without")
+        assert row != default_row, f"{setting}: the flight is the same as without it ({master})"
+        assert shows(row), f"{setting}: the flight does not show it ({master}): {row}"
+        return
+    p, _ = _fly(master, [setting], tmp_path)
     if master == "fmpy":
-        p = cosim("--set", setting, "--stop-time", "0.01", "--no-plots", "--out", str(tmp_path))
         errors = [line for line in p.stderr.splitlines() if "error:" in line]
     else:
-        p = subprocess.run(
-            [NATIVE_BIN, "--ssp", SSP, "--set", setting, "--stop-time", "0.01"], capture_output=True, text=True
-        )
         errors = p.stderr.strip().splitlines()
-    if not expected:
-        assert p.returncode == 0, p.stderr
-        return
     assert p.returncode == 2, (p.returncode, p.stdout, p.stderr)
     assert len(errors) == 1, p.stderr
     assert errors[0].split("error: ", 1)[1].startswith(expected), p.stderr
