@@ -105,7 +105,11 @@ def test_fmpy_through_the_bundle_passes_and_matches_the_reference(bundle, model,
 
 @pytest.mark.parametrize("fmi", FMI)
 @pytest.mark.parametrize("model", MODELS)
-def test_the_native_master_through_the_bundle_passes(bundle, model, fmi, tmp_path):
+def test_the_native_master_through_the_bundle_passes_and_matches_fmpy(bundle, model, fmi, tmp_path):
+    """The bundle's references are the native master's own results, so passing the checker
+    alone would be circular: its result is also held against fmpy's, another importer's, on the
+    same FMU and inputs, every Real output (what a standalone native run records) at every
+    sample."""
     d = folder(bundle, model, fmi=fmi)
     out = tmp_path / "native.csv"
     from fmpy.util import read_ref_opt_file
@@ -117,6 +121,16 @@ def test_the_native_master_through_the_bundle_passes(bundle, model, fmi, tmp_pat
     assert p.returncode == 0, p.stderr
     p = checker(out, d)
     assert p.returncode == 0, p.stdout + p.stderr
+    native = np.genfromtxt(out, delimiter=",", names=True, deletechars="")
+    fmpy_result = run_fmpy(d, model, tmp_path / "fmpy.csv")
+    assert len(native) == len(fmpy_result) and np.array_equal(native["time"], fmpy_result["time"])
+    scalars = [n for n in fmpy_result.dtype.names[1:] if fmpy_result.dtype[n].shape == () and fmpy_result.dtype[n].kind == "f"]
+    assert len(scalars) >= 4, scalars
+    assert set(scalars) <= set(native.dtype.names), sorted(set(scalars) - set(native.dtype.names))
+    for name in scalars:
+        # fmpy's inputs are interpolated at a row's own time to the last bit (see above).
+        scale = max(np.max(np.abs(fmpy_result[name])), 1e-6)
+        assert np.max(np.abs(native[name] - fmpy_result[name])) <= 1e-9 * scale, name
 
 
 def test_the_checker_fails_results_that_are_off(bundle, tmp_path):
