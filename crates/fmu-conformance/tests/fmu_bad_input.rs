@@ -323,7 +323,10 @@ fn plant_do_step_beyond_the_sub_step_cap_is_refused_not_flown() {
     let (flown, flown_moved_the_plant, refused, refused_left_the_state) =
         statuses.expect("fmi2DoStep beyond the sub-step cap did not return in 60 s");
     assert_eq!(flown, OK, "a step of {within_cap} s (half the cap)");
-    assert!(flown_moved_the_plant, "the flown step left every variable as it was");
+    assert!(
+        flown_moved_the_plant,
+        "the flown step left every variable as it was"
+    );
     assert_eq!(
         refused,
         ERROR,
@@ -331,7 +334,10 @@ fn plant_do_step_beyond_the_sub_step_cap_is_refused_not_flown() {
         beyond_cap / min_substep,
         status_name(refused)
     );
-    assert!(refused_left_the_state, "the refused step changed the plant's variables");
+    assert!(
+        refused_left_the_state,
+        "the refused step changed the plant's variables"
+    );
 }
 
 #[test]
