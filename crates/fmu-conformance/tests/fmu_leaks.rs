@@ -155,10 +155,11 @@ fn free_instance_frees_the_fmu_states_the_importer_never_freed() {
         let before = heap_in_use();
         instance_freed_with_its_states_out(fmu);
         let after = heap_in_use();
-        // A leaked state holds at least the model (hundreds of bytes): 2000 of them are MBs.
+        // 8 bytes a state: a leaked state is at least one allocation of malloc's (32 bytes),
+        // and holds the model (hundreds of bytes).
         let growth = after.saturating_sub(before);
         assert!(
-            growth < 256 << 10,
+            growth < 8 * STATES,
             "{}: {growth} bytes still allocated after fmi2FreeInstance of an instance with \
              {STATES} FMU states out ({before} -> {after})",
             fmu.id
