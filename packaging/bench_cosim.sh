@@ -7,6 +7,7 @@ cd "$(dirname "$0")/.."
 source packaging/lib/setup.sh
 # perf measures the share of the fmpy run inside our FMUs (optional: skipped if it cannot be had).
 if ! command -v perf >/dev/null 2>&1; then
+    echo "== installing linux-perf (optional: the FMU share of the fmpy run)"
     (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq linux-perf >/dev/null) || true
 fi
 build_sweep_tools
