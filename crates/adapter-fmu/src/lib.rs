@@ -11,8 +11,10 @@
 
 pub mod contract;
 pub mod fmu_controller;
+pub mod isolation;
 
 pub use fmu_controller::FmuController;
+pub use isolation::{HostOptions, IsolatedFmu};
 
 use mac_adapter_core::config::{AdapterConfig, FieldError, ValidConfig};
 use std::path::Path;
@@ -37,4 +39,14 @@ pub fn read_config(path: &Path) -> Result<ValidConfig, FieldError> {
 pub fn load(cfg: &AdapterConfig) -> Result<(FmuController, usize), FieldError> {
     let designed = cfg.configured_delay_samples()?.unwrap_or(0);
     Ok((FmuController::load(cfg, designed)?, designed))
+}
+
+/// The FMU controller of a valid configuration in a host process (`opts.exe`), as [`load`]
+/// loads it in this one: loaded, checked and timed in the host before arming.
+pub fn load_isolated(
+    cfg: &AdapterConfig,
+    opts: &HostOptions,
+) -> Result<(IsolatedFmu, usize), FieldError> {
+    let designed = cfg.configured_delay_samples()?.unwrap_or(0);
+    Ok((IsolatedFmu::load(cfg, designed, opts)?, designed))
 }
