@@ -138,3 +138,54 @@ def test_the_linked_core_binary_refuses_a_file_with_an_fmu(adapter_bin, tmp_path
     a.out, a.err = a.proc.communicate(timeout=60)
     assert a.proc.returncode == 2, (a.proc.returncode, a.err)
     assert "controller.fmu" in a.err and "mac-adapter-fmu" in a.err, a.err
+
+
+def misbehaving_fmu(tmp, what):
+    """misbehave.c (the PD controller, its doStep misbehaving from step 4000 on) with
+    -DMISBEHAVE_<what>, zipped with the PD controller's model description."""
+    so = os.path.join(tmp, f"PdHover-{what}.so")
+    src = os.path.join(FOREIGN, "misbehave.c")
+    subprocess.run(["cc", "-shared", "-fPIC", "-O2", f"-DMISBEHAVE_{what}", "-o", so, src, "-lm"], check=True)
+    fmu = os.path.join(tmp, f"PdHover-{what}.fmu")
+    with zipfile.ZipFile(fmu, "w") as z:
+        z.write(os.path.join(FOREIGN, "model_description.xml"), "modelDescription.xml")
+        z.write(so, "binaries/linux64/PdHover.so")
+    return fmu
+
+
+DESCENT_ENDED, CONTROLLER_FAILSAFE = 14.0, 20.0
+
+
+@pytest.mark.parametrize(
+    "what,message",
+    [
+        ("HANG", "no reply within 0.200 s"),
+        ("SPIN", "of the host's CPU time without answering"),
+        ("SEGV", "SIGSEGV"),
+        ("ABORT", "SIGABRT"),
+        ("EXIT", "exit status: 3"),
+    ],
+)
+def test_an_fmu_that_takes_its_process_down_ends_in_the_descent_and_a_disarm(fmu_bin, tmp_path, what, message):
+    """The FMU runs in mac-adapter-fmu's host process: a hang, spin, crash or exit there is the
+    controller failsafe, whose open-loop descent cuts the motors and disarms the vehicle."""
+    tmp = str(tmp_path)
+    a, rc, v = fly(fmu_bin, tmp, pd(misbehaving_fmu(tmp, what)), seconds=6.0)
+    assert rc == 0, a.err
+    assert a.count("failsafes") == 1, a.out
+    assert "controller failed: " in a.out and message in a.out, a.out
+    header, rows = a.rows()
+    mode, event = header.index("mode"), header.index("event")
+    assert sum(1 for r in rows if r[mode] == FLYING) == 4001
+    events = [r[event] for r in rows]
+    at, cut = events.index(CONTROLLER_FAILSAFE), events.index(DESCENT_ENDED)
+    # From 0.45 m: 1.02 s speeding up to 0.5 m/s, 0.39 s at it, 0.5 s margin.
+    assert 0 < cut - at <= 2 * 2000, (at, cut)
+    pwm = [header.index(f"pwm_sent_{i}") for i in range(1, 5)]
+    assert all(rows[k][pwm[0]] > 0 and len({rows[k][i] for i in pwm}) == 1 for k in range(at, cut))
+    assert all(rows[k][i] == 0.0 for k in range(cut, len(rows)) for i in pwm)
+    # The cut's disarm reached the vehicle before the end of the run (the shutdown's is later).
+    t_cut = rows[cut][header.index("t")]
+    disarms = [t for t, p1, _ in v.arm_requests if p1 < 0.5]
+    assert disarms and disarms[0] <= t_cut + 0.05, (disarms, t_cut)
+    assert v.pwm == [0.0] * 4 and not v.armed
