@@ -91,9 +91,7 @@ fn main() {
     let (mut isolated, _) = mac_adapter_fmu::load_isolated(&cfg, &opts).unwrap();
     let b = paced_steps(&mut isolated, &cfg);
     drop(isolated);
-    println!(
-        "| step at 2 kHz ({PERIODS} periods) | p50 | p99 | max |\n|---|---|---|---|"
-    );
+    println!("| step at 2 kHz ({PERIODS} periods) | p50 | p99 | max |\n|---|---|---|---|");
     for (name, s) in [("in process", &a), ("through the FMU host", &b)] {
         println!(
             "| {name} | {:.1} µs | {:.1} µs | {:.1} µs |",

@@ -89,14 +89,14 @@ mod tests {
 
     #[test]
     fn a_configuration_with_its_fmu_section_round_trips() {
-        let text = "[controller]\nfmu = \"c.fmu\"\nsample_period = 0.001\ncommand_delay = 0.003\n\
+        let text = "[controller]\nfmu = \"c.fmu\"\nsample_period = 0.0005\ncommand_delay = 0.001\n\
                     fmu_step_budget = 0.25\n[controller.parameters]\nJx = 0.031\nadaptive = false\n\
                     fixed_candidate = 3\n[loop]\nmode = \"lockstep\"\nlockstep_timeout_s = 0.7\n\
                     [vehicle]\nkind = \"simulation\"\n";
         let (cfg, _, _) = AdapterConfig::from_toml(text).unwrap().into_parts();
-        let setup = HostSetup::new(&cfg, 3);
+        let setup = HostSetup::new(&cfg, 2);
         let back = HostSetup::from_json(&setup.to_json().unwrap()).unwrap();
-        assert_eq!(back.delay_samples, 3);
+        assert_eq!(back.delay_samples, 2);
         assert_eq!(back.config(), cfg);
         let default = AdapterConfig::default();
         let back = HostSetup::from_json(&HostSetup::new(&default, 0).to_json().unwrap()).unwrap();

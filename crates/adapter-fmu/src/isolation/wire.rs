@@ -395,10 +395,12 @@ mod tests {
 
     #[test]
     fn replies_round_trip_and_bad_ones_are_named() {
-        let mut o = ControllerOutput::default();
-        o.pwm = [0.1, 0.2, 0.3, 0.4];
+        let mut o = ControllerOutput {
+            pwm: [0.1, 0.2, 0.3, 0.4],
+            saturated: true,
+            ..Default::default()
+        };
         o.beta_roll[MAX_CANDIDATES - 1] = 0.5;
-        o.saturated = true;
         let mut buf = [0u8; REPLY_BYTES];
         let mut s = String::new();
         encode_reply(
