@@ -2,8 +2,9 @@
 vehicle (peer.py): the packaged MixingAdaptiveController.fmu flies as mac-adapter's linked core
 does, bit for bit; a foreign PD controller in C (crates/adapter-fmu/tests/foreign, compiled and
 zipped here) flies a hover; its NaN, fmi2Error, fmi2Fatal and slow-step variants end in the
-failsafe with the FMU's message; an FMU without u4 is refused before arming (exit 2, naming
-u4); mac-adapter refuses a file that names an FMU.
+failsafe with the FMU's message; one that hangs, spins, segfaults, aborts or exits in its host
+process (misbehave.c) ends in the open-loop descent, the cut and a disarm; an FMU without u4 is
+refused before arming (exit 2, naming u4); mac-adapter refuses a file that names an FMU.
 
 Needs dist/MixingAdaptiveController.fmu (bash packaging/build_fmus.sh --linux64) and cc."""
 
