@@ -59,8 +59,12 @@ pub struct LinkCounters {
     /// Valid datagrams from an address other than the peer.
     pub foreign: u64,
     pub send_errors: u64,
-    /// Signed frames refused: wrong key, replayed or stale timestamp.
+    /// Signed frames refused: wrong key, replayed, stale or future timestamp.
     pub bad_signatures: u64,
+    /// Of `bad_signatures`: timestamps more than a minute ahead of ours.
+    pub future_signatures: u64,
+    /// Frames not sent because our signature timestamps reached 2^48 − 1.
+    pub signing_exhausted: u64,
     /// Receives interrupted by a signal (EINTR), retried.
     pub interrupted: u64,
     /// Stream links (serial): bytes skipped between frames.
@@ -95,6 +99,42 @@ pub struct LinkStats {
     pub unsigned: u64,
     /// Writers on a topic the adapter reads other than the one pinned (DDS).
     pub foreign_writers: u64,
+    /// Round-trip answers (MAVLink TIMESYNC, PX4 timesync_status) not taken, by reason.
+    pub round_trip_rejects: RoundTripRejects,
+}
+
+/// Why round-trip answers were not taken: each is something other than the answer to a
+/// probe of ours, and taking it would let another node set the delay the controller is
+/// designed for.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct RoundTripRejects {
+    /// Addressed to another system or component.
+    pub not_for_us: u64,
+    /// From another system or component than the vehicle (MAVLink), or another writer than
+    /// the pinned one (DDS).
+    pub wrong_source: u64,
+    /// Signing is on and the answer was not signed.
+    pub unsigned: u64,
+    /// Its `ts1` is no probe of ours waiting for an answer.
+    pub unknown_probe: u64,
+    /// A second answer to a probe already answered.
+    pub repeated: u64,
+    /// A round trip that cannot be one: negative, or longer than the clock believes.
+    pub implausible: u64,
+    /// DDS: a status not newer than the last one taken.
+    pub out_of_order: u64,
+}
+
+impl RoundTripRejects {
+    pub fn total(&self) -> u64 {
+        self.not_for_us
+            + self.wrong_source
+            + self.unsigned
+            + self.unknown_probe
+            + self.repeated
+            + self.implausible
+            + self.out_of_order
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -175,7 +215,8 @@ pub trait Vehicle: Send {
     fn probe_round_trip(&mut self) -> Result<bool, VehicleError> {
         Ok(false)
     }
-    /// The round trip of a probe answered since the last call, s.
+    /// The round trip of a probe answered since the last call, s; called until `None`, so
+    /// every answer of the period counts.
     fn take_round_trip(&mut self) -> Option<f64> {
         None
     }

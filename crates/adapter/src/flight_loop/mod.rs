@@ -259,7 +259,7 @@ impl<'a, V: Vehicle, C: FlightController> FlightLoop<'a, V, C> {
         let r = self
             .tick
             .take_sample(outcome, || session.stats().clock.fresh, timeout);
-        if let Some(rtt) = self.session.take_round_trip() {
+        while let Some(rtt) = self.session.take_round_trip() {
             self.tick.round_trip(rtt);
         }
         Ok(r)

@@ -6,6 +6,7 @@
 use crate::protocol::authority::{Authority, Refusal};
 use crate::protocol::frames;
 use crate::protocol::signing::{Auth, Signing};
+use crate::protocol::timesync::{Answer, Probes};
 use crate::transport::serial::SerialLink;
 use crate::transport::udp::{MavSocket, Received};
 use crate::transport::Transport;
@@ -66,8 +67,8 @@ pub struct MavlinkVehicle {
     /// The GCS command that `acknowledge` answers, and its sender's system/component.
     pending_ack: Option<(MavCmd, u8, u8)>,
     arm_refusal: Option<u8>,
-    /// The round trip of the last TIMESYNC answered, s (taken by the loop).
-    round_trip: Option<f64>,
+    /// Our TIMESYNC probes and the round trips taken for them (by the loop).
+    probes: Probes,
     stats: LinkStats,
     /// Who may arm, re-arm, disarm or kill.
     authority: Authority,
@@ -94,7 +95,11 @@ impl MavlinkVehicle {
             operator: None,
             pending_ack: None,
             arm_refusal: None,
-            round_trip: None,
+            probes: Probes::new(
+                (cfg.target_system, cfg.target_component),
+                cfg.own_ids(),
+                cfg.signing.is_some(),
+            ),
             stats: LinkStats::default(),
             authority: Authority::new(
                 &cfg.authority,
@@ -252,6 +257,16 @@ impl MavlinkVehicle {
             self.command(header, c, auth);
             return None;
         }
+        // Judged on their own (source, target, signature, probe): another node's exchange
+        // routed through the vehicle must not set our delay.
+        if let MavMessage::TIMESYNC(t) = &msg {
+            if t.tc1 != 0 {
+                self.timesync_answered(header, t, auth);
+            } else {
+                self.stats.ignored += 1;
+            }
+            return None;
+        }
         if auth == Auth::Unsigned
             && self
                 .cfg
@@ -289,10 +304,6 @@ impl MavlinkVehicle {
                 self.armed = h
                     .base_mode
                     .contains(MavModeFlag::MAV_MODE_FLAG_SAFETY_ARMED);
-                return None;
-            }
-            (MavMessage::TIMESYNC(t), _) if t.tc1 != 0 => {
-                self.timesync_answered(t);
                 return None;
             }
             (MavMessage::COMMAND_ACK(a), _)
@@ -334,21 +345,27 @@ impl MavlinkVehicle {
     /// time the stamp is our monotonic clock; in lockstep it is the vehicle time of the sample
     /// we were answering, so the round trip is in the vehicle's time, which is the only time a
     /// lockstep vehicle's delays pass in.
-    fn timesync_answered(&mut self, t: &TIMESYNC_DATA) {
-        let rtt_ns = if self.lockstep {
-            t.tc1.saturating_sub(t.ts1)
-        } else {
-            now_ns().saturating_sub(t.ts1)
+    /// Taken only as the answer to a probe of ours ([`Probes`]); every refusal is counted.
+    fn timesync_answered(&mut self, header: MavHeader, t: &TIMESYNC_DATA, auth: Auth) {
+        let (lockstep, max_jump_ns) = (self.lockstep, self.cfg.max_time_jump_s * 1e9);
+        let answer = Answer {
+            from: (header.system_id, header.component_id),
+            to: (t.target_system, t.target_component),
+            auth,
+            ts1: t.ts1,
         };
-        // In lockstep both ends are the vehicle's clock: across its jump or reboot the
-        // difference is no round trip (negative, or longer than a jump the clock believes).
-        let believable =
-            rtt_ns >= 0 && !(self.lockstep && rtt_ns as f64 > self.cfg.max_time_jump_s * 1e9);
-        if believable {
-            self.round_trip = Some(rtt_ns as f64 * 1e-9);
-        } else {
-            self.stats.ignored += 1;
-        }
+        let tc1 = t.tc1;
+        let _ = self.probes.answer(&answer, |ts1| {
+            let rtt_ns = if lockstep {
+                tc1.saturating_sub(ts1)
+            } else {
+                now_ns().saturating_sub(ts1)
+            };
+            // In lockstep both ends are the vehicle's clock: across its jump or reboot the
+            // difference is no round trip (negative, or longer than a jump the clock believes).
+            let believable = rtt_ns >= 0 && !(lockstep && rtt_ns as f64 > max_jump_ns);
+            believable.then_some(rtt_ns)
+        });
     }
 
     /// Real time: reads what has arrived, within the drain bounds; keeps the newest sample.
@@ -465,6 +482,12 @@ impl Vehicle for MavlinkVehicle {
     }
 
     fn request_arm(&mut self, arm: bool) -> Result<(), VehicleError> {
+        // Signed frames can no longer be sent: no arm that the link cannot carry on.
+        if let Some(s) = self.socket.as_ref().and_then(Transport::signing) {
+            if arm && s.exhausted() {
+                return Err(VehicleError::Io(s.exhausted_message()));
+            }
+        }
         self.requested_arm = Some(arm);
         // Confirmation counts repeats of one command; a different command starts at 0.
         if self.last_arm_command == Some(arm) {
@@ -499,6 +522,7 @@ impl Vehicle for MavlinkVehicle {
             s.link = sock.counters();
         }
         self.gate.count_into(&mut s);
+        s.round_trip_rejects = self.probes.rejects;
         s
     }
 
@@ -515,11 +539,12 @@ impl Vehicle for MavlinkVehicle {
     }
 
     fn probe_round_trip(&mut self) -> Result<bool, VehicleError> {
-        let ts1 = if self.lockstep {
+        let clock_ns = if self.lockstep {
             (self.gate.answer_time_usec() as i64).saturating_mul(1000)
         } else {
             now_ns()
         };
+        let ts1 = self.probes.send(clock_ns);
         let msg = MavMessage::TIMESYNC(TIMESYNC_DATA {
             tc1: 0,
             ts1,
@@ -531,6 +556,6 @@ impl Vehicle for MavlinkVehicle {
     }
 
     fn take_round_trip(&mut self) -> Option<f64> {
-        self.round_trip.take()
+        self.probes.take()
     }
 }

@@ -7,10 +7,14 @@
 //! touched for every frame of the loop's period. Here the table is a fixed array, and the
 //! timestamps survive a restart in a file.
 //!
-//! Timestamps (10 µs since 2015-01-01): ours are the wall clock or one more than the last one
-//! used or accepted, whichever is later. A signed frame is accepted when its signature is right
-//! and its timestamp is newer than the last one of its stream (link id, system, component); a
-//! stream not seen before may be at most one minute behind our timestamp. Both the timestamp
+//! Timestamps (10 µs since 2015-01-01, 48 bits): ours are the wall clock or one more than the
+//! last one used or accepted, whichever is later. A signed frame is accepted when its signature
+//! is right, its timestamp is at most one minute ahead of ours ([`SignatureError::Future`]: a
+//! key holder's far-future frame would otherwise drag our timestamps to the end of the 48 bits)
+//! and newer than the last one of its stream (link id, system, component); a stream not seen
+//! before may be at most one minute behind our timestamp. Our timestamp never wraps: at
+//! [`MAX_TIMESTAMP`] nothing more is signed or sent ([`Signing::exhausted`]), and a file
+//! holding more, or anything else it cannot hold, is refused when read back. Both the timestamp
 //! and the stream table are kept in the timestamp file: read at start, written again at once
 //! with the timestamp moved [`RESERVE`] ahead (so a run that is killed cannot make the next one
 //! reuse its timestamps), and written at the end of the run. The table of a run that did not
@@ -30,6 +34,10 @@ use std::time::{SystemTime, UNIX_EPOCH};
 pub const KEY_LEN: usize = 32;
 /// A stream not seen before may be this far behind our timestamp: one minute (the spec's).
 const NEW_STREAM_WINDOW: u64 = 6_000_000;
+/// A frame may be this far ahead of our timestamp: one minute, as a new stream may lag.
+const FUTURE_WINDOW: u64 = 6_000_000;
+/// The largest timestamp 48 bits hold. Ours never reaches past it: at it, signing stops.
+pub const MAX_TIMESTAMP: u64 = (1 << 48) - 1;
 /// The timestamp written at start is this far ahead of the one in use: ten minutes of wall
 /// clock, or six million frames on a clock that does not run.
 pub const RESERVE: u64 = 60_000_000;
@@ -58,6 +66,8 @@ pub enum SignatureError {
     Stale,
     /// A new stream when the table is full.
     TooManyStreams,
+    /// More than a minute ahead of our timestamp.
+    Future,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -91,10 +101,10 @@ impl std::fmt::Debug for Signing {
 }
 
 /// The wall clock in signature units (0 before 2015: such a clock leaves the timestamps to
-/// the file and the +1 per frame).
+/// the file and the +1 per frame), at most [`MAX_TIMESTAMP`].
 pub fn wall_timestamp() -> u64 {
     SystemTime::now().duration_since(UNIX_EPOCH).map_or(0, |d| {
-        (d.as_micros() as u64).saturating_sub(EPOCH_2015_S * 1_000_000) / 10
+        ((d.as_micros() as u64).saturating_sub(EPOCH_2015_S * 1_000_000) / 10).min(MAX_TIMESTAMP)
     })
 }
 
@@ -143,12 +153,13 @@ pub fn read_key(path: &Path, field: &str) -> Result<[u8; KEY_LEN], FieldError> {
 }
 
 impl Signing {
-    /// Key and timestamps straight from values (tests, and the simulated peer).
+    /// Key and timestamps straight from values (tests, and the simulated peer); a `timestamp`
+    /// beyond 48 bits is taken as [`MAX_TIMESTAMP`] (exhausted).
     pub fn new(key: [u8; KEY_LEN], link_id: u8, timestamp: u64, state_file: PathBuf) -> Self {
         Signing {
             key,
             link_id,
-            timestamp,
+            timestamp: timestamp.min(MAX_TIMESTAMP),
             streams: [Stream::default(); MAX_STREAMS],
             used: 0,
             state_file,
@@ -170,7 +181,10 @@ impl Signing {
             Err(e) => return Err(FieldError::new(&field, format!("{}: {e}", path.display()))),
         }
         s.timestamp = s.timestamp.max(wall_timestamp());
-        s.write_state(s.timestamp.saturating_add(RESERVE), false)
+        if s.exhausted() {
+            return Err(FieldError::new(&field, s.exhausted_message()));
+        }
+        s.write_state((s.timestamp + RESERVE).min(MAX_TIMESTAMP), false)
             .map_err(|e| {
                 FieldError::new(&field, format!("cannot write {}: {e}", path.display()))
             })?;
@@ -182,9 +196,37 @@ impl Signing {
         self.timestamp
     }
 
+    /// The timestamps have reached the end of their 48 bits: nothing can be signed any more
+    /// (wrapping to 0 would make every later frame a replay to the peer).
+    pub fn exhausted(&self) -> bool {
+        self.timestamp >= MAX_TIMESTAMP
+    }
+
+    /// Why nothing is signed once [`Signing::exhausted`], and what to do.
+    pub fn exhausted_message(&self) -> String {
+        format!(
+            "the MAVLink signature timestamps of {} reached 2^48 - 1 = {MAX_TIMESTAMP}, the most \
+             48 bits hold: frames are no longer signed or sent and arming is refused; give the \
+             vehicle and the adapter a new key (SETUP_SIGNING) and remove the timestamp file",
+            self.state_file.display()
+        )
+    }
+
+    /// Reads the timestamp file back. Anything a run of this code cannot have written is
+    /// refused: a value beyond 48 bits, a second timestamp line, a stream twice or ahead of the
+    /// timestamp (every accepted frame moves the timestamp to at least its own).
     fn load(&mut self, text: &str) -> Result<(), String> {
         let mut timestamp = None;
         let mut ended = false;
+        let in_range = |t: u64| {
+            if t > MAX_TIMESTAMP {
+                Err(format!(
+                    "timestamp {t} is beyond 48 bits (at most {MAX_TIMESTAMP}): the file is corrupt"
+                ))
+            } else {
+                Ok(t)
+            }
+        };
         for (n, line) in text.lines().enumerate() {
             let words: Vec<&str> = line.split_whitespace().collect();
             let bad = || {
@@ -193,15 +235,26 @@ impl Signing {
             match words.as_slice() {
                 [] => {}
                 [w, ..] if w.starts_with('#') => {}
-                ["timestamp", t] => timestamp = Some(t.parse::<u64>().map_err(|_| bad())?),
+                ["timestamp", _] if timestamp.is_some() => {
+                    return Err(format!("line {}: a second \"timestamp\" line", n + 1))
+                }
+                ["timestamp", t] => {
+                    timestamp = Some(in_range(t.parse::<u64>().map_err(|_| bad())?)?)
+                }
                 ["ended"] => ended = true,
                 ["stream", l, sy, c, t] => {
                     let s = Stream {
                         link_id: l.parse().map_err(|_| bad())?,
                         system: sy.parse().map_err(|_| bad())?,
                         component: c.parse().map_err(|_| bad())?,
-                        last: t.parse().map_err(|_| bad())?,
+                        last: in_range(t.parse().map_err(|_| bad())?)?,
                     };
+                    let same = |o: &Stream| {
+                        (o.link_id, o.system, o.component) == (s.link_id, s.system, s.component)
+                    };
+                    if self.streams[..self.used].iter().any(same) {
+                        return Err(format!("line {}: stream {l} {sy} {c} twice", n + 1));
+                    }
                     if self.used == MAX_STREAMS {
                         return Err(format!("more than {MAX_STREAMS} streams"));
                     }
@@ -213,6 +266,12 @@ impl Signing {
         }
         // An empty or cut file must not start the timestamps over.
         let t = timestamp.ok_or("no \"timestamp\" line: refusing to start the timestamps over")?;
+        if let Some(s) = self.streams[..self.used].iter().find(|s| s.last > t) {
+            return Err(format!(
+                "stream {} {} {} at {} is ahead of timestamp {t}: the file is corrupt",
+                s.link_id, s.system, s.component, s.last
+            ));
+        }
         self.timestamp = self.timestamp.max(t);
         if !ended {
             self.used = 0;
@@ -253,11 +312,15 @@ impl Signing {
         std::fs::rename(&tmp, &self.state_file)
     }
 
-    /// Encodes `msg` as a signed frame into `out`; returns its length.
+    /// Encodes `msg` as a signed frame into `out`; returns its length, or 0 once the
+    /// timestamps are [`Signing::exhausted`] (nothing is to be sent then).
     pub fn encode(&mut self, out: &mut [u8; 280], header: MavHeader, msg: &MavMessage) -> usize {
+        self.timestamp = self.timestamp.max(wall_timestamp());
+        if self.exhausted() {
+            return 0;
+        }
         let mut raw = MAVLinkV2MessageRaw::new();
         raw.serialize_message_for_signing(header, msg);
-        self.timestamp = self.timestamp.max(wall_timestamp());
         let ts = self.timestamp.to_le_bytes();
         raw.signature_timestamp_bytes_mut()
             .copy_from_slice(&ts[..6]);
@@ -291,6 +354,10 @@ impl Signing {
             raw.component_id(),
         );
         self.timestamp = self.timestamp.max(wall_timestamp());
+        // Refused before the stream table is looked at: a far-future frame moves nothing.
+        if t > self.timestamp.saturating_add(FUTURE_WINDOW) {
+            return Err(SignatureError::Future);
+        }
         let known = self.streams[..self.used]
             .iter()
             .position(|s| (s.link_id, s.system, s.component) == (link_id, system, component));
@@ -462,6 +529,96 @@ mod tests {
         std::fs::write(cfg.timestamp_path(), "").unwrap();
         let e = Signing::open(&cfg, "s").unwrap_err();
         assert_eq!(e.field, "s.timestamp_file");
+    }
+
+    #[test]
+    fn a_frame_more_than_a_minute_ahead_is_refused_and_moves_nothing() {
+        let d = tmp();
+        let key = [7; KEY_LEN];
+        let now = wall_timestamp();
+        let mut rx = Signing::new(key, 0, now, d.join("f"));
+        // The key holder's far-future frame: refused, our timestamp and table untouched.
+        assert_eq!(
+            rx.verify(&stamped(&key, MAX_TIMESTAMP - 2)),
+            Err(SignatureError::Future)
+        );
+        assert_eq!(rx.used, 0);
+        assert!(rx.timestamp() < now + FUTURE_WINDOW, "{}", rx.timestamp());
+        // The same stream within the window afterwards is new and taken.
+        assert_eq!(rx.verify(&stamped(&key, now + FUTURE_WINDOW / 2)), Ok(()));
+        assert!(rx.timestamp() >= now + FUTURE_WINDOW / 2);
+    }
+
+    #[test]
+    fn at_the_end_of_48_bits_nothing_is_signed_and_nothing_wraps() {
+        let d = tmp();
+        let mut tx = Signing::new([7; KEY_LEN], 3, MAX_TIMESTAMP - 2, d.join("e"));
+        let mut rx = Signing::new([7; KEY_LEN], 3, MAX_TIMESTAMP - 2, d.join("e2"));
+        for _ in 0..2 {
+            let f = heartbeat(&mut tx, 1);
+            assert!(rx.verify_bytes(&f).is_ok());
+        }
+        assert!(tx.exhausted());
+        let mut buf = [0u8; 280];
+        let h = MavHeader::default();
+        let msg = MavMessage::HEARTBEAT(HEARTBEAT_DATA::default());
+        assert_eq!(tx.encode(&mut buf, h, &msg), 0, "signed past 2^48 - 1");
+        assert_eq!(tx.timestamp(), MAX_TIMESTAMP);
+        assert!(tx.exhausted_message().contains("2^48 - 1"));
+        // Kept as it is: the file holds 2^48 - 1, and a start from it is refused.
+        tx.persist().unwrap();
+        let text = std::fs::read_to_string(d.join("e")).unwrap();
+        assert!(
+            text.contains(&format!("timestamp {MAX_TIMESTAMP}\n")),
+            "{text}"
+        );
+        assert!(Signing::new([0; KEY_LEN], 0, 1 << 50, d.join("x")).exhausted());
+    }
+
+    #[test]
+    fn a_timestamp_file_this_code_cannot_have_written_is_refused() {
+        let d = tmp();
+        let mut s = signing(&d);
+        for bad in [
+            "timestamp 281474976711259\n".to_string(),
+            format!("timestamp {}\n", 1u64 << 48),
+            "timestamp 10\ntimestamp 20\n".into(),
+            "timestamp 100\nended\nstream 0 1 1 50\nstream 0 1 1 60\n".into(),
+            "timestamp 100\nended\nstream 0 1 1 200\n".into(),
+            format!("timestamp 100\nended\nstream 0 1 1 {}\n", 1u64 << 48),
+        ] {
+            s.used = 0;
+            assert!(s.load(&bad).is_err(), "taken: {bad:?}");
+        }
+        s.used = 0;
+        assert_eq!(s.load("timestamp 100\nended\nstream 0 1 1 100\n"), Ok(()));
+        // An exhausted file is refused at the start, with the way out.
+        let key = d.join("key3");
+        std::fs::write(&key, [5u8; KEY_LEN]).unwrap();
+        std::fs::set_permissions(&key, std::os::unix::fs::PermissionsExt::from_mode(0o600))
+            .unwrap();
+        let cfg = SigningConfig {
+            key_file: key,
+            link_id: 1,
+            accept_unsigned_telemetry: false,
+            timestamp_file: Some(d.join("exhausted")),
+        };
+        std::fs::write(d.join("exhausted"), format!("timestamp {MAX_TIMESTAMP}\n")).unwrap();
+        let e = Signing::open(&cfg, "s").unwrap_err();
+        assert!(e.message.contains("new key"), "{}", e.message);
+        // Close to the end, the reservation written at the start stops at 2^48 - 1.
+        std::fs::write(
+            d.join("exhausted"),
+            format!("timestamp {}\n", MAX_TIMESTAMP - 5),
+        )
+        .unwrap();
+        let s = Signing::open(&cfg, "s").unwrap();
+        assert_eq!(s.timestamp(), MAX_TIMESTAMP - 5);
+        let text = std::fs::read_to_string(d.join("exhausted")).unwrap();
+        assert!(
+            text.contains(&format!("timestamp {MAX_TIMESTAMP}\n")),
+            "{text}"
+        );
     }
 
     #[test]

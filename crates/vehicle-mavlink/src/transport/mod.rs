@@ -6,13 +6,21 @@ pub mod serial;
 pub mod stream_framer;
 pub mod udp;
 
-use crate::protocol::signing::{Auth, Signing};
+use crate::protocol::signing::{Auth, SignatureError, Signing};
 use crate::transport::serial::SerialLink;
 use crate::transport::udp::{MavSocket, Received};
 use mac_adapter_core::vehicle::LinkCounters;
 use mavlink::dialects::common::MavMessage;
 use std::io;
 use std::time::Duration;
+
+/// Counts a signed frame refused, and among them those from the future.
+pub fn count_signature_refusal(counters: &mut LinkCounters, why: SignatureError) {
+    counters.bad_signatures += 1;
+    if why == SignatureError::Future {
+        counters.future_signatures += 1;
+    }
+}
 
 // Both variants are built once, at configure; their size never moves in a period.
 #[allow(clippy::large_enum_variant)]

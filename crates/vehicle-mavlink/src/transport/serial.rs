@@ -4,6 +4,7 @@
 //! nor blocks longer than asked. Frames come out of a [`StreamFramer`].
 
 use crate::protocol::signing::{Auth, Signing};
+use crate::transport::count_signature_refusal;
 use crate::transport::stream_framer::StreamFramer;
 use crate::transport::udp::{DecodeError, Outgoing, Received};
 use mac_adapter_core::vehicle::LinkCounters;
@@ -85,8 +86,13 @@ impl SerialLink {
         self.last_auth
     }
 
+    /// Sends `msg`; nothing once the signature timestamps are exhausted (counted).
     pub fn send(&mut self, msg: &MavMessage) {
         let (buf, n) = self.frame(msg);
+        if n == 0 {
+            self.counters.signing_exhausted += 1;
+            return;
+        }
         self.send_raw(&buf[..n]);
     }
 
@@ -149,8 +155,8 @@ impl SerialLink {
                     self.last_auth = auth;
                     return Ok(Received::Message(h, m));
                 }
-                Some(Err(DecodeError::Signature(_))) => {
-                    self.counters.bad_signatures += 1;
+                Some(Err(DecodeError::Signature(why))) => {
+                    count_signature_refusal(&mut self.counters, why);
                     return Ok(Received::Dropped);
                 }
                 Some(Err(_)) => {

@@ -5,6 +5,7 @@
 //! let through is [`MavSocket::last_auth`]).
 
 use crate::protocol::signing::{Auth, SignatureError, Signing};
+use crate::transport::count_signature_refusal;
 use mac_adapter_core::config::SIGNATURE_LEN;
 use mac_adapter_core::vehicle::LinkCounters;
 use mavlink::dialects::common::MavMessage;
@@ -222,8 +223,13 @@ impl MavSocket {
         }
     }
 
+    /// Sends `msg`; nothing once the signature timestamps are exhausted (counted).
     pub fn send(&mut self, msg: &MavMessage) {
         let (buf, n) = self.frame(msg);
+        if n == 0 {
+            self.counters.signing_exhausted += 1;
+            return;
+        }
         self.send_raw(&buf[..n]);
     }
 
@@ -262,8 +268,8 @@ impl MavSocket {
             });
         }
         match decode_frame(&self.rx[..n], self.out.signing.as_mut()) {
-            Err(DecodeError::Signature(_)) => {
-                self.counters.bad_signatures += 1;
+            Err(DecodeError::Signature(why)) => {
+                count_signature_refusal(&mut self.counters, why);
                 Ok(Received::Dropped)
             }
             Err(_) => {
