@@ -13,6 +13,7 @@ use crate::msgs::{
     VehicleCommandAck, VehicleOdometry, VehicleStatusHead, NUM_CONTROLS,
     VEHICLE_CMD_COMPONENT_ARM_DISARM, VEHICLE_CMD_DO_SET_MODE,
 };
+use crate::timesync::{StatusCheck, StatusRejection};
 use crate::topics::{reader_qos, writer_qos, TopicNames};
 use crate::trust::{Trust, Verdict, TOPICS};
 use mac_adapter::flight_loop::clock::now_ns;
@@ -109,6 +110,10 @@ pub struct Shared {
     /// PX4's timesync round trip (µs) of its latest TimesyncStatus, and how many came.
     pub round_trip_us: AtomicU64,
     pub timesync_received: AtomicU64,
+    /// Timesync statuses not taken: another writer's, out of order, implausible.
+    pub timesync_foreign: AtomicU64,
+    pub timesync_out_of_order: AtomicU64,
+    pub timesync_implausible: AtomicU64,
     /// Set by the loop from its arm request to its disarm: the pinned writers stay put.
     pub holding: AtomicBool,
     /// Writers other than the pinned ones on the read topics now: arming is refused.
@@ -199,6 +204,7 @@ struct Endpoints {
     /// The read topics' names, in [`Trust`]'s numbering (discovery reports writers by name).
     read_names: [String; TOPICS],
     trust: Trust,
+    timesync_check: StatusCheck,
     participant: DomainParticipant,
 }
 
@@ -309,6 +315,7 @@ impl Endpoints {
                 names.timesync_status,
             ],
             trust: Trust::default(),
+            timesync_check: StatusCheck::default(),
             participant,
         };
         poll.registry()
@@ -451,17 +458,26 @@ impl Endpoints {
         }
     }
 
-    /// PX4's timesync round trip, for the loop's delay measurement.
+    /// PX4's timesync round trip, for the loop's delay measurement: the pinned writer's, when
+    /// it could be a measurement ([`StatusCheck`]).
     fn take_timesync(&mut self, sh: &Shared) {
         loop {
             match self.timesync.take_next_sample() {
-                Ok(Some(s)) if !self.trusted(sh, T_TIMESYNC, s.sample_info().writer_guid()) => {}
-                Ok(Some(s)) => {
-                    let t = s.into_value();
-                    sh.round_trip_us
-                        .store(u64::from(t.round_trip_time), Ordering::Relaxed);
-                    sh.timesync_received.fetch_add(1, Ordering::Release);
+                Ok(Some(s)) if !self.trusted(sh, T_TIMESYNC, s.sample_info().writer_guid()) => {
+                    sh.timesync_foreign.fetch_add(1, Ordering::Relaxed);
                 }
+                Ok(Some(s)) => match self.timesync_check.judge(&s.into_value()) {
+                    Ok(rtt_us) => {
+                        sh.round_trip_us.store(u64::from(rtt_us), Ordering::Relaxed);
+                        sh.timesync_received.fetch_add(1, Ordering::Release);
+                    }
+                    Err(StatusRejection::OutOfOrder) => {
+                        sh.timesync_out_of_order.fetch_add(1, Ordering::Relaxed);
+                    }
+                    Err(StatusRejection::Implausible) => {
+                        sh.timesync_implausible.fetch_add(1, Ordering::Relaxed);
+                    }
+                },
                 Ok(None) => break,
                 Err(_) => {
                     sh.corrupt.fetch_add(1, Ordering::Relaxed);

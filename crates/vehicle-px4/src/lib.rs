@@ -5,6 +5,7 @@
 //! - [`convert`]: odometry → core measurements, PWM → ActuatorMotors
 //! - [`bridge`]: the DDS thread (lock-free hand-over to the loop, the proof of life)
 //! - [`trust`]: the one writer taken on each topic read; any other is refused
+//! - [`timesync`]: which of PX4's timesync statuses are round trips to take
 //! - [`vehicle`]: [`Px4Vehicle`], the `mac_adapter_core::vehicle::Vehicle`; [`config`]: `[px4]`
 //! - [`file`](mod@file): the mac-px4 binary's configuration file (the adapter's sections plus `[px4]`)
 
@@ -15,6 +16,7 @@ pub mod config;
 pub mod convert;
 pub mod file;
 pub mod msgs;
+pub mod timesync;
 pub mod topics;
 pub mod trust;
 pub mod vehicle;

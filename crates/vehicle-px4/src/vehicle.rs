@@ -303,6 +303,10 @@ impl Vehicle for Px4Vehicle {
             // Writers other than the vehicle's on a topic read, and their samples (dropped).
             st.foreign_writers = get(&s.foreign_writers);
             st.link.foreign = get(&s.foreign_samples);
+            let r = &mut st.round_trip_rejects;
+            r.wrong_source = get(&s.timesync_foreign);
+            r.out_of_order = get(&s.timesync_out_of_order);
+            r.implausible = get(&s.timesync_implausible);
         }
         st
     }

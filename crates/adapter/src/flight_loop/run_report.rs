@@ -114,8 +114,25 @@ impl fmt::Display for RunReport {
         )?;
         writeln!(
             f,
-            "authority: foreign-commands {} unsigned {} bad-signatures {} foreign-writers {}",
-            l.foreign_commands, l.unsigned, l.link.bad_signatures, l.foreign_writers
+            "authority: foreign-commands {} unsigned {} bad-signatures {} future-signatures {} signing-exhausted {} foreign-writers {}",
+            l.foreign_commands,
+            l.unsigned,
+            l.link.bad_signatures,
+            l.link.future_signatures,
+            l.link.signing_exhausted,
+            l.foreign_writers
+        )?;
+        let r = &l.round_trip_rejects;
+        writeln!(
+            f,
+            "round-trip answers refused: not-for-us {} wrong-source {} unsigned-answers {} unknown-probe {} repeated {} implausible {} out-of-order {}",
+            r.not_for_us,
+            r.wrong_source,
+            r.unsigned,
+            r.unknown_probe,
+            r.repeated,
+            r.implausible,
+            r.out_of_order
         )?;
         let c = &l.clock;
         writeln!(

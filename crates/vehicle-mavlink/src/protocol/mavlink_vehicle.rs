@@ -37,6 +37,18 @@ fn now_ns() -> i64 {
     ts.tv_sec as i64 * 1_000_000_000 + ts.tv_nsec as i64
 }
 
+/// A seed from the kernel's random source (the clock if it cannot give one).
+fn random_seed() -> u64 {
+    let mut seed = 0u64;
+    // SAFETY: writes at most 8 bytes into `seed`.
+    let n = unsafe { libc::getrandom((&mut seed as *mut u64).cast(), 8, 0) };
+    if n == 8 {
+        seed
+    } else {
+        now_ns() as u64
+    }
+}
+
 /// Blocking receives wake at least this often so a stop request is seen.
 const WAIT_SLICE: Duration = Duration::from_millis(5);
 /// MAV_CMD_COMPONENT_ARM_DISARM param2 that forces a disarm in flight (MAVLink's "kill").
@@ -99,6 +111,7 @@ impl MavlinkVehicle {
                 (cfg.target_system, cfg.target_component),
                 cfg.own_ids(),
                 cfg.signing.is_some(),
+                random_seed(),
             ),
             stats: LinkStats::default(),
             authority: Authority::new(
@@ -355,11 +368,11 @@ impl MavlinkVehicle {
             ts1: t.ts1,
         };
         let tc1 = t.tc1;
-        let _ = self.probes.answer(&answer, |ts1| {
+        let _ = self.probes.answer(&answer, |sent_ns| {
             let rtt_ns = if lockstep {
-                tc1.saturating_sub(ts1)
+                tc1.saturating_sub(sent_ns)
             } else {
-                now_ns().saturating_sub(ts1)
+                now_ns().saturating_sub(sent_ns)
             };
             // In lockstep both ends are the vehicle's clock: across its jump or reboot the
             // difference is no round trip (negative, or longer than a jump the clock believes).

@@ -5,6 +5,12 @@
 //! node's exchange routed through the vehicle, a second answer, an answer to nothing) is
 //! counted by reason and not taken: it would set the delay the controller is designed for.
 //!
+//! A probe's `ts1` is its clock stamp plus a random offset of up to [`NONCE_NS`], and the round
+//! trip is reckoned from the stamp kept here, never from what comes back: in lockstep the stamp
+//! is the vehicle time of the sample, which every node on the link sees, and a forged answer
+//! must not be able to name the probe from it. (Without signing this raises the bar; with
+//! signing only the key holders can answer at all.)
+//!
 //! Probes and answers are kept in fixed rings: a period's work allocates nothing.
 
 use crate::protocol::signing::Auth;
@@ -14,6 +20,9 @@ use mac_adapter_core::vehicle::RoundTripRejects;
 pub const OUTSTANDING: usize = 64;
 /// Answers taken and not yet handed to the loop (it takes them every period).
 const TAKEN: usize = 16;
+/// The random part of a probe's `ts1`, ns: 2^24 (about 17 ms) of guessing for a forger, and
+/// a value still near our clock for a vehicle that logs it.
+pub const NONCE_NS: u64 = 1 << 24;
 
 /// Why an answer was not taken.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -39,7 +48,10 @@ pub struct Answer {
 
 #[derive(Debug, Clone, Copy, Default)]
 struct Probe {
+    /// What went out, and what an answer must echo.
     ts1: i64,
+    /// The clock when it went out: what the round trip is reckoned from.
+    clock_ns: i64,
     sent: bool,
     answered: bool,
 }
@@ -53,6 +65,8 @@ pub struct Probes {
     probes: [Probe; OUTSTANDING],
     next_probe: usize,
     last_ts1: i64,
+    /// xorshift64* state for the nonces.
+    random: u64,
     taken: [f64; TAKEN],
     taken_head: usize,
     taken_len: usize,
@@ -61,8 +75,9 @@ pub struct Probes {
 
 impl Probes {
     /// `vehicle`: the (system, component) answers must come from; `own`: ours, which they
-    /// must be addressed to; `signed_only`: signing is on.
-    pub fn new(vehicle: (u8, u8), own: (u8, u8), signed_only: bool) -> Self {
+    /// must be addressed to; `signed_only`: signing is on; `seed`: for the nonces (from the
+    /// system's random source: a forger must not know it).
+    pub fn new(vehicle: (u8, u8), own: (u8, u8), signed_only: bool, seed: u64) -> Self {
         Probes {
             vehicle,
             own,
@@ -70,6 +85,7 @@ impl Probes {
             probes: [Probe::default(); OUTSTANDING],
             next_probe: 0,
             last_ts1: i64::MIN,
+            random: seed | 1,
             taken: [0.0; TAKEN],
             taken_head: 0,
             taken_len: 0,
@@ -77,14 +93,18 @@ impl Probes {
         }
     }
 
-    /// The `ts1` of a new probe stamped `clock_ns`: later than every earlier one, so each
-    /// probe is told apart by its stamp (a lockstep vehicle may repeat its sample time), and
-    /// remembered until answered or [`OUTSTANDING`] newer probes push it out.
+    /// The `ts1` of a new probe stamped `clock_ns`: the stamp plus a nonce, and later than
+    /// every earlier one, so each probe is told apart by it (a lockstep vehicle may repeat its
+    /// sample time). Remembered until answered or [`OUTSTANDING`] newer probes push it out.
     pub fn send(&mut self, clock_ns: i64) -> i64 {
-        let ts1 = clock_ns.max(self.last_ts1.saturating_add(1));
+        let nonce = (self.next_random() % NONCE_NS) as i64;
+        let ts1 = clock_ns
+            .saturating_add(nonce)
+            .max(self.last_ts1.saturating_add(1));
         self.last_ts1 = ts1;
         self.probes[self.next_probe] = Probe {
             ts1,
+            clock_ns,
             sent: true,
             answered: false,
         };
@@ -92,8 +112,17 @@ impl Probes {
         ts1
     }
 
-    /// Judges an answer; `round_trip_ns` turns its (matched) `ts1` into a round trip, `None`
-    /// when that cannot be one. A taken round trip waits for [`Probes::take`].
+    fn next_random(&mut self) -> u64 {
+        let mut x = self.random;
+        x ^= x >> 12;
+        x ^= x << 25;
+        x ^= x >> 27;
+        self.random = x;
+        x.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+
+    /// Judges an answer; `round_trip_ns` turns the clock stamp of the probe it answers into a
+    /// round trip, `None` when that cannot be one. A taken round trip waits for [`Probes::take`].
     pub fn answer(
         &mut self,
         a: &Answer,
@@ -145,7 +174,7 @@ impl Probes {
             return Err(Rejection::Repeated);
         }
         probe.answered = true;
-        round_trip_ns(a.ts1)
+        round_trip_ns(probe.clock_ns)
             .filter(|r| *r >= 0)
             .ok_or(Rejection::Implausible)
     }
@@ -195,7 +224,7 @@ mod tests {
 
     #[test]
     fn an_answer_to_our_probe_is_taken_once() {
-        let mut p = Probes::new(VEHICLE, US, false);
+        let mut p = Probes::new(VEHICLE, US, false, 7);
         let ts1 = p.send(1_000);
         assert_eq!(p.answer(&answer(ts1), rtt_12_ms), Ok(()));
         assert_eq!(p.take(), Some(0.012));
@@ -207,7 +236,7 @@ mod tests {
 
     #[test]
     fn every_answer_of_a_period_is_taken_in_order() {
-        let mut p = Probes::new(VEHICLE, US, false);
+        let mut p = Probes::new(VEHICLE, US, false, 7);
         let a = p.send(1_000);
         let b = p.send(2_000);
         p.answer(&answer(a), |_| Some(4_000_000)).unwrap();
@@ -219,7 +248,7 @@ mod tests {
 
     #[test]
     fn an_answer_addressed_to_another_node_is_not_ours() {
-        let mut p = Probes::new(VEHICLE, US, false);
+        let mut p = Probes::new(VEHICLE, US, false, 7);
         let ts1 = p.send(1_000);
         let gcs = Answer {
             to: (255, 190),
@@ -245,7 +274,7 @@ mod tests {
 
     #[test]
     fn an_answer_from_another_node_than_the_vehicle_is_refused() {
-        let mut p = Probes::new(VEHICLE, US, false);
+        let mut p = Probes::new(VEHICLE, US, false, 7);
         let ts1 = p.send(1_000);
         for from in [(255, 190), (1, 2), (257, 1)] {
             let a = Answer {
@@ -260,7 +289,7 @@ mod tests {
 
     #[test]
     fn with_signing_an_unsigned_answer_is_refused_and_leaves_the_probe_open() {
-        let mut p = Probes::new(VEHICLE, US, true);
+        let mut p = Probes::new(VEHICLE, US, true, 7);
         let ts1 = p.send(1_000);
         let unsigned = Answer {
             auth: Auth::Unsigned,
@@ -274,7 +303,7 @@ mod tests {
 
     #[test]
     fn an_answer_to_a_probe_never_sent_or_long_forgotten_is_unknown() {
-        let mut p = Probes::new(VEHICLE, US, false);
+        let mut p = Probes::new(VEHICLE, US, false, 7);
         assert_eq!(
             p.answer(&answer(5_000), rtt_12_ms),
             Err(Rejection::UnknownProbe)
@@ -297,8 +326,26 @@ mod tests {
     }
 
     #[test]
+    fn the_stamp_is_not_the_clock_and_the_round_trip_is_reckoned_from_the_clock() {
+        let mut p = Probes::new(VEHICLE, US, false, 0x1234_5678);
+        let clock = 4_000_000_000;
+        let ts1 = p.send(clock);
+        assert_ne!(ts1, clock, "a forger knowing the clock names the probe");
+        assert_eq!(
+            p.answer(&answer(clock), rtt_12_ms),
+            Err(Rejection::UnknownProbe)
+        );
+        p.answer(&answer(ts1), |sent| Some(clock + 12_000_000 - sent))
+            .unwrap();
+        assert_eq!(p.take(), Some(0.012));
+        // Another seed, other stamps.
+        let mut q = Probes::new(VEHICLE, US, false, 99);
+        assert_ne!(q.send(clock), ts1);
+    }
+
+    #[test]
     fn a_round_trip_that_cannot_be_one_is_implausible() {
-        let mut p = Probes::new(VEHICLE, US, false);
+        let mut p = Probes::new(VEHICLE, US, false, 7);
         let a = p.send(1_000);
         let b = p.send(2_000);
         assert_eq!(
@@ -312,11 +359,12 @@ mod tests {
 
     #[test]
     fn probes_with_the_same_clock_get_their_own_stamps() {
-        let mut p = Probes::new(VEHICLE, US, false);
+        let mut p = Probes::new(VEHICLE, US, false, 7);
         let a = p.send(1_000);
         let b = p.send(1_000);
         let c = p.send(900);
         assert!(a < b && b < c, "{a} {b} {c}");
+        assert!((1_000..1_000 + NONCE_NS as i64 * 3).contains(&c), "{c}");
         p.answer(&answer(b), rtt_12_ms).unwrap();
         p.answer(&answer(a), rtt_12_ms).unwrap();
         assert_eq!(p.answer(&answer(b), rtt_12_ms), Err(Rejection::Repeated));
