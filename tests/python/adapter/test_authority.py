@@ -182,8 +182,10 @@ def test_with_signing_unsigned_vehicle_state_is_not_flown_on_unless_allowed(adap
     a.finish()
     assert arm_requests(v) == [], "armed on unsigned state"
     assert a.count("unsigned") > 500, a.out
-    # Allowed: the unsigned state is flown on; commands still have to be signed.
-    v, a = start(adapter, extra=signing_section(path, "accept_unsigned_telemetry = true\n"))
+    # Allowed: the unsigned state is flown on; commands still have to be signed, and so do
+    # TIMESYNC answers (so "auto" has nothing to measure: the delay is given).
+    v, a = start(adapter, extra=signing_section(path, "accept_unsigned_telemetry = true\n"),
+                 controller="command_delay = 0.0")
     v.rx.signing.secret_key = key
     events = {1.0: lambda v: command(v, sender(255, 190), 0.0, KILL), 1.5: lambda v: a.signal()}
     v.lockstep(2.0, events=events, stop_when=a.exited)
