@@ -354,11 +354,11 @@ impl MavlinkVehicle {
         Some(gated)
     }
 
-    /// The vehicle's answer to our TIMESYNC (tc1: its clock, ts1: our stamp echoed). In real
-    /// time the stamp is our monotonic clock; in lockstep it is the vehicle time of the sample
-    /// we were answering, so the round trip is in the vehicle's time, which is the only time a
-    /// lockstep vehicle's delays pass in.
-    /// Taken only as the answer to a probe of ours ([`Probes`]); every refusal is counted.
+    /// A TIMESYNC answer (tc1: the vehicle's clock, ts1: a probe's stamp echoed), taken only
+    /// as the answer to a probe of ours ([`Probes`]; every refusal is counted). The round trip
+    /// runs from the clock the probe kept: in real time our monotonic clock; in lockstep the
+    /// vehicle time of the sample we were answering, so the round trip is in the vehicle's
+    /// time, which is the only time a lockstep vehicle's delays pass in.
     fn timesync_answered(&mut self, header: MavHeader, t: &TIMESYNC_DATA, auth: Auth) {
         let (lockstep, max_jump_ns) = (self.lockstep, self.cfg.max_time_jump_s * 1e9);
         let answer = Answer {
