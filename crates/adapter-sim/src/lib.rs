@@ -3,6 +3,8 @@
 //!
 //! - [`sim_vehicle`]: [`sim_vehicle::SimCore`] (plant + arming + clock) and the in-process vehicle
 //! - [`plant_backend`]: the core plant or the packaged FMU ([`fmu_plant`])
+//! - [`scripted_link`]: the in-process plant behind a link scripted in vehicle time (stalls,
+//!   loss, delay), for the loop's virtual clock
 //! - [`sim_server`]: mac-sim-vehicle's engine over MAVLink/UDP; [`faults`]: its fault injection
 //! - [`config`]: mac-sim-vehicle's TOML file
 
@@ -12,6 +14,7 @@ pub mod config;
 pub mod faults;
 pub mod fmu_plant;
 pub mod plant_backend;
+pub mod scripted_link;
 pub mod sim_server;
 pub mod sim_vehicle;
 

@@ -46,6 +46,11 @@ impl SimCore {
         self.k as f64 * self.dt
     }
 
+    /// The vehicle's period (one plant step, one sample), s.
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
     pub fn set_armed(&mut self, armed: bool) {
         self.armed = armed;
     }

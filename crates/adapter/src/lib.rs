@@ -20,5 +20,5 @@ pub mod config_file;
 pub mod flight_log;
 pub mod flight_loop;
 
-pub use flight_loop::{run, run_with, RunReport};
+pub use flight_loop::{run, run_paced, run_with, RunReport};
 pub use mac_adapter_core::config::AdapterConfig;

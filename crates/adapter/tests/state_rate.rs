@@ -1,8 +1,8 @@
 //! The adapter at the rate state arrives: lockstep over MAVLink/UDP against
 //! mac-sim-vehicle sending state every 4 ms (250 Hz). With the default 2 kHz controller it
-//! refuses to arm, naming both rates and the fix; with the fix applied it flies. In real time,
-//! state slower than the staleness limit (50 Hz against 20 periods of 0.5 ms) never becomes
-//! healthy; the adapter says so instead of waiting for ever.
+//! refuses to arm, naming both rates and the fix; with the fix applied it flies. The same
+//! refusals in real time (1.6 kHz state; 50 Hz, too slow to ever be healthy) are in
+//! `faults.rs`, on the loop's virtual clock.
 
 use mac_adapter::flight_loop::StopReason;
 use mac_adapter_core::config::Clocking;
@@ -48,25 +48,5 @@ fn flies_on_250_hz_state_at_the_state_period_with_the_discrete_design() {
     assert_eq!(report.flight_periods, 1250);
     assert_eq!(report.arm_refusals, 0);
     assert_eq!(report.failsafes, 0);
-    std::fs::remove_dir_all(&dir).ok();
-}
-
-#[test]
-fn says_why_it_cannot_arm_on_state_too_slow_to_ever_be_healthy() {
-    let dir = temp_dir("rate-never-healthy");
-    let mut cfg = adapter_config(Clocking::Realtime, &dir.join("log.csv"));
-    cfg.loop_timing.max_run_s = Some(10.0);
-    let mut sim = sim_config(Clocking::Realtime);
-    sim.sample_period = 0.02;
-    let (report, status) = fly(&sim, &mut cfg);
-    println!("{report}");
-    assert_eq!(
-        report.stopped_by,
-        StopReason::ArmRefused(
-            "state arrives at 50 Hz, the controller runs at 2000 Hz: set controller.sample_period = 0.02 and controller.design = \"discrete\"".into()
-        )
-    );
-    assert_eq!(report.flight_periods, 0);
-    assert!(!status.armed);
     std::fs::remove_dir_all(&dir).ok();
 }

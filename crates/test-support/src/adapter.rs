@@ -2,12 +2,14 @@
 
 use mac_adapter::flight_log::read_log;
 use mac_adapter::RunReport;
+use mac_adapter_core::config::OnFull;
 use mac_adapter_core::config::{AdapterConfig, Clocking, VehicleKind};
 use mac_adapter_core::log_record::Layout;
 use mac_adapter_core::vehicle::{
     LinkStats, OperatorCommand, ReadMode, ReadOutcome, Vehicle, VehicleError,
 };
-use mac_adapter_sim::config::SimServerConfig;
+use mac_adapter_sim::config::{SimPhysics, SimServerConfig};
+use mac_adapter_sim::scripted_link::{LinkScript, ScriptCounters, ScriptedLinkVehicle};
 use mac_adapter_sim::sim_server::{SimServer, SimStatus, SimStop};
 use mixing_adaptive::closed_loop::Record;
 use mixing_adaptive::config::ReferenceSource;
@@ -116,6 +118,33 @@ pub fn fly(sim: &SimServerConfig, adapter: &mut AdapterConfig) -> (RunReport, Si
     .unwrap();
     let (_, status) = running.finish();
     (report, status)
+}
+
+/// A real-time configuration for [`fly_scripted`]: the safety limits are the defaults (only the
+/// arming wait is the tests' short one); the log waits instead of dropping, since the virtual
+/// clock runs as fast as the CPU does.
+pub fn scripted_config(log: &Path) -> AdapterConfig {
+    let mut c = adapter_config(Clocking::Realtime, log);
+    c.vehicle.kind = VehicleKind::Simulation;
+    c.log.on_full = Some(OnFull::Wait);
+    c
+}
+
+/// Flies the real-time loop on its virtual clock against the plant behind a link doing what
+/// `script` says. Nothing in it reads the wall clock: the same flight on any machine.
+pub fn fly_scripted(adapter: &AdapterConfig, script: LinkScript) -> (RunReport, ScriptCounters) {
+    let vehicle = ScriptedLinkVehicle::new(&SimPhysics::default(), script, adapter.sample_period());
+    let counters = vehicle.counters();
+    let stop = AtomicBool::new(false);
+    let report = mac_adapter::run_paced(
+        adapter,
+        vehicle,
+        &mut mac_adapter::flight_loop::pacing::Virtual,
+        &stop,
+    )
+    .unwrap();
+    let c = *counters.lock().unwrap();
+    (report, c)
 }
 
 /// Mode code of the log's final rows (motors zero, disarm).

@@ -112,6 +112,33 @@ pub fn run_controller<V: Vehicle, C: FlightController>(
     fl.shutdown(periods, stopped_by, wall_s, rt)
 }
 
+/// [`run`] in real-time mode on the caller's pacer: polled reads and staleness counted in
+/// periods, as on the wall clock, but each period starts when `pacer` says. With
+/// [`pacing::Virtual`] and a vehicle clocked by the loop's periods, a test of a rule about
+/// time (stale stream, loss, delay, arming) passes or fails on the code alone. No real-time
+/// requests are made.
+pub fn run_paced<V: Vehicle, P: Pacer>(
+    cfg: &AdapterConfig,
+    vehicle: V,
+    pacer: &mut P,
+    stop: &AtomicBool,
+) -> Result<RunReport, AdapterError> {
+    if cfg.loop_timing.mode != Clocking::Realtime {
+        return Err(AdapterError::Config(FieldError::new(
+            "loop.mode",
+            "a paced run reads as in real time: set \"realtime\"",
+        )));
+    }
+    let (cfg, ctrl, designed) = cfg.validate().map_err(AdapterError::Config)?.into_parts();
+    let rearm = AtomicBool::new(false);
+    let mut fl = FlightLoop::with_controller(cfg, ctrl, designed, vehicle, &rearm, false)?;
+    fl.activate()?;
+    let start = now_ns();
+    let (stopped_by, periods) = fl.fly(pacer, stop);
+    let wall_s = (now_ns() - start) as f64 * 1e-9;
+    fl.shutdown(periods, stopped_by, wall_s, None)
+}
+
 /// The vehicle, the log and the loop's statistics around the period's decisions ([`Tick`]);
 /// built once, before the first period, so a tick only reads and writes fields.
 pub struct FlightLoop<'a, V, C = LinkedCore> {

@@ -1,5 +1,6 @@
 //! How the loop's periods are paced, behind one small trait: absolute deadlines on the monotonic
-//! clock (real time) or the vehicle's samples (lockstep, where the read itself waits).
+//! clock (real time), the vehicle's samples (lockstep, where the read itself waits), or a
+//! count of periods (a virtual clock: the real-time rules, with no wall clock in them).
 //!
 //! Overruns (real time): a period whose work ends after the next deadline counts as an overrun;
 //! the next deadline stays where it was (the loop catches up) unless it fell more than 10
@@ -102,6 +103,33 @@ impl Pacer for Lockstep {
 
     fn nothing_is_timeout(&self) -> bool {
         true
+    }
+
+    fn overran(&self, _end_ns: i64) -> bool {
+        false
+    }
+
+    fn report(&mut self, _stats: &mut LoopStats) {}
+}
+
+/// A virtual clock: a period starts at once and is read as in real time (polled; nothing means
+/// "not yet", and staleness is counted in periods). For a vehicle whose own clock is the
+/// loop's period count, such as a test's scripted link, the flight is then the same on an idle
+/// machine and a loaded one.
+#[derive(Debug, Default)]
+pub struct Virtual;
+
+impl Pacer for Virtual {
+    fn next_period(&mut self) -> i64 {
+        0
+    }
+
+    fn read_mode(&self) -> ReadMode {
+        ReadMode::Poll
+    }
+
+    fn nothing_is_timeout(&self) -> bool {
+        false
     }
 
     fn overran(&self, _end_ns: i64) -> bool {
