@@ -1,6 +1,9 @@
 //! SIGTERM during flight: the mac-adapter binary (a child process) must send a zero command
-//! first, disarm, and leave a complete flight log; in real time and in lockstep, where the
-//! signal lands in a blocking receive (EINTR) most of the time.
+//! first, disarm, and leave a complete flight log; in real time, where the signal lands in the
+//! deadline sleep, and in lockstep, where it lands in a blocking receive (EINTR) most of the
+//! time. The real-time flight is at 250 Hz with the default staleness limit (20 periods, 80 ms):
+//! what is tested is the way out, so the flight is one a loaded machine keeps up with; a
+//! failsafe on the way (the loop's own lateness) still ends through the same shutdown.
 
 use mac_adapter_core::config::Clocking;
 use mac_test_support::adapter::*;
@@ -13,17 +16,20 @@ fn sigterm_cuts_motors_first_and_leaves_a_complete_log() {
     let _g = serial();
     let dir = temp_dir("sigterm");
     let log = dir.join("flight.csv");
-    let sim = RunningSim::start(&sim_config(Clocking::Realtime));
+    let mut sim_cfg = sim_config(Clocking::Realtime);
+    sim_cfg.sample_period = 0.004;
+    let sim = RunningSim::start(&sim_cfg);
     let config = dir.join("adapter.toml");
     std::fs::write(
         &config,
         format!(
             "[controller]\nreference = \"paper_square\"\n\
+             sample_period = 0.004\ndesign = \"discrete\"\n\
              [vehicle]\nkind = \"mavlink\"\n\
              [vehicle.mavlink]\nlocal = \"127.0.0.1:0\"\nremote = \"{}\"\n\
              [loop]\nmode = \"realtime\"\nmax_run_s = 20.0\n\
              [realtime]\nfifo_priority = 0\nlock_memory = false\n\
-             [safety]\narm_after_healthy_s = 0.05\nstale_after_periods = 100\n\
+             [safety]\narm_after_healthy_s = 0.05\n\
              [log]\npath = \"{}\"\n",
             sim.addr,
             log.display()
