@@ -258,6 +258,29 @@ fn without_privileges_the_requests_are_refused_and_it_runs_on_sched_other() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// Log event codes of the failsafes a loaded machine can provoke (`Event` in mac-adapter-core).
+const STALE: f64 = 4.0;
+const ROUND_TRIP: f64 = 19.0;
+
+/// The number after `before` and up to `after` in `text`.
+fn number_between(text: &str, before: &str, after: &str) -> Option<f64> {
+    let rest = &text[text.find(before)? + before.len()..];
+    rest[..rest.find(after)?].trim().parse().ok()
+}
+
+/// Whether `why` is one of the two refusals the adapter makes on its own measurement of the
+/// link, with the measured figure past the limit it names.
+fn refused_on_a_measurement(why: &str) -> bool {
+    if let Some(hz) = number_between(why, "state arrives at ", " Hz, the controller") {
+        let ctrl = number_between(why, "the controller runs at ", " Hz").unwrap_or(f64::NAN);
+        return hz < ctrl / 1.1 + 1.0;
+    }
+    let measured = number_between(why, " ms is ", " samples");
+    let stands = number_between(why, "stands at most ", " samples");
+    why.starts_with("the link's round trip (")
+        && matches!((measured, stands), (Some(m), Some(s)) if m > s)
+}
+
 /// How many periods just before log row `row` brought no fresh sample.
 fn silent_periods_before(l: &Log, row: usize) -> usize {
     let fresh = l.values("fresh");
@@ -293,30 +316,39 @@ fn a_real_time_hover_flies_or_the_machine_is_refused_as_documented() {
     assert!(!status.armed);
     match &report.stopped_by {
         StopReason::ArmRefused(why) => {
-            // Refused on the state rate it measured: too slow by more than the tolerance.
-            let hz: f64 = why
-                .strip_prefix("state arrives at ")
-                .and_then(|r| r.split(" Hz").next())
-                .and_then(|n| n.parse().ok())
-                .unwrap_or_else(|| panic!("not the documented refusal: {why}"));
-            assert!(hz < 2000.0 / 1.1 + 1.0, "{why}");
+            // Refused on what it measured: state slower than the controller by more than the
+            // tolerance, or a round trip longer than the design stands.
+            assert!(
+                refused_on_a_measurement(why),
+                "not a documented refusal: {why}"
+            );
             assert_eq!((report.flight_periods, report.arm_refusals), (0, 1));
             assert!(!status.physics_running);
         }
-        StopReason::FlightDone => {
-            assert_eq!(report.flight_periods, 4000);
+        StopReason::FlightDone | StopReason::RunLimit => {
             let mode = l.values("mode");
             if let Some(f) = mode.iter().position(|m| *m == 3.0) {
-                // A failsafe only where the stream really went stale (the loop's lateness).
+                // A failsafe only on what the loop measured: more periods without a sample
+                // than the limit (the default 20), or round trips later than the design
+                // stands (the link's own lateness on a loaded machine).
+                let event = l.values("event")[f];
                 let n = cfg.safety.stale_after_periods as usize;
-                assert!(
-                    silent_periods_before(&l, f) > n,
-                    "failsafe at row {f}: {report}"
-                );
+                match event {
+                    STALE => assert!(
+                        silent_periods_before(&l, f) > n,
+                        "stale failsafe at row {f}: {report}"
+                    ),
+                    ROUND_TRIP => assert!(report.link_delay.late_replies > 0, "{report}"),
+                    e => panic!("failsafe event {e} at row {f}: {report}"),
+                }
+                assert_eq!(report.envelope_violations, 0, "{report}");
             } else {
+                assert_eq!(report.stopped_by, StopReason::FlightDone);
+                assert_eq!(report.flight_periods, 4000);
                 let z = l.values("m_z");
                 let first = l.values("fresh").iter().position(|f| *f == 1.0).unwrap();
-                assert!(z[first..].iter().all(|z| (z - 0.45).abs() < 0.01));
+                // Late periods hold a command longer: a hover, not the lockstep's millimetres.
+                assert!(z[first..].iter().all(|z| (z - 0.45).abs() < 0.05));
             }
         }
         other => panic!("stopped by {other:?}: {report}"),

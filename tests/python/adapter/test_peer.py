@@ -4,6 +4,7 @@ then the defects a real link shows. Each test is bounded in time."""
 import multiprocessing
 import os
 import signal
+import threading
 import time
 
 from harness import adapter, adapter_bin, free_port  # noqa: F401 (fixtures)
@@ -63,8 +64,7 @@ def _flood(port, seconds, out):
     from peer import mav as m
 
     # On a real link the flood comes over the wire; here it shares this machine's two cores with
-    # the Python vehicle. Below the vehicle's priority it cannot starve the vehicle's own stream
-    # (which would make the adapter's stale-stream failsafe right, and this test flaky).
+    # the Python vehicle, below its priority.
     os.nice(10)
 
     junk = s.socket(s.AF_INET, s.SOCK_DGRAM)
@@ -85,23 +85,49 @@ def _flood(port, seconds, out):
     out.put((garbage, foreign))
 
 
-def test_flood_and_foreign_heartbeats_in_real_time(adapter):
-    # The stale limit (200 ms) is above the Python vehicle's scheduling gaps on a busy 2-core
-    # machine; what is tested is that the flood does not keep the adapter from its samples.
-    v, a = start(adapter, mode="realtime", extra="[safety]\narm_after_healthy_s = 0.05\nstale_after_periods = 400\n")
+def kernel_drops(port):
+    """Datagrams the kernel dropped at the loopback UDP socket on `port` (/proc/net/udp's last
+    column: a full receive buffer)."""
+    local = f"0100007F:{port:04X}"
+    with open("/proc/net/udp") as f:
+        for line in f.readlines()[1:]:
+            fields = line.split()
+            if fields[1] == local:
+                return int(fields[-1])
+    return 0
+
+
+def test_flood_and_foreign_heartbeats_leave_every_sample_to_the_adapter(adapter):
+    # Lockstep at the default staleness limit: the flight is the vehicle's clock, not the
+    # machine's, so the flood must not cost the adapter a single sample (no failsafe), and
+    # every flood datagram is read and counted or is one the kernel dropped (its own count).
+    v, a = start(adapter, extra="[safety]\narm_after_healthy_s = 0.05\n")
     q = multiprocessing.Queue()
     flood = multiprocessing.Process(target=_flood, args=(a.port, 1.5, q))
-    # State at the adapter's 2 kHz: slower state is refused at arming.
-    v.realtime(4.0, dt=5e-4, events={1.0: lambda v: flood.start()})
+    drops = []
+
+    def flood_then_stop():
+        flood.join(10)
+        time.sleep(0.3)  # the adapter reads what is left
+        drops.append(kernel_drops(a.port))
+        a.signal()
+
+    stopper = threading.Thread(target=flood_then_stop)
+    v.lockstep(120.0, events={1.0: lambda v: (flood.start(), stopper.start())}, stop_when=a.exited,
+               wall_limit=90.0)
     garbage, foreign = q.get(timeout=10)
-    flood.join(5)
+    stopper.join(5)
     rc = end(v, a)
     assert_clean_shutdown(v, a, rc)
-    assert garbage > 30_000
-    assert a.count("corrupt") >= 0.5 * garbage, a.out
-    assert a.count("foreign") >= 0.5 * foreign, a.out
+    assert garbage > 1000 and foreign > 100, (garbage, foreign)
+    corrupt, seen = a.count("corrupt"), a.count("foreign")
+    assert corrupt <= garbage and seen <= foreign, a.out
+    assert corrupt + seen + drops[0] >= garbage + foreign, (a.out, drops)
     assert a.count("failsafes") == 0, a.out
-    during = [p for t, p, _ in v.trace if 1.0 <= t <= 3.0]
+    header, rows = a.rows()
+    fresh = header.index("fresh")
+    assert all(r[fresh] == 1.0 for r in rows[:-2]), "a period went without its sample"
+    during = [p for t, p, _ in v.trace if t >= 1.0]
     assert during and all(abs(p[2] + 0.45) < 0.05 for p in during), "altitude lost in the flood"
 
 
