@@ -45,11 +45,11 @@ class Intruder:
 def setup(px4_bin, tmp_path):  # noqa: F811
     started = []
 
-    def start(intruder_first=False, mode="realtime", **kw):
+    def start(intruder_first=False, **kw):
         domain = next(_domains)
         v = Px4Peer(domain)
         intruder = Intruder(domain) if intruder_first else None
-        a = Adapter(px4_bin, str(tmp_path), domain, mode, **kw)
+        a = Adapter(px4_bin, str(tmp_path), domain, "realtime", **kw)
         started.append(a)
         return v, a, domain, intruder
 
@@ -61,8 +61,7 @@ def setup(px4_bin, tmp_path):  # noqa: F811
 
 
 def test_a_foreign_participant_in_flight_changes_no_motor_command(setup):
-    # Lockstep at the default staleness limit: "no failsafe" is the code's, not the machine's.
-    v, a, domain, _ = setup(mode="lockstep")
+    v, a, domain, _ = setup()
     intruder = {}
 
     def join(v):
@@ -75,7 +74,7 @@ def test_a_foreign_participant_in_flight_changes_no_motor_command(setup):
     events = {1.5: join}
     events.update({2.0 + 0.02 * i: publish for i in range(50)})
     events[3.6] = lambda v: a.signal()
-    v.lockstep(4.0, events=events, stop_when=a.exited, wall_limit=60.0)
+    v.realtime(4.0, events=events, stop_when=a.exited)
     rc = a.finish()
     assert_clean_shutdown(v, a, rc)
     flying = motors(v, 1.2, 3.5)
