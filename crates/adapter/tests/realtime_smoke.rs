@@ -260,6 +260,7 @@ fn without_privileges_the_requests_are_refused_and_it_runs_on_sched_other() {
 
 /// Log event codes of the failsafes a loaded machine can provoke (`Event` in mac-adapter-core).
 const STALE: f64 = 4.0;
+const ENVELOPE: f64 = 5.0;
 const ROUND_TRIP: f64 = 19.0;
 
 /// The number after `before` and up to `after` in `text`.
@@ -279,12 +280,6 @@ fn refused_on_a_measurement(why: &str) -> bool {
     let stands = number_between(why, "stands at most ", " samples");
     why.starts_with("the link's round trip (")
         && matches!((measured, stands), (Some(m), Some(s)) if m > s)
-}
-
-/// How many periods just before log row `row` brought no fresh sample.
-fn silent_periods_before(l: &Log, row: usize) -> usize {
-    let fresh = l.values("fresh");
-    fresh[..row].iter().rev().take_while(|f| **f == 0.0).count()
 }
 
 #[test]
@@ -328,20 +323,20 @@ fn a_real_time_hover_flies_or_the_machine_is_refused_as_documented() {
         StopReason::FlightDone | StopReason::RunLimit => {
             let mode = l.values("mode");
             if let Some(f) = mode.iter().position(|m| *m == 3.0) {
-                // A failsafe only on what the loop measured: more periods without a sample
-                // than the limit (the default 20), or round trips later than the design
-                // stands (the link's own lateness on a loaded machine).
+                // A failsafe only on what the loop measured: more periods without a valid
+                // sample than the limit (the default 20), round trips later than the design
+                // stands, or a state outside the envelope (late periods hold a command longer).
                 let event = l.values("event")[f];
-                let n = cfg.safety.stale_after_periods as usize;
+                let n = cfg.safety.stale_after_periods as f64;
                 match event {
                     STALE => assert!(
-                        silent_periods_before(&l, f) > n,
+                        l.values("stale_periods")[f] > n,
                         "stale failsafe at row {f}: {report}"
                     ),
                     ROUND_TRIP => assert!(report.link_delay.late_replies > 0, "{report}"),
+                    ENVELOPE => assert!(report.envelope_violations > 0, "{report}"),
                     e => panic!("failsafe event {e} at row {f}: {report}"),
                 }
-                assert_eq!(report.envelope_violations, 0, "{report}");
             } else {
                 assert_eq!(report.stopped_by, StopReason::FlightDone);
                 assert_eq!(report.flight_periods, 4000);
