@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MixingAdaptiveController" guid="{6de7b6cf-b4a8-5b64-b785-f0412f60bdb2}"
+<fmiModelDescription fmiVersion="2.0" modelName="MixingAdaptiveController" guid="{d577c276-c578-50af-8540-e098c7d6b95f}"
   description="Mixing adaptive controller for the Quanser Qball-X4 quadrotor (Büyükkabasakal et al., ECC 2015): seven LQR candidate pitch/roll controllers blended by bump functions of a least-squares estimate of 1/J, fixed LQR altitude and yaw loops, an outer position loop, PWM outputs u1..u4 (eq. 5). Sample-and-hold on the grid startTime + k*sample_period: a communication step runs every sample inside it on the inputs held at its start. trajectory = 1 flies the paper's square."
   generationTool="mixing-adaptive (written by crates/fmi2-description from the declarations of the FMU crate; do not edit)"
   variableNamingConvention="flat" numberOfEventIndicators="0">
@@ -465,6 +465,9 @@
     <!-- 146 --><ScalarVariable name="estimator" valueReference="146" description="0: the paper's least squares (eqs. 21-23); 1: instrumental variables, unbiased under sensor noise (instruments from a noise-free model loop on the reference, which must not depend on the measurements)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
+    <!-- 147 --><ScalarVariable name="delay_margin" valueReference="147" description="the longest command delay, s (whole samples of sample_period), at which every loop of the design is stable, for every delay from none up to it: a host that measures its command delay fails safe beyond it" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -532,6 +535,7 @@
       <Unknown index="49" dependencies="62 63 64 65 66 67 68 69 70 71 72 73 74 75 112 131 132"/>
       <Unknown index="50" dependencies="62 63 64 65 66 67 68 69 70 71 72 73 74 75 112 131 132"/>
       <Unknown index="51" dependencies=""/>
+      <Unknown index="147"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -345,6 +345,11 @@ pub struct Design {
     pub roll_estimator: EstimatorParams,
 }
 
+/// How far past its own delay a design's margin is looked for, in samples: the adapter
+/// (flying the linked core) and the controller FMU (its `delay_margin`) scan alike, so both
+/// report the same margin for the same design.
+pub const DELAY_MARGIN_SCAN: usize = 8;
+
 impl Design {
     /// The longest actual command delay, in samples, at which every loop is still stable, for
     /// every delay from none up to it (scanned to `delay_samples + scan` at most). Hosts

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="MixingAdaptiveController" instantiationToken="{6de7b6cf-b4a8-5b64-b785-f0412f60bdb2}"
+<fmiModelDescription fmiVersion="3.0" modelName="MixingAdaptiveController" instantiationToken="{d577c276-c578-50af-8540-e098c7d6b95f}"
   description="Mixing adaptive controller for the Quanser Qball-X4 quadrotor (Büyükkabasakal et al., ECC 2015): seven LQR candidate pitch/roll controllers blended by bump functions of a least-squares estimate of 1/J, fixed LQR altitude and yaw loops, an outer position loop, PWM outputs u1..u4 (eq. 5). Sample-and-hold on the grid startTime + k*sample_period: a communication step runs every sample inside it on the inputs held at its start. trajectory = 1 flies the paper's square."
   generationTool="mixing-adaptive (written by crates/fmi2-description from the declarations of the FMU crate; do not edit)"
   variableNamingConvention="flat">
@@ -138,6 +138,7 @@
     <Int32 name="design" valueReference="144" description="0 (paper): the paper's continuous-time gains run sampled at sample_period, refused where a sampled loop is unstable or barely stable (Ts > ~1 ms); 1 (discrete): every fixed loop and candidate by discrete LQR on its axis sampled at sample_period" causality="parameter" variability="fixed" initial="exact" min="0" max="1" start="0"/>
     <Float64 name="command_delay" valueReference="145" description="time from the measurement a command answers to the command acting on the plant (link, flight stack, ESCs); every loop is designed for it in whole samples, rounded up (0: none)" causality="parameter" variability="fixed" initial="exact" unit="s" min="0" max="1" start="0.0"/>
     <Int32 name="estimator" valueReference="146" description="0: the paper's least squares (eqs. 21-23); 1: instrumental variables, unbiased under sensor noise (instruments from a noise-free model loop on the reference, which must not depend on the measurements)" causality="parameter" variability="fixed" initial="exact" min="0" max="1" start="0"/>
+    <Float64 name="delay_margin" valueReference="147" description="the longest command delay, s (whole samples of sample_period), at which every loop of the design is stable, for every delay from none up to it: a host that measures its command delay fails safe beyond it" causality="calculatedParameter" variability="fixed" initial="calculated" unit="s"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="21" dependencies=""/>
@@ -178,5 +179,6 @@
     <InitialUnknown valueReference="37" dependencies="62 63 112 131 132" dependenciesKind="dependent dependent dependent dependent dependent"/>
     <InitialUnknown valueReference="44" dependencies="62 63 112 131 132" dependenciesKind="dependent dependent dependent dependent dependent"/>
     <InitialUnknown valueReference="51" dependencies="" dependenciesKind=""/>
+    <InitialUnknown valueReference="147"/>
   </ModelStructure>
 </fmiModelDescription>

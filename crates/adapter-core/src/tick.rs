@@ -17,8 +17,7 @@ use crate::vehicle::{Command, OperatorCommand, ReadOutcome};
 use mixing_adaptive::config::ReferenceSource;
 use mixing_adaptive::{Controller, Measurements, References};
 
-/// How far past its own delay a design's margin is looked for, in samples.
-const MARGIN_SCAN: usize = 8;
+use mixing_adaptive::config::DELAY_MARGIN_SCAN as MARGIN_SCAN;
 
 /// The link's round trip as the run saw it ([`crate::link_delay`]).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]

@@ -343,4 +343,9 @@ fmi2::declare! {
                 EstimatorMethod::InstrumentalVariable
             }
         };
+    /// the longest command delay, s (whole samples of sample_period), at which every loop of
+    /// the design is stable, for every delay from none up to it: a host that measures its
+    /// command delay fails safe beyond it
+    VR_DELAY_MARGIN = 147 "delay_margin": Real calculatedParameter fixed ["s"]
+        => s.delay_margin();
 }

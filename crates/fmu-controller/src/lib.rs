@@ -123,6 +123,14 @@ impl ControllerFmu {
         Ok(())
     }
 
+    /// The delay margin of the design in force (the preview's before initialisation), s:
+    /// the scan the adapter uses for the linked core, in whole samples.
+    fn delay_margin(&self) -> f64 {
+        let design = self.controller.design();
+        let samples = design.delay_margin_samples(mixing_adaptive::config::DELAY_MARGIN_SCAN);
+        samples as f64 * self.config.sample_period
+    }
+
     /// The reference in force: at the last sample, or (before initialisation) the one the
     /// preview would use with the inputs and parameters set so far.
     fn active(&self) -> References {
@@ -296,6 +304,27 @@ mod tests {
         c.do_step(0.0, 0.004).unwrap();
         assert!(c.get_real(VR_U1).unwrap().is_finite());
         assert!(c.set_integer(VR_DESIGN, 2).is_err());
+    }
+
+    #[test]
+    fn the_delay_margin_is_the_linked_cores() {
+        use mixing_adaptive::config::{CommandDelay, DELAY_MARGIN_SCAN};
+        let mut c = ControllerFmu::instantiate(None);
+        c.set_real(VR_SAMPLE_PERIOD, 5e-4).unwrap();
+        c.set_real(VR_COMMAND_DELAY, 1e-3).unwrap();
+        c.exit_initialization().unwrap();
+        let config = ControllerConfig {
+            sample_period: 5e-4,
+            command_delay: CommandDelay::Seconds(1e-3),
+            ..ControllerConfig::default()
+        };
+        let core = Controller::new(&config).unwrap();
+        let samples = core.design().delay_margin_samples(DELAY_MARGIN_SCAN);
+        // A design for 2 samples stands more than its own delay.
+        assert!(samples > 2, "{samples}");
+        assert_eq!(c.get_real(VR_DELAY_MARGIN).unwrap(), samples as f64 * 5e-4);
+        // It is a calculated parameter: the importer cannot set it.
+        assert!(c.set_real(VR_DELAY_MARGIN, 1.0).is_err());
     }
 
     #[test]
