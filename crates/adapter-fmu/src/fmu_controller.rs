@@ -9,6 +9,7 @@
 //! the step's wall time is measured against the budget every period, and before arming.
 
 use crate::contract::{Direction, Field, Kind, Row, CONTRACT};
+use crate::declared_units::DeclaredUnits;
 use cosim_native::Unit;
 use fmi2_description::model::{Causality, ScalarVariable, VarType};
 use mac_adapter_core::config::Clocking;
@@ -97,12 +98,8 @@ fn variable<'a>(unit: &'a Unit, name: &str) -> Option<&'a ScalarVariable> {
         .find(|v| v.name == name)
 }
 
-fn declared_unit(v: &ScalarVariable) -> Option<&str> {
-    v.real.as_ref().and_then(|r| r.unit.as_deref())
-}
-
 /// Checks one contract variable: `Ok(None)` an optional one the FMU lacks.
-fn check(unit: &Unit, name: &str, row: &Row) -> Result<Option<u32>, String> {
+fn check(unit: &Unit, units: &DeclaredUnits, name: &str, row: &Row) -> Result<Option<u32>, String> {
     let Some(v) = variable(unit, name) else {
         if row.required {
             return Err(format!(
@@ -137,10 +134,11 @@ fn check(unit: &Unit, name: &str, row: &Row) -> Result<Option<u32>, String> {
         ));
     }
     if let Some(u) = row.unit {
-        if declared_unit(v) != Some(u) {
+        let declared = units.get(name);
+        if declared != Some(u) {
             return Err(format!(
                 "{name}: unit {}, the contract needs \"{u}\"",
-                declared_unit(v).map_or("none".into(), |d| format!("\"{d}\""))
+                declared.map_or("none".into(), |d| format!("\"{d}\""))
             ));
         }
     }
@@ -148,8 +146,9 @@ fn check(unit: &Unit, name: &str, row: &Row) -> Result<Option<u32>, String> {
 }
 
 impl Mapping {
-    /// Reads the [`CONTRACT`] against `unit`'s model description. `Err` names the variable.
-    pub fn new(unit: &Unit) -> Result<Mapping, String> {
+    /// Reads the [`CONTRACT`] against `unit`'s model description and its declared `units`.
+    /// `Err` names the variable.
+    pub fn new(unit: &Unit, units: &DeclaredUnits) -> Result<Mapping, String> {
         let mut m = Mapping {
             input_vrs: Vec::new(),
             input_fields: Vec::new(),
@@ -164,7 +163,7 @@ impl Mapping {
                     let mut n = 0;
                     for i in 0..MAX_BETA {
                         let name = format!("{}[{}]", row.name, i + 1);
-                        let Some(vr) = check(unit, &name, row)? else {
+                        let Some(vr) = check(unit, units, &name, row)? else {
                             break;
                         };
                         m.output_vrs.push(vr);
@@ -184,7 +183,7 @@ impl Mapping {
                     }
                 }
                 _ => {
-                    let Some(vr) = check(unit, row.name, row)? else {
+                    let Some(vr) = check(unit, units, row.name, row)? else {
                         continue;
                     };
                     match (row.direction, row.field) {
@@ -203,6 +202,66 @@ impl Mapping {
         }
         Ok(m)
     }
+}
+
+/// The FMU's variable that reports the delay margin its design stands, s.
+pub const MARGIN_VARIABLE: &str = "delay_margin";
+
+/// The most command delay the FMU's design stands, in samples: the FMU's own
+/// [`MARGIN_VARIABLE`] when it has one (the packaged FMU reports the linked core's margin),
+/// else `[controller] delay_margin`, else the delay it is designed for and no more.
+fn margin_samples(unit: &mut Unit, setup: &Setup) -> Result<usize, FieldError> {
+    let s = &setup.section;
+    let ts = setup.ts;
+    let in_samples = |seconds: f64| (seconds / ts + 1e-9).floor() as usize;
+    let Some(v) = variable(unit, MARGIN_VARIABLE) else {
+        let Some(seconds) = s.delay_margin else {
+            return Ok(setup.delay_samples);
+        };
+        let samples = in_samples(seconds);
+        if samples < setup.delay_samples {
+            return Err(FieldError::new(
+                "controller.delay_margin",
+                format!(
+                    "{seconds} s ({samples} samples) is shorter than the command delay the FMU \
+                     is designed for ({} samples, {:.4} s): a design stands at least its own \
+                     delay",
+                    setup.delay_samples,
+                    setup.delay_samples as f64 * ts
+                ),
+            ));
+        }
+        return Ok(samples);
+    };
+    let field = |m: String| FieldError::new("controller.fmu", format!("{MARGIN_VARIABLE}: {m}"));
+    let readable = matches!(
+        v.causality,
+        Causality::CalculatedParameter | Causality::Output
+    );
+    if !readable || v.var_type() != Some(VarType::Real) {
+        return Err(field(format!(
+            "{:?} {:?}, the adapter reads a Real calculated parameter or output (s)",
+            v.var_type(),
+            v.causality
+        )));
+    }
+    let vr = v.value_reference;
+    let mut value = [0.0];
+    unit.get_reals(&[vr], &mut value).map_err(field)?;
+    let seconds = value[0];
+    if !(seconds.is_finite() && seconds >= 0.0) {
+        return Err(field(format!("{seconds} is not a delay in seconds")));
+    }
+    if let Some(given) = s.delay_margin {
+        return Err(FieldError::new(
+            "controller.delay_margin",
+            format!(
+                "{given} s: the FMU reports the margin its design stands ({MARGIN_VARIABLE} = \
+                 {seconds} s), the file may not give another"
+            ),
+        ));
+    }
+    Ok(in_samples(seconds))
 }
 
 /// What the adapter sets on the FMU besides `[controller.parameters]`.
@@ -229,6 +288,8 @@ pub struct FmuController {
     pwm_limits: (f64, f64),
     /// The step times measured before arming: p99, s.
     pub step_p99_s: f64,
+    /// The most command delay the design stands, samples ([`margin_samples`]).
+    margin_samples: usize,
     fault: String,
     setup: Setup,
 }
@@ -255,8 +316,9 @@ fn instantiate(setup: &Setup) -> Result<(Unit, Mapping), FieldError> {
     let field = |f: &str, m: String| FieldError::new(f, m);
     let mut unit =
         cosim_native::load("controller", &s.path).map_err(|e| field("controller.fmu", e))?;
-    let map = Mapping::new(&unit)
-        .map_err(|e| field("controller.fmu", format!("{}: {e}", s.path.display())))?;
+    let in_file = |e: String| field("controller.fmu", format!("{}: {e}", s.path.display()));
+    let units = DeclaredUnits::of(&unit, &s.path).map_err(in_file)?;
+    let map = Mapping::new(&unit, &units).map_err(in_file)?;
     let ts = setup.ts;
     let owned = [
         ("sample_period", format!("{ts:?}")),
@@ -349,7 +411,8 @@ impl FmuController {
     }
 
     fn from_setup(setup: Setup, cfg: &AdapterConfig) -> Result<Self, FieldError> {
-        let (unit, map) = instantiate(&setup)?;
+        let (mut unit, map) = instantiate(&setup)?;
+        let margin_samples = margin_samples(&mut unit, &setup)?;
         let mut output = ControllerOutput::default();
         let nan = f64::NAN;
         output.alpha_hat_pitch = nan;
@@ -372,6 +435,7 @@ impl FmuController {
             clock: StepClock::for_loop(cfg.loop_timing.mode),
             pwm_limits: (cfg.controller.pwm_min, cfg.controller.pwm_max),
             step_p99_s: 0.0,
+            margin_samples,
             fault: String::new(),
             setup,
         };
@@ -546,9 +610,10 @@ impl FlightController for FmuController {
         self.setup.delay_samples
     }
 
-    /// The adapter cannot see what delay a foreign design stands: it stands its own.
+    /// What the FMU reports, or the file's `[controller] delay_margin`, or its own delay
+    /// ([`margin_samples`]): read once per instance, at its initialisation.
     fn delay_margin_samples(&self, _scan: usize) -> usize {
-        self.setup.delay_samples
+        self.margin_samples
     }
 
     fn candidates(&self) -> usize {

@@ -10,6 +10,7 @@
 #![deny(rustdoc::broken_intra_doc_links)]
 
 pub mod contract;
+pub mod declared_units;
 pub mod fmu_controller;
 
 pub use fmu_controller::FmuController;

@@ -1,6 +1,8 @@
 //! `[controller] fmu` in a file: the path is the file's directory's, the parameters keep their
 //! types (in name order), and the linked-core runner refuses the file.
 
+mod common;
+
 use mac_adapter_core::config::{ParameterValue, VehicleKind};
 use mac_test_support::adapter::temp_dir;
 use std::sync::atomic::AtomicBool;
@@ -61,4 +63,80 @@ fn the_linked_core_runner_refuses_a_file_with_an_fmu() {
         e.to_string().contains("controller.fmu") && e.to_string().contains("mac-adapter-fmu"),
         "{e}"
     );
+}
+
+/// A 250 Hz file flying the packaged FMU with the discrete design given to the FMU.
+const AT_250_HZ: &str = r#"
+[controller]
+fmu = "MixingAdaptiveController.fmu"
+sample_period = 0.004
+command_delay = 0.0
+[controller.parameters]
+design = 1
+[loop]
+mode = "lockstep"
+[vehicle]
+kind = "simulation"
+"#;
+
+#[test]
+fn the_period_is_checked_against_the_design_the_fmu_flies() {
+    let dir = temp_dir("fmu-config-250hz");
+    let path = dir.join("adapter.toml");
+    let packaged = common::packaged_fmu();
+    std::fs::copy(&packaged, dir.join("MixingAdaptiveController.fmu")).unwrap();
+    std::fs::write(&path, AT_250_HZ).unwrap();
+    // The linked core's default design ("paper") is not what the FMU flies: no refusal.
+    let valid = mac_adapter_fmu::read_config(&path).unwrap();
+    let (cfg, _) = valid.into_fmu_parts();
+    // The FMU takes the pair, and flies it.
+    let (fmu, _) = mac_adapter_fmu::load(&cfg).unwrap();
+    assert!(fmu.step_p99_s > 0.0);
+    // The paper's gains at 250 Hz: the FMU refuses them itself, before arming.
+    std::fs::write(&path, AT_250_HZ.replace("design = 1", "design = 0")).unwrap();
+    let (cfg, _) = mac_adapter_fmu::read_config(&path)
+        .unwrap()
+        .into_fmu_parts();
+    let e = match mac_adapter_fmu::load(&cfg) {
+        Ok(_) => panic!("the FMU flew the paper's gains at 250 Hz"),
+        Err(e) => e,
+    };
+    assert!(e.message.contains("sample_period"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_fmus_design_has_one_place() {
+    let dir = temp_dir("fmu-config-one-place");
+    let path = dir.join("adapter.toml");
+    // The design in [controller] would design the linked core, which an FMU file does not fly.
+    let twice = AT_250_HZ.replace(
+        "command_delay = 0.0\n",
+        "command_delay = 0.0\ndesign = \"discrete\"\n",
+    );
+    std::fs::write(&path, twice).unwrap();
+    let e = mac_adapter_fmu::read_config(&path).unwrap_err();
+    assert_eq!(e.field, "controller.design", "{e}");
+    assert!(e.message.contains("[controller.parameters]"), "{e}");
+    // So are the estimator's and the loops' tables.
+    for table in [
+        "[controller.estimator]\nlambda = 2.0\n",
+        "[controller.yaw]\nr = 1.0\n",
+    ] {
+        std::fs::write(&path, format!("{AT_250_HZ}{table}")).unwrap();
+        let e = mac_adapter_fmu::read_config(&path).unwrap_err();
+        assert!(
+            e.field == "controller.estimator" || e.field == "controller.yaw",
+            "{e}"
+        );
+    }
+    // A linked-core file keeps them: they are the core's design.
+    std::fs::write(
+        &path,
+        "[controller]\nsample_period = 0.004\ndesign = \"discrete\"\n[loop]\nmode = \"lockstep\"\n[vehicle]\nkind = \"simulation\"\n",
+    )
+    .unwrap();
+    let valid = mac_adapter::config_file::from_file(&path).unwrap();
+    assert!(valid.into_parts().is_ok());
+    std::fs::remove_dir_all(&dir).ok();
 }

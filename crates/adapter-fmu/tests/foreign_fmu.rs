@@ -13,7 +13,7 @@ use mac_adapter_core::safety::Event;
 const FLYING: f64 = 2.0;
 const FAILSAFE: f64 = 3.0;
 use mac_test_support::adapter::*;
-use mixing_adaptive::config::ReferenceSource;
+use mixing_adaptive::config::{CommandDelay, ReferenceSource};
 
 /// A lockstep hover at the hold point for `flight_s`, with the foreign FMU of `v`.
 fn hover_config(dir: &std::path::Path, v: Variant, flight_s: f64) -> AdapterConfig {
@@ -51,6 +51,44 @@ fn a_foreign_pd_fmu_flies_a_hover() {
     // The weights and estimates it does not give are NaN in the log; it has no candidates.
     assert_eq!(l.layout.candidates, 0);
     assert!(last[l.col("alpha_hat_pitch")].is_nan());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_foreign_fmu_flies_with_the_configured_delay_margin() {
+    let _s = serial();
+    let dir = temp_dir("fmu-foreign-margin");
+    // From 1 s on the round trip is 1 ms (2 samples) longer (the commands are on time).
+    let mut sim = sim_config(Clocking::Lockstep);
+    sim.faults.timesync_extra_from_s = Some(1.0);
+    sim.faults.timesync_extra_delay_s = 1e-3;
+    // Without [controller] delay_margin the design stands its own delay (none): late.
+    let mut cfg = hover_config(&dir, Variant::Healthy, 3.0);
+    let report = fly_fmu(&sim, &mut cfg).unwrap();
+    assert_eq!(report.failsafes, 1, "{report}");
+    assert!(report.link_delay.late_replies >= 5, "{report}");
+    // With 1.5 ms configured (3 samples) the same link is on time.
+    let mut cfg = hover_config(&dir, Variant::Healthy, 3.0);
+    cfg.fmu.as_mut().unwrap().delay_margin = Some(1.5e-3);
+    let report = fly_fmu(&sim, &mut cfg).unwrap();
+    assert_eq!(report.failsafes, 0, "{report}");
+    assert_eq!(report.link_delay.late_replies, 0, "{report}");
+    assert!(report.link_delay.longest_in_flight_s >= 1e-3, "{report}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_configured_margin_shorter_than_the_design_delay_is_refused() {
+    let dir = temp_dir("fmu-foreign-short-margin");
+    let mut cfg = hover_config(&dir, Variant::Healthy, 1.0);
+    cfg.controller.command_delay = CommandDelay::Seconds(2e-3);
+    cfg.fmu.as_mut().unwrap().delay_margin = Some(1e-3);
+    let e = match mac_adapter_fmu::load(&cfg) {
+        Ok(_) => panic!("a margin below the design delay was taken"),
+        Err(e) => e,
+    };
+    assert_eq!(e.field, "controller.delay_margin", "{e}");
+    assert!(e.message.contains("shorter than"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }
 

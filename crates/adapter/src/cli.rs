@@ -113,15 +113,13 @@ pub fn fly(
     log: Option<String>,
     vehicle: impl Vehicle,
 ) -> ExitCode {
-    if valid.config().fmu.is_some() {
-        eprintln!(
-            "{name}: {}: controller.fmu: {name} flies the linked core: fly a controller FMU \
-             with mac-adapter-fmu",
-            path.display()
-        );
-        return ExitCode::from(2);
-    }
-    let (cfg, ctrl, designed) = valid.into_parts();
+    let (cfg, ctrl, designed) = match valid.into_parts() {
+        Ok(parts) => parts,
+        Err(e) => {
+            eprintln!("{name}: {}: {e}", path.display());
+            return ExitCode::from(2);
+        }
+    };
     fly_controller(name, path, cfg, ctrl, designed, log, vehicle)
 }
 

@@ -329,7 +329,10 @@ fn the_estimator_is_chosen_in_the_controller_section() {
     use mixing_adaptive::config::EstimatorMethod;
     let toml = "[loop]\nmode = \"realtime\"\nrate_hz = 2000\n[vehicle]\nkind = \"simulation\"\n\
                 [controller.estimator]\nmethod = \"instrumental_variable\"\n";
-    let (config, controller, _) = AdapterConfig::from_toml(toml).unwrap().into_parts();
+    let (config, controller, _) = AdapterConfig::from_toml(toml)
+        .unwrap()
+        .into_parts()
+        .unwrap();
     assert_eq!(
         config.controller.estimator.method,
         EstimatorMethod::InstrumentalVariable

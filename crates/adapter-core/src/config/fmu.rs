@@ -1,8 +1,16 @@
 //! `[controller] fmu = "..."` and `[controller.parameters]`: a controller FMU flown in place of
 //! the linked core (by mac-adapter-fmu). Parsed here from the `[controller]` table before the
 //! rest of it, which stays the core's `ControllerConfig`.
+//!
+//! Each setting has one place. The FMU flies its parameters, so the design is
+//! `[controller.parameters]` only: the core's design keys in `[controller]` are refused with
+//! an FMU ([`FMU_DESIGN_KEYS`]), and the linked core's design is not checked against the
+//! period (the FMU checks what it flies when it is initialised, before arming). `[controller]`
+//! keeps what the adapter itself uses ([`check_adapter_settings`]): the period, the command
+//! delay, the references, and the vehicle and PWM limits of its own descent.
 
-use super::error::{err, FieldError};
+use super::error::{err, prefixed, FieldError};
+use mixing_adaptive::{limits, ControllerConfig};
 use std::path::PathBuf;
 
 /// A value of `[controller.parameters]`, typed as the TOML gave it (the FMU's declared type
@@ -30,6 +38,24 @@ pub const ADAPTER_OWNED_PARAMETERS: [(&str, &str); 3] = [
     ),
 ];
 
+/// Keys of the core's `[controller]` that design the linked core's loops: with an FMU they
+/// are the FMU's (its `[controller.parameters]`), and a file that sets them in
+/// `[controller]` is refused.
+pub const FMU_DESIGN_KEYS: [&str; 12] = [
+    "design",
+    "subsets",
+    "candidate_design",
+    "candidate_gains",
+    "candidate_q",
+    "candidate_r",
+    "estimator",
+    "altitude",
+    "yaw",
+    "outer",
+    "adaptive",
+    "fixed_candidate",
+];
+
 /// The controller FMU and how it is flown.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FmuSection {
@@ -45,13 +71,18 @@ pub struct FmuSection {
     /// [`MAX_LOCKSTEP_STEP_BUDGET`] (a machine shared with other work may need more than the
     /// period).
     pub step_budget: f64,
+    /// `[controller] delay_margin`: the longest command delay a foreign FMU's design stands,
+    /// s, for an FMU that does not report its own (a `delay_margin` variable). `None`: the
+    /// delay it is designed for, and no more: the adapter cannot see what a foreign design
+    /// stands, and a margin assumed too long flies an unstable loop on a slow link.
+    pub delay_margin: Option<f64>,
 }
 
 /// The largest `controller.fmu_step_budget` in lockstep, periods.
 pub const MAX_LOCKSTEP_STEP_BUDGET: f64 = 100.0;
 
 /// The FMU keys of `[controller]`.
-const KEYS: [&str; 3] = ["fmu", "parameters", "fmu_step_budget"];
+const KEYS: [&str; 4] = ["fmu", "parameters", "fmu_step_budget", "delay_margin"];
 
 impl FmuSection {
     /// The budget's range for the loop's clocking.
@@ -69,6 +100,14 @@ impl FmuSection {
                 format!("{b} must be a share of the period in (0, 1] in real time")
             };
             return err("controller.fmu_step_budget", why);
+        }
+        if let Some(m) = self.delay_margin {
+            if !(m.is_finite() && m >= 0.0) {
+                return err(
+                    "controller.delay_margin",
+                    format!("{m} must be a delay in seconds, ≥ 0"),
+                );
+            }
         }
         Ok(())
     }
@@ -93,9 +132,27 @@ pub(super) fn split(text: &str) -> Result<(String, Option<FmuSection>), FieldErr
     if !KEYS.iter().any(|k| ctrl.contains_key(*k)) {
         return Ok((text.to_string(), None));
     }
+    if let Some(key) = FMU_DESIGN_KEYS.iter().find(|k| ctrl.contains_key(**k)) {
+        return err(
+            &format!("controller.{key}"),
+            "designs the linked core's loops: the FMU flies its own parameters, so set its \
+             design in [controller.parameters] (one place per setting)",
+        );
+    }
     let fmu = ctrl.remove("fmu");
     let parameters = ctrl.remove("parameters");
     let budget = ctrl.remove("fmu_step_budget");
+    let delay_margin = match ctrl.remove("delay_margin") {
+        None => None,
+        Some(toml::Value::Float(f)) => Some(f),
+        Some(toml::Value::Integer(i)) => Some(i as f64),
+        Some(v) => {
+            return err(
+                "controller.delay_margin",
+                format!("{v} must be a delay in seconds"),
+            )
+        }
+    };
     let rest = toml::to_string(&table).map_err(|e| FieldError::new("(file)", e.to_string()))?;
     let path = match fmu {
         Some(toml::Value::String(p)) if !p.is_empty() => PathBuf::from(p),
@@ -103,7 +160,8 @@ pub(super) fn split(text: &str) -> Result<(String, Option<FmuSection>), FieldErr
         None => {
             return err(
                 "controller.fmu",
-                "is required with controller.parameters or controller.fmu_step_budget",
+                "is required with controller.parameters, controller.fmu_step_budget or \
+                 controller.delay_margin",
             )
         }
     };
@@ -145,8 +203,41 @@ pub(super) fn split(text: &str) -> Result<(String, Option<FmuSection>), FieldErr
             path,
             parameters: list,
             step_budget,
+            delay_margin,
         }),
     ))
+}
+
+/// The checks of the `[controller]` settings the adapter itself uses when it flies an FMU
+/// (the period, the command delay's range, the references, and the vehicle and PWM limits
+/// of its descent); the FMU's design is the FMU's to check.
+pub(super) fn check_adapter_settings(c: &ControllerConfig) -> Result<(), FieldError> {
+    let checked = || {
+        limits::SAMPLE_PERIOD.check("sample_period", c.sample_period)?;
+        c.vehicle.validate("vehicle")?;
+        limits::PWM.check("pwm_min", c.pwm_min)?;
+        limits::PWM.check("pwm_max", c.pwm_max)?;
+        let refused = |message: String| {
+            Err(mixing_adaptive::ConfigError {
+                field: "pwm_max".into(),
+                message,
+            })
+        };
+        if c.pwm_max <= c.pwm_min {
+            let pwm_min = c.pwm_min;
+            return refused(format!("{:?} must exceed pwm_min = {pwm_min:?}", c.pwm_max));
+        }
+        // The descent starts from the hover PWM of [controller.vehicle].
+        let hover = c.vehicle.hover_pwm();
+        if !(c.pwm_min..=c.pwm_max).contains(&hover) {
+            return refused(format!(
+                "hover needs PWM {hover:.4}, outside [{:?}, {:?}]",
+                c.pwm_min, c.pwm_max
+            ));
+        }
+        c.square.validate("square")
+    };
+    checked().map_err(|e| prefixed("controller", e))
 }
 
 #[cfg(test)]

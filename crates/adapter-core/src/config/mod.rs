@@ -16,7 +16,9 @@ mod vehicle;
 
 pub use delay::{DelayConfig, HoldReference};
 pub use error::{err, non_negative, positive, prefixed, FieldError};
-pub use fmu::{FmuSection, ParameterValue, ADAPTER_OWNED_PARAMETERS, MAX_LOCKSTEP_STEP_BUDGET};
+pub use fmu::{
+    FmuSection, ParameterValue, ADAPTER_OWNED_PARAMETERS, FMU_DESIGN_KEYS, MAX_LOCKSTEP_STEP_BUDGET,
+};
 pub use log::{LogConfig, OnFull, MAX_QUEUE_CAPACITY};
 pub use mavlink::{
     AuthorityConfig, GeoOrigin, OperatorId, SigningConfig, GROUND_STATION, SIGNATURE_LEN,
@@ -125,12 +127,22 @@ impl AdapterConfig {
     }
 
     /// Everything the parser cannot see, section by section, and the core's own checks: the
-    /// controller is designed here, once, and the valid configuration holds it.
+    /// linked core is designed here, once, and the valid configuration holds it. With an FMU
+    /// the FMU's design is its own (checked when it is initialised, before arming): only the
+    /// `[controller]` settings the adapter uses are checked here.
     pub fn validate(&self) -> Result<ValidConfig, FieldError> {
         // "auto" is designed once measured; until then the undelayed design must hold.
         let design_samples = self.configured_delay_samples()?.unwrap_or(0);
-        let controller = Controller::new(&self.controller_for(design_samples))
-            .map_err(|e| prefixed("controller", e))?;
+        let controller = match &self.fmu {
+            None => Some(
+                Controller::new(&self.controller_for(design_samples))
+                    .map_err(|e| prefixed("controller", e))?,
+            ),
+            Some(_) => {
+                fmu::check_adapter_settings(&self.controller)?;
+                None
+            }
+        };
         let ts = self.controller.sample_period;
         self.delay.validate(ts)?;
         self.loop_timing.validate(ts)?;
@@ -153,11 +165,11 @@ impl AdapterConfig {
     }
 }
 
-/// A configuration that passed every check, and the controller it designs (built once, in
-/// [`AdapterConfig::validate`]).
+/// A configuration that passed every check, and the linked core it designs (built once, in
+/// [`AdapterConfig::validate`]; none when the file flies an FMU).
 pub struct ValidConfig {
     config: AdapterConfig,
-    controller: Controller,
+    controller: Option<Controller>,
     design_samples: usize,
 }
 
@@ -189,10 +201,23 @@ impl ValidConfig {
         }
     }
 
-    /// The configuration, the designed controller, and the command delay it is designed for
-    /// (samples; 0 for "auto" until the link is measured).
-    pub fn into_parts(self) -> (AdapterConfig, Controller, usize) {
-        (self.config, self.controller, self.design_samples)
+    /// The configuration, the designed linked core, and the command delay it is designed for
+    /// (samples; 0 for "auto" until the link is measured). `Err` for a file that flies an FMU:
+    /// it has no linked core (mac-adapter-fmu flies it, from [`ValidConfig::into_fmu_parts`]).
+    pub fn into_parts(self) -> Result<(AdapterConfig, Controller, usize), FieldError> {
+        match self.controller {
+            Some(c) => Ok((self.config, c, self.design_samples)),
+            None => err(
+                "controller.fmu",
+                "this runner flies the linked core: fly a controller FMU with mac-adapter-fmu",
+            ),
+        }
+    }
+
+    /// The configuration and the command delay the controller is designed for (samples; 0
+    /// for "auto" until the link is measured): the parts of a file that flies an FMU.
+    pub fn into_fmu_parts(self) -> (AdapterConfig, usize) {
+        (self.config, self.design_samples)
     }
 }
 

@@ -33,7 +33,7 @@ fn main() -> ExitCode {
         Ok(v) => v,
         Err(e) => return fail(&e),
     };
-    let (cfg, _, _) = valid.into_parts();
+    let (cfg, _) = valid.into_fmu_parts();
     let (ctrl, designed) = match mac_adapter_fmu::load(&cfg) {
         Ok(c) => c,
         Err(e) => return fail(&e),

@@ -139,6 +139,7 @@ pub fn section(path: &Path, parameters: &[(&str, ParameterValue)]) -> FmuSection
             .map(|(n, v)| (n.to_string(), *v))
             .collect(),
         step_budget: TEST_BUDGET,
+        delay_margin: None,
     }
 }
 

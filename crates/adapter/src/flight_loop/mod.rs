@@ -70,13 +70,7 @@ pub fn run_valid<V: Vehicle>(
     rearm: &AtomicBool,
     on_ready: impl FnOnce(&Option<RealtimeStatus>),
 ) -> Result<RunReport, AdapterError> {
-    if valid.config().fmu.is_some() {
-        return Err(AdapterError::Config(FieldError::new(
-            "controller.fmu",
-            "this runner flies the linked core: fly a controller FMU with mac-adapter-fmu",
-        )));
-    }
-    let (cfg, ctrl, designed) = valid.into_parts();
+    let (cfg, ctrl, designed) = valid.into_parts().map_err(AdapterError::Config)?;
     run_controller(cfg, ctrl, designed, vehicle, stop, rearm, on_ready)
 }
 
@@ -133,7 +127,7 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
         rearm: &'a AtomicBool,
         lockstep: bool,
     ) -> Result<Self, AdapterError> {
-        let (cfg, ctrl, designed) = valid.into_parts();
+        let (cfg, ctrl, designed) = valid.into_parts().map_err(AdapterError::Config)?;
         FlightLoop::with_controller(cfg, ctrl, designed, vehicle, rearm, lockstep)
     }
 }
