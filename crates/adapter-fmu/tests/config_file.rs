@@ -140,3 +140,37 @@ fn the_fmus_design_has_one_place() {
     assert!(valid.into_parts().is_ok());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn the_example_file_flies_the_packaged_fmu() {
+    let _s = mac_test_support::adapter::serial();
+    let example =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/paper-square.toml");
+    let valid = mac_adapter_fmu::read_config(&example).unwrap();
+    let (mut cfg, _) = valid.into_fmu_parts();
+    let fmu = cfg.fmu.clone().unwrap();
+    assert_eq!(
+        fmu.path.canonicalize().unwrap(),
+        common::packaged_fmu().canonicalize().unwrap()
+    );
+    assert_eq!(
+        cfg.loop_timing.mode,
+        mac_adapter_core::config::Clocking::Realtime
+    );
+    // Its settings, flown in lockstep for 2 s against mac-sim-vehicle's engine (a real-time
+    // flight's outcome would depend on the machine's load).
+    let dir = temp_dir("fmu-config-example");
+    cfg.loop_timing.mode = mac_adapter_core::config::Clocking::Lockstep;
+    cfg.loop_timing.flight_s = Some(2.0);
+    cfg.realtime.fifo_priority = 0;
+    cfg.realtime.lock_memory = false;
+    cfg.log.path = Some(dir.join("example.csv"));
+    cfg.vehicle.mavlink.local = "127.0.0.1:0".parse().unwrap();
+    cfg.fmu.as_mut().unwrap().step_budget = common::TEST_BUDGET;
+    let sim = mac_test_support::adapter::sim_config(mac_adapter_core::config::Clocking::Lockstep);
+    let report = common::fly_fmu(&sim, &mut cfg).unwrap();
+    println!("{report}");
+    assert_eq!(report.failsafes, 0, "{report}");
+    assert_eq!(report.flight_periods, 4000);
+    std::fs::remove_dir_all(&dir).ok();
+}

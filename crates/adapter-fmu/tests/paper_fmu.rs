@@ -152,3 +152,25 @@ fn the_packaged_fmu_reports_its_margin_and_the_file_may_not_give_another() {
     assert!(e.message.contains("the FMU reports"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn the_fmi3_packaged_fmu_flies_bit_for_bit_like_the_fmi2_one() {
+    let _s = serial();
+    let dir = temp_dir("fmu-paper-fmi3");
+    let sim = sim_config(Clocking::Lockstep);
+    let mut logs = Vec::new();
+    for (name, fmu) in [("fmi2", packaged_fmu()), ("fmi3", packaged_fmu3())] {
+        // The first leg and the turn into the second: the mixing weights move.
+        let mut cfg = square(&dir, name, CommandDelay::Seconds(1e-3));
+        cfg.loop_timing.flight_s = Some(30.0);
+        cfg.fmu = Some(section(&fmu, &[]));
+        let report = fly_fmu(&sim, &mut cfg).unwrap();
+        println!("{name}:\n{report}");
+        assert_eq!(report.failsafes, 0, "{report}");
+        assert_eq!(report.flight_periods, 60_000);
+        logs.push(Log::read(&dir.join(format!("{name}.csv"))));
+    }
+    assert_eq!(logs[0].layout.candidates, 7);
+    same_flight(&logs[0], &logs[1]);
+    std::fs::remove_dir_all(&dir).ok();
+}

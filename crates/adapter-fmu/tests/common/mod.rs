@@ -125,6 +125,13 @@ pub fn packaged_fmu() -> PathBuf {
     p
 }
 
+/// The packaged controller FMU for FMI 3.0 (written with the 2.0 one).
+pub fn packaged_fmu3() -> PathBuf {
+    let p = packaged_fmu().with_file_name("MixingAdaptiveController-fmi3.fmu");
+    assert!(p.exists(), "{} is missing", p.display());
+    p
+}
+
 /// The lockstep tests' step budget, periods (10 ms at 2 kHz): the tests share two cores with
 /// compilers, whose load shows in a step's CPU time on a virtual machine too. The slow variant's
 /// 20 ms step is over it.
