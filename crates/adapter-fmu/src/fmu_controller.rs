@@ -610,8 +610,8 @@ impl FlightController for FmuController {
         self.setup.delay_samples
     }
 
-    /// What the FMU reports, or the file's `[controller] delay_margin`, or its own delay
-    /// ([`margin_samples`]): read once per instance, at its initialisation.
+    /// What the FMU reports (its [`MARGIN_VARIABLE`]), or the file's `[controller]
+    /// delay_margin`, or its own delay: read once per instance, at its initialisation.
     fn delay_margin_samples(&self, _scan: usize) -> usize {
         self.margin_samples
     }
