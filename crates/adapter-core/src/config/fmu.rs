@@ -281,5 +281,13 @@ mod tests {
             "controller.fmu_step_budget"
         );
         assert!(split("[loop]\nmode = \"lockstep\"\n").unwrap().1.is_none());
+        let (_, s) = split("[controller]\nfmu = \"c.fmu\"\ndelay_margin = 0.002\n").unwrap();
+        assert_eq!(s.unwrap().delay_margin, Some(0.002));
+        let e = split("[controller]\nfmu = \"c.fmu\"\ndelay_margin = \"a\"\n").unwrap_err();
+        assert_eq!(e.field, "controller.delay_margin");
+        let e = split("[controller]\ndelay_margin = 0.002\n").unwrap_err();
+        assert_eq!(e.field, "controller.fmu");
+        let e = split("[controller]\nfmu = \"c.fmu\"\n[controller.outer]\nkp = 1.0\n").unwrap_err();
+        assert_eq!(e.field, "controller.outer");
     }
 }
