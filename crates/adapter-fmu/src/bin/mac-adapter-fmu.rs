@@ -45,7 +45,7 @@ fn main() -> ExitCode {
         Ok(v) => v,
         Err(e) => return fail(&e),
     };
-    let (cfg, _, _) = valid.into_parts();
+    let (cfg, _) = valid.into_fmu_parts();
     // A shutdown signal during a step the FMU never ends makes the adapter stop waiting for
     // it; the flight loop's own handlers (installed next to these) do the shutdown.
     let abandon = Arc::new(AtomicBool::new(false));

@@ -18,6 +18,7 @@ struct Fmu {
     path: PathBuf,
     parameters: Vec<(String, Parameter)>,
     step_budget: f64,
+    delay_margin: Option<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -44,6 +45,7 @@ impl HostSetup {
                 })
                 .collect(),
             step_budget: s.step_budget,
+            delay_margin: s.delay_margin,
         });
         HostSetup {
             config: cfg.clone(),
@@ -70,6 +72,7 @@ impl HostSetup {
                 })
                 .collect(),
             step_budget: f.step_budget,
+            delay_margin: f.delay_margin,
         });
         c
     }
@@ -90,10 +93,10 @@ mod tests {
     #[test]
     fn a_configuration_with_its_fmu_section_round_trips() {
         let text = "[controller]\nfmu = \"c.fmu\"\nsample_period = 0.0005\ncommand_delay = 0.001\n\
-                    fmu_step_budget = 0.25\n[controller.parameters]\nJx = 0.031\nadaptive = false\n\
+                    fmu_step_budget = 0.25\ndelay_margin = 0.004\n[controller.parameters]\nJx = 0.031\nadaptive = false\n\
                     fixed_candidate = 3\n[loop]\nmode = \"lockstep\"\nlockstep_timeout_s = 0.7\n\
                     [vehicle]\nkind = \"simulation\"\n";
-        let (cfg, _, _) = AdapterConfig::from_toml(text).unwrap().into_parts();
+        let (cfg, _) = AdapterConfig::from_toml(text).unwrap().into_fmu_parts();
         let setup = HostSetup::new(&cfg, 2);
         let back = HostSetup::from_json(&setup.to_json().unwrap()).unwrap();
         assert_eq!(back.delay_samples, 2);

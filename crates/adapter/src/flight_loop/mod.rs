@@ -70,13 +70,7 @@ pub fn run_valid<V: Vehicle>(
     rearm: &AtomicBool,
     on_ready: impl FnOnce(&Option<RealtimeStatus>),
 ) -> Result<RunReport, AdapterError> {
-    if valid.config().fmu.is_some() {
-        return Err(AdapterError::Config(FieldError::new(
-            "controller.fmu",
-            "this runner flies the linked core: fly a controller FMU with mac-adapter-fmu",
-        )));
-    }
-    let (cfg, ctrl, designed) = valid.into_parts();
+    let (cfg, ctrl, designed) = valid.into_parts().map_err(AdapterError::Config)?;
     run_controller(cfg, ctrl, designed, vehicle, stop, rearm, on_ready)
 }
 
@@ -129,7 +123,10 @@ pub fn run_paced<V: Vehicle, P: Pacer>(
             "a paced run reads as in real time: set \"realtime\"",
         )));
     }
-    let (cfg, ctrl, designed) = cfg.validate().map_err(AdapterError::Config)?.into_parts();
+    let (cfg, ctrl, designed) = cfg
+        .validate()
+        .and_then(|valid| valid.into_parts())
+        .map_err(AdapterError::Config)?;
     let rearm = AtomicBool::new(false);
     let mut fl = FlightLoop::with_controller(cfg, ctrl, designed, vehicle, &rearm, false)?;
     fl.activate()?;
@@ -160,7 +157,7 @@ impl<'a, V: Vehicle> FlightLoop<'a, V> {
         rearm: &'a AtomicBool,
         lockstep: bool,
     ) -> Result<Self, AdapterError> {
-        let (cfg, ctrl, designed) = valid.into_parts();
+        let (cfg, ctrl, designed) = valid.into_parts().map_err(AdapterError::Config)?;
         FlightLoop::with_controller(cfg, ctrl, designed, vehicle, rearm, lockstep)
     }
 }
