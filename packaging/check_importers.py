@@ -282,7 +282,8 @@ def importer_version(key, exe):
     """The version the importer prints about itself."""
     importer = IMPORTERS[key]
     try:
-        out = subprocess.run([exe, *importer.version_args], capture_output=True, text=True, timeout=60)
+        out = subprocess.run([exe, *importer.version_args], capture_output=True, text=True, timeout=60,
+                             env=dict(os.environ, RUST_BACKTRACE="0"))
     except (OSError, subprocess.TimeoutExpired) as e:
         return f"unknown ({e})"
     match = re.search(importer.version_pattern, out.stdout + out.stderr)
@@ -337,18 +338,25 @@ def compare_estimates(runs):
     return sentences
 
 
+# What packaging/build_fmus.sh builds the FMUs and SSPs from.
+FMU_SOURCES = ("Cargo.toml", "Cargo.lock", "src", "crates", "modelDescription", "packaging/systems")
+
+
 def stamp(dist, versions):
-    """When, on what and with which FMUs the table was made."""
+    """When, on what and with which FMUs the table was made: the FMUs are named by the newest
+    commit of the sources they are built from, in the repository that holds dist/."""
     repo = os.path.dirname(os.path.abspath(dist))
-    commit = subprocess.run(["git", "-C", repo, "rev-parse", "--short", "HEAD"], capture_output=True,
-                            text=True).stdout.strip() or "unknown"
-    dirty = subprocess.run(["git", "-C", repo, "status", "--porcelain", "--untracked-files=no"],
-                           capture_output=True, text=True).stdout.strip()
+
+    def git(*args):
+        return subprocess.run(["git", "-C", repo, *args], capture_output=True, text=True).stdout.strip()
+
+    commit = git("log", "-1", "--format=%h", "--", *FMU_SOURCES) or "unknown"
+    dirty = git("status", "--porcelain", "--untracked-files=no", "--", *FMU_SOURCES)
     when = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     machine = f"{platform.system()} {platform.release()} {platform.machine()}, {cpu_name()}, {os.cpu_count()} cores"
     tools = ", ".join(f"{IMPORTERS[k].name} {v}" for k, v in versions.items())
-    return (f"Last run {when} by `packaging/check_importers.py` on the FMUs of commit {commit}"
-            f"{' (with uncommitted changes)' if dirty else ''}; {machine}; {tools}.")
+    return (f"Last run {when} by `packaging/check_importers.py`, on FMUs built from commit {commit}"
+            f"{' with uncommitted changes' if dirty else ''}; {machine}; {tools}.")
 
 
 def cpu_name():

@@ -87,12 +87,36 @@ def test_fmusim_refusal_fails_on_its_exit_status_with_the_fmu_s_message():
         ci.FAILED, "exit status 3; 1 error, the first: [Error] fmi3SetFloat64: Jx = -1.0: must be in [1e-6, 100.0]")
 
 
+def test_fmi_sim_refusing_a_description_fails_with_its_error_line():
+    verdict = decide("fmi-sim", "fmi-sim-fmi3-unit-refused.log", 1, None, 10.0)
+    assert verdict == ci.Verdict(
+        ci.FAILED, 'exit status 1; 1 error, the first: Error: unknown field "unit" in element "FmiFloat64"')
+
+
+def test_fmi_sim_progress_lines_are_no_errors():
+    assert ci.fmi_sim_errors(log("fmi-sim-clean-excerpt.log")) == (0, "")
+
+
 def test_fmusim_array_cells_are_read_and_checked_for_finite_values():
     run = result("fmusim-controller-fmi3-result-first-last-rows.csv")
     assert run.rows == 2 and run.last_time == 10.0 and run.finite
     assert run.last["beta_pitch"] == "0 0 0 1 0 0 0"
     assert ci.decide(ci.IMPORTERS["fmusim"], 0, False, "", run, 10.0) == ci.Verdict(ci.CLEAN)
     assert not ci._finite("0 0 nan 1") and not ci._finite("inf") and ci._finite("") and ci._finite("true")
+
+
+def test_a_result_with_a_non_finite_value_fails(tmp_path):
+    # The captured fmusim result with one element of the last row's beta_pitch made NaN: our FMUs
+    # refuse to produce one, so no importer's result holds one to capture.
+    with open(os.path.join(DATA, "fmusim-controller-fmi3-result-first-last-rows.csv")) as f:
+        text = f.read()
+    assert "0 0 0 1 0 0 0" in text
+    poisoned = tmp_path / "result.csv"
+    poisoned.write_text(text.replace("0 0 0 1 0 0 0", "0 0 0 nan 0 0 0", 1))
+    run = ci.read_result(str(poisoned))
+    assert run.rows == 2 and not run.finite
+    assert ci.decide(ci.IMPORTERS["fmusim"], 0, False, "", run, 10.0) == ci.Verdict(
+        ci.FAILED, "non-finite values in the result")
 
 
 def test_a_run_that_times_out_fails_whatever_it_left():
