@@ -329,8 +329,11 @@ def compare_estimates(runs):
         a, b = estimates(run.result), estimates(other.result)
         name = IMPORTERS[run.importer].name
         if a is None or b is None:
+            ended = [f"`{r.file}` ends on " + ", ".join(f"{k} = {e[k]}" for k in ESTIMATES)
+                     for r, e in ((run, a), (other, b)) if e is not None]
             missing = " and ".join(f"`{r.file}`" for r, e in ((run, a), (other, b)) if e is None)
-            sentences.append(f"- {name}: no final 1/J estimate from {missing}, nothing to compare.")
+            sentences.append(f"- {name}: " + "".join(s + "; " for s in ended)
+                             + f"no final 1/J estimate from {missing}, nothing to compare.")
             continue
         same = "the same to the printed digits" if a == b else "**different**"
         shown = ", ".join(f"{k} = {a[k]}" + ("" if a[k] == b[k] else f" / {b[k]}") for k in ESTIMATES)

@@ -148,7 +148,8 @@ def test_final_estimates_of_the_2_0_and_3_0_flights_are_compared_to_the_printed_
     empty = runs_of("omsimulator", **{"PaperExperiment.ssp": "omsimulator-ssp-fmi2-result-last-row.csv",
                                       "PaperExperiment-fmi3.ssp": "omsimulator-ssp-fmi3-result.csv"})
     assert ci.compare_estimates(empty) == [
-        "- OMSimulator: no final 1/J estimate from `PaperExperiment-fmi3.ssp`, nothing to compare."]
+        "- OMSimulator: `PaperExperiment.ssp` ends on alpha_hat_pitch = 33.2976916353, alpha_hat_roll = "
+        "33.2903208508; no final 1/J estimate from `PaperExperiment-fmi3.ssp`, nothing to compare."]
 
 
 def test_the_table_is_written_between_the_markers_only(tmp_path):
