@@ -385,7 +385,7 @@ def book_table(runs, files, keys, versions, dist):
         lines.append(f"| `{f}` | " + " | ".join(cells) + " |")
     comparison = compare_estimates(runs)
     if comparison:
-        lines += ["", "The paper's flight, final 1/J estimates:", *comparison]
+        lines += ["", "The flights' final 1/J estimates, as the importer printed them:", *comparison]
     lines += ["", END]
     return "\n".join(lines)
 
