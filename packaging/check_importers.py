@@ -4,7 +4,8 @@ compatibility table into README.md and docs/src/cross-check.md between their che
 markers (--no-write: print only).
 
     packaging/check_importers.py [--fmusim PATH] [--fmi-sim PATH] [--omsimulator PATH]
-                                 [--fmucheck PATH] [--dist DIR] [--keep DIR] [--no-write]
+                                 [--fmucheck PATH] [--version-of IMPORTER=TEXT] [--dist DIR]
+                                 [--keep DIR] [--timeout S] [--no-write]
 
 Give any subset of the importers. Each one runs every `<Model>.fmu` and `<Model>-fmi3.fmu` of
 dist/ that its FMI versions cover, alone for 10 s at h = 1 ms, and, if it reads SSPs, every
@@ -56,27 +57,18 @@ class Importer:
 
     name: str
     fmi_versions: tuple  # the FMI versions of the FMUs it reads
-    ssp_versions: tuple  # the FMI versions of the SSPs it runs (empty: none)
-    version_args: tuple
-    version_pattern: str  # what of the output of `exe *version_args` is the version
+    # (exe, fmu, result file, stop time, step) -> the command that runs one FMU alone
+    fmu_command: object
     # Counts the errors a log reports: an explicit summary where the tool prints one, else the
     # error lines. Returns (count, first error message or "").
     count_errors: object
+    version_args: tuple
+    version_pattern: str  # the version in the output of `exe *version_args`
+    # (exe, ssp, result file, stop time) -> the command that runs one SSP; None: it runs none
+    ssp_command: object = None
+    ssp_versions: tuple = ()
     # Whether a non-zero exit status means the run failed (the Compliance Checker's does not).
     exit_status_is_verdict: bool = True
-
-    def fmu_command(self, exe, fmu, out, stop, step):
-        return {
-            "fmusim": [exe, "--interface-type", "cs", "--stop-time", f"{stop}", "--output-interval", f"{step}",
-                       "--log-level", "warning", "--logging-on", "--output-file", out, fmu],
-            "fmi-sim": [exe, "--model", fmu, "-o", out, "co-simulation", "-f", f"{stop}", "--output-interval", f"{step}"],
-            "OMSimulator": [exe, "--mode=cs", f"--stopTime={stop}", f"--stepSize={step}", f"--resultFile={out}", fmu],
-            "fmuCheck": [exe, "-k", "cs", "-h", f"{step}", "-s", f"{stop}", "-o", out, fmu],
-        }[self.name]
-
-    def ssp_command(self, exe, ssp, out, stop):
-        assert self.name == "OMSimulator", self.name
-        return [exe, f"--stopTime={stop}", f"--resultFile={out}", ssp]
 
 
 def _first(lines):
@@ -84,47 +76,68 @@ def _first(lines):
     return " ".join(lines[0].split()) if lines else ""
 
 
+def fmusim_fmu(exe, fmu, out, stop, step):
+    return [exe, "--interface-type", "cs", "--stop-time", f"{stop}", "--output-interval", f"{step}",
+            "--log-level", "warning", "--logging-on", "--output-file", out, fmu]
+
+
 def fmusim_errors(log):
     """fmusim prefixes the FMU's messages with their status, `[Error] ...`; its own failures are
     plain lines (`Failed to ...`), which come with a non-zero exit status."""
-    errors = [line.strip() for line in log.splitlines() if re.match(r"\s*\[(Error|Fatal)\]", line)]
+    errors = [line for line in log.splitlines() if re.match(r"\s*\[(Error|Fatal)\]", line)]
     return len(errors), _first(errors)
+
+
+def fmi_sim_fmu(exe, fmu, out, stop, step):
+    return [exe, "--model", fmu, "-o", out, "co-simulation", "-f", f"{stop}", "--output-interval", f"{step}"]
 
 
 def fmi_sim_errors(log):
-    """fmi-sim logs through `log` (`[... ERROR ...]`) and ends a failed run with `Error: ...`."""
-    errors = [line.strip() for line in log.splitlines()
-              if re.search(r"\bERROR\b", line) or re.match(r"\s*Error\b", line)]
+    """fmi-sim ends a failed run with `Error: ...` (and a non-zero exit status)."""
+    errors = [line for line in log.splitlines() if re.match(r"\s*Error\b", line)]
     return len(errors), _first(errors)
+
+
+def omsimulator_fmu(exe, fmu, out, stop, step):
+    return [exe, "--mode=cs", f"--stopTime={stop}", f"--stepSize={step}", f"--resultFile={out}", fmu]
+
+
+def omsimulator_ssp(exe, ssp, out, stop):
+    # Its command line ignores the SSD's stop time; the step comes from the SSP's annotation.
+    return [exe, f"--stopTime={stop}", f"--resultFile={out}", ssp]
 
 
 def omsimulator_errors(log):
     """OMSimulator prints `error:   [...] message` lines and ends with a summary
     `info:    N errors`; the summary counts the errors it stopped printing, so it wins."""
-    errors = [line.strip() for line in log.splitlines() if re.match(r"\s*error:", line)]
+    errors = [line for line in log.splitlines() if re.match(r"\s*error:", line)]
     summary = re.findall(r"info:\s+(\d+) errors", log)
     return (int(summary[-1]) if summary else len(errors)), _first(errors)
+
+
+def fmucheck_fmu(exe, fmu, out, stop, step):
+    return [exe, "-k", "cs", "-h", f"{step}", "-s", f"{stop}", "-o", out, fmu]
 
 
 def fmucheck_errors(log):
     """The Compliance Checker ends with `Checker reported: ... N Error(s)`, and prints the FMU's own
     error messages as `[FMU][...][FMU status:Error] ...`; its exit status is not the verdict. The
     count is the larger of its summary and the error lines (a crash leaves no summary)."""
-    errors = [line.strip() for line in log.splitlines()
+    errors = [line for line in log.splitlines()
               if re.search(r"\[(ERROR|FATAL)\]|\[FMU status:(Error|Fatal)\]", line)]
     summary = re.findall(r"(\d+) Error\(s\)", log)
     return max(int(summary[-1]) if summary else 0, len(errors)), _first(errors)
 
 
 IMPORTERS = {
-    "fmusim": Importer("fmusim", ("2.0", "3.0"), (), ("--version",), r"fmusim (\S+)", fmusim_errors),
-    "fmi-sim": Importer("fmi-sim", ("2.0", "3.0"), (), ("--version",), r"fmi-sim (\S+)", fmi_sim_errors),
-    "omsimulator": Importer("OMSimulator", ("2.0", "3.0"), ("2.0", "3.0"), ("--version",), r"OMSimulator (\S+)",
-                            omsimulator_errors),
+    "fmusim": Importer("fmusim", ("2.0", "3.0"), fmusim_fmu, fmusim_errors, ("--version",), r"fmusim (\S+)"),
+    "fmi-sim": Importer("fmi-sim", ("2.0", "3.0"), fmi_sim_fmu, fmi_sim_errors, ("--version",), r"fmi-sim (\S+)"),
+    "omsimulator": Importer("OMSimulator", ("2.0", "3.0"), omsimulator_fmu, omsimulator_errors, ("--version",),
+                            r"OMSimulator (\S+)", ssp_command=omsimulator_ssp, ssp_versions=("2.0", "3.0")),
     # It reads FMI 1.0 and 2.0 only ("Error in FMU version detection" on 3.0). Without arguments
     # it prints its usage, headed by its version (a build outside Subversion calls itself "Test").
-    "fmucheck": Importer("fmuCheck", ("2.0",), (), (), r"FMI compliance checker (\S+ \[FMILibrary: \S+\])",
-                         fmucheck_errors, exit_status_is_verdict=False),
+    "fmucheck": Importer("fmuCheck", ("2.0",), fmucheck_fmu, fmucheck_errors, (),
+                         r"FMI compliance checker (\S+ \[FMILibrary: \S+\])", exit_status_is_verdict=False),
 }
 
 
@@ -465,32 +478,38 @@ def main(argv=None):
     if not fmus:
         parser.error(f"no FMU in {args.dist}: run packaging/build_fmus.sh --linux64 first")
 
-    work = args.keep or tempfile.mkdtemp(prefix="check-importers-")
-    os.makedirs(work, exist_ok=True)
     versions = {k: importer_version(k, exe) for k, exe in exes.items()}
     for said in args.version_of:
         key, _, text = said.partition("=")
         if key not in exes or not text:
             parser.error(f"--version-of {said}: expected IMPORTER=TEXT with IMPORTER one of {', '.join(exes)}")
         versions[key] = text
-    runs = []
-    for key, exe in exes.items():
-        importer = IMPORTERS[key]
-        for path in fmus:
-            if fmi_version(path) in importer.fmi_versions:
-                runs.append(run_one(key, exe, path, work, args.timeout))
-        for path in ssps:
-            if fmi_version(path) in importer.ssp_versions:
-                runs.append(run_one(key, exe, path, work, args.timeout))
+    if args.keep:
+        os.makedirs(args.keep, exist_ok=True)
+        runs = run_all(exes, fmus, ssps, args.keep, args.timeout)
+        print(f"logs and results: {args.keep}")
+    else:
+        # The SSPs' results are some 100 MB each: they go when the verdicts are in.
+        with tempfile.TemporaryDirectory(prefix="check-importers-") as work:
+            runs = run_all(exes, fmus, ssps, work, args.timeout)
     files = [os.path.basename(p) for p in fmus + ssps]
     keys = list(exes)
     book = book_table(runs, files, keys, versions, args.dist)
     readme = readme_table(runs, files, keys, versions, args.dist)
     print("\n" + book + "\n\n" + readme)
-    print(f"\nlogs and results: {work}")
     if not args.no_write:
         write_between_markers(BOOK, book)
         write_between_markers(README, readme)
+
+
+def run_all(exes, fmus, ssps, work, timeout):
+    """Every importer on every FMU and SSP it reads, one run at a time."""
+    runs = []
+    for key, exe in exes.items():
+        importer = IMPORTERS[key]
+        runs += [run_one(key, exe, path, work, timeout) for path in fmus if fmi_version(path) in importer.fmi_versions]
+        runs += [run_one(key, exe, path, work, timeout) for path in ssps if fmi_version(path) in importer.ssp_versions]
+    return runs
 
 
 if __name__ == "__main__":
