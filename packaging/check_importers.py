@@ -32,7 +32,8 @@ import signal
 import subprocess
 import sys
 import tempfile
-import tomllib
+import xml.etree.ElementTree as ET
+import zipfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -257,10 +258,13 @@ def execute(command, cwd, timeout):
 
 
 def ssp_stop_time(ssp):
-    """The system's stop time from its declaration in packaging/systems (the SSD's own)."""
-    system = os.path.basename(ssp).removesuffix(".ssp").removesuffix("-fmi3")
-    with open(os.path.join(HERE, "systems", f"{system}.toml"), "rb") as f:
-        return float(tomllib.load(f)["stop_time"])
+    """The stop time of the SSD's DefaultExperiment."""
+    with zipfile.ZipFile(ssp) as archive:
+        root = ET.fromstring(archive.read("SystemStructure.ssd"))
+    for element in root.iter():
+        if element.tag.endswith("}DefaultExperiment") and "stopTime" in element.attrib:
+            return float(element.attrib["stopTime"])
+    sys.exit(f"check_importers.py: {ssp} has no DefaultExperiment stopTime")
 
 
 def by_model_then_version(path):

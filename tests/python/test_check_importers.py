@@ -176,3 +176,10 @@ def test_the_command_line_refuses_no_importer_and_a_path_that_is_not_executable(
     with pytest.raises(SystemExit) as e:
         ci.main(["--fmusim", str(tmp_path / "fmusim")])
     assert e.value.code == 2 and "is not an executable" in capsys.readouterr().err
+
+
+def test_an_ssp_runs_for_the_stop_time_of_its_default_experiment():
+    from conftest import DIST
+
+    assert ci.ssp_stop_time(os.path.join(DIST, "PaperExperiment.ssp")) == 93.0
+    assert ci.ssp_stop_time(os.path.join(DIST, "PaperExperiment-fmi3.ssp")) == 93.0
