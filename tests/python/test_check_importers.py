@@ -48,6 +48,12 @@ def test_omsimulator_fmi2_ssp_that_flies_93_s_without_errors_is_clean():
     assert verdict == ci.Verdict(ci.CLEAN)
 
 
+def test_omsimulator_fmi3_ssp_with_an_algebraic_loop_note_and_no_error_is_clean():
+    verdict = decide("omsimulator", "omsimulator-ssp-fmi3-clean.log", 0,
+                     "omsimulator-ssp-fmi3-clean-result-last-row.csv", 93.0)
+    assert verdict == ci.Verdict(ci.CLEAN)
+
+
 def test_a_flight_that_ends_before_the_stop_time_fails():
     verdict = decide("omsimulator", "omsimulator-ssp-fmi2.log", 0, "omsimulator-ssp-fmi2-result-last-row.csv", 100.0)
     assert verdict.kind == ci.FAILED and verdict.detail == "the result stops at t = 93 s of 100 s"
@@ -135,7 +141,7 @@ def runs_of(importer, **files):
 
 def test_final_estimates_of_the_2_0_and_3_0_flights_are_compared_to_the_printed_digits():
     same = runs_of("omsimulator", **{"PaperExperiment.ssp": "omsimulator-ssp-fmi2-result-last-row.csv",
-                                     "PaperExperiment-fmi3.ssp": "omsimulator-ssp-fmi2-result-last-row.csv"})
+                                     "PaperExperiment-fmi3.ssp": "omsimulator-ssp-fmi3-clean-result-last-row.csv"})
     assert ci.compare_estimates(same) == [
         "- OMSimulator, `PaperExperiment.ssp` and `PaperExperiment-fmi3.ssp` end on "
         "alpha_hat_pitch = 33.2976916353, alpha_hat_roll = 33.2903208508: the same to the printed digits."]
