@@ -290,8 +290,8 @@ def run_one(key, exe, path, work, timeout):
     status, timed_out, log = execute(command, cwd, timeout)
     result = read_result(out)
     verdict = decide(importer, status, timed_out, log, result, stop)
-    print(f"{importer.name:12} {os.path.basename(path):38} {verdict.kind}{': ' + verdict.detail if verdict.detail else ''}",
-          flush=True)
+    said = f": {verdict.detail}" if verdict.detail else ""
+    print(f"{importer.name:12} {os.path.basename(path):38} {verdict.kind}{said}", flush=True)
     return Run(key, os.path.basename(path), verdict, result)
 
 

@@ -126,7 +126,8 @@ def test_a_result_with_a_non_finite_value_fails(tmp_path):
 
 
 def test_a_run_that_times_out_fails_whatever_it_left():
-    verdict = ci.decide(ci.IMPORTERS["fmusim"], -9, True, "", result("fmusim-controller-fmi3-result-first-last-rows.csv"), 10.0)
+    complete = result("fmusim-controller-fmi3-result-first-last-rows.csv")
+    verdict = ci.decide(ci.IMPORTERS["fmusim"], -9, True, "", complete, 10.0)
     assert verdict == ci.Verdict(ci.FAILED, "timed out")
 
 
@@ -136,7 +137,8 @@ def test_a_missing_result_file_fails():
 
 
 def runs_of(importer, **files):
-    return [ci.Run(importer, name, ci.Verdict(ci.CLEAN), result(data) if data else None) for name, data in files.items()]
+    return [ci.Run(importer, name, ci.Verdict(ci.CLEAN), result(data) if data else None)
+            for name, data in files.items()]
 
 
 def test_final_estimates_of_the_2_0_and_3_0_flights_are_compared_to_the_printed_digits():
@@ -146,8 +148,9 @@ def test_final_estimates_of_the_2_0_and_3_0_flights_are_compared_to_the_printed_
         "- OMSimulator, `PaperExperiment.ssp` and `PaperExperiment-fmi3.ssp` end on "
         "alpha_hat_pitch = 33.2976916353, alpha_hat_roll = 33.2903208508: the same to the printed digits."]
     # fmusim's controller alone ends on its start value 25: a different last digit shows both.
-    different = runs_of("omsimulator", **{"PaperExperiment.ssp": "omsimulator-ssp-fmi2-result-last-row.csv",
-                                          "PaperExperiment-fmi3.ssp": "fmusim-controller-fmi3-result-first-last-rows.csv"})
+    different = runs_of("omsimulator",
+                        **{"PaperExperiment.ssp": "omsimulator-ssp-fmi2-result-last-row.csv",
+                           "PaperExperiment-fmi3.ssp": "fmusim-controller-fmi3-result-first-last-rows.csv"})
     assert ci.compare_estimates(different) == [
         "- OMSimulator, `PaperExperiment.ssp` and `PaperExperiment-fmi3.ssp` end on "
         "alpha_hat_pitch = 33.2976916353 / 25, alpha_hat_roll = 33.2903208508 / 25: **different**."]
