@@ -13,7 +13,9 @@
 //! command is the range's minimum (no idle). The defaults (paper layout, f = 0, idle 0, [0, 1])
 //! send u unchanged.
 
-use crate::config::FieldError;
+// The core's field error, which the configuration calls `FieldError`: taken from the core so
+// that the motor mapping does not import the configuration that holds it.
+use mixing_adaptive::ConfigError;
 use mixing_adaptive::control::pwm::{mix, unmix};
 use serde::{Deserialize, Serialize};
 
@@ -58,9 +60,9 @@ pub struct MotorConfig {
 const S: f64 = std::f64::consts::FRAC_1_SQRT_2;
 
 impl MotorConfig {
-    pub fn validate(&self, prefix: &str) -> Result<(), FieldError> {
+    pub fn validate(&self, prefix: &str) -> Result<(), ConfigError> {
         let bad = |field: &str, message: String| {
-            Err(FieldError {
+            Err(ConfigError {
                 field: format!("{prefix}.{field}"),
                 message,
             })
