@@ -13,10 +13,10 @@
 //! command is the range's minimum (no idle). The defaults (paper layout, f = 0, idle 0, [0, 1])
 //! send u unchanged.
 
+use mixing_adaptive::control::pwm::{mix, unmix};
 // The core's field error, which the configuration calls `FieldError`: taken from the core so
 // that the motor mapping does not import the configuration that holds it.
 use mixing_adaptive::ConfigError;
-use mixing_adaptive::control::pwm::{mix, unmix};
 use serde::{Deserialize, Serialize};
 
 /// The order (and geometry) of the target's motors.

@@ -9,6 +9,7 @@
 pub mod archive;
 mod batch;
 pub mod component;
+mod fmi_version;
 mod fmu_log;
 mod input_table;
 pub mod metrics;
@@ -21,10 +22,11 @@ mod standalone;
 mod unit;
 
 pub use batch::{Flown, Loaded};
+pub use fmi_version::FmiVersion;
 pub use input_table::InputTable;
 pub use overrides::Override;
 pub use run::{run, Case, Run};
 pub use signals::{interrupted, stop_on_signals, INTERRUPTED_MESSAGE};
 pub use ssp::{open_ssp, System};
 pub use standalone::{run_standalone, STANDALONE_CELLS};
-pub use unit::{fmi_major_version, load, Unit};
+pub use unit::{load, Unit};

@@ -2,10 +2,9 @@
 
 use crate::component::{self, Component, Value};
 use crate::interrupted;
-use crate::{archive, fmu_log};
+use crate::{archive, fmu_log, FmiVersion};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi3::import::Fmi3Import;
-use fmi::schema::traits::FmiModelDescription;
 use fmi::traits::FmiImport;
 use fmi2_description::model::{Causality, ModelDescription, VarType};
 use std::path::Path;
@@ -16,8 +15,8 @@ use std::path::Path;
 pub struct Unit {
     pub name: String,
     pub md: ModelDescription,
-    /// The FMI version the FMU was loaded through: "2.0" or "3.0".
-    pub fmi_version: &'static str,
+    /// The standard the FMU was loaded through.
+    pub fmi_version: FmiVersion,
     pub(crate) component: Box<dyn Component>,
 }
 
@@ -137,20 +136,20 @@ pub fn load(name: &str, path: &Path) -> Result<Unit, String> {
         return Err(format!("{label}: not an FMU (no modelDescription.xml)"));
     }
     let text = zip.read_text("modelDescription.xml")?;
-    let major = fmi_major_version(&text).map_err(|e| format!("{label}: {e}"))?;
+    let version = FmiVersion::of(&text).map_err(|e| format!("{label}: {e}"))?;
     let dir = tempfile::Builder::new()
         .prefix("fmu-")
         .tempdir()
         .map_err(|e| format!("{label}: {e}"))?;
     zip.extract_all(dir.path(), &interrupted)?;
-    let (md, fmi_version, component): (_, _, Box<dyn Component>) = match major {
-        2 => {
+    let (md, component): (_, Box<dyn Component>) = match version {
+        FmiVersion::V2 => {
             let import = <Fmi2Import as FmiImport>::new(dir, &text).map_err(|e| err(&e))?;
             let md = fmi2_description::parse(&text).map_err(|e| err(&e))?;
             let unit = component::Fmi2::new(name, import).map_err(|e| err(&e))?;
-            (md, "2.0", Box::new(unit))
+            (md, Box::new(unit))
         }
-        3 => {
+        FmiVersion::V3 => {
             let readable =
                 component::readable_by_fmi_schema(&text).map_err(|e| format!("{label}: {e}"))?;
             let import = <Fmi3Import as FmiImport>::new(dir, &readable)
@@ -159,35 +158,13 @@ pub fn load(name: &str, path: &Path) -> Result<Unit, String> {
                 .map_err(|e| format!("{label}: {e}"))?;
             let unit =
                 component::Fmi3::new(name, import, layout).map_err(|e| format!("{label}: {e}"))?;
-            (md, "3.0", Box::new(unit))
+            (md, Box::new(unit))
         }
-        _ => unreachable!("fmi_major_version answers 2 or 3"),
     };
     Ok(Unit {
         name: name.to_string(),
         md,
-        fmi_version,
+        fmi_version: version,
         component,
     })
-}
-
-/// The major version of the `fmiVersion` a model description declares: 2 or 3 (others are
-/// refused).
-pub fn fmi_major_version(model_description: &str) -> Result<u64, String> {
-    let min: fmi::schema::minimal::MinModelDescription =
-        fmi::schema::deserialize(model_description)
-            .map_err(|e| format!("cannot read the model description's fmiVersion: {e}"))?;
-    let version = min.version().map_err(|e| {
-        format!(
-            "fmiVersion '{}' is not a version: {e}",
-            min.version_string()
-        )
-    })?;
-    match version.major {
-        2 | 3 => Ok(version.major),
-        _ => Err(format!(
-            "fmiVersion '{}': this master runs FMI 2.0 and FMI 3.0 FMUs",
-            min.version_string()
-        )),
-    }
 }

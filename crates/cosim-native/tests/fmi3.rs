@@ -266,7 +266,7 @@ fn each_fmi3_fmu_loads_and_steps_on_its_own() {
         "WindDisturbance-fmi3.fmu",
     ] {
         let mut u = load("unit", &dist().join(fmu)).unwrap_or_else(|e| panic!("{fmu}: {e}"));
-        assert_eq!(u.fmi_version, "3.0", "{fmu}");
+        assert_eq!(u.fmi_version, cosim_native::FmiVersion::V3, "{fmu}");
         let vars = &u.md.model_variables.variables;
         let inputs: Vec<(u32, f64)> = vars
             .iter()
@@ -308,15 +308,15 @@ fn each_fmi3_fmu_loads_and_steps_on_its_own() {
 #[test]
 fn a_model_description_of_another_fmi_version_is_refused() {
     assert_eq!(
-        cosim_native::fmi_major_version(r#"<fmiModelDescription fmiVersion="3.0" modelName="m"/>"#),
-        Ok(3)
+        cosim_native::FmiVersion::of(r#"<fmiModelDescription fmiVersion="3.0" modelName="m"/>"#),
+        Ok(cosim_native::FmiVersion::V3)
     );
     assert_eq!(
-        cosim_native::fmi_major_version(r#"<fmiModelDescription fmiVersion="2.0" modelName="m"/>"#),
-        Ok(2)
+        cosim_native::FmiVersion::of(r#"<fmiModelDescription fmiVersion="2.0" modelName="m"/>"#),
+        Ok(cosim_native::FmiVersion::V2)
     );
     let e =
-        cosim_native::fmi_major_version(r#"<fmiModelDescription fmiVersion="1.0" modelName="m"/>"#)
+        cosim_native::FmiVersion::of(r#"<fmiModelDescription fmiVersion="1.0" modelName="m"/>"#)
             .unwrap_err();
     assert!(e.contains("FMI 2.0 and FMI 3.0"), "{e}");
 }
