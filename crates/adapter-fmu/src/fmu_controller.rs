@@ -253,8 +253,8 @@ fn set_if_present(unit: &mut Unit, name: &str, text: &str) -> Result<(), String>
 fn instantiate(setup: &Setup) -> Result<(Unit, Mapping), FieldError> {
     let s = &setup.section;
     let field = |f: &str, m: String| FieldError::new(f, m);
-    let mut unit =
-        cosim_native::load("controller", &s.path).map_err(|e| field("controller.fmu", e))?;
+    let mut unit = cosim_native::load("controller", &s.path)
+        .map_err(|e| field("controller.fmu", e.to_string()))?;
     let map = Mapping::new(&unit)
         .map_err(|e| field("controller.fmu", format!("{}: {e}", s.path.display())))?;
     let ts = setup.ts;

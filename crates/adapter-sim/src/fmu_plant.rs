@@ -45,7 +45,7 @@ impl FmuPlant {
                 config.noise.seed
             )));
         }
-        let mut unit = load("plant", path).map_err(err)?;
+        let mut unit = load("plant", path).map_err(|e| err(e.to_string()))?;
         for (name, value) in parameters(config) {
             unit.set_by_name(&name, &value).map_err(err)?;
         }

@@ -7,6 +7,7 @@
 //! entries declare more than [`TOTAL_LIMIT`]. Entries are streamed to disk and counted as they
 //! inflate, so neither memory nor disk grows beyond the limits whatever the headers claim.
 
+use crate::Error;
 use std::collections::HashSet;
 use std::fs::File;
 use std::io::{Read, Write};
@@ -152,7 +153,7 @@ impl Archive {
         out: &mut dyn Write,
         limit: u64,
         interrupted: &dyn Fn() -> bool,
-    ) -> Result<(), String> {
+    ) -> Result<(), Error> {
         let label = self.label.clone();
         let mut f = self
             .zip
@@ -165,7 +166,7 @@ impl Archive {
         let mut written: u64 = 0;
         loop {
             if interrupted() {
-                return Err(crate::INTERRUPTED_MESSAGE.into());
+                return Err(Error::Interrupted);
             }
             let n = f.read(&mut buf).map_err(|e| unreadable(&e))?;
             if n == 0 {
@@ -175,7 +176,8 @@ impl Archive {
             if written > limit {
                 return Err(format!(
                     "{label}: entry '{name}' inflates to more than the limit of {limit} bytes"
-                ));
+                )
+                .into());
             }
             out.write_all(&buf[..n])
                 .map_err(|e| format!("{label}: entry '{name}': {e}"))?;
@@ -192,7 +194,9 @@ impl Archive {
     pub fn read_text(&mut self, name: &str) -> Result<String, String> {
         let i = self.index(name)?;
         let mut bytes = Vec::new();
-        self.stream(i, &mut bytes, TEXT_LIMIT, &|| false)?;
+        // Never interrupted (the check answers false), so its error is a message.
+        self.stream(i, &mut bytes, TEXT_LIMIT, &|| false)
+            .map_err(|e| e.to_string())?;
         String::from_utf8(bytes).map_err(|_| format!("{}: {name} is not UTF-8", self.label))
     }
 
@@ -202,18 +206,14 @@ impl Archive {
         name: &str,
         target: &Path,
         interrupted: &dyn Fn() -> bool,
-    ) -> Result<(), String> {
+    ) -> Result<(), Error> {
         let i = self.index(name)?;
         let mut out = create_new(target)?;
         self.stream(i, &mut out, ENTRY_LIMIT, interrupted)
     }
 
     /// Every entry under `dir` (an FMU, for the importer that loads its binary).
-    pub fn extract_all(
-        &mut self,
-        dir: &Path,
-        interrupted: &dyn Fn() -> bool,
-    ) -> Result<(), String> {
+    pub fn extract_all(&mut self, dir: &Path, interrupted: &dyn Fn() -> bool) -> Result<(), Error> {
         for i in 0..self.zip.len() {
             let (name, is_dir) = {
                 let f = self
@@ -286,5 +286,31 @@ mod tests {
             Some("is not a regular file or directory")
         );
         assert_eq!(entry_problem("e", None, true), Some("is encrypted"));
+    }
+
+    /// An archive of one file `a.txt`, written in `dir`.
+    fn one_file_archive(dir: &Path) -> Archive {
+        use std::io::Write;
+        let path = dir.join("one.zip");
+        let mut zip = zip::ZipWriter::new(File::create(&path).unwrap());
+        let options = zip::write::SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Stored)
+            .unix_permissions(0o644);
+        zip.start_file("a.txt", options).unwrap();
+        zip.write_all(b"contents").unwrap();
+        zip.finish().unwrap();
+        Archive::open(&path, "one.zip").unwrap()
+    }
+
+    #[test]
+    fn an_interrupted_extraction_is_the_interrupted_error() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("out");
+        let mut zip = one_file_archive(dir.path());
+        assert_eq!(zip.extract_all(&out, &|| true), Err(Error::Interrupted));
+        assert_eq!(Error::Interrupted.to_string(), crate::INTERRUPTED_MESSAGE);
+        let out = dir.path().join("again");
+        assert_eq!(zip.extract_all(&out, &|| false), Ok(()));
+        assert_eq!(std::fs::read(out.join("a.txt")).unwrap(), b"contents");
     }
 }

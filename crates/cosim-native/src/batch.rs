@@ -2,7 +2,7 @@
 
 use crate::recording::{recordings, Recording};
 use crate::run::{check_case, exchange_and_step, index, Feed};
-use crate::{interrupted, load, Case, System, Unit, INTERRUPTED_MESSAGE};
+use crate::{interrupted, load, Case, Error, System, Unit};
 
 /// How one flight of [`Loaded::fly`] ended.
 pub struct Flown {
@@ -33,7 +33,7 @@ pub struct Loaded<'s> {
 impl<'s> Loaded<'s> {
     /// Loads every component of `system`, checks the connections and plans the wiring and the
     /// recording of `record` (see [`Case::record`]).
-    pub fn new(system: &'s System, record: &[String]) -> Result<Self, String> {
+    pub fn new(system: &'s System, record: &[String]) -> Result<Self, Error> {
         let mut units = Vec::new();
         for (name, path) in &system.fmu_paths {
             units.push(load(name, path)?);
@@ -87,7 +87,7 @@ impl<'s> Loaded<'s> {
     /// Flies one case (its `record` is the one given to [`Loaded::new`]): every row, "time"
     /// then the recorded outputs, goes to `on_row` as it is made; none is kept. A refused step
     /// ends the flight (in [`Flown::stopped`]); an error before the first step is an `Err`.
-    pub fn fly(&mut self, case: &Case, on_row: &mut dyn FnMut(&[f64])) -> Result<Flown, String> {
+    pub fn fly(&mut self, case: &Case, on_row: &mut dyn FnMut(&[f64])) -> Result<Flown, Error> {
         let stop = check_case(self.system, case)?;
         let h = case.step;
         if !self.fresh {
@@ -132,7 +132,7 @@ impl<'s> Loaded<'s> {
         let started = std::time::Instant::now();
         for k in 0..steps {
             if interrupted() {
-                return Err(INTERRUPTED_MESSAGE.into());
+                return Err(Error::Interrupted);
             }
             let t = k as f64 * h;
             row[0] = t;

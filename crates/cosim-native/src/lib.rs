@@ -9,6 +9,7 @@
 pub mod archive;
 mod batch;
 pub mod component;
+mod error;
 mod fmi_version;
 mod fmu_log;
 mod input_table;
@@ -22,6 +23,7 @@ mod standalone;
 mod unit;
 
 pub use batch::{Flown, Loaded};
+pub use error::Error;
 pub use fmi_version::FmiVersion;
 pub use input_table::InputTable;
 pub use overrides::Override;

@@ -13,7 +13,7 @@
 #![deny(rustdoc::broken_intra_doc_links)]
 
 use cosim_native::metrics::{FlightMetrics, Truth, SIGNALS};
-use cosim_native::{open_ssp, run, run_standalone, Case, InputTable, Loaded, Run};
+use cosim_native::{open_ssp, run, run_standalone, Case, Error, InputTable, Loaded, Run};
 use serde::Deserialize;
 use serde_json::{json, Map, Value};
 use std::io::BufRead;
@@ -54,7 +54,7 @@ fn number(flag: &str, v: Option<String>) -> Result<f64, String> {
         .map_err(|_| format!("{flag}: '{v}' is not a number"))
 }
 
-fn main_inner() -> Result<(), String> {
+fn main_inner() -> Result<(), Error> {
     let mut args = std::env::args().skip(1);
     let mut ssp = PathBuf::from("dist/PaperExperiment.ssp");
     let mut case = Case {
@@ -91,7 +91,8 @@ fn main_inner() -> Result<(), String> {
                         return Err(format!(
                             "--format: '{}' is not csv or binary",
                             other.unwrap_or("")
-                        ))
+                        )
+                        .into())
                     }
                 }
             }
@@ -104,13 +105,13 @@ fn main_inner() -> Result<(), String> {
                 print!("{USAGE}");
                 return Ok(());
             }
-            other => return Err(format!("unknown option '{other}'")),
+            other => return Err(format!("unknown option '{other}'").into()),
         }
     }
     if let Some(fmu) = fmu {
         let inputs = inputs.ok_or("--fmu needs --inputs IN.csv")?;
         let r = run_standalone(&fmu, &InputTable::read(&inputs)?, &case)?;
-        return write_run(&r, out, binary);
+        return Ok(write_run(&r, out, binary)?);
     }
     let system = open_ssp(&ssp)?;
     if describe {
@@ -129,7 +130,7 @@ fn main_inner() -> Result<(), String> {
         if binary {
             write_run(&r, out, binary)?;
         }
-        return Err(e.clone());
+        return Err(e.clone().into());
     }
     let summary = format!(
         "cosim-native: {} steps of {} s in {:.3} s ({:.0}x real time)",
@@ -143,7 +144,7 @@ fn main_inner() -> Result<(), String> {
     } else {
         println!("{summary}");
     }
-    write_run(&r, out, binary)
+    Ok(write_run(&r, out, binary)?)
 }
 
 /// The run, when an output was asked for (`-`: standard output): as CSV (each value's shortest
@@ -271,7 +272,7 @@ fn peak_rss_kb() -> Option<u64> {
 }
 
 /// `--batch`: every run of standard input through one [`Loaded`] system, one line out each.
-fn batch(system: &cosim_native::System, record: &[String]) -> Result<(), String> {
+fn batch(system: &cosim_native::System, record: &[String]) -> Result<(), Error> {
     let record: Vec<String> = if record.is_empty() {
         SIGNALS.iter().map(|s| s.to_string()).collect()
     } else {
@@ -283,7 +284,8 @@ fn batch(system: &cosim_native::System, record: &[String]) -> Result<(), String>
             SIGNALS.len(),
             SIGNALS.join(","),
             record.len()
-        ));
+        )
+        .into());
     }
     let mut loaded = Loaded::new(system, &record)?;
     let stdin = std::io::stdin();
@@ -312,8 +314,8 @@ fn batch(system: &cosim_native::System, record: &[String]) -> Result<(), String>
             Ok((case, truth)) => {
                 metrics = FlightMetrics::new(case.step, truth);
                 match loaded.fly(&case, &mut |row| metrics.push(row)) {
-                    Err(e) if cosim_native::interrupted() => return Err(e),
-                    Err(e) => (false, Some(e), 0.0),
+                    Err(Error::Interrupted) => return Err(Error::Interrupted),
+                    Err(e) => (false, Some(e.to_string()), 0.0),
                     Ok(f) => {
                         stopped_at = f.stopped.as_ref().map(|_| f.rows as f64 * case.step);
                         (true, f.stopped.map(|(_, e)| e), f.wall_time)
@@ -345,7 +347,7 @@ fn main() -> ExitCode {
     }
     match main_inner() {
         Ok(()) => ExitCode::SUCCESS,
-        Err(_) if cosim_native::interrupted() => {
+        Err(Error::Interrupted) => {
             eprintln!("cosim-native: {}", cosim_native::INTERRUPTED_MESSAGE);
             ExitCode::from(130)
         }

@@ -1,6 +1,7 @@
 //! What to run ([`Case`]), what a run records ([`Run`]), and one run of a whole SSP.
 
 use crate::recording::Recording;
+use crate::Error;
 use crate::{Loaded, Override, System, Unit};
 
 /// What to run: step, stop time, parameter overrides and what to record.
@@ -61,7 +62,7 @@ pub(crate) struct Feed {
 /// round exchanged them: after its step when a component later in the order reads them, before
 /// it otherwise (for the paper's system: the plant's state at t_k and the controller's command
 /// for [t_k, t_k + h)).
-pub fn run(system: &System, case: &Case) -> Result<Run, String> {
+pub fn run(system: &System, case: &Case) -> Result<Run, Error> {
     check_case(system, case)?;
     let mut loaded = Loaded::new(system, &case.record)?;
     let mut data = Vec::new();

@@ -2,6 +2,7 @@
 
 use crate::archive;
 use crate::interrupted;
+use crate::Error;
 use packager::ssp::{read_system_structure, SystemDescription};
 use std::path::Path;
 
@@ -15,12 +16,12 @@ pub struct System {
 /// Opens an SSP: checks the archive, reads its SSD, and extracts each component's FMU to
 /// `<component>.fmu` in a new temporary directory (removed when the System is dropped). Two
 /// components may have FMUs of one file name in different folders.
-pub fn open_ssp(path: &Path) -> Result<System, String> {
+pub fn open_ssp(path: &Path) -> Result<System, Error> {
     let label = path.display().to_string();
     let err = |e: &dyn std::fmt::Display| format!("{label}: {e}");
     let mut zip = archive::Archive::open(path, &label)?;
     if !zip.has("SystemStructure.ssd") {
-        return Err(format!("{label} has no SystemStructure.ssd"));
+        return Err(format!("{label} has no SystemStructure.ssd").into());
     }
     let text = zip.read_text("SystemStructure.ssd")?;
     let description = read_system_structure(&text)?;
@@ -30,13 +31,11 @@ pub fn open_ssp(path: &Path) -> Result<System, String> {
             return Err(format!(
                 "{label}: component name '{}' is not a plain file name",
                 c.name
-            ));
+            )
+            .into());
         }
         if !names.insert(c.name.as_str()) {
-            return Err(format!(
-                "{label}: component name '{}' is used twice",
-                c.name
-            ));
+            return Err(format!("{label}: component name '{}' is used twice", c.name).into());
         }
     }
     let dir = tempfile::Builder::new()
@@ -49,7 +48,8 @@ pub fn open_ssp(path: &Path) -> Result<System, String> {
         if !zip.has(source) {
             return Err(format!(
                 "{label}: component '{name}' names {source}, which the archive does not hold"
-            ));
+            )
+            .into());
         }
         let target = dir.path().join(format!("{name}.fmu"));
         zip.extract(source, &target, &interrupted)?;

@@ -1,6 +1,7 @@
 //! One FMU on its own, driven by an [`InputTable`], as the FMI cross-check runs it.
 
 use crate::recording::real_outputs;
+use crate::Error;
 use crate::{load, Case, InputTable, Run};
 use fmi2_description::model::{Causality, VarType};
 use std::path::Path;
@@ -32,12 +33,9 @@ pub(crate) fn standalone_steps(stop: f64, h: f64) -> Result<(usize, f64), String
 /// One FMU on its own, as the FMI cross-check runs it: inputs from `inputs` (held over each
 /// step), outputs recorded after initialisation (row 0, at the start time) and after every
 /// step (row k at t_k = k·h): the rows fmpy's simulate_fmu gives for the same inputs.
-pub fn run_standalone(fmu: &Path, inputs: &InputTable, case: &Case) -> Result<Run, String> {
+pub fn run_standalone(fmu: &Path, inputs: &InputTable, case: &Case) -> Result<Run, Error> {
     if !(case.step.is_finite() && case.step > 0.0) {
-        return Err(format!(
-            "communication step must be positive, got {}",
-            case.step
-        ));
+        return Err(format!("communication step must be positive, got {}", case.step).into());
     }
     if !case.overrides.is_empty() {
         return Err(
@@ -56,9 +54,9 @@ pub fn run_standalone(fmu: &Path, inputs: &InputTable, case: &Case) -> Result<Ru
     for name in &inputs.names {
         let v = unit.variable(name)?;
         if v.causality != Causality::Input || v.var_type() != Some(VarType::Real) {
-            return Err(format!(
-                "input file column '{name}' is not a Real input of the FMU"
-            ));
+            return Err(
+                format!("input file column '{name}' is not a Real input of the FMU").into(),
+            );
         }
         input_vrs.push(v.value_reference);
     }
@@ -97,7 +95,8 @@ pub fn run_standalone(fmu: &Path, inputs: &InputTable, case: &Case) -> Result<Ru
             outputs[column - 1].0,
             data[i],
             data[row * width]
-        ));
+        )
+        .into());
     }
     let mut columns = vec!["time".to_string()];
     columns.extend(outputs.into_iter().map(|v| v.0));

@@ -2,6 +2,7 @@
 
 use crate::component::{self, Component, Value};
 use crate::interrupted;
+use crate::Error;
 use crate::{archive, fmu_log, FmiVersion};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi3::import::Fmi3Import;
@@ -127,13 +128,13 @@ impl Unit {
 /// through the FMI 2.0 or the FMI 3.0 importer as its model description's `fmiVersion` says.
 /// The archive is unpacked here, through the checks of [`archive`], into a temporary directory
 /// that the import owns and removes.
-pub fn load(name: &str, path: &Path) -> Result<Unit, String> {
+pub fn load(name: &str, path: &Path) -> Result<Unit, Error> {
     let label = path.display().to_string();
     let err = |e: &dyn std::fmt::Debug| format!("{label}: {e:?}");
     fmu_log::install();
     let mut zip = archive::Archive::open(path, &label)?;
     if !zip.has("modelDescription.xml") {
-        return Err(format!("{label}: not an FMU (no modelDescription.xml)"));
+        return Err(format!("{label}: not an FMU (no modelDescription.xml)").into());
     }
     let text = zip.read_text("modelDescription.xml")?;
     let version = FmiVersion::of(&text).map_err(|e| format!("{label}: {e}"))?;

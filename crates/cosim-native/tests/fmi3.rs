@@ -94,8 +94,8 @@ fn case(stop: f64, overrides: &[&str]) -> Case {
 }
 
 fn fly(ssp: &str, case: &Case) -> Result<Run, String> {
-    let system = open_ssp(&dist().join(ssp))?;
-    let r = run(&system, case)?;
+    let system = open_ssp(&dist().join(ssp)).map_err(|e| e.to_string())?;
+    let r = run(&system, case).map_err(|e| e.to_string())?;
     match r.stopped {
         Some(e) => Err(e),
         None => Ok(r),
