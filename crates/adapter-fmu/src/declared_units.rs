@@ -6,7 +6,7 @@
 //! of an FMI 3.0 FMU carries no units (the `fmi` crate's 3.0 schema refuses unit attributes on
 //! variables), so its units are read here from the archive's own modelDescription.xml.
 
-use cosim_native::Unit;
+use cosim_native::{FmiVersion, Unit};
 use fmi2_description::model::ModelDescription;
 use std::collections::HashMap;
 use std::path::Path;
@@ -22,13 +22,13 @@ impl DeclaredUnits {
     /// The units of the FMU `unit` loaded from `path`. `Err`: its description is unreadable.
     pub fn of(unit: &Unit, path: &Path) -> Result<DeclaredUnits, String> {
         match unit.fmi_version {
-            "3.0" => {
+            FmiVersion::V3 => {
                 let label = path.display().to_string();
                 let mut zip = cosim_native::archive::Archive::open(path, &label)?;
                 let xml = zip.read_text("modelDescription.xml")?;
                 from_fmi3_xml(&xml)
             }
-            _ => Ok(from_fmi2(&unit.md)),
+            FmiVersion::V2 => Ok(from_fmi2(&unit.md)),
         }
     }
 

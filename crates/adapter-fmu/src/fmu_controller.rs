@@ -314,8 +314,8 @@ fn set_if_present(unit: &mut Unit, name: &str, text: &str) -> Result<(), String>
 fn instantiate(setup: &Setup) -> Result<(Unit, Mapping), FieldError> {
     let s = &setup.section;
     let field = |f: &str, m: String| FieldError::new(f, m);
-    let mut unit =
-        cosim_native::load("controller", &s.path).map_err(|e| field("controller.fmu", e))?;
+    let mut unit = cosim_native::load("controller", &s.path)
+        .map_err(|e| field("controller.fmu", e.to_string()))?;
     let in_file = |e: String| field("controller.fmu", format!("{}: {e}", s.path.display()));
     let units = DeclaredUnits::of(&unit, &s.path).map_err(in_file)?;
     let map = Mapping::new(&unit, &units).map_err(in_file)?;
