@@ -29,8 +29,13 @@ STEP = 0.01  # 10 ms: keeps every _ref.csv under the cross-check's 1 MB
 
 
 def _version(root):
+    """The root package's version, also where it takes the workspace's (`version.workspace`)."""
     with open(os.path.join(root, "Cargo.toml"), "rb") as f:
-        return tomllib.load(f)["package"]["version"]
+        manifest = tomllib.load(f)
+    version = manifest["package"]["version"]
+    if isinstance(version, dict) and version.get("workspace"):
+        version = manifest["workspace"]["package"]["version"]
+    return version
 
 
 def _write_csv(path, names, data):
