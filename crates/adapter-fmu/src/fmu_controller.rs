@@ -6,61 +6,38 @@
 //! the slices it is given: it allocates nothing, except that an FMU's log message (only a
 //! failing or warning call logs) is formatted into a `String` by its logger callback. What
 //! the FMU itself does inside `fmi2DoStep` (allocate, lock, block) the adapter cannot see:
-//! the step's wall time is measured against the budget every period, and before arming.
+//! the step's CPU time is measured against the budget every period, and before arming.
 
 use crate::contract::{Direction, Field, Kind, Row, CONTRACT};
 use crate::declared_units::DeclaredUnits;
 use cosim_native::Unit;
 use fmi2_description::model::{Causality, ScalarVariable, VarType};
-use mac_adapter_core::config::Clocking;
 use mac_adapter_core::config::{AdapterConfig, FieldError, FmuSection, ParameterValue};
 use mac_adapter_core::controller::FlightController;
 use mixing_adaptive::{ControllerOutput, Measurements, References};
 use std::path::Path;
-use std::time::Instant;
 
-/// The clock a step is timed on: the wall in real time (the period's deadline is the wall's);
-/// in lockstep, where the vehicle waits for the command and no deadline is missed, the
-/// thread's CPU time (the FMU's own work: a scheduler's preemption of a shared machine does
-/// not count, a step that computes or spins does).
+/// The clock a step is timed on: the thread's CPU time, in real time and in lockstep alike. It
+/// counts the FMU's own work (a step that computes or spins), which a scheduler's preemption
+/// of a shared machine does not add to; a loop that the machine holds up is late as the linked
+/// core's is, and the loop's own lateness and staleness rules judge that.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum StepClock {
-    Wall,
-    ThreadCpu,
-}
+pub struct StepClock;
 
 impl StepClock {
-    fn for_loop(mode: Clocking) -> Self {
-        match mode {
-            Clocking::Realtime => StepClock::Wall,
-            Clocking::Lockstep => StepClock::ThreadCpu,
-        }
-    }
-
     fn name(self) -> &'static str {
-        match self {
-            StepClock::Wall => "wall time",
-            StepClock::ThreadCpu => "the thread's CPU time, lockstep",
-        }
+        "the thread's CPU time"
     }
 
-    /// Now on this clock, ns (a vDSO read for the wall, one system call for the thread's CPU).
+    /// Now on this clock, ns (one system call).
     fn now_ns(self) -> u128 {
-        match self {
-            StepClock::Wall => {
-                static START: std::sync::OnceLock<Instant> = std::sync::OnceLock::new();
-                START.get_or_init(Instant::now).elapsed().as_nanos()
-            }
-            StepClock::ThreadCpu => {
-                let mut t = libc::timespec {
-                    tv_sec: 0,
-                    tv_nsec: 0,
-                };
-                // SAFETY: a valid clock id and a pointer to a live timespec.
-                unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) };
-                t.tv_sec as u128 * 1_000_000_000 + t.tv_nsec as u128
-            }
-        }
+        let mut t = libc::timespec {
+            tv_sec: 0,
+            tv_nsec: 0,
+        };
+        // SAFETY: a valid clock id and a pointer to a live timespec.
+        unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) };
+        t.tv_sec as u128 * 1_000_000_000 + t.tv_nsec as u128
     }
 }
 
@@ -432,7 +409,7 @@ impl FmuController {
             k: 0,
             time: 0.0,
             budget_ns: u128::MAX,
-            clock: StepClock::for_loop(cfg.loop_timing.mode),
+            clock: StepClock,
             pwm_limits: (cfg.controller.pwm_min, cfg.controller.pwm_max),
             step_p99_s: 0.0,
             margin_samples,

@@ -139,8 +139,41 @@ fn a_step_that_spins_is_a_failsafe() {
     fails_safe_in_flight(
         Misbehaviour::Spin,
         Some(4000),
-        &["of the host's CPU time without answering, over the budget of 10.0 ms"],
+        &["of the host's CPU time without answering, over the budget of 10.000 ms"],
     );
+}
+
+/// A host that the machine holds up for a moment (here the FMU sleeps 3 ms once, using no CPU)
+/// makes its period late, as a preempted linked core does; it is not the FMU failing. In real
+/// time the step's deadline is its CPU time over the budget and, on the wall, the staleness
+/// limit, not the step budget's 250 µs of wall time.
+#[test]
+fn a_host_held_up_for_less_than_the_staleness_limit_is_not_a_failure_in_real_time() {
+    let _s = serial();
+    let dir = temp_dir("fmu-isolated-nap");
+    let fmu = misbehaving_fmu(&dir, Misbehaviour::Nap, 4000);
+    let mut cfg = hover_config(&dir, &fmu, "nap");
+    cfg.loop_timing.mode = Clocking::Realtime;
+    let section = cfg.fmu.as_mut().unwrap();
+    section.step_budget = 0.5;
+    // The link's round trip on a loaded machine is not the subject either: a 20 ms margin for
+    // the PD controller keeps the arming check from refusing it.
+    section.delay_margin = Some(0.02);
+    // The subject is the step's deadline, not the loop's staleness on a loaded machine: a
+    // 200 ms limit keeps the 3 ms nap far inside the wall-clock bound whatever the load.
+    cfg.safety.stale_after_periods = 400;
+    cfg.realtime.fifo_priority = 0;
+    cfg.realtime.lock_memory = false;
+    let (report, _) = fly_isolated(&sim_config(Clocking::Realtime), &mut cfg).unwrap();
+    println!("{report}");
+    assert_eq!(report.controller_fault, None, "{report}");
+    let l = Log::read(cfg.log.path.as_ref().unwrap());
+    let flying = l.values("mode").iter().filter(|m| **m == FLYING).count();
+    assert!(
+        flying > 4001,
+        "the flight ended before the nap: {flying} periods flown"
+    );
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]

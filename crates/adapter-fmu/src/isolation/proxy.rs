@@ -1,5 +1,5 @@
 //! The adapter's side of an isolated FMU: a [`FlightController`] that hands each period's
-//! inputs to the host process and waits for its outputs until the period's deadline. A late,
+//! inputs to the host process and waits for its outputs until the step's [`Deadline`]. A late,
 //! missing or malformed reply, or the host's end, is the controller failing (the tick's
 //! failsafe and open-loop descent): the host is killed at once and never asked again.
 
@@ -27,26 +27,40 @@ const SLICE: Duration = Duration::from_millis(5);
 /// When a period's reply is late.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Deadline {
-    /// Real time: the step budget of the period, on the wall from the request.
+    /// A wall-clock limit alone (loading, a redesign, a margin query).
     Wall(Duration),
-    /// Lockstep (the vehicle waits; no period's deadline on the wall): the host's CPU time
-    /// over the step budget is a step that computes or spins; no reply within the loop's
-    /// lockstep timeout on the wall is one that blocks or hangs.
+    /// A step in flight. The host's CPU time over the step budget is a step that computes or
+    /// spins: the FMU's own work, which a scheduler's preemption of a shared machine does not
+    /// add to. No reply within `hang_after` on the wall is a step that blocks or hangs: in real
+    /// time that is the safety's staleness limit (`safety.stale_after_periods` periods, the
+    /// silence the adapter stands from the vehicle too), so a loop that the machine holds up
+    /// fares as the linked core's does; in lockstep it is `loop.lockstep_timeout_s`.
     Cpu {
         budget_ns: u128,
         hang_after: Duration,
+        hang_limit: &'static str,
     },
 }
 
 impl Deadline {
     fn for_loop(cfg: &AdapterConfig, step_budget: f64) -> Self {
         let budget = Duration::from_secs_f64(step_budget * cfg.sample_period());
-        match cfg.loop_timing.mode {
-            Clocking::Realtime => Deadline::Wall(budget),
-            Clocking::Lockstep => Deadline::Cpu {
-                budget_ns: budget.as_nanos(),
-                hang_after: Duration::from_secs_f64(cfg.loop_timing.lockstep_timeout_s).max(budget),
-            },
+        let (hang_after, hang_limit) = match cfg.loop_timing.mode {
+            Clocking::Realtime => (
+                Duration::from_secs_f64(
+                    f64::from(cfg.safety.stale_after_periods) * cfg.sample_period(),
+                ),
+                "safety.stale_after_periods",
+            ),
+            Clocking::Lockstep => (
+                Duration::from_secs_f64(cfg.loop_timing.lockstep_timeout_s),
+                "loop.lockstep_timeout_s",
+            ),
+        };
+        Deadline::Cpu {
+            budget_ns: budget.as_nanos(),
+            hang_after: hang_after.max(budget),
+            hang_limit,
         }
     }
 }
@@ -232,19 +246,20 @@ impl IsolatedFmu {
             Deadline::Cpu {
                 budget_ns,
                 hang_after,
-            } => (hang_after, Some((budget_ns, self.host.cpu_time_ns()))),
+                hang_limit,
+            } => (
+                hang_after,
+                Some((budget_ns, hang_limit, self.host.cpu_time_ns())),
+            ),
         };
         loop {
             let elapsed = start.elapsed();
             if elapsed >= limit {
                 return Err(NoReply::Late(match cpu {
-                    None => format!(
-                        "no reply within {:.1} µs (the step budget, wall time)",
-                        limit.as_secs_f64() * 1e6
-                    ),
-                    Some((_, cpu0)) => format!(
-                        "no reply within {:.3} s (loop.lockstep_timeout_s, wall time) after \
-                         {:.1} ms of the host's CPU time: the step blocks or hangs",
+                    None => format!("no reply within {:.3} s (wall time)", limit.as_secs_f64()),
+                    Some((_, hang_limit, cpu0)) => format!(
+                        "no reply within {:.3} s ({hang_limit}, wall time) after {:.1} ms of \
+                         the host's CPU time: the step blocks or hangs",
                         limit.as_secs_f64(),
                         (self.host.cpu_time_ns() - cpu0) as f64 * 1e-6
                     ),
@@ -270,12 +285,12 @@ impl IsolatedFmu {
             {
                 return Err(NoReply::Abandoned);
             }
-            if let Some((budget_ns, cpu0)) = cpu {
+            if let Some((budget_ns, _, cpu0)) = cpu {
                 let used = self.host.cpu_time_ns().saturating_sub(cpu0);
                 if used > budget_ns {
                     return Err(NoReply::Late(format!(
                         "it computed for {:.1} ms of the host's CPU time without answering, \
-                         over the budget of {:.1} ms (lockstep): the step spins",
+                         over the budget of {:.3} ms: the step spins",
                         used as f64 * 1e-6,
                         budget_ns as f64 * 1e-6
                     )));

@@ -7,6 +7,7 @@
  *   MISBEHAVE_ABORT  abort() (SIGABRT)
  *   MISBEHAVE_EXIT   exit(3)
  *   MISBEHAVE_SCRIBBLE  writes over its own heap (the instance and past it), then returns
+ *   MISBEHAVE_NAP    sleeps 3 ms once (a host the machine holds up; no CPU used), then returns
  * Before misbehaving it writes one line to stderr, "pd_hover: misbehaving (...)", so a test
  * can tell the moment. */
 #define fmi2DoStep pd_hover_do_step
@@ -45,6 +46,11 @@ EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolea
 #elif defined(MISBEHAVE_EXIT)
     announce("exit");
     exit(3);
+#elif defined(MISBEHAVE_NAP)
+    if (d->steps == MISBEHAVE_AFTER + 1) {
+        announce("nap");
+        usleep(3000);
+    }
 #elif defined(MISBEHAVE_SCRIBBLE)
     if (d->steps == MISBEHAVE_AFTER + 1) announce("scribble");
     /* The instance's outputs and whatever the allocator keeps after it. */

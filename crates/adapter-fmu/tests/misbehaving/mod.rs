@@ -23,6 +23,7 @@ pub enum Misbehaviour {
     Abort,
     Exit,
     Scribble,
+    Nap,
 }
 
 impl Misbehaviour {
@@ -34,6 +35,7 @@ impl Misbehaviour {
             Misbehaviour::Abort => "-DMISBEHAVE_ABORT",
             Misbehaviour::Exit => "-DMISBEHAVE_EXIT",
             Misbehaviour::Scribble => "-DMISBEHAVE_SCRIBBLE",
+            Misbehaviour::Nap => "-DMISBEHAVE_NAP",
         }
     }
 }
