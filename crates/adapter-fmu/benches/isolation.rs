@@ -14,8 +14,8 @@ mod common;
 use common::{foreign_fmu, section, Variant};
 use mac_adapter_core::config::{AdapterConfig, Clocking, ParameterValue};
 use mac_adapter_core::controller::FlightController;
+use mac_adapter_fmu::fmu_controller::at_the_hold_point;
 use mac_adapter_fmu::HostOptions;
-use mixing_adaptive::{Measurements, References};
 use std::time::{Duration, Instant};
 
 /// Periods timed per path (10 s at 2 kHz), after a warm-up second.
@@ -31,21 +31,7 @@ struct Summary {
 /// Steps `ctrl` once a period for `WARM_UP + PERIODS` periods; the times of the last `PERIODS`.
 fn paced_steps(ctrl: &mut impl FlightController, cfg: &AdapterConfig) -> Summary {
     let ts = Duration::from_secs_f64(cfg.sample_period());
-    let h = cfg.reference;
-    let m = Measurements {
-        x: h.x,
-        y: h.y,
-        z: h.z,
-        psi: h.psi,
-        ..Measurements::default()
-    };
-    let r = References {
-        x: h.x,
-        y: h.y,
-        z: h.z,
-        psi: h.psi,
-        ..References::default()
-    };
+    let (m, r) = at_the_hold_point(cfg);
     let mut times = Vec::with_capacity(PERIODS);
     let start = Instant::now();
     for k in 0..WARM_UP + PERIODS {

@@ -17,28 +17,42 @@ use mac_adapter_core::controller::FlightController;
 use mixing_adaptive::{ControllerOutput, Measurements, References};
 use std::path::Path;
 
-/// The clock a step is timed on: the thread's CPU time, in real time and in lockstep alike. It
-/// counts the FMU's own work (a step that computes or spins), which a scheduler's preemption
-/// of a shared machine does not add to; a loop that the machine holds up is late as the linked
-/// core's is, and the loop's own lateness and staleness rules judge that.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct StepClock;
+/// The clock a step is timed on, named in messages: the thread's CPU time, in real time and in
+/// lockstep alike. It counts the FMU's own work (a step that computes or spins), which a
+/// scheduler's preemption of a shared machine does not add to; a loop that the machine holds up
+/// is late as the linked core's is, and the loop's own lateness and staleness rules judge that.
+const STEP_CLOCK: &str = "the thread's CPU time";
 
-impl StepClock {
-    fn name(self) -> &'static str {
-        "the thread's CPU time"
-    }
+/// Now on the step clock ([`STEP_CLOCK`]), ns (one system call).
+fn thread_cpu_ns() -> u128 {
+    let mut t = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: a valid clock id and a pointer to a live timespec.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) };
+    t.tv_sec as u128 * 1_000_000_000 + t.tv_nsec as u128
+}
 
-    /// Now on this clock, ns (one system call).
-    fn now_ns(self) -> u128 {
-        let mut t = libc::timespec {
-            tv_sec: 0,
-            tv_nsec: 0,
-        };
-        // SAFETY: a valid clock id and a pointer to a live timespec.
-        unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) };
-        t.tv_sec as u128 * 1_000_000_000 + t.tv_nsec as u128
-    }
+/// The measurements and references of a vehicle at rest at the hold point: what the steps
+/// timed before arming (and the isolation benchmark) fly.
+pub fn at_the_hold_point(cfg: &AdapterConfig) -> (Measurements, References) {
+    let h = cfg.reference;
+    let m = Measurements {
+        x: h.x,
+        y: h.y,
+        z: h.z,
+        psi: h.psi,
+        ..Measurements::default()
+    };
+    let r = References {
+        x: h.x,
+        y: h.y,
+        z: h.z,
+        psi: h.psi,
+        ..References::default()
+    };
+    (m, r)
 }
 
 /// Steps timed on a scratch instance before arming, for the p99.
@@ -261,7 +275,6 @@ pub struct FmuController {
     /// The controller's time, summed as the linked core sums it (the square is sampled at it).
     time: f64,
     budget_ns: u128,
-    clock: StepClock,
     pwm_limits: (f64, f64),
     /// The step times measured before arming: p99, s.
     pub step_p99_s: f64,
@@ -373,7 +386,7 @@ impl FmuController {
                     "the FMU's step takes {:.1} µs ({}, p99 of {steps} steps before arming), \
                      over the budget of {:.1} µs ({} of the {:.1} µs period)",
                     1e6 * p99,
-                    c.clock.name(),
+                    STEP_CLOCK,
                     1e6 * budget_s,
                     c.setup.section.step_budget,
                     1e6 * ts
@@ -409,7 +422,6 @@ impl FmuController {
             k: 0,
             time: 0.0,
             budget_ns: u128::MAX,
-            clock: StepClock,
             pwm_limits: (cfg.controller.pwm_min, cfg.controller.pwm_max),
             step_p99_s: 0.0,
             margin_samples,
@@ -424,33 +436,19 @@ impl FmuController {
 
     /// The p99 of [`TIMING_STEPS`] steps at the hold point, at rest, s.
     fn time_steps(&mut self, cfg: &AdapterConfig) -> Result<f64, FieldError> {
-        let h = cfg.reference;
-        let r = References {
-            x: h.x,
-            y: h.y,
-            z: h.z,
-            psi: h.psi,
-            ..References::default()
-        };
-        let m = Measurements {
-            x: h.x,
-            y: h.y,
-            z: h.z,
-            psi: h.psi,
-            ..Measurements::default()
-        };
+        let (m, r) = at_the_hold_point(cfg);
         let mut times = Vec::with_capacity(TIMING_STEPS);
         let budget = self.budget_ns as f64 * 1e-9;
         let mut over = 0;
         for _ in 0..TIMING_STEPS {
-            let start = self.clock.now_ns();
+            let start = thread_cpu_ns();
             if let Err(e) = self.exchange(&m, &r) {
                 return Err(FieldError::new(
                     "controller.fmu",
                     format!("a step before arming failed: {e}"),
                 ));
             }
-            let took = (self.clock.now_ns() - start) as f64 * 1e-9;
+            let took = (thread_cpu_ns() - start) as f64 * 1e-9;
             times.push(took);
             over += usize::from(took > budget);
             if over > TIMING_STEPS / 100 {
@@ -531,7 +529,7 @@ impl FlightController for FmuController {
         if !self.fault.is_empty() {
             return Err(&self.fault);
         }
-        let start = self.clock.now_ns();
+        let start = thread_cpu_ns();
         // The importer panics on a status it does not know (fmi2Pending from a synchronous
         // doStep): that is this FMU failing, a failsafe like any other, not the end of the
         // process. Nothing is allocated unless it panics.
@@ -545,14 +543,14 @@ impl FlightController for FmuController {
                  the standard does not allow there, such as fmi2Pending"
             ))
         });
-        let took = self.clock.now_ns() - start;
+        let took = thread_cpu_ns() - start;
         match r {
             Err(e) => self.fault = e,
             Ok(()) if took > self.budget_ns => {
                 self.fault = format!(
                     "the FMU's step took {:.1} µs ({}), over the budget of {:.1} µs",
                     took as f64 * 1e-3,
-                    self.clock.name(),
+                    STEP_CLOCK,
                     self.budget_ns as f64 * 1e-3
                 )
             }
