@@ -4,6 +4,7 @@ use mac_adapter::flight_log::read_log;
 use mac_adapter::RunReport;
 use mac_adapter_core::config::OnFull;
 use mac_adapter_core::config::{AdapterConfig, Clocking, VehicleKind};
+use mac_adapter_core::controller::FlightController;
 use mac_adapter_core::log_record::Layout;
 use mac_adapter_core::vehicle::{
     LinkStats, OperatorCommand, ReadMode, ReadOutcome, Vehicle, VehicleError,
@@ -116,6 +117,34 @@ pub fn fly(sim: &SimServerConfig, adapter: &mut AdapterConfig) -> (RunReport, Si
         |_| {},
     )
     .unwrap();
+    let (_, status) = running.finish();
+    (report, status)
+}
+
+/// Flies `ctrl`, designed for `designed` samples of command delay, against a simulated vehicle
+/// on another thread (`adapter` already validated): the report and the vehicle's last status,
+/// taken once the vehicle has had 50 ms to receive the shutdown's last commands.
+pub fn fly_controller<C: FlightController>(
+    sim: &SimServerConfig,
+    adapter: &mut AdapterConfig,
+    ctrl: C,
+    designed: usize,
+) -> (RunReport, SimStatus) {
+    let running = RunningSim::start(sim);
+    adapter.vehicle.mavlink.remote = running.addr;
+    let stop = AtomicBool::new(false);
+    let rearm = AtomicBool::new(false);
+    let report = mac_adapter::flight_loop::run_controller(
+        adapter.clone(),
+        ctrl,
+        designed,
+        MavlinkVehicle::new(&adapter.vehicle.mavlink),
+        &stop,
+        &rearm,
+        |_| {},
+    )
+    .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(50));
     let (_, status) = running.finish();
     (report, status)
 }

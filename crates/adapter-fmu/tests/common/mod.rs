@@ -6,12 +6,10 @@
 use mac_adapter::RunReport;
 use mac_adapter_core::config::{AdapterConfig, FieldError, FmuSection, ParameterValue};
 use mac_adapter_sim::config::SimServerConfig;
-use mac_test_support::adapter::RunningSim;
+use mac_test_support::adapter::fly_controller;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::sync::atomic::AtomicBool;
-use vehicle_mavlink::protocol::mavlink_vehicle::MavlinkVehicle;
 
 /// A variant of the foreign controller.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -155,20 +153,5 @@ pub fn section(path: &Path, parameters: &[(&str, ParameterValue)]) -> FmuSection
 pub fn fly_fmu(sim: &SimServerConfig, cfg: &mut AdapterConfig) -> Result<RunReport, FieldError> {
     cfg.validate()?;
     let (ctrl, designed) = mac_adapter_fmu::load(cfg)?;
-    let running = RunningSim::start(sim);
-    cfg.vehicle.mavlink.remote = running.addr;
-    let stop = AtomicBool::new(false);
-    let rearm = AtomicBool::new(false);
-    let report = mac_adapter::flight_loop::run_controller(
-        cfg.clone(),
-        ctrl,
-        designed,
-        MavlinkVehicle::new(&cfg.vehicle.mavlink),
-        &stop,
-        &rearm,
-        |_| {},
-    )
-    .unwrap();
-    running.finish();
-    Ok(report)
+    Ok(fly_controller(sim, cfg, ctrl, designed).0)
 }

@@ -7,12 +7,10 @@ use mac_adapter_core::config::{AdapterConfig, FieldError};
 use mac_adapter_fmu::HostOptions;
 use mac_adapter_sim::config::SimServerConfig;
 use mac_adapter_sim::sim_server::SimStatus;
-use mac_test_support::adapter::RunningSim;
+use mac_test_support::adapter::fly_controller;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::sync::atomic::AtomicBool;
-use vehicle_mavlink::protocol::mavlink_vehicle::MavlinkVehicle;
 
 /// What the doStep does from its misbehaving step on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -90,21 +88,5 @@ pub fn fly_isolated(
 ) -> Result<(RunReport, SimStatus), FieldError> {
     cfg.validate()?;
     let (ctrl, designed) = mac_adapter_fmu::load_isolated(cfg, &host_options())?;
-    let running = RunningSim::start(sim);
-    cfg.vehicle.mavlink.remote = running.addr;
-    let stop = AtomicBool::new(false);
-    let rearm = AtomicBool::new(false);
-    let report = mac_adapter::flight_loop::run_controller(
-        cfg.clone(),
-        ctrl,
-        designed,
-        MavlinkVehicle::new(&cfg.vehicle.mavlink),
-        &stop,
-        &rearm,
-        |_| {},
-    )
-    .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(50));
-    let (_, status) = running.finish();
-    Ok((report, status))
+    Ok(fly_controller(sim, cfg, ctrl, designed))
 }
